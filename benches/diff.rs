@@ -1,0 +1,5 @@
+//! Benchmark placeholder.
+
+fn main() {
+    divan::main();
+}

@@ -1,0 +1,98 @@
+//! Rigid body transforms (RBTs) and animated poses.
+//!
+//! OWNER: issue 2.
+
+use glam::{DMat4, DQuat, DVec3};
+
+use crate::spline::Channel;
+
+/// A rigid body transform: rotation `r` (unit quaternion) then translation `t`;
+/// maps a point `p` to `t + r·p`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rbt {
+    pub t: DVec3,
+    pub r: DQuat,
+}
+
+impl Default for Rbt {
+    fn default() -> Self {
+        Rbt::IDENTITY
+    }
+}
+
+impl Rbt {
+    pub const IDENTITY: Rbt = Rbt {
+        t: DVec3::ZERO,
+        r: DQuat::IDENTITY,
+    };
+
+    #[must_use]
+    pub fn new(t: DVec3, r: DQuat) -> Self {
+        Rbt { t, r }
+    }
+
+    /// `self ∘ other`: first `other`, then `self` (world = parent ∘ local).
+    #[must_use]
+    #[inline]
+    pub fn compose(&self, other: &Rbt) -> Rbt {
+        Rbt {
+            t: self.t + self.r * other.t,
+            r: self.r * other.r,
+        }
+    }
+
+    /// The inverse transform: `(t, r)⁻¹ = (−r⁻¹ t, r⁻¹)`.
+    #[must_use]
+    #[inline]
+    pub fn inverse(&self) -> Rbt {
+        let ri = self.r.conjugate();
+        Rbt {
+            t: -(ri * self.t),
+            r: ri,
+        }
+    }
+
+    /// `t + r·p`.
+    #[must_use]
+    #[inline]
+    pub fn apply(&self, p: DVec3) -> DVec3 {
+        self.t + self.r * p
+    }
+
+    /// The 4×4 matrix of this transform (column vectors).
+    #[must_use]
+    pub fn to_mat4(&self) -> DMat4 {
+        DMat4::from_rotation_translation(self.r, self.t)
+    }
+}
+
+/// The two animated channels of an object or the camera. Translation and rotation are
+/// interpolated separately, as in Gortler ch. 9.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Animation {
+    pub translation: Channel<DVec3>,
+    pub rotation: Channel<DQuat>,
+}
+
+impl Animation {
+    /// The local pose at time `t`. A channel with no keys is the identity.
+    #[must_use]
+    #[inline]
+    pub fn pose_at(&self, t: f64) -> Rbt {
+        Rbt {
+            t: self.translation.eval(t).unwrap_or(DVec3::ZERO),
+            r: self.rotation.eval(t).unwrap_or(DQuat::IDENTITY),
+        }
+    }
+
+    /// Earliest and latest key time over both channels, if any channel has keys.
+    #[must_use]
+    pub fn time_range(&self) -> Option<(f64, f64)> {
+        let ts = self.translation.keys().iter().map(|k| k.t);
+        let rs = self.rotation.keys().iter().map(|k| k.t);
+        ts.chain(rs).fold(None, |acc, t| match acc {
+            None => Some((t, t)),
+            Some((a, b)) => Some((a.min(t), b.max(t))),
+        })
+    }
+}

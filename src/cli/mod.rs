@@ -1,0 +1,77 @@
+//! Argument parsing and dispatch. One file per subcommand, each with its `Args` and `run`.
+
+mod check;
+mod diff;
+mod plot;
+mod poses;
+mod render;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// The error type of the glue: any library error, printed once with its chain.
+pub type Error = Box<dyn std::error::Error + Send + Sync>;
+
+/// Headless software renderer: keyframed animations to PNG frames, spline plots,
+/// golden-image diffs.
+#[derive(Debug, Parser)]
+#[command(name = "flipbook", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print the pose of every object and the camera at every frame, as CSV (or JSON).
+    Poses(poses::Args),
+    /// Render a scene to a directory of PNG frames.
+    Render(render::Args),
+    /// Plot curves (a plot file) or a scene's animation channels to a PNG.
+    Plot(plot::Args),
+    /// Compare two PNG files or two directories of frames; exit 1 when they differ.
+    Diff(diff::Args),
+    /// Render a scene or plot and compare it with golden images; exit 1 when they differ.
+    Check(check::Args),
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> Result<ExitCode, Error> {
+    match cli.command {
+        Command::Poses(a) => poses::run(a),
+        Command::Render(a) => render::run(a),
+        Command::Plot(a) => plot::run(a),
+        Command::Diff(a) => diff::run(a),
+        Command::Check(a) => check::run(a),
+    }
+}
+
+/// `error: <message>: <cause>: <cause>…`, each cause once.
+pub fn format_error(err: &(dyn std::error::Error + 'static)) -> String {
+    let mut s = format!("error: {err}");
+    let mut cur = err.source();
+    while let Some(cause) = cur {
+        let text = cause.to_string();
+        if !s.contains(&text) {
+            s.push_str(": ");
+            s.push_str(&text);
+        }
+        cur = cause.source();
+    }
+    s
+}
+
+/// True when the error is a write to a closed pipe (`flipbook poses | head`): not a failure.
+pub fn is_broken_pipe(err: &(dyn std::error::Error + 'static)) -> bool {
+    let mut cur = Some(err);
+    while let Some(e) = cur {
+        if let Some(io) = e.downcast_ref::<std::io::Error>() {
+            if io.kind() == std::io::ErrorKind::BrokenPipe {
+                return true;
+            }
+        }
+        cur = e.source();
+    }
+    false
+}

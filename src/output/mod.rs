@@ -1,0 +1,177 @@
+//! PNG encoding, frame names and atomic writes.
+//!
+//! Every file flipbook writes goes to a temporary name in the same directory first and is
+//! renamed into place, so a file that exists is complete, even after a crash or Ctrl-C.
+
+use std::fs;
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// How hard the PNG encoder works.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PngLevel {
+    /// Fast deflate and the Up filter: encoding stays a small part of the frame time.
+    #[default]
+    Fast,
+    /// Best compression with adaptive filtering: for images that are committed
+    /// (goldens, docs).
+    Best,
+}
+
+/// Pixel layout of a buffer handed to [`encode_png`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PixelFormat {
+    /// 3 bytes a pixel, rows top to bottom.
+    Rgb8,
+    /// 4 bytes a pixel (straight alpha), rows top to bottom.
+    Rgba8,
+}
+
+impl PixelFormat {
+    /// Bytes per pixel.
+    #[must_use]
+    pub fn bytes_per_pixel(self) -> usize {
+        match self {
+            PixelFormat::Rgb8 => 3,
+            PixelFormat::Rgba8 => 4,
+        }
+    }
+}
+
+/// Encodes `pixels` (`width × height`, `format`) as PNG into `out`.
+///
+/// The output depends only on the inputs: no timestamps, no text chunks.
+pub fn encode_png<W: Write>(
+    out: W,
+    pixels: &[u8],
+    width: u32,
+    height: u32,
+    format: PixelFormat,
+    level: PngLevel,
+) -> io::Result<()> {
+    let expected = width as usize * height as usize * format.bytes_per_pixel();
+    if pixels.len() != expected {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!(
+                "pixel buffer has {} bytes, a {width}×{height} image needs {expected}",
+                pixels.len()
+            ),
+        ));
+    }
+    let mut enc = png::Encoder::new(out, width, height);
+    enc.set_color(match format {
+        PixelFormat::Rgb8 => png::ColorType::Rgb,
+        PixelFormat::Rgba8 => png::ColorType::Rgba,
+    });
+    enc.set_depth(png::BitDepth::Eight);
+    match level {
+        PngLevel::Fast => {
+            enc.set_compression(png::Compression::Fast);
+            enc.set_filter(png::Filter::Up);
+        }
+        PngLevel::Best => {
+            enc.set_compression(png::Compression::High);
+            enc.set_filter(png::Filter::Adaptive);
+        }
+    }
+    let mut writer = enc.write_header().map_err(png_to_io)?;
+    writer.write_image_data(pixels).map_err(png_to_io)?;
+    writer.finish().map_err(png_to_io)
+}
+
+fn png_to_io(e: png::EncodingError) -> io::Error {
+    match e {
+        png::EncodingError::IoError(e) => e,
+        other => io::Error::other(other),
+    }
+}
+
+/// Writes a PNG to `path` atomically: to a temporary name beside it, then renamed.
+pub fn write_png_atomic(
+    path: &Path,
+    pixels: &[u8],
+    width: u32,
+    height: u32,
+    format: PixelFormat,
+    level: PngLevel,
+) -> io::Result<()> {
+    write_atomic(path, |w| {
+        encode_png(w, pixels, width, height, format, level)
+    })
+}
+
+/// Writes a file atomically: `fill` writes the contents to a temporary file in the same
+/// directory, which is then renamed to `path`. On any error the temporary file is removed
+/// and `path` is left as it was.
+pub fn write_atomic(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<fs::File>) -> io::Result<()>,
+) -> io::Result<()> {
+    let tmp = temp_name(path);
+    let result = (|| {
+        let file = fs::File::create(&tmp)?;
+        let mut w = BufWriter::with_capacity(1 << 16, file);
+        fill(&mut w)?;
+        w.flush()?;
+        drop(w);
+        fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// `dir/.name.tmp-<pid>`: hidden, in the same directory (so the rename is atomic), unique
+/// per process.
+fn temp_name(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}
+
+/// The file name of frame `k`: `frame_0000.png`, … (zero-padded to at least four digits).
+#[must_use]
+pub fn frame_file_name(k: u64) -> String {
+    format!("frame_{k:04}.png")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_names_pad_to_four_digits_and_grow() {
+        assert_eq!(frame_file_name(0), "frame_0000.png");
+        assert_eq!(frame_file_name(42), "frame_0042.png");
+        assert_eq!(frame_file_name(12345), "frame_12345.png");
+    }
+
+    #[test]
+    fn png_round_trips_through_the_image_crate() {
+        let dir = tempfile::tempdir().unwrap();
+        let px: Vec<u8> = (0..4 * 3 * 3).map(|i| (i * 7) as u8).collect();
+        for level in [PngLevel::Fast, PngLevel::Best] {
+            let p = dir.path().join("a.png");
+            write_png_atomic(&p, &px, 4, 3, PixelFormat::Rgb8, level).unwrap();
+            let img = image::open(&p).unwrap().to_rgb8();
+            assert_eq!(img.dimensions(), (4, 3));
+            assert_eq!(img.as_raw(), &px);
+        }
+        // No temporary file is left behind.
+        let names: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(names.len(), 1);
+    }
+
+    #[test]
+    fn failed_write_leaves_nothing() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("b.png");
+        let err = write_png_atomic(&p, &[0; 5], 4, 3, PixelFormat::Rgb8, PngLevel::Fast);
+        assert!(err.is_err());
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+}

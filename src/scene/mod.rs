@@ -1,0 +1,9 @@
+//! Scene files: TOML → a validated [`Scene`].
+//!
+//! OWNER: issue 2 (loader). The model in `model.rs` is what the renderer and the plots read.
+
+mod load;
+mod model;
+
+pub use load::LoadError;
+pub use model::*;

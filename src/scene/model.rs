@@ -1,0 +1,138 @@
+//! The validated scene model: everything the renderer needs, already checked.
+//!
+//! OWNER: issue 2. The renderer (issue 3) reads these types; add fields as features need them.
+
+use std::path::PathBuf;
+
+use glam::{DVec3, Vec3};
+
+use crate::anim::{Animation, Rbt};
+
+/// A colour with components in `[0, 1]` (8-bit sRGB values divided by 255; no gamma).
+pub type Color = Vec3;
+
+/// A loaded, validated scene.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The scene file (mesh paths are relative to its directory).
+    pub path: PathBuf,
+    pub render: RenderSettings,
+    pub camera: Camera,
+    /// In file order. Parents come from `Object::parent`.
+    pub objects: Vec<Object>,
+    /// Directional lights; the default is one white light along `normalize(−0.5, −1, −0.3)`.
+    pub lights: Vec<Light>,
+}
+
+/// `[render]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    pub fps: f64,
+    /// Seconds: frame `k` shows `start + k / fps`.
+    pub start: f64,
+    pub end: f64,
+    pub background: Color,
+    /// Samples per pixel; 1 = one sample at the pixel centre.
+    pub antialias: u32,
+    /// Ambient factor: `albedo · ambient` (default 0.15).
+    pub ambient: f32,
+}
+
+/// `[camera]`: the eye's RBT looks along its local −z, local +y up.
+#[derive(Debug, Clone)]
+pub struct Camera {
+    pub fov_degrees: f64,
+    pub near: f64,
+    pub far: f64,
+    pub animation: Animation,
+}
+
+/// `[[object]]`.
+#[derive(Debug, Clone)]
+pub struct Object {
+    pub name: String,
+    pub mesh: MeshSpec,
+    pub color: Color,
+    /// Static scale, applied before the pose; never interpolated or inherited.
+    pub scale: DVec3,
+    pub unlit: bool,
+    /// Index into `Scene::objects` of the parent; parents are acyclic.
+    pub parent: Option<usize>,
+    /// Blinn-Phong specular factor (default 0.5) and exponent (default 32).
+    pub ks: f32,
+    pub shininess: f32,
+    /// Draw the path that the object's origin traces (issue 3, "motion paths").
+    pub motion_path: bool,
+    pub animation: Animation,
+}
+
+/// Which mesh an object draws.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MeshSpec {
+    /// A built-in mesh centred on the origin.
+    Builtin(BuiltinMesh),
+    /// A Wavefront OBJ file, already resolved against the scene's directory.
+    Obj(PathBuf),
+}
+
+/// Built-in meshes and their tessellation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BuiltinMesh {
+    /// Side 1, flat faces.
+    Cube,
+    /// Radius 0.5, UV sphere (W1 uses 32 segments × 16 rings), smooth normals.
+    Sphere { segments: u32, rings: u32 },
+    /// 1 × 1 in the xz plane, normal +y.
+    Plane,
+    /// Radius 0.5, height 1 along y.
+    Cylinder { segments: u32 },
+    /// Base radius 0.5 at y = −0.5, apex at y = +0.5.
+    Cone { segments: u32 },
+    /// In the xz plane: ring radius `major`, tube radius `minor`.
+    Torus {
+        major: f32,
+        minor: f32,
+        segments: u32,
+        rings: u32,
+    },
+    /// Three arrows along +x (red), +y (green), +z (blue), length 1.
+    Axes,
+}
+
+/// `[[light]]`: a directional light.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    /// The direction the light travels (normalised); `L = −direction`.
+    pub direction: Vec3,
+    /// Colour × intensity.
+    pub color: Color,
+}
+
+impl Scene {
+    /// `N = floor((end − start)·fps + 1e-9) + 1`.
+    #[must_use]
+    pub fn frame_count(&self) -> u64 {
+        ((self.render.end - self.render.start) * self.render.fps + 1e-9).floor() as u64 + 1
+    }
+
+    /// The time frame `k` shows: `start + k / fps`, computed directly in f64.
+    #[must_use]
+    pub fn frame_time(&self, k: u64) -> f64 {
+        self.render.start + k as f64 / self.render.fps
+    }
+
+    /// World RBTs of every object at time `t`, in file order, into `out` (cleared first).
+    /// Parents are resolved in order, each once.
+    pub fn world_poses(&self, t: f64, out: &mut Vec<Rbt>) {
+        let _ = (t, out);
+        todo!("issue 2")
+    }
+
+    /// The camera's (eye's) world RBT at time `t`.
+    #[must_use]
+    pub fn camera_pose(&self, t: f64) -> Rbt {
+        self.camera.animation.pose_at(t)
+    }
+}

@@ -1,0 +1,39 @@
+//! Quaternion operations of the spec: `short`, power, `slerp`.
+
+use glam::DQuat;
+
+/// `short(q)`: `q` when `q.w ≥ 0`, else `−q` (the same rotation, the short way).
+#[must_use]
+#[inline]
+pub fn short(q: DQuat) -> DQuat {
+    if q.w >= 0.0 {
+        q
+    } else {
+        -q
+    }
+}
+
+/// The power `q^α` of a unit quaternion: for `q = [cos θ; sin θ k]` with `θ ∈ [0, π]`,
+/// `q^α = [cos αθ; sin αθ k]`.
+///
+/// Computed as `[cos αθ; (sin αθ / sin θ) v]` with `θ = atan2(|v|, w)`, so it is exact and
+/// finite near the identity (where `sin αθ / sin θ → α`) and never NaN for finite input.
+/// Callers that want the short way apply [`short`] first.
+#[must_use]
+#[inline]
+pub fn qpow(q: DQuat, alpha: f64) -> DQuat {
+    let v = glam::DVec3::new(q.x, q.y, q.z);
+    let s = v.length();
+    let theta = s.atan2(q.w);
+    let (sin_a, cos_a) = (alpha * theta).sin_cos();
+    // sin(αθ)/sin θ with sin θ = |v| (|q| = 1); its limit at θ → 0 is α.
+    let ratio = if s > 1e-12 { sin_a / s } else { alpha };
+    DQuat::from_xyzw(v.x * ratio, v.y * ratio, v.z * ratio, cos_a)
+}
+
+/// `slerp(q0, q1, α) = short(q1 q0⁻¹)^α q0`: always the short way; exactly `q0` at `α = 0`.
+#[must_use]
+#[inline]
+pub fn slerp(q0: DQuat, q1: DQuat, alpha: f64) -> DQuat {
+    qpow(short(q1 * q0.conjugate()), alpha) * q0
+}

@@ -1,0 +1,1 @@
+//! CLI tests of `flipbook diff`. OWNER: issue 5.

@@ -1,0 +1,10 @@
+//! The one integration test binary: CLI tests run the real `flipbook` binary in a fresh
+//! temporary directory each; golden tests compare renders and plots with `golden/`.
+
+mod util;
+
+mod diff;
+mod golden;
+mod plot;
+mod poses;
+mod render;

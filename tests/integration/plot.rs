@@ -1,0 +1,1 @@
+//! CLI tests of `flipbook plot`. OWNER: issue 4.

@@ -1,0 +1,1 @@
+//! CLI tests of `flipbook poses` and the scene loader. OWNER: issue 2.

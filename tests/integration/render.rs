@@ -1,0 +1,1 @@
+//! CLI tests of `flipbook render`. OWNER: issue 3.
