@@ -38,6 +38,31 @@ impl PixelFormat {
     }
 }
 
+/// An 8-bit image in memory, rows top to bottom: what the renderer and the plots produce and
+/// what the diff compares.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub format: PixelFormat,
+    /// `width × height × format.bytes_per_pixel()` bytes.
+    pub pixels: Vec<u8>,
+}
+
+impl Image {
+    /// Writes the image as a PNG, atomically.
+    pub fn write_png(&self, path: &Path, level: PngLevel) -> io::Result<()> {
+        write_png_atomic(
+            path,
+            &self.pixels,
+            self.width,
+            self.height,
+            self.format,
+            level,
+        )
+    }
+}
+
 /// Encodes `pixels` (`width × height`, `format`) as PNG into `out`.
 ///
 /// The output depends only on the inputs: no timestamps, no text chunks.
