@@ -1,7 +1,72 @@
-//! Golden-image comparison: perceptual per-pixel difference with antialiasing detection,
-//! diff images and reports.
+//! Golden-image comparison: a perceptual per-pixel difference with antialiasing detection
+//! (pixelmatch's algorithm), diff images, HTML reports, and the golden-test API.
 //!
-//! OWNER: issue 5.
+//! ```text
+//! load     PNG bytes → Image (errors name the file and what is wrong)
+//! pixel    YIQ distance, antialiasing detector (pixelmatch port)
+//! compare  two Images → PixelDiff (+ diff image), Tolerance
+//! pairs    two files or two directories → per-pair results, diff PNGs, report
+//! report   the self-contained HTML report
+//! ```
+//!
+//! A pixel *differs* when its YIQ distance to the expected pixel is above the threshold
+//! and it is not classed as antialiasing (unless antialiasing is counted). A pair
+//! *matches* when the number of differing pixels is within the [`Tolerance`]'s limits.
 
-#[doc(hidden)]
-pub struct DiffPlaceholder;
+mod compare;
+mod load;
+mod pairs;
+mod pixel;
+mod report;
+
+pub use compare::{compare_images, PixelDiff, SizeMismatch, Tolerance, AA_YELLOW, DIFF_RED};
+pub use load::{decode_png, read_png, DiffError, LoadedPng, MAX_DIFF_PIXELS};
+pub use pairs::{run_diff, DiffJob, DiffMode, DiffSummary, PairOutcome, PairResult};
+pub use pixel::{brightness_delta, color_delta, faded_grey, MAX_YIQ_DELTA};
+
+/// One line of text for a pair: `FAIL name: 12 pixels differ (0.010 %), …`.
+#[must_use]
+pub fn pair_line(pair: &PairResult) -> String {
+    format!(
+        "{} {}: {}",
+        if pair.passed { "ok  " } else { "FAIL" },
+        pair.name,
+        report::describe(pair)
+    )
+}
+
+/// The closing line: pairs, failures and pixels over all pairs.
+#[must_use]
+pub fn summary_line(s: &DiffSummary) -> String {
+    let mut kinds = Vec::new();
+    if s.missing > 0 {
+        kinds.push(format!("{} missing", s.missing));
+    }
+    if s.extra > 0 {
+        kinds.push(format!("{} extra", s.extra));
+    }
+    if s.size_mismatches > 0 {
+        kinds.push(format!("{} of another size", s.size_mismatches));
+    }
+    let kinds = if kinds.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", kinds.join(", "))
+    };
+    let ratio = if s.compared_pixels == 0 {
+        0.0
+    } else {
+        100.0 * s.different_pixels as f64 / s.compared_pixels as f64
+    };
+    format!(
+        "total: {} pair{}, {} match, {} differ{kinds}; {} of {} compared pixels differ ({ratio:.3} %), {} antialiased ignored, largest distance {:.3}",
+        s.pairs,
+        if s.pairs == 1 { "" } else { "s" },
+        s.pairs - s.failed,
+        s.failed,
+        s.different_pixels,
+        s.compared_pixels,
+        s.antialiased_pixels,
+        s.max_distance
+    )
+}

@@ -1,0 +1,408 @@
+//! `flipbook diff` as a library: two files or two directories of frames, paired by name,
+//! compared, with diff images and an HTML report written on the way.
+//!
+//! Pairs are handled one after another (each one in parallel inside), and the report is
+//! streamed, so memory does not grow with the number of frames.
+
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use super::compare::{compare_images, PixelDiff, SizeMismatch, Tolerance};
+use super::load::{read_png, DiffError, LoadedPng};
+use super::report;
+use crate::{encode_png, write_atomic, Image, PngLevel};
+
+/// What to compare and where the results go.
+#[derive(Debug, Clone)]
+pub struct DiffJob {
+    /// The reference: a PNG file or a directory of PNG frames.
+    pub expected: PathBuf,
+    /// What is checked against it: the same kind as `expected`.
+    pub actual: PathBuf,
+    pub tolerance: Tolerance,
+    /// Diff image(s): a PNG file when comparing two files, a directory when comparing two
+    /// directories (one `<frame name>` per differing pair). None: no diff image.
+    pub out: Option<PathBuf>,
+    /// A self-contained HTML report (images embedded as `data:` URIs).
+    pub report: Option<PathBuf>,
+}
+
+/// Two files or two directories.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DiffMode {
+    Files,
+    Dirs,
+}
+
+/// What happened to one pair.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PairOutcome {
+    /// Compared pixel by pixel.
+    Compared(PixelDiff),
+    /// The sizes differ (a difference, not an error).
+    SizeMismatch(SizeMismatch),
+    /// In the expected directory only.
+    Missing,
+    /// In the actual directory only.
+    Extra,
+}
+
+/// One pair's result, handed to the caller as soon as it is known.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairResult {
+    /// The frame's file name (directory mode) or `EXPECTED vs ACTUAL` (file mode).
+    pub name: String,
+    pub expected: Option<PathBuf>,
+    pub actual: Option<PathBuf>,
+    pub outcome: PairOutcome,
+    /// Within the tolerance.
+    pub passed: bool,
+    /// Pixels that may differ in this pair (from the tolerance's limits).
+    pub allowed: u64,
+    /// Where the diff image was written, if it was.
+    pub diff_image: Option<PathBuf>,
+}
+
+/// Totals over all pairs.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct DiffSummary {
+    pub pairs: u64,
+    pub failed: u64,
+    pub missing: u64,
+    pub extra: u64,
+    pub size_mismatches: u64,
+    /// Pixels compared (pairs of equal size).
+    pub compared_pixels: u64,
+    /// Counted differing pixels over all compared pairs.
+    pub different_pixels: u64,
+    pub antialiased_pixels: u64,
+    pub max_distance: f64,
+}
+
+impl DiffSummary {
+    /// Every pair within the tolerance, nothing missing or extra.
+    #[must_use]
+    pub fn passed(&self) -> bool {
+        self.failed == 0
+    }
+
+    fn add(&mut self, r: &PairResult) {
+        self.pairs += 1;
+        self.failed += u64::from(!r.passed);
+        match &r.outcome {
+            PairOutcome::Compared(d) => {
+                self.compared_pixels += d.total();
+                self.different_pixels += d.different;
+                self.antialiased_pixels += d.antialiased;
+                self.max_distance = self.max_distance.max(d.max_distance);
+            }
+            PairOutcome::SizeMismatch(_) => self.size_mismatches += 1,
+            PairOutcome::Missing => self.missing += 1,
+            PairOutcome::Extra => self.extra += 1,
+        }
+    }
+}
+
+impl DiffJob {
+    /// Checks the paths and the tolerance before any work: both exist, are of one kind, and
+    /// `out` fits the mode.
+    pub fn validate(&self) -> Result<DiffMode, DiffError> {
+        self.tolerance.validate().map_err(DiffError::Invalid)?;
+        let kind = |p: &Path| -> Result<bool, DiffError> {
+            match fs::metadata(p) {
+                Ok(m) => Ok(m.is_dir()),
+                Err(e) if e.kind() == io::ErrorKind::NotFound => Err(DiffError::Missing {
+                    path: p.to_path_buf(),
+                }),
+                Err(source) => Err(DiffError::Read {
+                    path: p.to_path_buf(),
+                    source,
+                }),
+            }
+        };
+        let mode = match (kind(&self.expected)?, kind(&self.actual)?) {
+            (false, false) => DiffMode::Files,
+            (true, true) => DiffMode::Dirs,
+            (true, false) => {
+                return Err(DiffError::KindMismatch {
+                    dir: self.expected.clone(),
+                    file: self.actual.clone(),
+                })
+            }
+            (false, true) => {
+                return Err(DiffError::KindMismatch {
+                    dir: self.actual.clone(),
+                    file: self.expected.clone(),
+                })
+            }
+        };
+        if let Some(out) = &self.out {
+            let is_dir = out.is_dir();
+            match mode {
+                DiffMode::Files if is_dir => {
+                    return Err(DiffError::Invalid(format!(
+                        "-o `{}` is a directory: when comparing two files, -o names the diff PNG to write",
+                        out.display()
+                    )))
+                }
+                DiffMode::Dirs if out.exists() && !is_dir => {
+                    return Err(DiffError::Invalid(format!(
+                        "-o `{}` is a file: when comparing two directories, -o names a directory for the diff images",
+                        out.display()
+                    )))
+                }
+                _ => {}
+            }
+        }
+        if let Some(r) = &self.report {
+            if r.is_dir() {
+                return Err(DiffError::Invalid(format!(
+                    "--report `{}` is a directory: give the name of the HTML file to write",
+                    r.display()
+                )));
+            }
+        }
+        Ok(mode)
+    }
+}
+
+/// Runs the job: calls `on_pair` for each pair in name order, writes the diff images and
+/// the report, and returns the totals. Errors (unreadable or non-PNG input, unwritable
+/// output) stop the run; the report is then not written at all.
+pub fn run_diff(
+    job: &DiffJob,
+    mut on_pair: impl FnMut(&PairResult),
+) -> Result<DiffSummary, DiffError> {
+    let mode = job.validate()?;
+    let mut summary = DiffSummary::default();
+    let Some(report_path) = &job.report else {
+        drive(job, mode, &mut summary, &mut on_pair, None)?;
+        return Ok(summary);
+    };
+    if let Some(parent) = report_path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        fs::create_dir_all(parent).map_err(|source| DiffError::Write {
+            path: parent.to_path_buf(),
+            source,
+        })?;
+    }
+    let mut failure = None;
+    let written = write_atomic(report_path, |w| {
+        report::header(w, &job.expected, &job.actual)?;
+        match drive(job, mode, &mut summary, &mut on_pair, Some(w)) {
+            Ok(()) => report::footer(w, &summary, &job.tolerance),
+            Err(e) => {
+                failure = Some(e);
+                Err(io::Error::other("comparison failed"))
+            }
+        }
+    });
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    written.map_err(|source| DiffError::Write {
+        path: report_path.clone(),
+        source,
+    })?;
+    Ok(summary)
+}
+
+fn drive(
+    job: &DiffJob,
+    mode: DiffMode,
+    summary: &mut DiffSummary,
+    on_pair: &mut dyn FnMut(&PairResult),
+    mut report: Option<&mut dyn Write>,
+) -> Result<(), DiffError> {
+    let report_path = job.report.clone().unwrap_or_default();
+    let report_err = |source| DiffError::Write {
+        path: report_path.clone(),
+        source,
+    };
+    let want_image = job.out.is_some() || job.report.is_some();
+    match mode {
+        DiffMode::Files => {
+            let name = format!("{} vs {}", job.expected.display(), job.actual.display());
+            if let Some(out) = &job.out {
+                create_parent(out)?;
+            }
+            let (result, files) = diff_pair(
+                name,
+                &job.expected,
+                &job.actual,
+                &job.tolerance,
+                want_image,
+                job.out.as_deref(),
+            )?;
+            summary.add(&result);
+            on_pair(&result);
+            if let (Some(w), false) = (report.as_deref_mut(), result.passed) {
+                report::section(w, &result, &files).map_err(report_err)?;
+            }
+        }
+        DiffMode::Dirs => {
+            if let Some(out) = &job.out {
+                fs::create_dir_all(out).map_err(|source| DiffError::Write {
+                    path: out.clone(),
+                    source,
+                })?;
+            }
+            let a = list_pngs(&job.expected)?;
+            let b = list_pngs(&job.actual)?;
+            let mut names: Vec<&String> = a.iter().chain(b.iter()).collect();
+            names.sort();
+            names.dedup();
+            for name in names {
+                let (in_a, in_b) = (a.binary_search(name).is_ok(), b.binary_search(name).is_ok());
+                let pe = job.expected.join(name);
+                let pa = job.actual.join(name);
+                let (result, files) = if in_a && in_b {
+                    let out = job.out.as_ref().map(|o| o.join(name));
+                    diff_pair(
+                        name.clone(),
+                        &pe,
+                        &pa,
+                        &job.tolerance,
+                        want_image,
+                        out.as_deref(),
+                    )?
+                } else {
+                    let (path, outcome) = if in_a {
+                        (&pe, PairOutcome::Missing)
+                    } else {
+                        (&pa, PairOutcome::Extra)
+                    };
+                    // Read it anyway: a corrupt lone file is still an error, and the
+                    // report shows it.
+                    let png = report.is_some().then(|| read_png(path)).transpose()?;
+                    let result = PairResult {
+                        name: name.clone(),
+                        expected: in_a.then(|| pe.clone()),
+                        actual: in_b.then(|| pa.clone()),
+                        outcome,
+                        passed: false,
+                        allowed: 0,
+                        diff_image: None,
+                    };
+                    let bytes = png.map(|p| p.bytes);
+                    let files = if in_a {
+                        report::Files {
+                            expected: bytes,
+                            ..Default::default()
+                        }
+                    } else {
+                        report::Files {
+                            actual: bytes,
+                            ..Default::default()
+                        }
+                    };
+                    (result, files)
+                };
+                summary.add(&result);
+                on_pair(&result);
+                if let (Some(w), false) = (report.as_deref_mut(), result.passed) {
+                    report::section(w, &result, &files).map_err(report_err)?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Reads, compares and (when asked and the pair has a pixel over the threshold) writes the
+/// diff image of one pair.
+fn diff_pair(
+    name: String,
+    expected: &Path,
+    actual: &Path,
+    tol: &Tolerance,
+    want_image: bool,
+    out: Option<&Path>,
+) -> Result<(PairResult, report::Files), DiffError> {
+    let (a, b) = rayon::join(|| read_png(expected), || read_png(actual));
+    let (a, b): (LoadedPng, LoadedPng) = (a?, b?);
+    let mut result = PairResult {
+        name,
+        expected: Some(expected.to_path_buf()),
+        actual: Some(actual.to_path_buf()),
+        outcome: PairOutcome::Missing,
+        passed: false,
+        allowed: 0,
+        diff_image: None,
+    };
+    let mut diff_png = None;
+    match compare_images(&a.image, &b.image, tol, want_image) {
+        Err(mismatch) => result.outcome = PairOutcome::SizeMismatch(mismatch),
+        Ok((diff, image)) => {
+            result.allowed = tol.allowed_pixels(diff.total());
+            result.passed = tol.accepts(&diff);
+            if let (Some(image), true) = (image, diff.any_over_threshold()) {
+                let bytes = encode(&image);
+                if let Some(out) = out {
+                    write_atomic(out, |w| w.write_all(&bytes)).map_err(|source| {
+                        DiffError::Write {
+                            path: out.to_path_buf(),
+                            source,
+                        }
+                    })?;
+                    result.diff_image = Some(out.to_path_buf());
+                }
+                diff_png = Some(bytes);
+            }
+            result.outcome = PairOutcome::Compared(diff);
+        }
+    }
+    let files = report::Files {
+        expected: Some(a.bytes),
+        actual: Some(b.bytes),
+        diff: diff_png,
+    };
+    Ok((result, files))
+}
+
+/// The diff image as PNG bytes (fast compression: it is looked at once).
+pub(crate) fn encode(image: &Image) -> Vec<u8> {
+    let mut bytes = Vec::with_capacity(1 << 16);
+    encode_png(
+        &mut bytes,
+        &image.pixels,
+        image.width,
+        image.height,
+        image.format,
+        PngLevel::Fast,
+    )
+    .expect("encoding an in-memory image of the right size cannot fail");
+    bytes
+}
+
+fn create_parent(path: &Path) -> Result<(), DiffError> {
+    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(parent) => fs::create_dir_all(parent).map_err(|source| DiffError::Write {
+            path: parent.to_path_buf(),
+            source,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The `*.png` file names directly in `dir` (not hidden, case-insensitive extension),
+/// sorted.
+fn list_pngs(dir: &Path) -> Result<Vec<String>, DiffError> {
+    let err = |source| DiffError::Read {
+        path: dir.to_path_buf(),
+        source,
+    };
+    let mut names = Vec::new();
+    for entry in fs::read_dir(dir).map_err(err)? {
+        let entry = entry.map_err(err)?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') || !name.to_ascii_lowercase().ends_with(".png") {
+            continue;
+        }
+        if entry.path().is_file() {
+            names.push(name);
+        }
+    }
+    names.sort();
+    Ok(names)
+}

@@ -1,0 +1,231 @@
+//! The HTML report: one self-contained file (no external files, no scripts) that shows
+//! expected, actual and diff side by side for every failing pair, for a person to open
+//! from a CI artifact.
+//!
+//! Images are embedded as `data:image/png;base64,…` URIs, so the report survives being
+//! downloaded alone (CI systems often upload only the one file). It is streamed: a section
+//! is written as soon as its pair is compared, and the totals (written last) are moved to
+//! the top with CSS `order`.
+
+use std::io::{self, Write};
+use std::path::Path;
+
+use super::compare::Tolerance;
+use super::pairs::{DiffSummary, PairOutcome, PairResult};
+
+/// The PNG bytes shown for one pair (each one present when it exists).
+#[derive(Debug, Default)]
+pub(crate) struct Files {
+    pub expected: Option<Vec<u8>>,
+    pub actual: Option<Vec<u8>>,
+    pub diff: Option<Vec<u8>>,
+}
+
+const STYLE: &str = "\
+body{font:14px/1.4 system-ui,sans-serif;margin:1.5em;background:#fafafa;color:#222;\
+display:flex;flex-direction:column}\
+h1{font-size:1.3em;margin:0 0 .3em}#summary{order:-1;margin-bottom:1em}\
+section{background:#fff;border:1px solid #ddd;border-radius:6px;padding:.8em 1em;margin:.6em 0}\
+h2{font-size:1.1em;margin:0 0 .3em;font-family:ui-monospace,monospace}\
+.row{display:flex;gap:1em;align-items:flex-start}\
+figure{flex:1 1 0;margin:0;min-width:0}\
+figure img{width:100%;image-rendering:pixelated;border:1px solid #ccc;background:\
+repeating-conic-gradient(#eee 0 25%,#fff 0 50%) 0 0/16px 16px}\
+figcaption{font-size:.85em;color:#555;word-break:break-all}\
+.none{color:#999;border:1px dashed #ccc;padding:2em;text-align:center}\
+.fail{color:#b00}.ok{color:#070}code{font-family:ui-monospace,monospace}";
+
+/// The start of the document.
+pub(crate) fn header(w: &mut dyn Write, expected: &Path, actual: &Path) -> io::Result<()> {
+    write!(
+        w,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+         <title>flipbook diff: {} vs {}</title><style>{STYLE}</style></head>\n<body>\n",
+        escape(&expected.display().to_string()),
+        escape(&actual.display().to_string())
+    )
+}
+
+/// One failing pair: its name, what differs, and the three images.
+pub(crate) fn section(w: &mut dyn Write, pair: &PairResult, files: &Files) -> io::Result<()> {
+    write!(
+        w,
+        "<section class=\"pair\"><h2>{}</h2><p class=\"fail\">{}</p><div class=\"row\">",
+        escape(&pair.name),
+        escape(&describe(pair))
+    )?;
+    figure(
+        w,
+        "expected",
+        pair.expected.as_deref(),
+        files.expected.as_deref(),
+    )?;
+    figure(w, "actual", pair.actual.as_deref(), files.actual.as_deref())?;
+    figure(w, "diff", pair.diff_image.as_deref(), files.diff.as_deref())?;
+    writeln!(w, "</div></section>")
+}
+
+fn figure(
+    w: &mut dyn Write,
+    label: &str,
+    path: Option<&Path>,
+    png: Option<&[u8]>,
+) -> io::Result<()> {
+    write!(w, "<figure>")?;
+    match png {
+        Some(bytes) => {
+            write!(w, "<img alt=\"{label}\" src=\"data:image/png;base64,")?;
+            base64(w, bytes)?;
+            write!(w, "\">")?;
+        }
+        None => {
+            let why = match label {
+                "diff" => "no diff image",
+                _ => "no such file",
+            };
+            write!(w, "<div class=\"none\">{why}</div>")?;
+        }
+    }
+    write!(w, "<figcaption>{label}")?;
+    if let Some(p) = path {
+        write!(w, "<br><code>{}</code>", escape(&p.display().to_string()))?;
+    }
+    write!(w, "</figcaption></figure>")
+}
+
+/// The totals (shown first by CSS) and the end of the document.
+pub(crate) fn footer(w: &mut dyn Write, s: &DiffSummary, tol: &Tolerance) -> io::Result<()> {
+    let verdict = if s.passed() {
+        "<span class=\"ok\">all pairs match</span>".to_string()
+    } else {
+        format!(
+            "<span class=\"fail\">{} of {} pairs differ</span>",
+            s.failed, s.pairs
+        )
+    };
+    write!(
+        w,
+        "<div id=\"summary\"><h1>flipbook diff: {verdict}</h1><p>{}</p>\
+         <p>Tolerance: threshold {}, antialiasing {}, {}. Red: pixels that differ; \
+         yellow: antialiasing-only differences{}; grey: the expected image, faded.</p>",
+        escape(&super::summary_line(s)),
+        tol.threshold,
+        if tol.count_aa { "counted" } else { "ignored" },
+        limits_text(tol),
+        if tol.count_aa {
+            " (not used: counted)"
+        } else {
+            ""
+        },
+    )?;
+    if s.failed == 0 {
+        write!(w, "<p>No failing pairs.</p>")?;
+    }
+    writeln!(w, "</div>\n</body></html>")
+}
+
+fn limits_text(tol: &Tolerance) -> String {
+    match (tol.max_diff_pixels, tol.max_diff_ratio) {
+        (None, None) => "no differing pixel allowed".to_string(),
+        (Some(n), None) => format!("at most {n} differing pixels"),
+        (None, Some(r)) => format!("at most {} % differing pixels", r * 100.0),
+        (Some(n), Some(r)) => format!("at most {n} differing pixels and at most {} %", r * 100.0),
+    }
+}
+
+/// What a pair's result says, in words (the summary line without the verdict).
+#[must_use]
+pub(crate) fn describe(pair: &PairResult) -> String {
+    match &pair.outcome {
+        PairOutcome::Compared(d) => {
+            let mut s = format!("{} pixels differ ({:.3} %)", d.different, 100.0 * d.ratio());
+            if d.antialiased > 0 {
+                s.push_str(&format!(", {} antialiased ignored", d.antialiased));
+            }
+            s.push_str(&format!(", largest distance {:.3}", d.max_distance));
+            if pair.allowed > 0 {
+                s.push_str(&format!(", {} allowed", pair.allowed));
+            }
+            s
+        }
+        PairOutcome::SizeMismatch(m) => format!(
+            "size differs: expected {}×{}, actual {}×{}",
+            m.expected.0, m.expected.1, m.actual.0, m.actual.1
+        ),
+        PairOutcome::Missing => "missing: in the expected directory only".to_string(),
+        PairOutcome::Extra => "extra: in the actual directory only".to_string(),
+    }
+}
+
+/// `&`, `<`, `>`, `"` escaped.
+fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// Standard base64 (RFC 4648, with padding), written in chunks.
+pub(crate) fn base64(w: &mut dyn Write, bytes: &[u8]) -> io::Result<()> {
+    const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut buf = Vec::with_capacity(4096);
+    for chunk in bytes.chunks(3) {
+        let n = match chunk.len() {
+            3 => u32::from(chunk[0]) << 16 | u32::from(chunk[1]) << 8 | u32::from(chunk[2]),
+            2 => u32::from(chunk[0]) << 16 | u32::from(chunk[1]) << 8,
+            _ => u32::from(chunk[0]) << 16,
+        };
+        let sextet = |k: u32| ABC[((n >> (18 - 6 * k)) & 63) as usize];
+        buf.push(sextet(0));
+        buf.push(sextet(1));
+        buf.push(if chunk.len() > 1 { sextet(2) } else { b'=' });
+        buf.push(if chunk.len() > 2 { sextet(3) } else { b'=' });
+        if buf.len() >= 4092 {
+            w.write_all(&buf)?;
+            buf.clear();
+        }
+    }
+    w.write_all(&buf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn b64(bytes: &[u8]) -> String {
+        let mut out = Vec::new();
+        base64(&mut out, bytes).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn base64_matches_rfc4648_vectors() {
+        // RFC 4648 §10 test vectors.
+        for (input, want) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(b64(input.as_bytes()), want, "{input:?}");
+        }
+        // Long input crosses the chunk flush and keeps its length: 4·⌈n/3⌉.
+        let long: Vec<u8> = (0..10_000u32).map(|i| (i * 7) as u8).collect();
+        assert_eq!(b64(&long).len(), 4 * 10_000usize.div_ceil(3));
+    }
+
+    #[test]
+    fn names_are_escaped() {
+        assert_eq!(escape("a<b>&\"c\""), "a&lt;b&gt;&amp;&quot;c&quot;");
+    }
+}
