@@ -7,6 +7,7 @@
 //! compare  two Images → PixelDiff (+ diff image), Tolerance
 //! pairs    two files or two directories → per-pair results, diff PNGs, report
 //! report   the self-contained HTML report
+//! golden   golden checks for tests and `flipbook check` (bless with FLIPBOOK_UPDATE=1)
 //! ```
 //!
 //! A pixel *differs* when its YIQ distance to the expected pixel is above the threshold
@@ -14,12 +15,17 @@
 //! *matches* when the number of differing pixels is within the [`Tolerance`]'s limits.
 
 mod compare;
+mod golden;
 mod load;
 mod pairs;
 mod pixel;
 mod report;
 
 pub use compare::{compare_images, PixelDiff, SizeMismatch, Tolerance, AA_YELLOW, DIFF_RED};
+pub use golden::{
+    artifact_path, assert_golden, update_requested, write_golden_report, GoldenCheck,
+    GoldenOutcome, GoldenStatus, UPDATE_ENV,
+};
 pub use load::{decode_png, read_png, DiffError, LoadedPng, MAX_DIFF_PIXELS};
 pub use pairs::{run_diff, DiffJob, DiffMode, DiffSummary, PairOutcome, PairResult};
 pub use pixel::{brightness_delta, color_delta, faded_grey, MAX_YIQ_DELTA};

@@ -188,7 +188,14 @@ pub fn run_diff(
     }
     let mut failure = None;
     let written = write_atomic(report_path, |w| {
-        report::header(w, &job.expected, &job.actual)?;
+        report::header(
+            w,
+            &format!(
+                "flipbook diff: {} vs {}",
+                job.expected.display(),
+                job.actual.display()
+            ),
+        )?;
         match drive(job, mode, &mut summary, &mut on_pair, Some(w)) {
             Ok(()) => report::footer(w, &summary, &job.tolerance),
             Err(e) => {
@@ -237,7 +244,7 @@ fn drive(
             summary.add(&result);
             on_pair(&result);
             if let (Some(w), false) = (report.as_deref_mut(), result.passed) {
-                report::section(w, &result, &files).map_err(report_err)?;
+                report::pair_section(w, &result, &files).map_err(report_err)?;
             }
         }
         DiffMode::Dirs => {
@@ -301,7 +308,7 @@ fn drive(
                 summary.add(&result);
                 on_pair(&result);
                 if let (Some(w), false) = (report.as_deref_mut(), result.passed) {
-                    report::section(w, &result, &files).map_err(report_err)?;
+                    report::pair_section(w, &result, &files).map_err(report_err)?;
                 }
             }
         }

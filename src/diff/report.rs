@@ -35,59 +35,86 @@ figcaption{font-size:.85em;color:#555;word-break:break-all}\
 .none{color:#999;border:1px dashed #ccc;padding:2em;text-align:center}\
 .fail{color:#b00}.ok{color:#070}code{font-family:ui-monospace,monospace}";
 
-/// The start of the document.
-pub(crate) fn header(w: &mut dyn Write, expected: &Path, actual: &Path) -> io::Result<()> {
+/// The start of the document, with its `<title>`.
+pub(crate) fn header(w: &mut dyn Write, title: &str) -> io::Result<()> {
     write!(
         w,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
-         <title>flipbook diff: {} vs {}</title><style>{STYLE}</style></head>\n<body>\n",
-        escape(&expected.display().to_string()),
-        escape(&actual.display().to_string())
+         <title>{}</title><style>{STYLE}</style></head>\n<body>\n",
+        escape(title)
     )
 }
 
-/// One failing pair: its name, what differs, and the three images.
-pub(crate) fn section(w: &mut dyn Write, pair: &PairResult, files: &Files) -> io::Result<()> {
+/// One image of a section: a label, the file it shows (if any) and its PNG bytes.
+pub(crate) struct Figure<'a> {
+    pub label: &'a str,
+    pub path: Option<&'a Path>,
+    pub png: Option<&'a [u8]>,
+}
+
+/// One failing pair of `flipbook diff`: its name, what differs, and the three images.
+pub(crate) fn pair_section(w: &mut dyn Write, pair: &PairResult, files: &Files) -> io::Result<()> {
+    section(
+        w,
+        &pair.name,
+        &describe(pair),
+        &[
+            Figure {
+                label: "expected",
+                path: pair.expected.as_deref(),
+                png: files.expected.as_deref(),
+            },
+            Figure {
+                label: "actual",
+                path: pair.actual.as_deref(),
+                png: files.actual.as_deref(),
+            },
+            Figure {
+                label: "diff",
+                path: pair.diff_image.as_deref(),
+                png: files.diff.as_deref(),
+            },
+        ],
+    )
+}
+
+/// A section: a heading naming the pair, a line saying what differs, the figures in a row.
+pub(crate) fn section(
+    w: &mut dyn Write,
+    name: &str,
+    description: &str,
+    figures: &[Figure<'_>],
+) -> io::Result<()> {
     write!(
         w,
         "<section class=\"pair\"><h2>{}</h2><p class=\"fail\">{}</p><div class=\"row\">",
-        escape(&pair.name),
-        escape(&describe(pair))
+        escape(name),
+        escape(description)
     )?;
-    figure(
-        w,
-        "expected",
-        pair.expected.as_deref(),
-        files.expected.as_deref(),
-    )?;
-    figure(w, "actual", pair.actual.as_deref(), files.actual.as_deref())?;
-    figure(w, "diff", pair.diff_image.as_deref(), files.diff.as_deref())?;
+    for f in figures {
+        figure(w, f)?;
+    }
     writeln!(w, "</div></section>")
 }
 
-fn figure(
-    w: &mut dyn Write,
-    label: &str,
-    path: Option<&Path>,
-    png: Option<&[u8]>,
-) -> io::Result<()> {
+fn figure(w: &mut dyn Write, f: &Figure<'_>) -> io::Result<()> {
     write!(w, "<figure>")?;
-    match png {
+    match f.png {
         Some(bytes) => {
-            write!(w, "<img alt=\"{label}\" src=\"data:image/png;base64,")?;
+            write!(w, "<img alt=\"{}\" src=\"data:image/png;base64,", f.label)?;
             base64(w, bytes)?;
             write!(w, "\">")?;
         }
         None => {
-            let why = match label {
+            let why = match f.label {
                 "diff" => "no diff image",
                 _ => "no such file",
             };
             write!(w, "<div class=\"none\">{why}</div>")?;
         }
     }
-    write!(w, "<figcaption>{label}")?;
-    if let Some(p) = path {
+    write!(w, "<figcaption>{}", f.label)?;
+    if let Some(p) = f.path {
         write!(w, "<br><code>{}</code>", escape(&p.display().to_string()))?;
     }
     write!(w, "</figcaption></figure>")
@@ -95,20 +122,37 @@ fn figure(
 
 /// The totals (shown first by CSS) and the end of the document.
 pub(crate) fn footer(w: &mut dyn Write, s: &DiffSummary, tol: &Tolerance) -> io::Result<()> {
-    let verdict = if s.passed() {
+    footer_with(
+        w,
+        "flipbook diff",
+        s.failed,
+        s.pairs,
+        &super::summary_line(s),
+        tol,
+    )
+}
+
+/// The totals given as counts and a summary line, and the end of the document.
+pub(crate) fn footer_with(
+    w: &mut dyn Write,
+    title: &str,
+    failed: u64,
+    pairs: u64,
+    summary: &str,
+    tol: &Tolerance,
+) -> io::Result<()> {
+    let verdict = if failed == 0 {
         "<span class=\"ok\">all pairs match</span>".to_string()
     } else {
-        format!(
-            "<span class=\"fail\">{} of {} pairs differ</span>",
-            s.failed, s.pairs
-        )
+        format!("<span class=\"fail\">{failed} of {pairs} pairs differ</span>")
     };
     write!(
         w,
-        "<div id=\"summary\"><h1>flipbook diff: {verdict}</h1><p>{}</p>\
+        "<div id=\"summary\"><h1>{}: {verdict}</h1><p>{}</p>\
          <p>Tolerance: threshold {}, antialiasing {}, {}. Red: pixels that differ; \
          yellow: antialiasing-only differences{}; grey: the expected image, faded.</p>",
-        escape(&super::summary_line(s)),
+        escape(title),
+        escape(summary),
         tol.threshold,
         if tol.count_aa { "counted" } else { "ignored" },
         limits_text(tol),
@@ -118,7 +162,7 @@ pub(crate) fn footer(w: &mut dyn Write, s: &DiffSummary, tol: &Tolerance) -> io:
             ""
         },
     )?;
-    if s.failed == 0 {
+    if failed == 0 {
         write!(w, "<p>No failing pairs.</p>")?;
     }
     writeln!(w, "</div>\n</body></html>")
