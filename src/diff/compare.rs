@@ -299,43 +299,53 @@ fn row<const B: usize>(
     let w = a.width;
     let (ra, rb) = (a.row(y), b.row(y));
     let mut c = Counts::default();
+    let mut out = out;
+    // Grey first (a tight loop over the row), then only the differing pixels are visited.
+    if let Some(o) = out.as_deref_mut() {
+        grey_row::<B>(ra, o);
+    }
     if ra == rb {
-        if let Some(out) = out {
-            grey_row::<B>(ra, out);
-        }
         return c;
     }
-    let mut out = out;
-    for x in 0..w {
-        let pa = &ra[x * B..x * B + B];
-        let pb = &rb[x * B..x * B + B];
-        let colour = if pa == pb {
-            None
+    let mut from = 0;
+    while let Some(byte) = next_mismatch(ra, rb, from) {
+        let x = byte / B;
+        from = (x + 1) * B;
+        let i = y * w + x;
+        let delta = color_delta(a.rgba(i), b.rgba(i)).abs();
+        c.max_delta = c.max_delta.max(delta);
+        if delta <= max_delta {
+            continue;
+        }
+        let colour = if !count_aa && (antialiased(a, b, x, y) || antialiased(b, a, x, y)) {
+            c.antialiased += 1;
+            AA_YELLOW
         } else {
-            let i = y * w + x;
-            let delta = color_delta(a.rgba(i), b.rgba(i)).abs();
-            c.max_delta = c.max_delta.max(delta);
-            if delta > max_delta {
-                if !count_aa && (antialiased(a, b, x, y) || antialiased(b, a, x, y)) {
-                    c.antialiased += 1;
-                    Some(AA_YELLOW)
-                } else {
-                    c.different += 1;
-                    Some(DIFF_RED)
-                }
-            } else {
-                None
-            }
+            c.different += 1;
+            DIFF_RED
         };
-        if let Some(out) = out.as_deref_mut() {
-            let px = colour.unwrap_or_else(|| {
-                let g = faded_grey(a.rgba(y * w + x));
-                [g, g, g]
-            });
-            out[x * 3..x * 3 + 3].copy_from_slice(&px);
+        if let Some(o) = out.as_deref_mut() {
+            o[x * 3..x * 3 + 3].copy_from_slice(&colour);
         }
     }
     c
+}
+
+/// The first index `≥ from` where `a` and `b` differ: 32 bytes at a time over equal runs.
+#[inline]
+fn next_mismatch(a: &[u8], b: &[u8], from: usize) -> Option<usize> {
+    const CHUNK: usize = 32;
+    let n = a.len().min(b.len());
+    let mut i = from;
+    while i + CHUNK <= n {
+        let ca: &[u8; CHUNK] = a[i..i + CHUNK].try_into().ok()?;
+        let cb: &[u8; CHUNK] = b[i..i + CHUNK].try_into().ok()?;
+        if ca != cb {
+            break;
+        }
+        i += CHUNK;
+    }
+    (i..n).find(|&k| a[k] != b[k])
 }
 
 /// Paints a row of the expected image in faded grey.
