@@ -16,18 +16,29 @@ pub fn short(q: DQuat) -> DQuat {
 /// The power `q^α` of a unit quaternion: for `q = [cos θ; sin θ k]` with `θ ∈ [0, π]`,
 /// `q^α = [cos αθ; sin αθ k]`.
 ///
-/// Computed as `[cos αθ; (sin αθ / sin θ) v]` with `θ = atan2(|v|, w)`, so it is exact and
-/// finite near the identity (where `sin αθ / sin θ → α`) and never NaN for finite input.
+/// Computed as `[cos αθ; (sin αθ / sin θ) v]` with `θ = atan2(|v|, w)` (accurate over the
+/// whole range, unlike `acos w` near the identity and near 180°), so it is exact and finite
+/// near the identity (where `sin αθ / sin θ → α`) and never NaN for finite input.
 /// Callers that want the short way apply [`short`] first.
 #[must_use]
 #[inline]
 pub fn qpow(q: DQuat, alpha: f64) -> DQuat {
     let v = glam::DVec3::new(q.x, q.y, q.z);
     let s = v.length();
+    if s <= 1e-12 {
+        // sin θ ≈ 0: q ≈ ±1, the identity rotation, whose axis is undefined. Near θ = 0 the
+        // series `[cos αθ; α v]` is exact to rounding (its error is O(θ²) ≈ 1e-24); for
+        // q ≈ −1 (θ ≈ π, same rotation as the identity) the spec's answer is the identity.
+        return if q.w >= 0.0 {
+            DQuat::from_xyzw(v.x * alpha, v.y * alpha, v.z * alpha, 1.0)
+        } else {
+            DQuat::IDENTITY
+        };
+    }
     let theta = s.atan2(q.w);
     let (sin_a, cos_a) = (alpha * theta).sin_cos();
-    // sin(αθ)/sin θ with sin θ = |v| (|q| = 1); its limit at θ → 0 is α.
-    let ratio = if s > 1e-12 { sin_a / s } else { alpha };
+    // sin(αθ)/sin θ with sin θ = |v|: the result is unit length even if |q| is off by rounding.
+    let ratio = sin_a / s;
     DQuat::from_xyzw(v.x * ratio, v.y * ratio, v.z * ratio, cos_a)
 }
 

@@ -1,6 +1,6 @@
 //! The operations a spline needs from its values.
 
-use glam::{DQuat, DVec2, DVec3};
+use glam::{DQuat, DVec2, DVec3, DVec4};
 
 /// A value a spline can interpolate: numbers, vectors, unit quaternions.
 ///
@@ -10,6 +10,8 @@ use glam::{DQuat, DVec2, DVec3};
 /// | `scale(δ, α)` | `α δ` | `δ^α` |
 /// | `offset(a, δ)` | `a + δ` | `δ a` |
 /// | `lerp(a, b, u)` | `(1−u) a + u b` | `slerp(a, b, u) = short(b a⁻¹)^u a` |
+/// | `distance(a, b)` | `‖b − a‖` | `min(‖b − a‖, ‖b + a‖)` (4-vector norm; `q ≡ −q`) |
+/// | `aligned_to(a, r)` | `a` | `a` or `−a`, whichever has `a·r ≥ 0` |
 pub trait SplineValue: Copy + std::fmt::Debug {
     /// What [`SplineValue::between`] returns: a vector, or a rotation between two rotations.
     type Delta: Copy;
@@ -19,12 +21,22 @@ pub trait SplineValue: Copy + std::fmt::Debug {
     fn scale(delta: Self::Delta, alpha: f64) -> Self::Delta;
     /// `self` moved by `delta`.
     fn offset(self, delta: Self::Delta) -> Self;
-    /// Interpolation from `a` (`u = 0`) to `b` (`u = 1`); exact at both ends.
+    /// Interpolation from `a` (`u = 0`) to `b` (`u = 1`); exactly `a` at `u = 0`, and `b` at
+    /// `u = 1` (vectors exactly; quaternions up to rounding and sign).
     fn lerp(a: Self, b: Self, u: f64) -> Self;
+    /// How far apart two values are, as the same value (`q` and `−q` are one rotation, so
+    /// their distance is 0). Used for the cyclic-closure check (within 1e-5).
+    fn distance(a: Self, b: Self) -> f64;
+    /// The representative of `self` nearest `reference`: `self` for vectors; `±self` with a
+    /// non-negative 4-vector dot product for quaternions. The same value either way; used to
+    /// keep a quaternion channel's output on one hemisphere so that its components are
+    /// continuous in time.
+    #[must_use]
+    fn aligned_to(self, reference: Self) -> Self;
 }
 
 macro_rules! linear_value {
-    ($t:ty) => {
+    ($t:ty, $norm:expr) => {
         impl SplineValue for $t {
             type Delta = $t;
             #[inline]
@@ -44,13 +56,22 @@ macro_rules! linear_value {
             fn lerp(a: Self, b: Self, u: f64) -> Self {
                 a * (1.0 - u) + b * u
             }
+            #[inline]
+            fn distance(a: Self, b: Self) -> f64 {
+                let norm: fn($t) -> f64 = $norm;
+                norm(b - a)
+            }
+            #[inline]
+            fn aligned_to(self, _reference: Self) -> Self {
+                self
+            }
         }
     };
 }
 
-linear_value!(f64);
-linear_value!(DVec2);
-linear_value!(DVec3);
+linear_value!(f64, f64::abs);
+linear_value!(DVec2, DVec2::length);
+linear_value!(DVec3, DVec3::length);
 
 impl SplineValue for DQuat {
     type Delta = DQuat;
@@ -69,5 +90,49 @@ impl SplineValue for DQuat {
     #[inline]
     fn lerp(a: Self, b: Self, u: f64) -> Self {
         super::slerp(a, b, u)
+    }
+    #[inline]
+    fn distance(a: Self, b: Self) -> f64 {
+        let (a, b) = (DVec4::from(a), DVec4::from(b));
+        (b - a).length().min((b + a).length())
+    }
+    #[inline]
+    fn aligned_to(self, reference: Self) -> Self {
+        if self.dot(reference) < 0.0 {
+            -self
+        } else {
+            self
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quaternion_distance_is_up_to_sign() {
+        let q = DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 3.0).normalize(), 2.0);
+        assert!(DQuat::distance(q, -q) < 1e-15);
+        assert!(DQuat::distance(q, q) < 1e-15);
+        let r = DQuat::from_axis_angle(DVec3::Z, 0.1);
+        // ‖r − 1‖ = 2 sin(0.1/4) for a rotation by 0.1 rad.
+        let d = DQuat::distance(DQuat::IDENTITY, r);
+        assert!((d - 2.0 * (0.025f64).sin()).abs() < 1e-15, "{d}");
+    }
+
+    #[test]
+    fn aligned_to_keeps_the_rotation_and_the_hemisphere() {
+        let q = DQuat::from_axis_angle(DVec3::Y, 3.0);
+        let a = (-q).aligned_to(q);
+        assert_eq!(a, q);
+        assert!(a.dot(q) >= 0.0);
+        assert_eq!(DVec3::X.aligned_to(-DVec3::X), DVec3::X);
+    }
+
+    #[test]
+    fn vector_distance_is_the_length_of_the_difference() {
+        assert_eq!(DVec3::distance(DVec3::ZERO, DVec3::new(3.0, 4.0, 0.0)), 5.0);
+        assert_eq!(f64::distance(2.0, -1.5), 3.5);
     }
 }
