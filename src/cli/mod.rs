@@ -49,7 +49,13 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
 
 /// `error: <message>: <cause>: <cause>…`, each cause once.
 pub fn format_error(err: &(dyn std::error::Error + 'static)) -> String {
-    let mut s = format!("error: {err}");
+    // A located error (`file:line:col: error: …`, see `SourceError`) already says "error".
+    let top = err.to_string();
+    let mut s = if top.contains(": error: ") {
+        top
+    } else {
+        format!("error: {top}")
+    };
     let mut cur = err.source();
     while let Some(cause) = cur {
         let text = cause.to_string();

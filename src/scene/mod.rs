@@ -4,6 +4,7 @@
 
 mod load;
 mod model;
+mod raw;
 
 pub use load::LoadError;
 pub use model::*;

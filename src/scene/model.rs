@@ -22,6 +22,8 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Directional lights; the default is one white light along `normalize(−0.5, −1, −0.3)`.
     pub lights: Vec<Light>,
+    /// Object indices with every parent before its children (set by the loader).
+    pub(crate) order: Vec<usize>,
 }
 
 /// `[render]`.
@@ -124,10 +126,25 @@ impl Scene {
     }
 
     /// World RBTs of every object at time `t`, in file order, into `out` (cleared first).
-    /// Parents are resolved in order, each once.
+    /// Parents are resolved in order, each once: `world_i = world_{parent(i)} ∘ local_i`.
     pub fn world_poses(&self, t: f64, out: &mut Vec<Rbt>) {
-        let _ = (t, out);
-        todo!("issue 2")
+        out.clear();
+        out.resize(self.objects.len(), Rbt::IDENTITY);
+        for &i in &self.order {
+            let o = &self.objects[i];
+            let local = o.animation.pose_at(t);
+            out[i] = match o.parent {
+                Some(p) => out[p].compose(&local),
+                None => local,
+            };
+        }
+    }
+
+    /// Local (parent-relative) RBTs of every object at time `t`, in file order, into `out`
+    /// (cleared first).
+    pub fn local_poses(&self, t: f64, out: &mut Vec<Rbt>) {
+        out.clear();
+        out.extend(self.objects.iter().map(|o| o.animation.pose_at(t)));
     }
 
     /// The camera's (eye's) world RBT at time `t`.

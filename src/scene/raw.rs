@@ -1,0 +1,331 @@
+//! The scene file as written: serde types that mirror the TOML, with the source span of every
+//! value (`toml::Spanned`) so that validation (`load.rs`) can point at the offending text.
+//!
+//! Every table denies unknown fields: a typo is an error that lists the allowed names. Fields
+//! that take several forms (a colour as `"#rrggbb"` or `[r, g, b]`, a scale as a number or a
+//! vector, a mesh as a name or a table, a rotation as one of four tables) have hand-written
+//! visitors so that a wrong form gets a message that names the allowed ones.
+
+use std::fmt;
+
+use serde::de::{self, value::MapAccessDeserializer, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde::Deserialize;
+use toml::Spanned;
+
+/// The whole file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct File {
+    pub render: Option<Spanned<Render>>,
+    pub camera: Option<Spanned<Camera>>,
+    #[serde(default)]
+    pub object: Vec<Spanned<Object>>,
+    #[serde(default)]
+    pub light: Vec<Spanned<Light>>,
+}
+
+/// `[render]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Render {
+    pub width: Option<Spanned<i64>>,
+    pub height: Option<Spanned<i64>>,
+    pub fps: Option<Spanned<f64>>,
+    pub start: Option<Spanned<f64>>,
+    pub end: Option<Spanned<f64>>,
+    pub background: Option<Spanned<Color>>,
+    pub antialias: Option<Spanned<i64>>,
+    pub ambient: Option<Spanned<f64>>,
+}
+
+/// `[camera]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Camera {
+    pub fov_degrees: Option<Spanned<f64>>,
+    pub near: Option<Spanned<f64>>,
+    pub far: Option<Spanned<f64>>,
+    pub interpolation: Option<Spanned<Interpolation>>,
+    pub ends: Option<Spanned<Ends>>,
+    #[serde(default)]
+    pub keys: Vec<Spanned<Key>>,
+}
+
+/// `[[object]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Object {
+    pub name: Option<Spanned<String>>,
+    pub mesh: Option<Spanned<Mesh>>,
+    pub color: Option<Spanned<Color>>,
+    pub scale: Option<Spanned<Scale>>,
+    pub unlit: Option<bool>,
+    pub parent: Option<Spanned<String>>,
+    pub interpolation: Option<Spanned<Interpolation>>,
+    pub ends: Option<Spanned<Ends>>,
+    #[serde(default)]
+    pub keys: Vec<Spanned<Key>>,
+    pub ks: Option<Spanned<f64>>,
+    pub shininess: Option<Spanned<f64>>,
+    pub motion_path: Option<bool>,
+}
+
+/// `[[light]]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Light {
+    pub direction: Option<Spanned<V3>>,
+    pub color: Option<Spanned<Color>>,
+    pub intensity: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interpolation {
+    Step,
+    Linear,
+    CatmullRom,
+    Bezier,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Ends {
+    Reflect,
+    Phantom,
+    Cyclic,
+}
+
+/// One key of `keys = [ … ]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Key {
+    pub t: Spanned<f64>,
+    pub translation: Option<Spanned<V3>>,
+    pub rotation: Option<Spanned<Rotation>>,
+    #[serde(rename = "in")]
+    pub inn: Option<Spanned<Controls>>,
+    pub out: Option<Spanned<Controls>>,
+}
+
+/// `in = { … }` / `out = { … }`: explicit Bezier controls, per channel.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Controls {
+    pub translation: Option<Spanned<V3>>,
+    pub rotation: Option<Spanned<Rotation>>,
+}
+
+/// Three numbers `[x, y, z]` (integers are fine).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct V3(pub [f64; 3]);
+
+impl<'de> Deserialize<'de> for V3 {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_seq(V3Visitor)
+    }
+}
+
+struct V3Visitor;
+
+impl<'de> Visitor<'de> for V3Visitor {
+    type Value = V3;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("an array of 3 numbers [x, y, z]")
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<V3, A::Error> {
+        let mut v = [0.0; 3];
+        for (i, slot) in v.iter_mut().enumerate() {
+            *slot = seq
+                .next_element::<f64>()?
+                .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+        }
+        let mut extra = 0;
+        while seq.next_element::<de::IgnoredAny>()?.is_some() {
+            extra += 1;
+        }
+        if extra > 0 {
+            return Err(de::Error::invalid_length(3 + extra, &self));
+        }
+        Ok(V3(v))
+    }
+}
+
+/// A colour: `"#rrggbb"`, `"#rgb"` or `[r, g, b]` (each in `[0, 1]`, checked in `load.rs`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Color {
+    /// 8-bit sRGB components.
+    Hex([u8; 3]),
+    Rgb([f64; 3]),
+}
+
+impl<'de> Deserialize<'de> for Color {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(ColorVisitor)
+    }
+}
+
+struct ColorVisitor;
+
+impl<'de> Visitor<'de> for ColorVisitor {
+    type Value = Color;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(r##"a colour: "#rrggbb", "#rgb" or [r, g, b] with components in [0, 1]"##)
+    }
+    fn visit_str<E: de::Error>(self, s: &str) -> Result<Color, E> {
+        parse_hex(s).map(Color::Hex).ok_or_else(|| {
+            E::custom(format!(
+                r##"`{s}` is not a colour: write "#rrggbb" or "#rgb" (hex digits), or [r, g, b] with components in [0, 1]"##
+            ))
+        })
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Color, A::Error> {
+        V3Visitor.visit_seq(seq).map(|v| Color::Rgb(v.0))
+    }
+}
+
+/// `"#rrggbb"` or `"#rgb"` → 8-bit components.
+fn parse_hex(s: &str) -> Option<[u8; 3]> {
+    let h = s.strip_prefix('#')?;
+    if !h.bytes().all(|b| b.is_ascii_hexdigit()) {
+        return None;
+    }
+    let digit = |i: usize| u8::from_str_radix(&h[i..i + 1], 16).ok();
+    match h.len() {
+        6 => {
+            let byte = |i: usize| u8::from_str_radix(&h[i..i + 2], 16).ok();
+            Some([byte(0)?, byte(2)?, byte(4)?])
+        }
+        3 => Some([digit(0)? * 17, digit(1)? * 17, digit(2)? * 17]),
+        _ => None,
+    }
+}
+
+/// `scale`: one number for all axes or `[x, y, z]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scale(pub [f64; 3]);
+
+impl<'de> Deserialize<'de> for Scale {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(ScaleVisitor)
+    }
+}
+
+struct ScaleVisitor;
+
+impl<'de> Visitor<'de> for ScaleVisitor {
+    type Value = Scale;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a scale: a number, or an array of 3 numbers [x, y, z]")
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Scale, E> {
+        Ok(Scale([v as f64; 3]))
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Scale, E> {
+        Ok(Scale([v as f64; 3]))
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Scale, E> {
+        Ok(Scale([v; 3]))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Scale, A::Error> {
+        V3Visitor.visit_seq(seq).map(|v| Scale(v.0))
+    }
+}
+
+/// `mesh`: a name or `.obj` path, or a table with a `shape` or an `obj`.
+#[derive(Debug)]
+pub enum Mesh {
+    Name(String),
+    Table(MeshTable),
+}
+
+/// `mesh = { shape = "sphere", segments = 32, rings = 16 }` or `mesh = { obj = "a.obj" }`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshTable {
+    pub shape: Option<Spanned<String>>,
+    pub obj: Option<Spanned<String>>,
+    pub segments: Option<Spanned<i64>>,
+    pub rings: Option<Spanned<i64>>,
+    pub major: Option<Spanned<f64>>,
+    pub minor: Option<Spanned<f64>>,
+}
+
+impl<'de> Deserialize<'de> for Mesh {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(MeshVisitor)
+    }
+}
+
+struct MeshVisitor;
+
+impl<'de> Visitor<'de> for MeshVisitor {
+    type Value = Mesh;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(
+            r#"a mesh: "cube", "sphere", "plane", "cylinder", "cone", "torus", "axes", a path ending in ".obj", or a table such as { shape = "sphere", segments = 32, rings = 16 }"#,
+        )
+    }
+    fn visit_str<E: de::Error>(self, s: &str) -> Result<Mesh, E> {
+        Ok(Mesh::Name(s.to_string()))
+    }
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Mesh, A::Error> {
+        MeshTable::deserialize(MapAccessDeserializer::new(map)).map(Mesh::Table)
+    }
+}
+
+/// A rotation in any of its forms; which form it is gets decided (and checked) in `load.rs`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotationFields {
+    pub w: Option<Spanned<f64>>,
+    pub x: Option<Spanned<f64>>,
+    pub y: Option<Spanned<f64>>,
+    pub z: Option<Spanned<f64>>,
+    pub axis: Option<Spanned<V3>>,
+    pub degrees: Option<Spanned<f64>>,
+    pub look_at: Option<Spanned<V3>>,
+    pub up: Option<Spanned<V3>>,
+    pub euler: Option<Spanned<V3>>,
+    pub order: Option<Spanned<String>>,
+}
+
+/// `rotation = { … }`.
+#[derive(Debug)]
+pub struct Rotation(pub RotationFields);
+
+impl<'de> Deserialize<'de> for Rotation {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(RotationVisitor)
+    }
+}
+
+struct RotationVisitor;
+
+impl<'de> Visitor<'de> for RotationVisitor {
+    type Value = Rotation;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(
+            "a rotation table: { w, x, y, z }, { axis = [x, y, z], degrees }, { look_at = [x, y, z], up = [x, y, z] } or { euler = [x, y, z], order = \"xyz\" }",
+        )
+    }
+    fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Rotation, A::Error> {
+        RotationFields::deserialize(MapAccessDeserializer::new(map)).map(Rotation)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hex_colours() {
+        assert_eq!(parse_hex("#ff8000"), Some([255, 128, 0]));
+        assert_eq!(parse_hex("#F80"), Some([255, 136, 0]));
+        assert_eq!(parse_hex("ff8000"), None);
+        assert_eq!(parse_hex("#ff800"), None);
+        assert_eq!(parse_hex("#gg0000"), None);
+        // Multi-byte characters must not panic on slicing.
+        assert_eq!(parse_hex("#é12"), None);
+    }
+}
