@@ -39,6 +39,8 @@ pub const MAX_FPS: f64 = 10_000.0;
 pub const MAX_FRAMES: f64 = 10_000_000.0;
 pub const MAX_ANTIALIAS: i64 = 64;
 pub const MAX_TESSELLATION: i64 = 1024;
+pub const MAX_COORDINATE: f64 = 1e12;
+pub const MAX_TIME: f64 = 1e9;
 
 const SHAPES: &str = "cube, sphere, plane, cylinder, cone, torus, axes";
 const FORMAT_HELP: &str = "the scene format is described in README.md, section \"Scene format\"";
@@ -142,15 +144,21 @@ impl Loader<'_> {
 
     fn vec3(&self, v: &Spanned<raw::V3>, what: &str) -> Result<DVec3> {
         let [x, y, z] = v.get_ref().0;
-        if [x, y, z].iter().all(|c| c.is_finite()) {
-            Ok(DVec3::new(x, y, z))
-        } else {
-            Err(self.err(
+        if ![x, y, z].iter().all(|c| c.is_finite()) {
+            return Err(self.err(
                 v.span(),
                 format!("{what} has a component that is not finite: [{x}, {y}, {z}]"),
                 "write three finite numbers [x, y, z] (nan and inf are not allowed)",
-            ))
+            ));
         }
+        if ![x, y, z].iter().all(|c| c.abs() <= MAX_COORDINATE) {
+            return Err(self.err(
+                v.span(),
+                format!("{what} [{x}, {y}, {z}] is too far out"),
+                "coordinates may be at most 1e12 in size (poses are printed and rendered in f32)",
+            ));
+        }
+        Ok(DVec3::new(x, y, z))
     }
 
     fn nonzero_dir(&self, v: &Spanned<raw::V3>, what: &str) -> Result<DVec3> {
@@ -277,12 +285,16 @@ impl Loader<'_> {
             Some(c) => self.color(c, "background")?,
             None => Vec3::new(0x1d as f32, 0x1f as f32, 0x27 as f32) / 255.0,
         };
-        let start_given = r
-            .start
-            .as_ref()
-            .map(|v| self.finite(v, "start"))
-            .transpose()?;
-        let end_given = r.end.as_ref().map(|v| self.finite(v, "end")).transpose()?;
+        let time = |v: &Spanned<f64>, what: &str| {
+            self.number(
+                v,
+                what,
+                |x| x.abs() <= MAX_TIME,
+                "at most 1e9 seconds in size",
+            )
+        };
+        let start_given = r.start.as_ref().map(|v| time(v, "start")).transpose()?;
+        let end_given = r.end.as_ref().map(|v| time(v, "end")).transpose()?;
         let (start, end) = match (start_given, end_given, key_range) {
             (s, e, Some((lo, hi))) => (s.unwrap_or(lo), e.unwrap_or(hi)),
             (Some(s), e, None) => (s, e.unwrap_or(s)),
@@ -756,7 +768,12 @@ impl Loader<'_> {
         let mut rk_src: Vec<(usize, Range<usize>)> = Vec::new();
         for (i, key) in keys.iter().enumerate() {
             let k = key.get_ref();
-            let t = self.finite(&k.t, "t")?;
+            let t = self.number(
+                &k.t,
+                "t",
+                |x| x.abs() <= MAX_TIME,
+                "at most 1e9 seconds in size",
+            )?;
             if k.translation.is_none() && k.rotation.is_none() {
                 return Err(self.err(
                     key.span(),
@@ -1196,7 +1213,8 @@ keys = [
             ("[render]\nwidth = 16384\nheight = 16384\n", 3, 10, "at most 67108864"),
             ("[render]\nfps = -1\n", 2, 7, "fps must be above 0"),
             ("[render]\nstart = 2\nend = 1\n", 2, 9, "comes after end"),
-            ("[render]\nend = 1e15\n", 2, 7, "too many"),
+            ("[render]\nend = 1e7\n", 2, 7, "too many"),
+            ("[render]\nend = 1e15\n", 2, 7, "at most 1e9 seconds"),
             ("[[object]]\nname = \"a\"\nkeys = [{ t = 1, translation = [0, 0, 0] }, { t = 1, translation = [1, 0, 0] }]\n", 3, 51, "keys[1] has t = 1"),
             ("[[object]]\nname = \"a\"\nkeys = [{ t = 0, rotation = { w = 0, x = 0, y = 0, z = 0 } }]\n", 3, 29, "zero quaternion"),
             ("[[object]]\nname = \"a\"\nends = \"phantom\"\nkeys = [{ t = 0, translation = [0, 0, 0] }, { t = 1, translation = [1, 0, 0] }]\n", 3, 8, "at least 4 keys"),

@@ -6,5 +6,8 @@ mod load;
 mod model;
 mod raw;
 
+#[cfg(test)]
+mod fuzz;
+
 pub use load::LoadError;
 pub use model::*;

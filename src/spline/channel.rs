@@ -293,8 +293,9 @@ impl<T: SplineValue> Channel<T> {
     pub fn eval(&self, t: f64) -> Option<T> {
         let (lo, hi) = self.bounds.as_ref()?;
         let t = match self.period {
-            Some((t0, p)) => (t0 + (t - t0).rem_euclid(p)).min(hi.0),
-            None => t,
+            // Wrap only outside [t_0, t_n]: `t_0 + (t − t_0)` need not be `t` in floating point.
+            Some((t0, p)) if !(t0..=hi.0).contains(&t) => (t0 + (t - t0).rem_euclid(p)).min(hi.0),
+            _ => t,
         };
         if t.is_nan() || t <= lo.0 {
             return Some(lo.1);

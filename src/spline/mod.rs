@@ -15,6 +15,9 @@ mod channel;
 mod quat;
 mod value;
 
+#[cfg(test)]
+mod properties;
+
 pub use bezier::{CubicBezier, DeCasteljau};
 pub use channel::{Channel, ChannelError, Ends, Interpolation, Key, Segment};
 pub use quat::{qpow, short, slerp};
