@@ -4,6 +4,10 @@
 
 mod load;
 mod model;
+mod raw;
+
+#[cfg(test)]
+mod fuzz;
 
 pub use load::LoadError;
 pub use model::*;
