@@ -247,6 +247,29 @@ mod tests {
         );
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+
+        /// Damaged files (cut short, bytes overwritten) give an error or an image, never a
+        /// panic.
+        #[test]
+        fn damaged_pngs_never_panic(
+            cut in 0usize..400,
+            flips in proptest::collection::vec((0usize..400, proptest::prelude::any::<u8>()), 0..4),
+        ) {
+            let mut bytes = png_bytes(9, 7, PixelFormat::Rgba8);
+            for (at, v) in flips {
+                let n = bytes.len();
+                bytes[at % n] = v;
+            }
+            bytes.truncate(cut.min(bytes.len()));
+            if let Ok(img) = decode_png(Path::new("d.png"), &bytes) {
+                let bpp = img.format.bytes_per_pixel();
+                proptest::prop_assert_eq!(img.pixels.len(), (img.width * img.height) as usize * bpp);
+            }
+        }
+    }
+
     fn crc32(data: &[u8]) -> u32 {
         let mut c = 0xffff_ffffu32;
         for &b in data {
