@@ -1,5 +1,7 @@
 //! Cubic Bezier segments, evaluated by de Casteljau's repeated interpolation.
 
+use std::ops::{Add, Mul, Sub};
+
 use super::SplineValue;
 
 /// A cubic Bezier segment with control values `c0, d, e, c1` (Gortler §9: `c_i, d_i, e_i,
@@ -65,5 +67,130 @@ impl<T: SplineValue> CubicBezier<T> {
             n,
             value,
         }
+    }
+}
+
+/// A [`CubicBezier`] prepared for many evaluations: the three first-level interpolations of
+/// de Casteljau's construction run between fixed control pairs (`c0→d`, `d→e`, `e→c1`), so
+/// their `u`-independent part is computed once ([`SplineValue::arc`]). For quaternions this
+/// leaves, per evaluation, three `sin_cos` for the first level and three full slerps for the
+/// second and third, instead of six full slerps (each a product, a square root, an `atan2`,
+/// a `sin_cos` and a product): the same formula, equal up to rounding (`benches/poses.rs`
+/// measures the difference). For vectors it is the same arithmetic as [`CubicBezier::eval`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreparedBezier<T: SplineValue> {
+    arcs: [T::Arc; 3],
+}
+
+impl<T: SplineValue> PreparedBezier<T> {
+    #[must_use]
+    pub fn new(b: &CubicBezier<T>) -> Self {
+        PreparedBezier {
+            arcs: [T::arc(b.c0, b.d), T::arc(b.d, b.e), T::arc(b.e, b.c1)],
+        }
+    }
+
+    /// The value at `u ∈ [0, 1]`: de Casteljau, as [`CubicBezier::eval`]; exactly `c0` at 0.
+    #[must_use]
+    #[inline]
+    pub fn eval(&self, u: f64) -> T {
+        let f = T::arc_at(&self.arcs[0], u);
+        let g = T::arc_at(&self.arcs[1], u);
+        let h = T::arc_at(&self.arcs[2], u);
+        let m = T::lerp(f, g, u);
+        let n = T::lerp(g, h, u);
+        T::lerp(m, n, u)
+    }
+}
+
+impl<T> CubicBezier<T>
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<f64, Output = T>,
+{
+    /// The Bernstein form `c(u) = c0 (1−u)³ + 3 d u (1−u)² + 3 e u² (1−u) + c1 u³` (vectors;
+    /// equal to de Casteljau's value up to rounding).
+    #[must_use]
+    pub fn bernstein(&self, u: f64) -> T {
+        let v = 1.0 - u;
+        self.c0 * (v * v * v)
+            + self.d * (3.0 * u * v * v)
+            + self.e * (3.0 * u * u * v)
+            + self.c1 * (u * u * u)
+    }
+
+    /// The derivative in `u`: `c'(u) = 3 [(d − c0)(1−u)² + 2 (e − d) u (1−u) + (c1 − e) u²]`,
+    /// so `c'(0) = 3 (d − c0)` and `c'(1) = 3 (c1 − e)`. Divide by the segment's duration for
+    /// the velocity in time.
+    #[must_use]
+    pub fn derivative(&self, u: f64) -> T {
+        let v = 1.0 - u;
+        ((self.d - self.c0) * (v * v)
+            + (self.e - self.d) * (2.0 * u * v)
+            + (self.c1 - self.e) * (u * u))
+            * 3.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{DQuat, DVec3};
+
+    fn vec_bezier() -> CubicBezier<DVec3> {
+        CubicBezier::new(
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 2.0, -1.0),
+            DVec3::new(3.0, -1.0, 2.0),
+            DVec3::new(4.0, 1.0, 0.5),
+        )
+    }
+
+    #[test]
+    fn de_casteljau_is_the_bernstein_form() {
+        let b = vec_bezier();
+        for i in 0..=32 {
+            let u = i as f64 / 32.0;
+            let (a, c) = (b.eval(u), b.bernstein(u));
+            assert!((a - c).length() < 1e-14, "u = {u}: {a} vs {c}");
+        }
+        assert_eq!(b.eval(0.0), b.c0);
+        assert_eq!(b.eval(1.0), b.c1);
+    }
+
+    #[test]
+    fn derivative_matches_finite_differences_and_end_tangents() {
+        let b = vec_bezier();
+        assert_eq!(b.derivative(0.0), (b.d - b.c0) * 3.0);
+        assert_eq!(b.derivative(1.0), (b.c1 - b.e) * 3.0);
+        let h = 1e-5;
+        for i in 1..16 {
+            let u = i as f64 / 16.0;
+            let fd = (b.eval(u + h) - b.eval(u - h)) / (2.0 * h);
+            assert!((fd - b.derivative(u)).length() < 1e-8, "u = {u}");
+        }
+    }
+
+    #[test]
+    fn prepared_evaluation_equals_de_casteljau() {
+        let b = vec_bezier();
+        let p = PreparedBezier::new(&b);
+        let q = CubicBezier::new(
+            DQuat::from_rotation_x(0.3),
+            DQuat::from_euler(glam::EulerRot::XYZ, 1.0, 2.0, 0.5),
+            DQuat::from_rotation_z(-2.5),
+            DQuat::from_euler(glam::EulerRot::XYZ, -0.5, 1.5, 3.0),
+        );
+        let pq = PreparedBezier::new(&q);
+        for i in 0..=64 {
+            let u = i as f64 / 64.0;
+            assert_eq!(p.eval(u), b.eval(u), "vectors: the same arithmetic");
+            let (a, c) = (pq.eval(u), q.eval(u));
+            assert!(SplineValue::distance(a, c) < 1e-15, "u = {u}: {a} vs {c}");
+        }
+        assert_eq!(pq.eval(0.0), q.c0);
+        // Nearly equal and identical control pairs stay finite.
+        let z = DQuat::from_rotation_y(1.0);
+        let flat = PreparedBezier::new(&CubicBezier::new(z, z, z, z));
+        assert!(SplineValue::distance(flat.eval(0.4), z) < 1e-15);
     }
 }

@@ -3,7 +3,7 @@
 //!
 //! OWNER: issue 2. Bodies marked `todo!` are the spline issue's to write.
 
-use super::{CubicBezier, SplineValue};
+use super::{CubicBezier, PreparedBezier, SplineValue};
 
 /// How a channel moves between keys (spec "Interpolation modes").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -64,13 +64,15 @@ pub struct Segment<T> {
 /// every segment's control values `d_i, e_i` and stores them, so that [`Channel::eval`] is a
 /// binary search over the segment start times and one de Casteljau evaluation.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Channel<T> {
+pub struct Channel<T: SplineValue> {
     keys: Vec<Key<T>>,
     interpolation: Interpolation,
     ends: Ends,
     segments: Vec<Segment<T>>,
     /// `segments[i].t0`, kept apart so that the search touches one cache line.
     starts: Vec<f64>,
+    /// `segments[i].bezier`, prepared for evaluation.
+    prepared: Vec<PreparedBezier<T>>,
     /// `(lo, hi)`: the channel holds `lo.1` at and before `lo.0`, `hi.1` at and after
     /// `hi.0`; `None` without keys.
     bounds: Option<((f64, T), (f64, T))>,
@@ -156,6 +158,7 @@ impl<T: SplineValue> Channel<T> {
                 ends,
                 segments: Vec::new(),
                 starts: Vec::new(),
+                prepared: Vec::new(),
                 bounds: None,
                 period: None,
             });
@@ -169,6 +172,7 @@ impl<T: SplineValue> Channel<T> {
                 ends,
                 segments: Vec::new(),
                 starts: Vec::new(),
+                prepared: Vec::new(),
                 bounds: Some(((t[0], first), (t[0], first))),
                 period: None,
             });
@@ -234,6 +238,10 @@ impl<T: SplineValue> Channel<T> {
             });
         }
         let starts = segments.iter().map(|s| s.t0).collect();
+        let prepared = segments
+            .iter()
+            .map(|s| PreparedBezier::new(&s.bezier))
+            .collect();
         let (lo, hi) = match ends {
             Ends::Phantom => ((t[1], c[1]), (t[n - 1], c[n - 1])),
             _ => ((t[0], c[0]), (t[n], c[n])),
@@ -244,6 +252,7 @@ impl<T: SplineValue> Channel<T> {
             ends,
             segments,
             starts,
+            prepared,
             bounds: Some((lo, hi)),
             period: (ends == Ends::Cyclic).then_some((t[0], period)),
         })
@@ -311,7 +320,7 @@ impl<T: SplineValue> Channel<T> {
             Interpolation::Step => b.c0,
             Interpolation::Linear => T::lerp(b.c0, b.c1, (t - seg.t0) / (seg.t1 - seg.t0)),
             Interpolation::CatmullRom | Interpolation::Bezier => {
-                b.eval((t - seg.t0) / (seg.t1 - seg.t0))
+                self.prepared[i].eval((t - seg.t0) / (seg.t1 - seg.t0))
             }
         })
     }
@@ -598,5 +607,34 @@ mod tests {
             DVec3::new(1.0, 0.0, 0.0),
             1e-15
         ));
+    }
+
+    /// The peers' workload S1 (`shared/peers/WORKLOADS.md`): uniform Catmull-Rom through
+    /// `P_k = (k, 2 sin 0.9k, 3 cos 0.6k)`; our non-uniform formula reduces to it, so the
+    /// checksums of the `splines` crate come out.
+    #[test]
+    fn s1_workload_checksums() {
+        let keys = (0..10)
+            .map(|k| {
+                let k = k as f64;
+                key(
+                    k,
+                    DVec3::new(k, 2.0 * (0.9 * k).sin(), 3.0 * (0.6 * k).cos()),
+                )
+            })
+            .collect();
+        let c = Channel::new(keys, Interpolation::CatmullRom, Ends::Reflect).unwrap();
+        let n = 1_000_000;
+        let mut sum = DVec3::ZERO;
+        for i in 0..n {
+            sum += c.eval(1.0 + 7.0 * (i as f64 / n as f64)).unwrap();
+        }
+        let mean = sum / n as f64;
+        assert!(
+            close(mean, DVec3::new(4.499996, 0.004168, -1.112688), 1e-6),
+            "{mean}"
+        );
+        let v = c.eval(4.5).unwrap();
+        assert!(close(v, DVec3::new(4.5, -1.554384, -2.704222), 1e-6), "{v}");
     }
 }

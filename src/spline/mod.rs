@@ -18,7 +18,7 @@ mod value;
 #[cfg(test)]
 mod properties;
 
-pub use bezier::{CubicBezier, DeCasteljau};
+pub use bezier::{CubicBezier, DeCasteljau, PreparedBezier};
 pub use channel::{Channel, ChannelError, Ends, Interpolation, Key, Segment};
 pub use quat::{qpow, short, slerp};
-pub use value::SplineValue;
+pub use value::{QuatArc, SplineValue};

@@ -16,7 +16,7 @@ pub fn short(q: DQuat) -> DQuat {
 /// The power `q^α` of a unit quaternion: for `q = [cos θ; sin θ k]` with `θ ∈ [0, π]`,
 /// `q^α = [cos αθ; sin αθ k]`.
 ///
-/// Computed as `[cos αθ; (sin αθ / sin θ) v]` with `θ = atan2(|v|, w)` (accurate over the
+/// Computed as `[cos αθ; sin αθ (v / |v|)]` with `θ = atan2(|v|, w)` (accurate over the
 /// whole range, unlike `acos w` near the identity and near 180°), so it is exact and finite
 /// near the identity (where `sin αθ / sin θ → α`) and never NaN for finite input.
 /// Callers that want the short way apply [`short`] first.
@@ -35,11 +35,13 @@ pub fn qpow(q: DQuat, alpha: f64) -> DQuat {
             DQuat::IDENTITY
         };
     }
+    // The unit axis k = v/|v|, computed beside atan2 rather than after sin_cos: a division
+    // off the critical path. sin(αθ) k has unit length with cos αθ even if |q| is off by
+    // rounding.
+    let k = v * (1.0 / s);
     let theta = s.atan2(q.w);
     let (sin_a, cos_a) = (alpha * theta).sin_cos();
-    // sin(αθ)/sin θ with sin θ = |v|: the result is unit length even if |q| is off by rounding.
-    let ratio = sin_a / s;
-    DQuat::from_xyzw(v.x * ratio, v.y * ratio, v.z * ratio, cos_a)
+    DQuat::from_xyzw(k.x * sin_a, k.y * sin_a, k.z * sin_a, cos_a)
 }
 
 /// `slerp(q0, q1, α) = short(q1 q0⁻¹)^α q0`: always the short way; exactly `q0` at `α = 0`.

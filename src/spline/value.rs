@@ -33,6 +33,15 @@ pub trait SplineValue: Copy + std::fmt::Debug {
     /// continuous in time.
     #[must_use]
     fn aligned_to(self, reference: Self) -> Self;
+
+    /// A fixed pair `(a, b)` prepared for [`SplineValue::arc_at`]: whatever of `lerp(a, b, u)`
+    /// does not depend on `u`, computed once.
+    type Arc: Copy + std::fmt::Debug + PartialEq;
+    /// Prepares `lerp(a, b, ·)`.
+    fn arc(a: Self, b: Self) -> Self::Arc;
+    /// `lerp(a, b, u)` from the prepared pair: the same value (vectors: the same arithmetic;
+    /// quaternions: equal up to rounding), exactly `a` at `u = 0`.
+    fn arc_at(arc: &Self::Arc, u: f64) -> Self;
 }
 
 macro_rules! linear_value {
@@ -64,6 +73,15 @@ macro_rules! linear_value {
             #[inline]
             fn aligned_to(self, _reference: Self) -> Self {
                 self
+            }
+            type Arc = ($t, $t);
+            #[inline]
+            fn arc(a: Self, b: Self) -> ($t, $t) {
+                (a, b)
+            }
+            #[inline]
+            fn arc_at(arc: &($t, $t), u: f64) -> Self {
+                Self::lerp(arc.0, arc.1, u)
             }
         }
     };
@@ -103,6 +121,47 @@ impl SplineValue for DQuat {
         } else {
             self
         }
+    }
+    type Arc = QuatArc;
+    #[inline]
+    fn arc(a: Self, b: Self) -> QuatArc {
+        QuatArc::new(a, b)
+    }
+    #[inline]
+    fn arc_at(arc: &QuatArc, u: f64) -> Self {
+        arc.at(u)
+    }
+}
+
+/// `slerp(a, b, ·)` with its `u`-independent part done: `short(b a⁻¹) = [cos θ; sin θ k]`
+/// stored as the unit axis `k` and the angle `θ ∈ [0, π/2]`, so that
+/// `slerp(a, b, u) = [cos uθ; sin uθ k] a` costs one `sin_cos` and one product.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QuatArc {
+    a: DQuat,
+    k: DVec3,
+    theta: f64,
+}
+
+impl QuatArc {
+    /// Prepares `slerp(a, b, ·)`. Near the identity (`sin θ ≤ 1e-12`) it keeps `θ = sin θ`
+    /// and `k = v / sin θ`, so that `sin(uθ) k = u v` to rounding, as [`super::qpow`] does.
+    #[must_use]
+    pub fn new(a: DQuat, b: DQuat) -> Self {
+        let d = super::short(b * a.conjugate());
+        let v = DVec3::new(d.x, d.y, d.z);
+        let s = v.length();
+        let theta = if s > 1e-12 { s.atan2(d.w) } else { s };
+        let k = if s > 0.0 { v / s } else { DVec3::ZERO };
+        QuatArc { a, k, theta }
+    }
+
+    /// `slerp(a, b, u)`; exactly `a` at `u = 0`.
+    #[must_use]
+    #[inline]
+    pub fn at(&self, u: f64) -> DQuat {
+        let (s, c) = (u * self.theta).sin_cos();
+        DQuat::from_xyzw(self.k.x * s, self.k.y * s, self.k.z * s, c) * self.a
     }
 }
 
