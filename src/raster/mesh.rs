@@ -1,0 +1,503 @@
+//! Triangle meshes: the built-ins (all centred on the origin, counter-clockwise seen from
+//! outside) and Wavefront OBJ files.
+
+use std::f32::consts::PI;
+use std::path::Path;
+
+use glam::{Quat, Vec3};
+
+use super::RenderError;
+use crate::scene::{BuiltinMesh, Color};
+
+/// An indexed triangle mesh in object space.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    /// One per position, unit length.
+    pub normals: Vec<Vec3>,
+    /// Counter-clockwise seen from the side the normals point to.
+    pub triangles: Vec<[u32; 3]>,
+    /// Closed meshes are drawn with back faces culled; open ones (plane, OBJ files) are
+    /// two-sided: a back face is drawn with its normal flipped.
+    pub closed: bool,
+    /// Colours of parts (the axes gizmo); empty: the whole mesh has the object's colour.
+    pub palette: Vec<Color>,
+    /// Per triangle, an index into `palette` (empty when `palette` is).
+    pub tri_palette: Vec<u8>,
+}
+
+impl Mesh {
+    fn empty(closed: bool) -> Mesh {
+        Mesh {
+            positions: Vec::new(),
+            normals: Vec::new(),
+            triangles: Vec::new(),
+            closed,
+            palette: Vec::new(),
+            tri_palette: Vec::new(),
+        }
+    }
+
+    /// The built-in mesh `b`.
+    #[must_use]
+    pub fn builtin(b: BuiltinMesh) -> Mesh {
+        match b {
+            BuiltinMesh::Cube => Mesh::cube(),
+            BuiltinMesh::Sphere { segments, rings } => Mesh::sphere(segments, rings),
+            BuiltinMesh::Plane => Mesh::plane(),
+            BuiltinMesh::Cylinder { segments } => Mesh::cylinder(segments),
+            BuiltinMesh::Cone { segments } => Mesh::cone(segments),
+            BuiltinMesh::Torus {
+                major,
+                minor,
+                segments,
+                rings,
+            } => Mesh::torus(major, minor, segments, rings),
+            BuiltinMesh::Axes => Mesh::axes(),
+        }
+    }
+
+    fn push_quad(&mut self, corners: [Vec3; 4], normal: Vec3) {
+        let base = self.positions.len() as u32;
+        self.positions.extend_from_slice(&corners);
+        self.normals.extend_from_slice(&[normal; 4]);
+        self.triangles.push([base, base + 1, base + 2]);
+        self.triangles.push([base, base + 2, base + 3]);
+    }
+
+    /// Cube of side 1, flat faces: 24 vertices, 12 triangles, each face split along the
+    /// same diagonal as W1's reference geometry (`peers/common/w1_scene.py`).
+    #[must_use]
+    pub fn cube() -> Mesh {
+        let mut m = Mesh::empty(true);
+        let faces: [([f32; 3], [[f32; 3]; 4]); 6] = [
+            (
+                [1., 0., 0.],
+                [[1., -1., -1.], [1., 1., -1.], [1., 1., 1.], [1., -1., 1.]],
+            ),
+            (
+                [-1., 0., 0.],
+                [
+                    [-1., -1., 1.],
+                    [-1., 1., 1.],
+                    [-1., 1., -1.],
+                    [-1., -1., -1.],
+                ],
+            ),
+            (
+                [0., 1., 0.],
+                [[-1., 1., -1.], [-1., 1., 1.], [1., 1., 1.], [1., 1., -1.]],
+            ),
+            (
+                [0., -1., 0.],
+                [
+                    [-1., -1., 1.],
+                    [-1., -1., -1.],
+                    [1., -1., -1.],
+                    [1., -1., 1.],
+                ],
+            ),
+            (
+                [0., 0., 1.],
+                [[-1., -1., 1.], [1., -1., 1.], [1., 1., 1.], [-1., 1., 1.]],
+            ),
+            (
+                [0., 0., -1.],
+                [
+                    [1., -1., -1.],
+                    [-1., -1., -1.],
+                    [-1., 1., -1.],
+                    [1., 1., -1.],
+                ],
+            ),
+        ];
+        for (n, c) in faces {
+            m.push_quad(c.map(|p| Vec3::from(p) * 0.5), Vec3::from(n));
+        }
+        m
+    }
+
+    /// UV sphere of radius 0.5 (WORKLOADS.md W1): poles `(0, ±½, 0)`, rings `r = 1 … N−1` of
+    /// `S` vertices `p = ½ (sin φ cos θ, cos φ, −sin φ sin θ)`, `φ = π r/N`, `θ = 2π s/S`;
+    /// cap fans `(pole, v(1,s), v(1,s+1))` and `(pole, v(N−1,s+1), v(N−1,s))`, quads
+    /// `v(r,s) v(r+1,s) v(r+1,s+1) v(r,s+1)` split (0,1,2) (0,2,3); smooth normals `p/R`.
+    /// `2S + 2S(N−2)` triangles (960 for 32 × 16). `segments ≥ 3`, `rings ≥ 2` (clamped).
+    #[must_use]
+    pub fn sphere(segments: u32, rings: u32) -> Mesh {
+        let (s_n, r_n) = (segments.max(3), rings.max(2));
+        let mut m = Mesh::empty(true);
+        let dir = |r: u32, s: u32| {
+            // f64 for the angles, as the reference does, then rounded once.
+            let phi = std::f64::consts::PI * f64::from(r) / f64::from(r_n);
+            let th = 2.0 * std::f64::consts::PI * f64::from(s % s_n) / f64::from(s_n);
+            glam::DVec3::new(phi.sin() * th.cos(), phi.cos(), -phi.sin() * th.sin()).as_vec3()
+        };
+        m.positions.push(Vec3::new(0.0, 0.5, 0.0));
+        m.normals.push(Vec3::Y);
+        for r in 1..r_n {
+            for s in 0..s_n {
+                let d = dir(r, s);
+                m.positions.push(d * 0.5);
+                m.normals.push(d.normalize());
+            }
+        }
+        let bottom = m.positions.len() as u32;
+        m.positions.push(Vec3::new(0.0, -0.5, 0.0));
+        m.normals.push(Vec3::NEG_Y);
+        let v = |r: u32, s: u32| 1 + (r - 1) * s_n + s % s_n;
+        for s in 0..s_n {
+            m.triangles.push([0, v(1, s), v(1, s + 1)]);
+            m.triangles.push([bottom, v(r_n - 1, s + 1), v(r_n - 1, s)]);
+            for r in 1..r_n - 1 {
+                let (a, b, c, d) = (v(r, s), v(r + 1, s), v(r + 1, s + 1), v(r, s + 1));
+                m.triangles.push([a, b, c]);
+                m.triangles.push([a, c, d]);
+            }
+        }
+        m
+    }
+
+    /// 1 × 1 square in the xz plane, normal `+y`, two-sided.
+    #[must_use]
+    pub fn plane() -> Mesh {
+        let mut m = Mesh::empty(false);
+        m.push_quad(
+            [
+                Vec3::new(-0.5, 0.0, -0.5),
+                Vec3::new(-0.5, 0.0, 0.5),
+                Vec3::new(0.5, 0.0, 0.5),
+                Vec3::new(0.5, 0.0, -0.5),
+            ],
+            Vec3::Y,
+        );
+        m
+    }
+
+    /// A ring of `segments` points of radius `r` at height `y`: `(r cos θ, y, −r sin θ)`.
+    fn ring(r: f32, y: f32, segments: u32) -> impl Iterator<Item = (Vec3, Vec3)> {
+        (0..segments).map(move |s| {
+            let th = 2.0 * PI * s as f32 / segments as f32;
+            let d = Vec3::new(th.cos(), 0.0, -th.sin());
+            (Vec3::new(r * d.x, y, r * d.z), d)
+        })
+    }
+
+    /// A flat disc cap at height `y` facing `+y` (`up`) or `−y`.
+    fn cap(&mut self, r: f32, y: f32, segments: u32, up: bool) {
+        let n = if up { Vec3::Y } else { Vec3::NEG_Y };
+        let centre = self.positions.len() as u32;
+        self.positions.push(Vec3::new(0.0, y, 0.0));
+        self.normals.push(n);
+        for (p, _) in Mesh::ring(r, y, segments) {
+            self.positions.push(p);
+            self.normals.push(n);
+        }
+        for s in 0..segments {
+            let a = centre + 1 + s;
+            let b = centre + 1 + (s + 1) % segments;
+            // The ring runs counter-clockwise seen from +y.
+            self.triangles
+                .push(if up { [centre, a, b] } else { [centre, b, a] });
+        }
+    }
+
+    /// Cylinder of radius 0.5 and height 1 along `y`, smooth sides, flat caps.
+    #[must_use]
+    pub fn cylinder(segments: u32) -> Mesh {
+        let n = segments.max(3);
+        let mut m = Mesh::empty(true);
+        for (p, d) in Mesh::ring(0.5, -0.5, n) {
+            m.positions.push(p);
+            m.normals.push(d);
+            m.positions.push(p + Vec3::Y);
+            m.normals.push(d);
+        }
+        for s in 0..n {
+            let (b0, t0) = (2 * s, 2 * s + 1);
+            let (b1, t1) = (2 * ((s + 1) % n), 2 * ((s + 1) % n) + 1);
+            m.triangles.push([b0, b1, t1]);
+            m.triangles.push([b0, t1, t0]);
+        }
+        m.cap(0.5, 0.5, n, true);
+        m.cap(0.5, -0.5, n, false);
+        m
+    }
+
+    /// Cone: base radius 0.5 at `y = −½`, apex at `y = +½`; smooth sides (one apex vertex
+    /// per segment, normal at the segment's middle angle), flat base.
+    #[must_use]
+    pub fn cone(segments: u32) -> Mesh {
+        let n = segments.max(3);
+        let mut m = Mesh::empty(true);
+        // Side normal for radius ½ over height 1: (cos θ, ½, −sin θ), normalised.
+        let side = |th: f32| Vec3::new(th.cos(), 0.5, -th.sin()).normalize();
+        for s in 0..n {
+            let th = 2.0 * PI * s as f32 / n as f32;
+            m.positions
+                .push(Vec3::new(0.5 * th.cos(), -0.5, -0.5 * th.sin()));
+            m.normals.push(side(th));
+        }
+        for s in 0..n {
+            let th = 2.0 * PI * (s as f32 + 0.5) / n as f32;
+            m.positions.push(Vec3::new(0.0, 0.5, 0.0));
+            m.normals.push(side(th));
+        }
+        for s in 0..n {
+            m.triangles.push([s, (s + 1) % n, n + s]);
+        }
+        m.cap(0.5, -0.5, n, false);
+        m
+    }
+
+    /// Torus in the xz plane: ring radius `major`, tube radius `minor`; `segments` around the
+    /// ring, `rings` around the tube; smooth normals.
+    #[must_use]
+    pub fn torus(major: f32, minor: f32, segments: u32, rings: u32) -> Mesh {
+        let (nu, nv) = (segments.max(3), rings.max(3));
+        let mut m = Mesh::empty(true);
+        for i in 0..nu {
+            let u = 2.0 * PI * i as f32 / nu as f32;
+            for j in 0..nv {
+                let v = 2.0 * PI * j as f32 / nv as f32;
+                let n = Vec3::new(v.cos() * u.cos(), v.sin(), -v.cos() * u.sin());
+                let c = Vec3::new(major * u.cos(), 0.0, -major * u.sin());
+                m.positions.push(c + minor * n);
+                m.normals.push(n);
+            }
+        }
+        let idx = |i: u32, j: u32| (i % nu) * nv + j % nv;
+        for i in 0..nu {
+            for j in 0..nv {
+                let (a, b, c, d) = (idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1));
+                m.triangles.push([a, b, c]);
+                m.triangles.push([a, c, d]);
+            }
+        }
+        m
+    }
+
+    /// Appends `other` scaled by `s`, rotated by `r` and moved by `t`, in palette colour `part`.
+    fn append(&mut self, other: &Mesh, s: Vec3, r: Quat, t: Vec3, part: u8) {
+        let base = self.positions.len() as u32;
+        self.positions
+            .extend(other.positions.iter().map(|&p| t + r * (s * p)));
+        self.normals
+            .extend(other.normals.iter().map(|&n| (r * (n / s)).normalize()));
+        self.triangles
+            .extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
+        self.tri_palette
+            .extend(std::iter::repeat(part).take(other.triangles.len()));
+    }
+
+    /// An axes gizmo: arrows of length 1 along `+x` (red), `+y` (green), `+z` (blue), and a
+    /// small grey cube at the origin.
+    #[must_use]
+    pub fn axes() -> Mesh {
+        let mut m = Mesh::empty(true);
+        m.palette = vec![
+            Vec3::new(0.90, 0.20, 0.20),
+            Vec3::new(0.30, 0.80, 0.30),
+            Vec3::new(0.25, 0.45, 0.95),
+            Vec3::new(0.75, 0.75, 0.75),
+        ];
+        let shaft = Mesh::cylinder(16);
+        let head = Mesh::cone(16);
+        let rotations = [
+            Quat::from_rotation_z(-PI / 2.0), // +y → +x
+            Quat::IDENTITY,
+            Quat::from_rotation_x(PI / 2.0), // +y → +z
+        ];
+        for (part, r) in rotations.into_iter().enumerate() {
+            let part = part as u8;
+            m.append(
+                &shaft,
+                Vec3::new(0.04, 0.8, 0.04),
+                r,
+                r * Vec3::new(0.0, 0.4, 0.0),
+                part,
+            );
+            m.append(
+                &head,
+                Vec3::new(0.12, 0.2, 0.12),
+                r,
+                r * Vec3::new(0.0, 0.9, 0.0),
+                part,
+            );
+        }
+        m.append(
+            &Mesh::cube(),
+            Vec3::splat(0.1),
+            Quat::IDENTITY,
+            Vec3::ZERO,
+            3,
+        );
+        m
+    }
+
+    /// Loads a Wavefront OBJ file: every object in it, polygons triangulated, normals from
+    /// the file or, when it has none, flat face normals (as Blender and three.js do).
+    /// Drawn two-sided, since an OBJ file need not be closed.
+    pub fn load_obj(path: &Path) -> Result<Mesh, RenderError> {
+        let err = |message: String| RenderError::Mesh {
+            path: path.to_path_buf(),
+            message,
+        };
+        std::fs::metadata(path).map_err(|e| err(format!("cannot read the mesh file: {e}")))?;
+        let opts = tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ..Default::default()
+        };
+        let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| {
+            err(format!(
+                "not a valid Wavefront OBJ file ({e}); faces must index existing `v` lines"
+            ))
+        })?;
+        let mut m = Mesh::empty(false);
+        for model in &models {
+            let mesh = &model.mesh;
+            let count = mesh.positions.len() / 3;
+            let pos: Vec<Vec3> = mesh
+                .positions
+                .chunks_exact(3)
+                .map(|c| Vec3::new(c[0], c[1], c[2]))
+                .collect();
+            if pos.iter().any(|p| !p.is_finite()) {
+                return Err(err(format!(
+                    "object `{}` has a vertex that is not a finite number",
+                    model.name
+                )));
+            }
+            let has_normals = mesh.normals.len() == mesh.positions.len();
+            for tri in mesh.indices.chunks_exact(3) {
+                if tri.iter().any(|&i| i as usize >= count) {
+                    return Err(err(format!(
+                        "object `{}` has a face with a vertex index past its {count} vertices",
+                        model.name
+                    )));
+                }
+                let p = [0, 1, 2].map(|k| pos[tri[k] as usize]);
+                let face = (p[1] - p[0]).cross(p[2] - p[0]);
+                if face.length_squared() == 0.0 {
+                    continue;
+                }
+                let base = m.positions.len() as u32;
+                for k in 0..3 {
+                    let i = tri[k] as usize;
+                    m.positions.push(p[k]);
+                    let n = if has_normals {
+                        let n = Vec3::new(
+                            mesh.normals[3 * i],
+                            mesh.normals[3 * i + 1],
+                            mesh.normals[3 * i + 2],
+                        );
+                        n.try_normalize().unwrap_or(face.normalize())
+                    } else {
+                        face.normalize()
+                    };
+                    m.normals.push(n);
+                }
+                m.triangles.push([base, base + 1, base + 2]);
+            }
+        }
+        if m.triangles.is_empty() {
+            return Err(err(
+                "the file has no faces (`f` lines); a mesh needs at least one triangle".into(),
+            ));
+        }
+        Ok(m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every triangle's geometric normal agrees with its vertex normals (so it is
+    /// counter-clockwise seen from outside), and a closed mesh has every edge used once
+    /// in each direction.
+    fn check_outward_and_closed(m: &Mesh, name: &str) {
+        for (k, t) in m.triangles.iter().enumerate() {
+            let p = t.map(|i| m.positions[i as usize]);
+            let face = (p[1] - p[0]).cross(p[2] - p[0]);
+            let n: Vec3 = t.iter().map(|&i| m.normals[i as usize]).sum();
+            assert!(face.dot(n) > 0.0, "{name}: triangle {k} {p:?} faces inward");
+        }
+        if m.closed {
+            use std::collections::HashMap;
+            // Edges by position (flat meshes duplicate vertices at creases).
+            let key = |v: Vec3| (v * 1e5).round().as_ivec3().to_array();
+            let mut edges: HashMap<([i32; 3], [i32; 3]), i32> = HashMap::new();
+            for t in &m.triangles {
+                for i in 0..3 {
+                    let a = key(m.positions[t[i] as usize]);
+                    let b = key(m.positions[t[(i + 1) % 3] as usize]);
+                    *edges.entry((a, b)).or_default() += 1;
+                    *edges.entry((b, a)).or_default() -= 1;
+                }
+            }
+            let open: Vec<_> = edges.iter().filter(|(_, &c)| c != 0).collect();
+            assert!(open.is_empty(), "{name}: {} unmatched edges", open.len());
+        }
+    }
+
+    #[test]
+    fn builtins_are_outward_and_closed() {
+        check_outward_and_closed(&Mesh::cube(), "cube");
+        check_outward_and_closed(&Mesh::sphere(32, 16), "sphere");
+        check_outward_and_closed(&Mesh::sphere(5, 3), "coarse sphere");
+        check_outward_and_closed(&Mesh::plane(), "plane");
+        check_outward_and_closed(&Mesh::cylinder(12), "cylinder");
+        check_outward_and_closed(&Mesh::cone(12), "cone");
+        check_outward_and_closed(&Mesh::torus(0.35, 0.15, 24, 12), "torus");
+        check_outward_and_closed(&Mesh::axes(), "axes");
+    }
+
+    #[test]
+    fn sphere_is_the_w1_construction() {
+        let m = Mesh::sphere(32, 16);
+        assert_eq!(m.positions.len(), 482);
+        assert_eq!(m.triangles.len(), 960);
+        for (p, n) in m.positions.iter().zip(&m.normals) {
+            assert!((p.length() - 0.5).abs() < 1e-6, "{p}");
+            assert!((*n - *p * 2.0).length() < 1e-6);
+        }
+        // v(1, 0) = ½ (sin(π/16), cos(π/16), 0); v(1, 8) at θ = π/2: z = −½ sin(π/16).
+        let a = std::f32::consts::PI / 16.0;
+        assert!((m.positions[1] - Vec3::new(0.5 * a.sin(), 0.5 * a.cos(), 0.0)).length() < 1e-6);
+        assert!((m.positions[9].z + 0.5 * a.sin()).abs() < 1e-6);
+        // Top cap fan first: (pole, v(1,0), v(1,1)).
+        assert_eq!(m.triangles[0], [0, 1, 2]);
+    }
+
+    #[test]
+    fn cube_has_side_one() {
+        let m = Mesh::cube();
+        assert_eq!(m.triangles.len(), 12);
+        for p in &m.positions {
+            assert_eq!(p.abs(), Vec3::splat(0.5));
+        }
+    }
+
+    #[test]
+    fn obj_without_normals_gets_face_normals_and_bad_files_are_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("quad.obj");
+        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n").unwrap();
+        let m = Mesh::load_obj(&p).unwrap();
+        assert_eq!(m.triangles.len(), 2);
+        assert!(m.normals.iter().all(|n| *n == Vec3::Z));
+
+        let bad = dir.path().join("bad.obj");
+        std::fs::write(&bad, "v 0 0 0\nf 1 2 3\n").unwrap();
+        let e = Mesh::load_obj(&bad).unwrap_err().to_string();
+        assert!(e.contains("bad.obj"), "{e}");
+
+        let missing = dir.path().join("missing.obj");
+        let e = Mesh::load_obj(&missing).unwrap_err().to_string();
+        assert!(
+            e.contains("missing.obj") && e.contains("cannot read"),
+            "{e}"
+        );
+    }
+}

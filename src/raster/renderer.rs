@@ -1,0 +1,302 @@
+//! A scene's renderer: meshes built once, then any frame drawn on demand.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use glam::{DMat4, DVec3, DVec4, Vec3};
+
+use super::mesh::Mesh;
+use super::pipeline::{
+    rasterize, DrawList, Material, SamplePattern, Shading, Triangle, Vertex, Viewport, MAX_SIDE,
+};
+use crate::anim::Rbt;
+use crate::output::Image;
+use crate::scene::{MeshSpec, Scene};
+
+/// Why a scene cannot be rendered (before any frame is drawn), or a job failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// A mesh file is missing or broken.
+    #[error("{}: {message}", path.display())]
+    Mesh { path: PathBuf, message: String },
+    /// A setting or argument is out of range.
+    #[error("{0}")]
+    Setting(String),
+    /// Writing frames failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+/// Overrides of the scene's `[render]` table (command-line options).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RenderOptions {
+    /// Samples per pixel (1–16).
+    pub antialias: Option<u32>,
+    /// Image size `(width, height)`.
+    pub size: Option<(u32, u32)>,
+    /// Draw the motion path of every object, not only those with `motion_path = true`.
+    pub motion_paths: bool,
+}
+
+/// Largest number of pixels in a frame (64 Mpx, e.g. 8192 × 8192).
+pub const MAX_PIXELS: u64 = 1 << 26;
+
+struct DrawObject {
+    mesh: Arc<Mesh>,
+    /// Index of the object's first material in `Renderer::materials` (one per palette
+    /// entry, or one).
+    material: u32,
+    scale: DVec3,
+}
+
+struct MotionPath {
+    points: Vec<DVec3>,
+    color: [u8; 3],
+}
+
+/// Renders the frames of one scene. Built once (all meshes loaded and tessellated), then
+/// [`Renderer::render_frame`] draws any frame; it is pure and can run on many threads.
+pub struct Renderer {
+    scene: Scene,
+    viewport: Viewport,
+    objects: Vec<DrawObject>,
+    materials: Vec<Material>,
+    lights: Vec<(Vec3, Vec3)>,
+    paths: Vec<MotionPath>,
+}
+
+impl Renderer {
+    /// Checks the settings and builds every mesh (built-ins, OBJ files) of `scene`.
+    pub fn new(scene: &Scene, opts: &RenderOptions) -> Result<Renderer, RenderError> {
+        let (width, height) = opts
+            .size
+            .unwrap_or((scene.render.width, scene.render.height));
+        check_size(width, height)?;
+        let samples = opts.antialias.unwrap_or(scene.render.antialias);
+        let pattern = SamplePattern::new(samples).ok_or_else(|| {
+            RenderError::Setting(format!(
+                "antialias = {samples}: the number of samples a pixel must be 1 to 16 \
+                 (1 = one sample at the pixel centre; 4 is a good default)"
+            ))
+        })?;
+        let cam = &scene.camera;
+        if !(cam.near > 0.0 && cam.far > cam.near && cam.far.is_finite()) {
+            return Err(RenderError::Setting(format!(
+                "camera near = {} and far = {}: need 0 < near < far",
+                cam.near, cam.far
+            )));
+        }
+        if !(cam.fov_degrees > 0.0 && cam.fov_degrees < 180.0) {
+            return Err(RenderError::Setting(format!(
+                "camera fov_degrees = {}: must be between 0 and 180",
+                cam.fov_degrees
+            )));
+        }
+        let mut cache: Vec<(MeshSpec, Arc<Mesh>)> = Vec::new();
+        let mut objects = Vec::with_capacity(scene.objects.len());
+        let mut materials = Vec::new();
+        for o in &scene.objects {
+            let mesh = match cache.iter().find(|(s, _)| *s == o.mesh) {
+                Some((_, m)) => m.clone(),
+                None => {
+                    let m = Arc::new(match &o.mesh {
+                        MeshSpec::Builtin(b) => Mesh::builtin(*b),
+                        MeshSpec::Obj(path) => Mesh::load_obj(path)?,
+                    });
+                    cache.push((o.mesh.clone(), m.clone()));
+                    m
+                }
+            };
+            let material = materials.len() as u32;
+            let base = Material {
+                color: o.color,
+                ks: o.ks,
+                shininess: o.shininess,
+                unlit: o.unlit,
+            };
+            if mesh.palette.is_empty() {
+                materials.push(base);
+            } else {
+                materials.extend(mesh.palette.iter().map(|&color| Material { color, ..base }));
+            }
+            objects.push(DrawObject {
+                mesh,
+                material,
+                scale: o.scale,
+            });
+        }
+        let lights = scene
+            .lights
+            .iter()
+            .map(|l| (-l.direction.normalize_or_zero(), l.color))
+            .collect();
+        let mut r = Renderer {
+            scene: scene.clone(),
+            viewport: Viewport {
+                width,
+                height,
+                near: cam.near,
+                far: cam.far,
+                pattern,
+            },
+            objects,
+            materials,
+            lights,
+            paths: Vec::new(),
+        };
+        r.paths = r.motion_paths(opts.motion_paths);
+        Ok(r)
+    }
+
+    /// Frames in the scene: `floor((end − start)·fps + 1e-9) + 1`.
+    #[must_use]
+    pub fn frame_count(&self) -> u64 {
+        self.scene.frame_count()
+    }
+
+    /// Frame size in pixels.
+    #[must_use]
+    pub fn size(&self) -> (u32, u32) {
+        (self.viewport.width, self.viewport.height)
+    }
+
+    /// Frames per second of the scene.
+    #[must_use]
+    pub fn fps(&self) -> f64 {
+        self.scene.render.fps
+    }
+
+    /// The OpenGL-style perspective matrix: vertical field of view, aspect `width/height`.
+    #[must_use]
+    pub fn projection(&self) -> DMat4 {
+        let aspect = f64::from(self.viewport.width) / f64::from(self.viewport.height);
+        DMat4::perspective_rh_gl(
+            self.scene.camera.fov_degrees.to_radians(),
+            aspect,
+            self.viewport.near,
+            self.viewport.far,
+        )
+    }
+
+    /// Projection × view at time `t` (view = inverse of the eye's world RBT) and the eye.
+    fn camera_at(&self, t: f64) -> (DMat4, DVec3) {
+        let eye = self.scene.camera_pose(t);
+        (self.projection() * eye.inverse().to_mat4(), eye.t)
+    }
+
+    /// The frame's draw list: every object's vertices in clip space (pre-transformed once
+    /// per object), with world positions and normals for shading.
+    fn draw_list(&self, poses: &[Rbt], view_proj: &DMat4) -> DrawList {
+        let vcount: usize = self.objects.iter().map(|o| o.mesh.positions.len()).sum();
+        let tcount: usize = self.objects.iter().map(|o| o.mesh.triangles.len()).sum();
+        let mut draw = DrawList {
+            vertices: Vec::with_capacity(vcount + vcount / 8),
+            triangles: Vec::with_capacity(tcount),
+            materials: self.materials.clone(),
+        };
+        for (o, pose) in self.objects.iter().zip(poses) {
+            // p ↦ t + r·(s ⊙ p); normals by the inverse transpose: r·(n / s), renormalised.
+            let model = pose.to_mat4() * DMat4::from_scale(o.scale);
+            let clip = *view_proj * model;
+            let rot = pose.r.as_quat();
+            let inv_s = (1.0 / o.scale).as_vec3();
+            let base = draw.vertices.len() as u32;
+            let m = &o.mesh;
+            for (p, n) in m.positions.iter().zip(&m.normals) {
+                let p4 = DVec4::new(f64::from(p.x), f64::from(p.y), f64::from(p.z), 1.0);
+                draw.vertices.push(Vertex {
+                    clip: clip * p4,
+                    world: (model * p4).truncate().as_vec3(),
+                    normal: (rot * (*n * inv_s)).normalize_or_zero(),
+                });
+            }
+            let cull_back = m.closed;
+            for (k, t) in m.triangles.iter().enumerate() {
+                let part = m.tri_palette.get(k).copied().unwrap_or(0);
+                draw.triangles.push(Triangle {
+                    v: t.map(|i| i + base),
+                    material: o.material + u32::from(part),
+                    cull_back,
+                });
+            }
+        }
+        draw
+    }
+
+    /// Renders frame `k` (time `start + k/fps`). Pure: the same `k` gives the same image.
+    #[must_use]
+    pub fn render_frame(&self, k: u64) -> Image {
+        let t = self.scene.frame_time(k);
+        let mut poses = Vec::with_capacity(self.objects.len());
+        if !self.objects.is_empty() {
+            self.scene.world_poses(t, &mut poses);
+        }
+        let (view_proj, eye) = self.camera_at(t);
+        let mut draw = self.draw_list(&poses, &view_proj);
+        let shading = Shading {
+            eye: eye.as_vec3(),
+            ambient: self.scene.render.ambient,
+            lights: self.lights.clone(),
+            background: self.scene.render.background,
+        };
+        let mut img = rasterize(&mut draw, &self.viewport, &shading);
+        for p in &self.paths {
+            super::overlay::polyline(&mut img, &view_proj, self.viewport.near, &p.points, p.color);
+        }
+        img
+    }
+
+    /// The world positions each object's origin passes through over the scene's time range,
+    /// for the objects that ask for it (or all, with `all`).
+    fn motion_paths(&self, all: bool) -> Vec<MotionPath> {
+        let wanted: Vec<usize> = (0..self.scene.objects.len())
+            .filter(|&i| all || self.scene.objects[i].motion_path)
+            .collect();
+        if wanted.is_empty() {
+            return Vec::new();
+        }
+        let r = &self.scene.render;
+        // Dense enough for a smooth curve: 8 points a frame, at least 200, at most 4000.
+        let n = (self.frame_count().saturating_mul(8)).clamp(200, 4000) as usize;
+        let span = r.end - r.start;
+        let mut poses = Vec::new();
+        let mut paths: Vec<Vec<DVec3>> = vec![Vec::with_capacity(n + 1); wanted.len()];
+        for i in 0..=n {
+            let t = r.start + span * i as f64 / n as f64;
+            self.scene.world_poses(t, &mut poses);
+            for (path, &o) in paths.iter_mut().zip(&wanted) {
+                path.push(poses[o].t);
+            }
+        }
+        paths
+            .into_iter()
+            .zip(&wanted)
+            .map(|(points, &o)| {
+                // The object's colour, halfway to white, so the path stands out from it.
+                let c = (self.scene.objects[o].color + Vec3::ONE) * 0.5 * 255.0;
+                MotionPath {
+                    points,
+                    color: [c.x.round() as u8, c.y.round() as u8, c.z.round() as u8],
+                }
+            })
+            .collect()
+    }
+}
+
+/// Refuses sizes that cannot be rendered or would not fit in memory.
+pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
+    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
+        return Err(RenderError::Setting(format!(
+            "image size {width}×{height}: each side must be 1 to {MAX_SIDE} pixels"
+        )));
+    }
+    if u64::from(width) * u64::from(height) > MAX_PIXELS {
+        return Err(RenderError::Setting(format!(
+            "image size {width}×{height}: more than {MAX_PIXELS} pixels (64 Mpx) a frame"
+        )));
+    }
+    Ok(())
+}
