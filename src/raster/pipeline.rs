@@ -24,6 +24,9 @@
 //! Depth is `1/w` (`1/distance` along the view axis), which is affine in screen space and
 //! keeps its precision far away (larger is nearer); geometry beyond `far` is clipped.
 
+// Lane, sample and edge loops index several arrays in step; iterators would hide that.
+#![allow(clippy::needless_range_loop)]
+
 use glam::{DVec4, Vec3};
 
 use crate::output::{Image, PixelFormat};
@@ -33,6 +36,8 @@ pub const SUB_BITS: u32 = 12;
 const ONE: i64 = 1 << SUB_BITS;
 /// Tile side in pixels.
 pub const TILE: usize = 32;
+/// Side of the blocks inside a tile that are skipped or accepted whole.
+const BLOCK: i32 = 8;
 /// Most samples a pixel.
 pub const MAX_SAMPLES: usize = 16;
 /// Largest image side. With the guard band below, snapped coordinates stay under 2^17 px,
@@ -110,8 +115,10 @@ pub struct Viewport {
 /// Sample positions inside a pixel.
 ///
 /// - 1 sample: the pixel centre `(0.5, 0.5)`, exactly the spec's ray.
-/// - 2, 4, 8: the standard D3D/Vulkan MSAA patterns (what GL drivers, llvmpipe included, use):
-///   4 is the rotated grid `(3/8, 1/8) (7/8, 3/8) (1/8, 5/8) (5/8, 7/8)`.
+/// - 2, 4, 8: the standard MSAA patterns that GL drivers (llvmpipe included) and Vulkan use,
+///   given there in GL's window coordinates (`y` up) and therefore mirrored here (`y` down),
+///   so that a frame matches a GL render read back and flipped. 4 is the rotated grid
+///   `(3/8, 7/8) (7/8, 5/8) (1/8, 3/8) (5/8, 1/8)`.
 /// - any other count up to 16: an n-rooks pattern `x_i = (i + ½)/n`, `y_i = ((i·p) mod n + ½)/n`
 ///   with `p` the integer coprime to `n` nearest `0.618·n` (one sample in every row and column).
 ///
@@ -127,17 +134,17 @@ impl SamplePattern {
     #[must_use]
     pub fn new(n: u32) -> Option<SamplePattern> {
         // Offsets from the centre in 1/16 px.
-        const D2: [(i64, i64); 2] = [(4, 4), (-4, -4)];
-        const D4: [(i64, i64); 4] = [(-2, -6), (6, -2), (-6, 2), (2, 6)];
+        const D2: [(i64, i64); 2] = [(4, -4), (-4, 4)];
+        const D4: [(i64, i64); 4] = [(-2, 6), (6, 2), (-6, -2), (2, -6)];
         const D8: [(i64, i64); 8] = [
-            (1, -3),
-            (-1, 3),
-            (5, 1),
-            (-3, -5),
-            (-5, 5),
-            (-7, -1),
-            (3, 7),
-            (7, -7),
+            (1, 3),
+            (-1, -3),
+            (5, -1),
+            (-3, 5),
+            (-5, -5),
+            (-7, 1),
+            (3, -7),
+            (7, 7),
         ];
         let from16 = |o: &[(i64, i64)]| {
             o.iter()
@@ -455,35 +462,68 @@ fn raster_tile<const S: usize>(
     let z_at = |px: i32, py: i32| {
         s.iw[0] + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1])
     };
-    for py in y0..y1 {
-        let mut e = row;
-        let mut z = z_at(x0, py);
-        let base_row = (py - tile[1]) as usize * TILE;
-        for px in x0..x1 {
-            let base = (base_row + (px - tile[0]) as usize) * S;
-            let mut covered = [false; S];
-            let mut any = false;
-            for k in 0..S {
-                let inside = ((e[0] + so[0][k]) | (e[1] + so[1][k]) | (e[2] + so[2][k])) >= 0;
-                covered[k] = inside;
-                any |= inside;
+    // Blocks of BLOCK × BLOCK pixels on the tile's grid: a block whose box is outside an
+    // edge is skipped, one inside all three needs depth tests only. (An edge function is
+    // linear, so its extremes over a box are at the corners; samples lie inside the box.)
+    let bx_start = tile[0] + (x0 - tile[0]) / BLOCK * BLOCK;
+    let by_start = tile[1] + (y0 - tile[1]) / BLOCK * BLOCK;
+    for by in (by_start..y1).step_by(BLOCK as usize) {
+        for bx in (bx_start..x1).step_by(BLOCK as usize) {
+            let (cx0, cy0) = (bx.max(x0), by.max(y0));
+            let (cx1, cy1) = ((bx + BLOCK).min(x1), (by + BLOCK).min(y1));
+            let dxp = i64::from(cx0 - x0);
+            let dyp = i64::from(cy0 - y0);
+            let e00: [i64; 3] = std::array::from_fn(|i| row[i] + step_x[i] * dxp + step_y[i] * dyp);
+            let wx = i64::from(cx1 - cx0) << SUB_BITS;
+            let wy = i64::from(cy1 - cy0) << SUB_BITS;
+            let mut outside = false;
+            let mut full = true;
+            for i in 0..3 {
+                let (ax, by_) = (ea[i] * wx, eb[i] * wy);
+                let emax = e00[i] + ax.max(0) + by_.max(0);
+                let emin = e00[i] + ax.min(0) + by_.min(0);
+                outside |= emax < 0;
+                full &= emin >= 0;
             }
-            if any {
-                for k in 0..S {
-                    let d = z + sz[k];
-                    if covered[k] && d > depth[base + k] {
-                        depth[base + k] = d;
-                        ids[base + k] = id;
+            if outside {
+                continue;
+            }
+            let mut erow = e00;
+            for py in cy0..cy1 {
+                let base_row = (py - tile[1]) as usize * TILE;
+                let mut e = erow;
+                for px in cx0..cx1 {
+                    let base = (base_row + (px - tile[0]) as usize) * S;
+                    let z = z_at(px, py);
+                    let dst = &mut depth[base..base + S];
+                    let idst = &mut ids[base..base + S];
+                    if full {
+                        for k in 0..S {
+                            let d = z + sz[k];
+                            if d > dst[k] {
+                                dst[k] = d;
+                                idst[k] = id;
+                            }
+                        }
+                    } else {
+                        for k in 0..S {
+                            let inside =
+                                ((e[0] + so[0][k]) | (e[1] + so[1][k]) | (e[2] + so[2][k])) >= 0;
+                            let d = z + sz[k];
+                            if inside && d > dst[k] {
+                                dst[k] = d;
+                                idst[k] = id;
+                            }
+                        }
+                    }
+                    for i in 0..3 {
+                        e[i] += step_x[i];
                     }
                 }
+                for i in 0..3 {
+                    erow[i] += step_y[i];
+                }
             }
-            for i in 0..3 {
-                e[i] += step_x[i];
-            }
-            z += s.dz[0];
-        }
-        for i in 0..3 {
-            row[i] += step_y[i];
         }
     }
 }
@@ -521,7 +561,7 @@ pub fn blinn_phong(m: &Material, p: Vec3, n: Vec3, sh: &Shading) -> Vec3 {
 /// (the common case, 32, is five multiplications instead of a `powf` call), else `powf`.
 #[inline]
 fn pow(x: f32, e: f32) -> f32 {
-    if e.fract() == 0.0 && (0.0..=1024.0).contains(&e) {
+    if (0.0..=1024.0).contains(&e) && (e as u32) as f32 == e {
         let mut n = e as u32;
         let (mut base, mut acc) = (x, 1.0f32);
         while n > 0 {
@@ -548,24 +588,6 @@ fn perspective_weights(s: &Setup, x: f32, y: f32) -> [f32; 3] {
     let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
     let inv = 1.0 / (q[0] + q[1] + q[2]);
     q.map(|q| q * inv)
-}
-
-/// Shades triangle `s` at pixel position `(x, y)` with perspective-correct attributes:
-/// `μ_i = λ_i / w_i / Σ_j λ_j / w_j`, `attribute = Σ μ_i a_i`.
-#[inline]
-fn shade_at(s: &Setup, x: f32, y: f32, draw: &DrawList, sh: &Shading) -> Vec3 {
-    let m = &draw.materials[s.material as usize];
-    if m.unlit {
-        return m.color;
-    }
-    let mu = perspective_weights(s, x, y);
-    let vs = s.v.map(|i| &draw.vertices[i as usize]);
-    let p = vs[0].world * mu[0] + vs[1].world * mu[1] + vs[2].world * mu[2];
-    let mut n = vs[0].normal * mu[0] + vs[1].normal * mu[1] + vs[2].normal * mu[2];
-    if s.flip {
-        n = -n;
-    }
-    blinn_phong(m, p, n, sh)
 }
 
 /// Runs the tile loop, calling `resolve` with each tile's rectangle and visibility buffer.
@@ -618,7 +640,173 @@ fn for_each_tile<const S: usize>(
     }
 }
 
+/// Shading requests are processed in batches of this many lanes, structure of arrays, so
+/// that the normalisations and powers of eight pixels run side by side (the compiler turns
+/// the lane loops into SIMD; each lane does the same IEEE operations as the scalar formula).
+const LANES: usize = 8;
+
+/// Pending shading requests of one tile: for each lane the target pixel (index into the
+/// tile's accumulator), its weight (share of the pixel's samples), and the interpolated
+/// surface point, normal and material.
+struct Batch {
+    n: usize,
+    target: [usize; LANES],
+    weight: [f32; LANES],
+    p: [[f32; LANES]; 3],
+    nrm: [[f32; LANES]; 3],
+    albedo: [[f32; LANES]; 3],
+    ks: [f32; LANES],
+    shininess: [f32; LANES],
+    unlit: [bool; LANES],
+}
+
+impl Batch {
+    fn new() -> Batch {
+        Batch {
+            n: 0,
+            target: [0; LANES],
+            weight: [0.0; LANES],
+            p: [[0.0; LANES]; 3],
+            nrm: [[0.0; LANES]; 3],
+            albedo: [[0.0; LANES]; 3],
+            ks: [0.0; LANES],
+            shininess: [1.0; LANES],
+            unlit: [false; LANES],
+        }
+    }
+
+    /// Queues triangle `s` at pixel position `(x, y)` with perspective-correct attributes,
+    /// `μ_i = (λ_i / w_i) / Σ_j (λ_j / w_j)`, `attribute = Σ μ_i a_i`.
+    #[inline]
+    fn push(&mut self, s: &Setup, x: f32, y: f32, target: usize, weight: f32, draw: &DrawList) {
+        let i = self.n;
+        let m = &draw.materials[s.material as usize];
+        let mu = perspective_weights(s, x, y);
+        let vs = s.v.map(|k| &draw.vertices[k as usize]);
+        let p = vs[0].world * mu[0] + vs[1].world * mu[1] + vs[2].world * mu[2];
+        let mut n = vs[0].normal * mu[0] + vs[1].normal * mu[1] + vs[2].normal * mu[2];
+        if s.flip {
+            n = -n;
+        }
+        for c in 0..3 {
+            self.p[c][i] = p[c];
+            self.nrm[c][i] = n[c];
+            self.albedo[c][i] = m.color[c];
+        }
+        self.ks[i] = m.ks;
+        self.shininess[i] = m.shininess;
+        self.unlit[i] = m.unlit;
+        self.target[i] = target;
+        self.weight[i] = weight;
+        self.n += 1;
+    }
+
+    /// Shades the queued lanes (Blinn-Phong, as [`blinn_phong`]) and adds `weight · colour`
+    /// to their pixels in `acc`.
+    fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]]) {
+        type L = [f32; LANES];
+        let normalize = |v: &mut [L; 3]| {
+            for i in 0..LANES {
+                let len = (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt();
+                let r = 1.0 / len;
+                let r = if r.is_finite() && r > 0.0 { r } else { 0.0 };
+                for c in v.iter_mut() {
+                    c[i] *= r;
+                }
+            }
+        };
+        let mut n = self.nrm;
+        normalize(&mut n);
+        let mut v = [[0.0; LANES]; 3];
+        for c in 0..3 {
+            for i in 0..LANES {
+                v[c][i] = sh.eye[c] - self.p[c][i];
+            }
+        }
+        normalize(&mut v);
+        let mut col = [[0.0; LANES]; 3];
+        for c in 0..3 {
+            for i in 0..LANES {
+                col[c][i] = self.albedo[c][i] * sh.ambient;
+            }
+        }
+        let shin0 = self.shininess[0];
+        let same_int_exponent = (0.0..=1024.0).contains(&shin0)
+            && (shin0 as u32) as f32 == shin0
+            && self.shininess[..self.n].iter().all(|&e| e == shin0);
+        for &(l, light) in &sh.lights {
+            let mut ndl: L = [0.0; LANES];
+            let mut h = [[0.0; LANES]; 3];
+            for i in 0..LANES {
+                ndl[i] = n[0][i] * l.x + n[1][i] * l.y + n[2][i] * l.z;
+                for c in 0..3 {
+                    h[c][i] = l[c] + v[c][i];
+                }
+            }
+            normalize(&mut h);
+            let mut nh: L = [0.0; LANES];
+            for i in 0..LANES {
+                nh[i] = (n[0][i] * h[0][i] + n[1][i] * h[1][i] + n[2][i] * h[2][i]).max(0.0);
+            }
+            let spec: L = if same_int_exponent {
+                // x^e by squaring, lane-parallel.
+                let mut e = shin0 as u32;
+                let (mut base, mut out) = (nh, [1.0f32; LANES]);
+                while e > 0 {
+                    if e & 1 == 1 {
+                        for i in 0..LANES {
+                            out[i] *= base[i];
+                        }
+                    }
+                    for b in base.iter_mut() {
+                        *b *= *b;
+                    }
+                    e >>= 1;
+                }
+                out
+            } else {
+                std::array::from_fn(|i| pow(nh[i], self.shininess[i]))
+            };
+            for c in 0..3 {
+                for i in 0..LANES {
+                    let lit = ndl[i] > 0.0;
+                    let d = if lit {
+                        self.albedo[c][i] * light[c] * ndl[i]
+                    } else {
+                        0.0
+                    };
+                    let s = if lit {
+                        self.ks[i] * light[c] * spec[i]
+                    } else {
+                        0.0
+                    };
+                    col[c][i] = col[c][i] + d + s;
+                }
+            }
+        }
+        for i in 0..self.n {
+            let t = &mut acc[self.target[i]];
+            for c in 0..3 {
+                let v = if self.unlit[i] {
+                    self.albedo[c][i]
+                } else {
+                    col[c][i].clamp(0.0, 1.0)
+                };
+                t[c] += v * self.weight[i];
+            }
+        }
+        self.n = 0;
+    }
+}
+
+/// `round(255 · c)` for `c` in [0, 1], without a libm call.
+#[inline]
+fn to8(c: f32) -> u8 {
+    ((c.clamp(0.0, 1.0) * 255.0 + 0.5) as u32).min(255) as u8
+}
+
 /// Shades and resolves one tile into `pixels` (RGB8, the whole image).
+#[allow(clippy::too_many_arguments)]
 fn resolve_tile<const S: usize>(
     draw: &DrawList,
     setups: &[Setup],
@@ -627,31 +815,31 @@ fn resolve_tile<const S: usize>(
     vp: &Viewport,
     sh: &Shading,
     pixels: &mut [u8],
+    acc: &mut [[f32; 3]],
+    batch: &mut Batch,
 ) {
     let offsets: Vec<(f32, f32)> = (0..S).map(|k| vp.pattern.offset(k)).collect();
-    let to8 = |c: Vec3| {
-        let c = c.clamp(Vec3::ZERO, Vec3::ONE) * 255.0;
-        [c.x.round() as u8, c.y.round() as u8, c.z.round() as u8]
-    };
-    let bg8 = to8(sh.background);
+    let bg = sh.background.to_array();
+    let tw = (tile[2] - tile[0]) as usize;
     for py in tile[1]..tile[3] {
         for px in tile[0]..tile[2] {
-            let base = ((py - tile[1]) as usize * TILE + (px - tile[0]) as usize) * S;
-            let samples = &ids[base..base + S];
-            let out = (py as usize * vp.width as usize + px as usize) * 3;
+            let local = (py - tile[1]) as usize * TILE + (px - tile[0]) as usize;
+            let target = (py - tile[1]) as usize * tw + (px - tile[0]) as usize;
+            let samples = &ids[local * S..local * S + S];
             let first = samples[0];
-            let rgb = if samples.iter().all(|&i| i == first) {
+            if samples.iter().all(|&i| i == first) {
                 if first == BACKGROUND {
-                    bg8
+                    acc[target] = bg;
                 } else {
+                    acc[target] = [0.0; 3];
                     let s = &setups[first as usize];
-                    to8(shade_at(s, px as f32 + 0.5, py as f32 + 0.5, draw, sh))
+                    batch.push(s, px as f32 + 0.5, py as f32 + 0.5, target, 1.0, draw);
                 }
             } else {
                 // Distinct triangles in this pixel: each shaded once at the centroid of its
                 // samples (inside the triangle, which is convex), weighted by its share.
+                acc[target] = [0.0; 3];
                 let mut done = [false; S];
-                let mut sum = Vec3::ZERO;
                 for k in 0..S {
                     if done[k] {
                         continue;
@@ -666,18 +854,35 @@ fn resolve_tile<const S: usize>(
                             count += 1;
                         }
                     }
-                    let c = if id == BACKGROUND {
-                        sh.background
+                    let w = count as f32 / S as f32;
+                    if id == BACKGROUND {
+                        for c in 0..3 {
+                            acc[target][c] += bg[c] * w;
+                        }
                     } else {
                         let n = count as f32;
                         let s = &setups[id as usize];
-                        shade_at(s, px as f32 + cx / n, py as f32 + cy / n, draw, sh)
-                    };
-                    sum += c * count as f32;
+                        let (x, y) = (px as f32 + cx / n, py as f32 + cy / n);
+                        batch.push(s, x, y, target, w, draw);
+                        if batch.n == LANES {
+                            batch.flush(sh, acc);
+                        }
+                    }
                 }
-                to8(sum / S as f32)
-            };
-            pixels[out..out + 3].copy_from_slice(&rgb);
+            }
+            if batch.n == LANES {
+                batch.flush(sh, acc);
+            }
+        }
+    }
+    batch.flush(sh, acc);
+    for py in tile[1]..tile[3] {
+        let row = (py as usize * vp.width as usize + tile[0] as usize) * 3;
+        let src = &acc[(py - tile[1]) as usize * tw..(py - tile[1]) as usize * tw + tw];
+        for (out, c) in pixels[row..row + tw * 3].chunks_exact_mut(3).zip(src) {
+            out[0] = to8(c[0]);
+            out[1] = to8(c[1]);
+            out[2] = to8(c[2]);
         }
     }
 }
@@ -707,8 +912,20 @@ macro_rules! dispatch_samples {
 
 fn rasterize_n<const S: usize>(draw: &mut DrawList, vp: &Viewport, sh: &Shading) -> Image {
     let mut pixels = vec![0u8; vp.width as usize * vp.height as usize * 3];
+    let mut acc = vec![[0f32; 3]; TILE * TILE];
+    let mut batch = Batch::new();
     for_each_tile::<S>(draw, vp, |draw, setups, tile, ids| {
-        resolve_tile::<S>(draw, setups, tile, ids, vp, sh, &mut pixels);
+        resolve_tile::<S>(
+            draw,
+            setups,
+            tile,
+            ids,
+            vp,
+            sh,
+            &mut pixels,
+            &mut acc,
+            &mut batch,
+        );
     });
     Image {
         width: vp.width,

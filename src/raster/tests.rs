@@ -387,7 +387,7 @@ fn unlit_colour_is_written_unchanged() {
 
 #[test]
 fn half_covered_pixels_average_their_samples() {
-    // The 4× rotated grid has sample x offsets 3/8, 7/8, 1/8, 5/8: an edge at x = 4.5 leaves
+    // The 4× rotated grid has sample x offsets 3/8, 7/8, 1/8, 5/8 (any y order): an edge at x = 4.5 leaves
     // two of pixel 4's samples inside. Colour 1 over background 0.2 → (1 + 0.2)/2.
     let [a, b] = rect(-1.0, -1.0, 4.5, 20.0);
     let mut d = pixel_tris(&[(a, 1.0), (b, 1.0)], W, H);
