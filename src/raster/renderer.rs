@@ -274,6 +274,8 @@ impl Renderer {
         paths
             .into_iter()
             .zip(&wanted)
+            // An object that does not move has no path to draw.
+            .filter(|(points, _)| points.iter().any(|p| p.distance(points[0]) > 1e-9))
             .map(|(points, &o)| {
                 // The object's colour, halfway to white, so the path stands out from it.
                 let c = (self.scene.objects[o].color + Vec3::ONE) * 0.5 * 255.0;

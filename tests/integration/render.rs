@@ -1,1 +1,338 @@
-//! CLI tests of `flipbook render`. OWNER: issue 3.
+//! CLI tests of `flipbook render`, through the real binary, on tiny scenes (64×36) so that
+//! the whole file runs in a few seconds. OWNER: issue 3.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use crate::util::{assert_status, flipbook, repo, run, stderr, tmp, write};
+
+/// An unlit orange cube (`#ff8000`) sliding from x = −0.3 to +0.3 in front of the camera,
+/// a lit sphere behind it; 5 frames (fps 4, one second).
+const SCENE: &str = r##"
+[render]
+width = 64
+height = 36
+fps = 4
+background = "#102030"
+antialias = 4
+
+[camera]
+keys = [{ t = 0, translation = [0, 0, 3] }]
+
+[[object]]
+name = "box"
+mesh = "cube"
+color = "#ff8000"
+unlit = true
+keys = [
+  { t = 0, translation = [-0.3, 0, 0] },
+  { t = 1, translation = [0.3, 0, 0] },
+]
+
+[[object]]
+name = "ball"
+mesh = "sphere"
+color = "#4080c0"
+keys = [{ t = 0, translation = [1.2, 0.3, -1] }]
+"##;
+
+/// Decoded RGB pixels and size of a PNG.
+fn png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .to_rgb8();
+    (img.width(), img.height(), img.into_raw())
+}
+
+fn pixel(img: &(u32, u32, Vec<u8>), x: u32, y: u32) -> [u8; 3] {
+    let o = ((y * img.0 + x) * 3) as usize;
+    [img.2[o], img.2[o + 1], img.2[o + 2]]
+}
+
+/// Names of the files in `dir`, sorted.
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn frame_names(n: u64) -> Vec<String> {
+    (0..n).map(|k| format!("frame_{k:04}.png")).collect()
+}
+
+/// Runs `flipbook render scene -o out ARGS` in `dir` and asserts exit 0.
+fn render(dir: &Path, scene: &Path, out: &str, args: &[&str]) {
+    let o = run(flipbook(dir)
+        .arg("render")
+        .arg(scene)
+        .args(["-o", out])
+        .args(args));
+    assert_status(&o, 0);
+}
+
+#[test]
+fn frames_are_numbered_from_zero_with_exact_unlit_colour_and_background() {
+    let t = tmp();
+    let scene = write(t.path(), "s.toml", SCENE);
+    let o = run(flipbook(t.path())
+        .arg("render")
+        .arg(&scene)
+        .args(["-o", "out"]));
+    assert_status(&o, 0);
+    assert_eq!(names(&t.path().join("out")), frame_names(5));
+    // A one-line summary on stderr (not a terminal: no progress bar).
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("5 frames") && err.contains("frames/s"),
+        "{err}"
+    );
+
+    let f0 = png(&t.path().join("out/frame_0000.png"));
+    assert_eq!((f0.0, f0.1), (64, 36));
+    // Centre: the unlit cube, exactly #ff8000 (antialias 4, all samples covered).
+    assert_eq!(pixel(&f0, 30, 18), [0xff, 0x80, 0x00]);
+    // Corner: the background, exactly.
+    assert_eq!(pixel(&f0, 0, 0), [0x10, 0x20, 0x30]);
+    // The cube moves right: in the last frame its left edge has passed column 24.
+    let f4 = png(&t.path().join("out/frame_0004.png"));
+    assert_eq!(pixel(&f0, 24, 18), [0xff, 0x80, 0x00]);
+    assert_eq!(pixel(&f4, 24, 18), [0x10, 0x20, 0x30]);
+    // The lit sphere shows shading: not flat, not background.
+    let ball: Vec<[u8; 3]> = (44..56).map(|x| pixel(&f0, x, 14)).collect();
+    assert!(ball.iter().any(|p| p[2] > 0x60), "{ball:?}");
+    assert!(ball.windows(2).any(|w| w[0] != w[1]), "{ball:?}");
+}
+
+#[test]
+fn same_bytes_for_every_thread_count_and_split() {
+    let t = tmp();
+    let scene = write(t.path(), "s.toml", SCENE);
+    render(t.path(), &scene, "t1", &["--threads", "1"]);
+    render(t.path(), &scene, "t2", &["--threads", "2"]);
+    render(
+        t.path(),
+        &scene,
+        "sh",
+        &["--shard", "1/2", "--threads", "2"],
+    );
+    render(t.path(), &scene, "sh", &["--shard", "2/2"]);
+    render(t.path(), &scene, "fr", &["--frames", "0..2"]);
+    render(t.path(), &scene, "fr", &["--frames", "2..=4"]);
+    let read =
+        |d: &str, k: u64| fs::read(t.path().join(d).join(format!("frame_{k:04}.png"))).unwrap();
+    for d in ["t2", "sh", "fr"] {
+        assert_eq!(names(&t.path().join(d)), frame_names(5), "{d}");
+        for k in 0..5 {
+            assert!(read("t1", k) == read(d, k), "frame {k} differs in {d}");
+        }
+    }
+    // And the frames differ from each other (the cube moves).
+    assert!(read("t1", 0) != read("t1", 4));
+}
+
+#[test]
+fn shards_and_ranges_render_only_their_frames() {
+    let t = tmp();
+    let scene = write(t.path(), "s.toml", SCENE);
+    render(t.path(), &scene, "a", &["--shard", "2/3"]);
+    assert_eq!(
+        names(&t.path().join("a")),
+        ["frame_0001.png", "frame_0004.png"]
+    );
+    render(t.path(), &scene, "b", &["--frames", "3.."]);
+    assert_eq!(
+        names(&t.path().join("b")),
+        ["frame_0003.png", "frame_0004.png"]
+    );
+    render(
+        t.path(),
+        &scene,
+        "c",
+        &["--frames", "1..3", "--shard", "1/2"],
+    );
+    assert_eq!(names(&t.path().join("c")), ["frame_0001.png"]);
+}
+
+#[test]
+fn resume_skips_complete_frames_and_renders_missing_ones() {
+    let t = tmp();
+    let scene = write(t.path(), "s.toml", SCENE);
+    render(t.path(), &scene, "out", &[]);
+    let out = t.path().join("out");
+    let original = fs::read(out.join("frame_0002.png")).unwrap();
+    // A marker in frame 1 must survive --resume; a deleted frame 2 comes back identical.
+    fs::write(out.join("frame_0001.png"), b"marker").unwrap();
+    fs::remove_file(out.join("frame_0002.png")).unwrap();
+    let o = run(flipbook(t.path())
+        .arg("render")
+        .arg(&scene)
+        .args(["-o", "out", "--resume"]));
+    assert_status(&o, 0);
+    assert!(stderr(&o).contains("4 skipped"), "{}", stderr(&o));
+    assert_eq!(fs::read(out.join("frame_0001.png")).unwrap(), b"marker");
+    assert_eq!(fs::read(out.join("frame_0002.png")).unwrap(), original);
+    // Without --resume every frame is rendered again.
+    render(t.path(), &scene, "out", &[]);
+    assert_ne!(fs::read(out.join("frame_0001.png")).unwrap(), b"marker");
+    // No temporary files are left behind.
+    assert_eq!(names(&out), frame_names(5));
+}
+
+#[test]
+fn overrides_size_and_antialias() {
+    let t = tmp();
+    let scene = write(t.path(), "s.toml", SCENE);
+    render(
+        t.path(),
+        &scene,
+        "o",
+        &["--size", "40x20", "--antialias", "1", "--frames", "0"],
+    );
+    let f = png(&t.path().join("o/frame_0000.png"));
+    assert_eq!((f.0, f.1), (40, 20));
+    // At one sample a pixel there are only the two flat colours around the unlit cube's edge.
+    let row: Vec<[u8; 3]> = (0..20).map(|x| pixel(&f, x, 10)).collect();
+    assert!(row
+        .iter()
+        .all(|p| *p == [0xff, 0x80, 0x00] || *p == [0x10, 0x20, 0x30]));
+}
+
+#[test]
+fn preview_gif_and_contact_sheet_are_written() {
+    let t = tmp();
+    let scene = write(t.path(), "s.toml", SCENE);
+    render(
+        t.path(),
+        &scene,
+        "out",
+        &["--preview", "p.gif", "--contact-sheet", "sheet.png"],
+    );
+    let gif = fs::read(t.path().join("p.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    let decoder = image::codecs::gif::GifDecoder::new(std::io::Cursor::new(gif)).expect("a GIF");
+    use image::AnimationDecoder;
+    assert_eq!(decoder.into_frames().count(), 5);
+    // Five 64×36 thumbnails in one row of five, 4 px apart.
+    let sheet = png(&t.path().join("sheet.png"));
+    assert_eq!((sheet.0, sheet.1), (5 * 68 + 4, 36 + 8));
+}
+
+#[test]
+fn motion_path_is_drawn_when_asked() {
+    let t = tmp();
+    // The cube moves 0.6 along x; its path is drawn in (#ff8000 + white)/2 = #ffc080.
+    let with = SCENE.replace("unlit = true", "unlit = true\nmotion_path = true");
+    let scene = write(
+        t.path(),
+        "s.toml",
+        &SCENE.replace("antialias = 4", "antialias = 1"),
+    );
+    let scene_mp = write(
+        t.path(),
+        "m.toml",
+        &with.replace("antialias = 4", "antialias = 1"),
+    );
+    render(t.path(), &scene, "a", &["--frames", "0"]);
+    render(t.path(), &scene_mp, "b", &["--frames", "0"]);
+    render(t.path(), &scene, "c", &["--frames", "0", "--motion-paths"]);
+    let count = |d: &str| {
+        let f = png(&t.path().join(d).join("frame_0000.png"));
+        f.2.chunks(3).filter(|p| *p == [0xff, 0xc0, 0x80]).count()
+    };
+    assert_eq!(count("a"), 0);
+    // A 2 px line about 0.6 / (2 · 3 · tan 22.5°) · 36 ≈ 9 px long.
+    assert!(count("b") >= 12, "{}", count("b"));
+    assert_eq!(count("b"), count("c"));
+}
+
+#[test]
+fn obj_meshes_render_and_broken_ones_are_refused_before_any_output() {
+    let t = tmp();
+    write(
+        t.path(),
+        "tri.obj",
+        "# a big triangle facing +z\nv -2 -2 0\nv 2 -2 0\nv 0 2 0\nf 1 2 3\n",
+    );
+    let obj_scene = SCENE.replace("mesh = \"cube\"", "mesh = \"tri.obj\"");
+    let scene = write(t.path(), "s.toml", &obj_scene);
+    render(t.path(), &scene, "out", &["--frames", "0"]);
+    let f = png(&t.path().join("out/frame_0000.png"));
+    assert_eq!(pixel(&f, 32, 18), [0xff, 0x80, 0x00]);
+
+    write(t.path(), "tri.obj", "v 0 0 0\nf 1 2 3\n");
+    let o = run(flipbook(t.path())
+        .arg("render")
+        .arg(&scene)
+        .args(["-o", "bad"]));
+    assert_status(&o, 2);
+    assert!(stderr(&o).contains("tri.obj"), "{}", stderr(&o));
+    assert!(!t.path().join("bad").exists());
+}
+
+/// Every refusal: exit 2, a message, and no output directory.
+#[test]
+fn bad_input_exits_2_and_leaves_the_output_directory_alone() {
+    let t = tmp();
+    let scene = write(t.path(), "s.toml", SCENE);
+    let broken = write(
+        t.path(),
+        "broken.toml",
+        &SCENE.replace("fps = 4", "fps = \"four\""),
+    );
+    let cases: Vec<(PathBuf, Vec<&str>, &str)> = vec![
+        (t.path().join("missing.toml"), vec![], "missing.toml"),
+        (broken.clone(), vec![], "broken.toml:5:7"),
+        (scene.clone(), vec!["--frames", "3..9"], "5 frames"),
+        (scene.clone(), vec!["--frames", "4..2"], "empty"),
+        (scene.clone(), vec!["--shard", "3/2"], "shard"),
+        (scene.clone(), vec!["--size", "0x10"], "size"),
+        (scene.clone(), vec!["--size", "200000x200000"], "size"),
+        (scene.clone(), vec!["--antialias", "64"], "antialias"),
+        (scene.clone(), vec!["--png", "max"], "best"),
+    ];
+    for (path, args, needle) in cases {
+        let o = run(flipbook(t.path())
+            .arg("render")
+            .arg(&path)
+            .args(["-o", "out"])
+            .args(&args));
+        assert_status(&o, 2);
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+        assert!(
+            !t.path().join("out").exists(),
+            "{args:?} created the output directory"
+        );
+    }
+    // An output path under a regular file cannot be created: a clear error, exit 2.
+    write(t.path(), "file", "x");
+    let o = run(flipbook(t.path())
+        .arg("render")
+        .arg(&scene)
+        .args(["-o", "file/out"]));
+    assert_status(&o, 2);
+    assert!(stderr(&o).contains("output directory"), "{}", stderr(&o));
+}
+
+#[test]
+fn example_scenes_render_their_first_frame() {
+    let t = tmp();
+    for name in ["robot-arm", "tumbling", "loop", "bench-w1"] {
+        let scene = repo(&format!("scenes/{name}.toml"));
+        render(
+            t.path(),
+            &scene,
+            name,
+            &["--frames", "0", "--size", "64x36", "--antialias", "1"],
+        );
+        let f = png(&t.path().join(name).join("frame_0000.png"));
+        // Something is drawn: more than a few distinct colours.
+        let mut colours: Vec<&[u8]> = f.2.chunks(3).collect();
+        colours.sort();
+        colours.dedup();
+        assert!(colours.len() > 8, "{name}: {} colours", colours.len());
+    }
+}
