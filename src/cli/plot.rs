@@ -1,12 +1,108 @@
-//! `flipbook plot`. OWNER: issue 4.
+//! `flipbook plot`: a plot file, or channels of a scene, to one PNG.
 
+use std::path::PathBuf;
 use std::process::ExitCode;
+
+use flipbook::{ChannelSpec, Plot, PngLevel, Scene, MAX_SIDE};
 
 /// Arguments of `flipbook plot`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+#[command(
+    after_help = "Examples:\n  flipbook plot scenes/plots/bezier-construction.toml -o bezier.png\n  flipbook plot --scene scenes/robot-arm.toml --channel arm.translation.x,arm.rotation.angle -o arm.png"
+)]
+pub struct Args {
+    /// The plot file (TOML; see the README's "Plot format").
+    #[arg(required_unless_present = "scene", conflicts_with = "scene")]
+    plot: Option<PathBuf>,
+
+    /// Plot animation channels of this scene instead of a plot file.
+    #[arg(long, value_name = "SCENE", requires = "channel")]
+    scene: Option<PathBuf>,
+
+    /// A channel to plot: OBJECT.translation.{x,y,z} or OBJECT.rotation.{angle,w,x,y,z}
+    /// (`camera` is the camera). Repeatable, or a comma list.
+    #[arg(long, value_name = "SPEC")]
+    channel: Vec<String>,
+
+    /// The PNG to write (default: the input's name with `.png`, in the current directory).
+    #[arg(short, long, value_name = "PNG")]
+    output: Option<PathBuf>,
+
+    /// Figure width in pixels (overrides the file).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE)))]
+    width: Option<u32>,
+
+    /// Figure height in pixels (overrides the file).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE)))]
+    height: Option<u32>,
+
+    /// Pixel density: 2 draws the same figure with twice the pixels a side.
+    #[arg(long)]
+    scale: Option<f64>,
+
+    /// Title (overrides the file; "" for none).
+    #[arg(long)]
+    title: Option<String>,
+
+    /// Compress the PNG harder (slower; for committed images).
+    #[arg(long)]
+    best: bool,
+}
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
-    let _ = args;
-    Err("`flipbook plot` is not implemented yet".into())
+    // Validate everything before any work.
+    if let Some(s) = args.scale {
+        if !(s.is_finite() && (0.01..=16.0).contains(&s)) {
+            return Err(
+                format!("--scale {s} is out of range; use a number from 0.01 to 16").into(),
+            );
+        }
+    }
+    let (mut plot, input) = match (&args.plot, &args.scene) {
+        (Some(p), _) => (Plot::load(p)?, p.clone()),
+        (None, Some(scene_path)) => {
+            let specs = ChannelSpec::parse_list(&args.channel)?;
+            let scene = Scene::load(scene_path)?;
+            (
+                Plot::from_channels(&scene, scene_path, &specs)?,
+                scene_path.clone(),
+            )
+        }
+        (None, None) => return Err("give a plot file, or --scene SCENE --channel SPEC".into()),
+    };
+    if let Some(w) = args.width {
+        plot.width = w;
+    }
+    if let Some(h) = args.height {
+        plot.height = h;
+    }
+    if let Some(s) = args.scale {
+        plot.scale = s;
+    }
+    if let Some(t) = args.title {
+        plot.title = t;
+    }
+    let (w, h) = plot.pixel_size();
+    if w > MAX_SIDE || h > MAX_SIDE {
+        return Err(format!(
+            "the image would be {w} × {h} px; keep width·scale and height·scale at most {MAX_SIDE}"
+        )
+        .into());
+    }
+    let out = args.output.unwrap_or_else(|| {
+        let stem = input
+            .file_stem()
+            .map(|s| s.to_os_string())
+            .unwrap_or_default();
+        PathBuf::from(stem).with_extension("png")
+    });
+    let img = plot.render();
+    let level = if args.best {
+        PngLevel::Best
+    } else {
+        PngLevel::Fast
+    };
+    img.write_png(&out, level)
+        .map_err(|e| format!("{}: cannot write the PNG: {e}", out.display()))?;
+    Ok(ExitCode::SUCCESS)
 }

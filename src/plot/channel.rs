@@ -1,0 +1,346 @@
+//! Channel plots: a scene's animation channels as curves `c(t)` against time, the view of an
+//! animation curve editor.
+//!
+//! For a channel with keys `c_i` at `t_i` and segment controls `d_i, e_i` (from
+//! [`crate::Channel::segments`]), one component is drawn as
+//!
+//! - keys at `(t_i, c_i)` (filled discs; phantom end keys hollow),
+//! - controls at `(t_i + h_i/3, d_i)` and `(t_i + 2h_i/3, e_i)` (hollow squares), joined by the
+//!   control polygon `c_0 d_0 e_0 c_1 …` — for translations this is exactly the Bezier
+//!   polygon of the graph `(t, c(t))`, since `t(u) = t_i + h_i u` has the controls
+//!   `t_i, t_i + h_i/3, t_i + 2h_i/3, t_{i+1}`;
+//! - the curve sampled densely with [`crate::Channel::eval`] (64 samples per segment, key
+//!   times included), over `[t_0, t_n]`.
+//!
+//! Rotations: the components `.w .x .y .z` are those of the unit quaternions the channel
+//! holds (keys as loaded, normalised; the controls `d_i, e_i` are quaternions too, and their
+//! components are plotted). `q` and `−q` are one rotation and no sign is changed for the
+//! plot. `.angle` is the rotation angle `2·atan2(|(x, y, z)|, |w|)` in degrees, in `[0, 180]`,
+//! of the key, of the control rotation, and of the sampled value. Step channels are drawn as
+//! steps, with no controls; linear ones without controls (their controls lie on the line).
+
+use std::path::Path;
+
+use glam::{DQuat, DVec2, DVec3};
+
+use super::{Curve, Marker, MarkerKind, Plot, PlotError, Series, TAB10};
+use crate::anim::Animation;
+use crate::scene::Scene;
+use crate::spline::{Channel, Ends, Interpolation, SplineValue};
+
+/// One component of an object's (or the camera's) translation or rotation channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChannelComponent {
+    TranslationX,
+    TranslationY,
+    TranslationZ,
+    /// Rotation angle in degrees.
+    RotationAngle,
+    RotationW,
+    RotationX,
+    RotationY,
+    RotationZ,
+}
+
+impl ChannelComponent {
+    /// The suffix after the object name, e.g. `translation.x`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            ChannelComponent::TranslationX => "translation.x",
+            ChannelComponent::TranslationY => "translation.y",
+            ChannelComponent::TranslationZ => "translation.z",
+            ChannelComponent::RotationAngle => "rotation.angle",
+            ChannelComponent::RotationW => "rotation.w",
+            ChannelComponent::RotationX => "rotation.x",
+            ChannelComponent::RotationY => "rotation.y",
+            ChannelComponent::RotationZ => "rotation.z",
+        }
+    }
+
+    const ALL: [ChannelComponent; 8] = [
+        ChannelComponent::TranslationX,
+        ChannelComponent::TranslationY,
+        ChannelComponent::TranslationZ,
+        ChannelComponent::RotationAngle,
+        ChannelComponent::RotationW,
+        ChannelComponent::RotationX,
+        ChannelComponent::RotationY,
+        ChannelComponent::RotationZ,
+    ];
+}
+
+/// `OBJECT.translation.x` etc.; `camera` names the camera.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChannelSpec {
+    pub object: String,
+    pub component: ChannelComponent,
+}
+
+impl ChannelSpec {
+    /// Parses `OBJECT.translation.{x,y,z}` or `OBJECT.rotation.{angle,w,x,y,z}`. The object
+    /// name is everything before the last two dots, so it may itself contain dots.
+    pub fn parse(spec: &str) -> Result<ChannelSpec, PlotError> {
+        let bad = |why: &str| PlotError::BadChannelSpec {
+            spec: spec.to_string(),
+            why: why.to_string(),
+        };
+        let s = spec.trim();
+        let mut parts = s.rsplitn(3, '.');
+        let (comp, chan, obj) = (parts.next(), parts.next(), parts.next());
+        let (Some(comp), Some(chan), Some(obj)) = (comp, chan, obj) else {
+            return Err(bad("expected OBJECT.CHANNEL.COMPONENT"));
+        };
+        if obj.is_empty() {
+            return Err(bad("the object name is empty"));
+        }
+        let suffix = format!("{chan}.{comp}");
+        let component = ChannelComponent::ALL
+            .into_iter()
+            .find(|c| c.name() == suffix)
+            .ok_or_else(|| bad(&format!("`{suffix}` is not a channel component")))?;
+        Ok(ChannelSpec {
+            object: obj.to_string(),
+            component,
+        })
+    }
+
+    /// Parses a list of specs, each possibly a comma list (`a.translation.x,a.translation.y`).
+    pub fn parse_list<S: AsRef<str>>(specs: &[S]) -> Result<Vec<ChannelSpec>, PlotError> {
+        let mut out = Vec::new();
+        for s in specs {
+            for part in s.as_ref().split(',').filter(|p| !p.trim().is_empty()) {
+                out.push(ChannelSpec::parse(part)?);
+            }
+        }
+        Ok(out)
+    }
+}
+
+impl std::fmt::Display for ChannelSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{}", self.object, self.component.name())
+    }
+}
+
+/// Every channel spec a scene offers, objects in file order, then the camera.
+#[must_use]
+pub fn available_channels(scene: &Scene) -> Vec<String> {
+    let names = scene
+        .objects
+        .iter()
+        .map(|o| o.name.as_str())
+        .chain(std::iter::once("camera"));
+    names
+        .map(|n| format!("{n}.translation.{{x,y,z}}  {n}.rotation.{{angle,w,x,y,z}}"))
+        .collect()
+}
+
+fn find<'a>(scene: &'a Scene, name: &str) -> Option<&'a Animation> {
+    scene
+        .objects
+        .iter()
+        .find(|o| o.name == name)
+        .map(|o| &o.animation)
+        .or_else(|| (name == "camera").then_some(&scene.camera.animation))
+}
+
+/// Rotation angle of `q` in degrees, `2·atan2(|(x, y, z)|, |w|)` ∈ [0, 180].
+#[must_use]
+fn angle_degrees(q: DQuat) -> f64 {
+    let v = DVec3::new(q.x, q.y, q.z).length();
+    2.0 * v.atan2(q.w.abs()).to_degrees()
+}
+
+/// Samples per segment of a channel plot's curve.
+const SAMPLES_PER_SEGMENT: usize = 64;
+
+/// Keys, controls and a dense curve of one scalar view of a channel.
+fn channel_series<T: SplineValue>(
+    ch: &Channel<T>,
+    comp: impl Fn(T) -> f64,
+    identity: T,
+    fallback_span: (f64, f64),
+) -> (Curve, Vec<DVec2>, Vec<Marker>) {
+    let keys = ch.keys();
+    if keys.is_empty() {
+        let v = comp(identity);
+        let curve = Curve::Polyline(vec![
+            DVec2::new(fallback_span.0, v),
+            DVec2::new(fallback_span.1, v),
+        ]);
+        return (curve, Vec::new(), Vec::new());
+    }
+    let (t0, tn) = (keys[0].t, keys[keys.len() - 1].t);
+    let cubic = matches!(
+        ch.interpolation(),
+        Interpolation::CatmullRom | Interpolation::Bezier
+    );
+    let phantom = ch.ends() == Ends::Phantom && cubic;
+    let mut markers = Vec::new();
+    let mut polygon = Vec::new();
+    // Keys.
+    for (i, k) in keys.iter().enumerate() {
+        let kind = if phantom && (i == 0 || i == keys.len() - 1) {
+            MarkerKind::Phantom
+        } else {
+            MarkerKind::Key
+        };
+        markers.push(Marker {
+            at: DVec2::new(k.t, comp(k.value)),
+            kind,
+            label: String::new(),
+        });
+    }
+    // Controls and polygon.
+    if cubic {
+        for (i, seg) in ch.segments().iter().enumerate() {
+            let h = seg.t1 - seg.t0;
+            let b = seg.bezier;
+            let pts = [
+                DVec2::new(seg.t0, comp(b.c0)),
+                DVec2::new(seg.t0 + h / 3.0, comp(b.d)),
+                DVec2::new(seg.t0 + 2.0 * h / 3.0, comp(b.e)),
+                DVec2::new(seg.t1, comp(b.c1)),
+            ];
+            if i == 0 {
+                polygon.push(pts[0]);
+            }
+            polygon.extend_from_slice(&pts[1..]);
+            for p in [pts[1], pts[2]] {
+                markers.push(Marker {
+                    at: p,
+                    kind: MarkerKind::Control,
+                    label: String::new(),
+                });
+            }
+        }
+    }
+    // The curve.
+    let mut pts = Vec::new();
+    if keys.len() == 1 {
+        let v = comp(keys[0].value);
+        pts.push(DVec2::new(fallback_span.0.min(t0), v));
+        pts.push(DVec2::new(fallback_span.1.max(t0), v));
+    } else if ch.interpolation() == Interpolation::Step {
+        for (i, k) in keys.iter().enumerate() {
+            let v = comp(k.value);
+            if i > 0 {
+                let prev = comp(keys[i - 1].value);
+                pts.push(DVec2::new(k.t, prev));
+            }
+            pts.push(DVec2::new(k.t, v));
+        }
+    } else {
+        for w in keys.windows(2) {
+            let (a, b) = (w[0].t, w[1].t);
+            for j in 0..SAMPLES_PER_SEGMENT {
+                let t = a + (b - a) * j as f64 / SAMPLES_PER_SEGMENT as f64;
+                if let Some(v) = ch.eval(t) {
+                    pts.push(DVec2::new(t, comp(v)));
+                }
+            }
+        }
+        if let Some(v) = ch.eval(tn) {
+            pts.push(DVec2::new(tn, comp(v)));
+        }
+    }
+    (Curve::Polyline(pts), polygon, markers)
+}
+
+impl Plot {
+    /// A channel plot of `specs` in `scene` (file `scene_path`, for messages): one series
+    /// per spec, colours from [`TAB10`], time on the x axis.
+    pub fn from_channels(
+        scene: &Scene,
+        scene_path: &Path,
+        specs: &[ChannelSpec],
+    ) -> Result<Plot, PlotError> {
+        if specs.is_empty() {
+            return Err(PlotError::NoChannels);
+        }
+        let mut plot = Plot {
+            x_label: "time (s)".into(),
+            ..Plot::default()
+        };
+        let span = (scene.render.start, scene.render.end);
+        for (k, spec) in specs.iter().enumerate() {
+            let anim = find(scene, &spec.object).ok_or_else(|| PlotError::UnknownChannel {
+                scene: scene_path.to_path_buf(),
+                spec: spec.to_string(),
+                available: available_channels(scene),
+            })?;
+            let color = TAB10[k % TAB10.len()];
+            use ChannelComponent as C;
+            let tr = &anim.translation;
+            let rot = &anim.rotation;
+            let (curve, polygon, markers) = match spec.component {
+                C::TranslationX => channel_series(tr, |v: DVec3| v.x, DVec3::ZERO, span),
+                C::TranslationY => channel_series(tr, |v: DVec3| v.y, DVec3::ZERO, span),
+                C::TranslationZ => channel_series(tr, |v: DVec3| v.z, DVec3::ZERO, span),
+                C::RotationAngle => channel_series(rot, angle_degrees, DQuat::IDENTITY, span),
+                C::RotationW => channel_series(rot, |q: DQuat| q.w, DQuat::IDENTITY, span),
+                C::RotationX => channel_series(rot, |q: DQuat| q.x, DQuat::IDENTITY, span),
+                C::RotationY => channel_series(rot, |q: DQuat| q.y, DQuat::IDENTITY, span),
+                C::RotationZ => channel_series(rot, |q: DQuat| q.z, DQuat::IDENTITY, span),
+            };
+            let mut s = Series::new(curve, color);
+            s.label = spec.to_string();
+            s.polygon = polygon;
+            s.polygon_color = lighten(color, 0.45);
+            s.markers = markers;
+            s.marker_radius = 4.0;
+            plot.series.push(s);
+        }
+        if specs.len() == 1 {
+            plot.y_label = specs[0].to_string();
+            if specs[0].component == ChannelComponent::RotationAngle {
+                plot.y_label.push_str(" (degrees)");
+            }
+        }
+        plot.title = scene_path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Ok(plot)
+    }
+}
+
+/// `c` moved a fraction `k` of the way to white.
+fn lighten(c: super::Rgba8, k: f64) -> super::Rgba8 {
+    let l = |v: u8| (f64::from(v) + (255.0 - f64::from(v)) * k).round() as u8;
+    [l(c[0]), l(c[1]), l(c[2]), c[3]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn specs_parse_and_name_their_parts() {
+        let s = ChannelSpec::parse("arm.translation.x").unwrap();
+        assert_eq!(s.object, "arm");
+        assert_eq!(s.component, ChannelComponent::TranslationX);
+        let s = ChannelSpec::parse("robot.arm.rotation.angle").unwrap();
+        assert_eq!(s.object, "robot.arm");
+        assert_eq!(s.component, ChannelComponent::RotationAngle);
+        assert_eq!(s.to_string(), "robot.arm.rotation.angle");
+        assert!(ChannelSpec::parse("arm.translation.q").is_err());
+        assert!(ChannelSpec::parse("arm.x").is_err());
+        assert!(ChannelSpec::parse(".rotation.w").is_err());
+        let l = ChannelSpec::parse_list(&["a.translation.x,a.translation.y", "camera.rotation.w"])
+            .unwrap();
+        assert_eq!(l.len(), 3);
+        assert_eq!(l[2].object, "camera");
+    }
+
+    #[test]
+    fn angle_is_the_rotation_angle_up_to_sign() {
+        let q = DQuat::from_axis_angle(DVec3::new(0.0, 1.0, 0.0), 90f64.to_radians());
+        assert!((angle_degrees(q) - 90.0).abs() < 1e-9);
+        assert!((angle_degrees(-q) - 90.0).abs() < 1e-9);
+        assert!(angle_degrees(DQuat::IDENTITY).abs() < 1e-12);
+        let q = DQuat::from_axis_angle(DVec3::X, 3.0);
+        assert!((angle_degrees(q) - 3f64.to_degrees()).abs() < 1e-9);
+    }
+}
