@@ -248,9 +248,35 @@ fn channel_series<T: SplineValue>(
     (Curve::Polyline(pts), polygon, markers)
 }
 
+/// The series of one channel spec in `scene`, in colour `color`; `None` when the scene has
+/// no such object.
+pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8) -> Option<Series> {
+    let anim = find(scene, &spec.object)?;
+    let span = (scene.render.start, scene.render.end);
+    use ChannelComponent as C;
+    let tr = &anim.translation;
+    let rot = &anim.rotation;
+    let (curve, polygon, markers) = match spec.component {
+        C::TranslationX => channel_series(tr, |v: DVec3| v.x, DVec3::ZERO, span),
+        C::TranslationY => channel_series(tr, |v: DVec3| v.y, DVec3::ZERO, span),
+        C::TranslationZ => channel_series(tr, |v: DVec3| v.z, DVec3::ZERO, span),
+        C::RotationAngle => channel_series(rot, angle_degrees, DQuat::IDENTITY, span),
+        C::RotationW => channel_series(rot, |q: DQuat| q.w, DQuat::IDENTITY, span),
+        C::RotationX => channel_series(rot, |q: DQuat| q.x, DQuat::IDENTITY, span),
+        C::RotationY => channel_series(rot, |q: DQuat| q.y, DQuat::IDENTITY, span),
+        C::RotationZ => channel_series(rot, |q: DQuat| q.z, DQuat::IDENTITY, span),
+    };
+    let mut s = Series::new(curve, color);
+    s.label = spec.to_string();
+    s.polygon = polygon;
+    s.polygon_color = lighten(color, 0.45);
+    s.markers = markers;
+    Some(s)
+}
+
 impl Plot {
-    /// A channel plot of `specs` in `scene` (file `scene_path`, for messages): one series
-    /// per spec, colours from [`TAB10`], time on the x axis.
+    /// A channel plot of `specs` in `scene` (file `scene_path`, for messages and the title):
+    /// one series per spec, colours from [`TAB10`], time on the x axis.
     pub fn from_channels(
         scene: &Scene,
         scene_path: &Path,
@@ -263,33 +289,14 @@ impl Plot {
             x_label: "time (s)".into(),
             ..Plot::default()
         };
-        let span = (scene.render.start, scene.render.end);
         for (k, spec) in specs.iter().enumerate() {
-            let anim = find(scene, &spec.object).ok_or_else(|| PlotError::UnknownChannel {
-                scene: scene_path.to_path_buf(),
-                spec: spec.to_string(),
-                available: available_channels(scene),
+            let s = series_for(scene, spec, TAB10[k % TAB10.len()]).ok_or_else(|| {
+                PlotError::UnknownChannel {
+                    scene: scene_path.to_path_buf(),
+                    spec: spec.to_string(),
+                    available: available_channels(scene),
+                }
             })?;
-            let color = TAB10[k % TAB10.len()];
-            use ChannelComponent as C;
-            let tr = &anim.translation;
-            let rot = &anim.rotation;
-            let (curve, polygon, markers) = match spec.component {
-                C::TranslationX => channel_series(tr, |v: DVec3| v.x, DVec3::ZERO, span),
-                C::TranslationY => channel_series(tr, |v: DVec3| v.y, DVec3::ZERO, span),
-                C::TranslationZ => channel_series(tr, |v: DVec3| v.z, DVec3::ZERO, span),
-                C::RotationAngle => channel_series(rot, angle_degrees, DQuat::IDENTITY, span),
-                C::RotationW => channel_series(rot, |q: DQuat| q.w, DQuat::IDENTITY, span),
-                C::RotationX => channel_series(rot, |q: DQuat| q.x, DQuat::IDENTITY, span),
-                C::RotationY => channel_series(rot, |q: DQuat| q.y, DQuat::IDENTITY, span),
-                C::RotationZ => channel_series(rot, |q: DQuat| q.z, DQuat::IDENTITY, span),
-            };
-            let mut s = Series::new(curve, color);
-            s.label = spec.to_string();
-            s.polygon = polygon;
-            s.polygon_color = lighten(color, 0.45);
-            s.markers = markers;
-            s.marker_radius = 4.0;
             plot.series.push(s);
         }
         if specs.len() == 1 {
@@ -307,7 +314,7 @@ impl Plot {
 }
 
 /// `c` moved a fraction `k` of the way to white.
-fn lighten(c: super::Rgba8, k: f64) -> super::Rgba8 {
+pub(crate) fn lighten(c: super::Rgba8, k: f64) -> super::Rgba8 {
     let l = |v: u8| (f64::from(v) + (255.0 - f64::from(v)) * k).round() as u8;
     [l(c[0]), l(c[1]), l(c[2]), c[3]]
 }

@@ -95,6 +95,8 @@ enum Kind {
     Bezier,
     CatmullRom,
     Polyline,
+    /// A scene's animation channel against time: `scene = "…"`, `channel = "arm.translation.x"`.
+    Channel,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
@@ -127,11 +129,16 @@ enum MarkerSet {
     None,
 }
 
+/// One point: `[x, y]` or `[x, y, z]`, each number with its location.
+type RawPoint = Spanned<Vec<Spanned<f64>>>;
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSeries {
     kind: Kind,
-    points: Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>,
+    points: Option<Spanned<Vec<RawPoint>>>,
+    scene: Option<Spanned<String>>,
+    channel: Option<Spanned<String>>,
     label: Option<String>,
     color: Option<Spanned<toml::Value>>,
     width: Option<Spanned<f64>>,
@@ -393,6 +400,17 @@ impl Plot {
             let series = build_series(&cx, s, k, view, &mut dims)?;
             plot.series.push(series);
         }
+        let has_channel = raw.series.iter().any(|s| s.get_ref().kind == Kind::Channel);
+        if has_channel && raw.series.iter().any(|s| s.get_ref().kind != Kind::Channel) {
+            return Err(SourceError::whole_file(
+                path,
+                "a plot cannot mix channel series with curves",
+            )
+            .with_help("channel series have time on the x axis; put them in a plot of their own"));
+        }
+        if has_channel && plot.x_label.is_empty() {
+            plot.x_label = "time (s)".into();
+        }
         if dims == Some(3)
             && !view.is_projection()
             && plot.x_label.is_empty()
@@ -432,10 +450,26 @@ fn build_series(
     dims: &mut Option<usize>,
 ) -> Result<Series, SourceError> {
     let r = s.get_ref();
-    let pspan = r.points.span();
+    if r.kind == Kind::Channel {
+        return channel_series(cx, s, index);
+    }
+    if r.scene.is_some() || r.channel.is_some() {
+        return Err(cx
+            .err(
+                s.span(),
+                "`scene` and `channel` apply only to kind = \"channel\"",
+            )
+            .with_help("remove them, or use kind = \"channel\""));
+    }
+    let Some(points) = &r.points else {
+        return Err(cx
+            .err(s.span(), "this series has no `points`")
+            .with_help("add points = [[x, y], …] (or [x, y, z])"));
+    };
+    let pspan = points.span();
     // Points: all 2D or all 3D (across series too), finite.
-    let mut pts = Vec::with_capacity(r.points.get_ref().len());
-    for (i, p) in r.points.get_ref().iter().enumerate() {
+    let mut pts = Vec::with_capacity(points.get_ref().len());
+    for (i, p) in points.get_ref().iter().enumerate() {
         let coords = p.get_ref();
         let n = coords.len();
         if n != 2 && n != 3 {
@@ -519,10 +553,10 @@ fn build_series(
             let times = r.times.unwrap_or_default().of(&pts);
             let segs = geometry::catmull_rom(&pts, &times, ends).map_err(|e| match e {
                 ChannelError::NotIncreasing { key, .. } => cx
-                    .err(r.points.get_ref()[key].span(), format!("point {key} coincides with point {}: its chord-length parameter does not increase", key - 1))
+                    .err(points.get_ref()[key].span(), format!("point {key} coincides with point {}: its chord-length parameter does not increase", key - 1))
                     .with_help("remove the repeated point, or use times = \"uniform\""),
                 ChannelError::CyclicNotClosed => cx
-                    .err(r.points.get_ref()[n - 1].span(), "cyclic ends: the last point must equal the first, to close the loop")
+                    .err(points.get_ref()[n - 1].span(), "cyclic ends: the last point must equal the first, to close the loop")
                     .with_help("repeat the first point at the end"),
                 other => cx.err(pspan, other.to_string()),
             })?;
@@ -533,7 +567,7 @@ fn build_series(
             };
             (Some(segs), key_idx)
         }
-        Kind::Polyline => {
+        Kind::Polyline | Kind::Channel => {
             if n < 2 {
                 return Err(cx
                     .err(
@@ -564,16 +598,7 @@ fn build_series(
         (None, _) => Curve::Polyline(pts.iter().map(|&p| view.project(p)).collect()),
     };
     let mut series = Series::new(curve, color);
-    series.label = r.label.clone().unwrap_or_default();
-    series.width = cx.number_in(&r.width, 2.0, 0.0, 100.0, "width")?;
-    series.marker_radius = cx.number_in(&r.marker_radius, 4.0, 0.0, 100.0, "marker_radius")?;
-    series.polygon_width = cx.number_in(&r.polygon_width, 1.0, 0.0, 100.0, "polygon_width")?;
-    if let Some(c) = &r.marker_color {
-        series.marker_color = cx.color(c)?;
-    }
-    if let Some(c) = &r.polygon_color {
-        series.polygon_color = cx.color(c)?;
-    }
+    style(cx, r, &mut series)?;
     let labels = r.labels.unwrap_or(false);
 
     // Control points in order c0 d0 e0 c1 … with their roles.
@@ -721,6 +746,108 @@ fn build_series(
         return Err(cx
             .err(v.span(), "construction_segment without construction = u")
             .with_help("add construction = 0.5"));
+    }
+    Ok(series)
+}
+
+/// The options every kind of series shares: label, widths, colours of markers and polygon.
+fn style(cx: &Ctx, r: &RawSeries, series: &mut Series) -> Result<(), SourceError> {
+    if let Some(l) = &r.label {
+        series.label = l.clone();
+    }
+    series.width = cx.number_in(&r.width, 2.0, 0.0, 100.0, "width")?;
+    series.marker_radius = cx.number_in(&r.marker_radius, 4.0, 0.0, 100.0, "marker_radius")?;
+    series.polygon_width = cx.number_in(&r.polygon_width, 1.0, 0.0, 100.0, "polygon_width")?;
+    if let Some(c) = &r.marker_color {
+        series.marker_color = cx.color(c)?;
+    }
+    if let Some(c) = &r.polygon_color {
+        series.polygon_color = cx.color(c)?;
+    }
+    Ok(())
+}
+
+/// `kind = "channel"`: a scene's channel against time (see [`super::channel`]). The scene
+/// path is relative to the plot file.
+fn channel_series(cx: &Ctx, s: &Spanned<RawSeries>, index: usize) -> Result<Series, SourceError> {
+    let r = s.get_ref();
+    let (Some(scene_rel), Some(chan)) = (&r.scene, &r.channel) else {
+        return Err(cx
+            .err(s.span(), "kind = \"channel\" needs `scene` and `channel`")
+            .with_help("add scene = \"../robot-arm.toml\" and channel = \"arm.translation.x\""));
+    };
+    let unsupported = [
+        ("points", r.points.is_some()),
+        ("ends", r.ends.is_some()),
+        ("times", r.times.is_some()),
+        ("samples", r.samples.is_some()),
+        ("labels", r.labels.is_some()),
+        ("tangents", r.tangents.is_some()),
+        ("construction", r.construction.is_some()),
+    ];
+    if let Some((name, _)) = unsupported.iter().find(|(_, set)| *set) {
+        return Err(cx
+            .err(
+                s.span(),
+                format!("`{name}` does not apply to kind = \"channel\""),
+            )
+            .with_help(format!(
+                "remove `{name}`: the scene's keys and interpolation define the curve"
+            )));
+    }
+    let dir = cx.path.parent().unwrap_or(Path::new(""));
+    let scene_path = dir.join(scene_rel.get_ref());
+    let scene = crate::scene::Scene::load(&scene_path).map_err(|e| match e {
+        crate::scene::LoadError::Invalid(se) => se,
+        crate::scene::LoadError::Io { source, .. } => cx
+            .err(
+                scene_rel.span(),
+                format!("cannot read the scene {}: {source}", scene_path.display()),
+            )
+            .with_help("the path is relative to the plot file"),
+    })?;
+    let spec = super::ChannelSpec::parse(chan.get_ref())
+        .map_err(|e| cx.err(chan.span(), e.to_string()))?;
+    let color = match &r.color {
+        Some(c) => cx.color(c)?,
+        None => TAB10[index % TAB10.len()],
+    };
+    let mut series = super::channel::series_for(&scene, &spec, color).ok_or_else(|| {
+        cx.err(
+            chan.span(),
+            format!(
+                "the scene {} has no object `{}`",
+                scene_path.display(),
+                spec.object
+            ),
+        )
+        .with_help(format!(
+            "channels of the scene: {}",
+            super::channel::available_channels(&scene).join("; ")
+        ))
+    })?;
+    if r.color.is_some() && r.polygon_color.is_none() {
+        series.polygon_color = super::channel::lighten(color, 0.45);
+    }
+    series.marker_color = color;
+    style(cx, r, &mut series)?;
+    match r.polygon {
+        Some(PolygonKind::None) => series.polygon.clear(),
+        Some(PolygonKind::Points) => {
+            let keys: Vec<DVec2> = series
+                .markers
+                .iter()
+                .filter(|m| m.kind != MarkerKind::Control)
+                .map(|m| m.at)
+                .collect();
+            series.polygon = keys;
+        }
+        _ => {}
+    }
+    match r.markers {
+        Some(MarkerSet::None) => series.markers.clear(),
+        Some(MarkerSet::Points) => series.markers.retain(|m| m.kind != MarkerKind::Control),
+        _ => {}
     }
     Ok(series)
 }

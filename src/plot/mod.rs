@@ -127,7 +127,10 @@ pub struct Insets {
 #[serde(rename_all = "kebab-case")]
 pub enum LegendPos {
     None,
+    /// The corner where the legend covers the fewest drawn points (ties: upper right, upper
+    /// left, lower left, lower right).
     #[default]
+    Best,
     UpperLeft,
     UpperRight,
     LowerLeft,
@@ -255,7 +258,7 @@ impl Default for Plot {
             x_step: None,
             y_step: None,
             insets: None,
-            legend: LegendPos::UpperLeft,
+            legend: LegendPos::Best,
             font_size: 14.0,
             triad: None,
             series: Vec::new(),

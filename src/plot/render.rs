@@ -424,12 +424,53 @@ impl Plot {
         let bh = pad * 0.75 * 2.0 + row * entries.len() as f32;
         let inset = 10.0 * s;
         let (fl, ft, fr, fb) = (f.left as f32, f.top as f32, f.right as f32, f.bottom as f32);
-        let (x0, y0) = match self.legend {
-            LegendPos::UpperLeft | LegendPos::None => (fl + inset, ft + inset),
+        let corner = |pos: LegendPos| match pos {
+            LegendPos::UpperLeft | LegendPos::None | LegendPos::Best => (fl + inset, ft + inset),
             LegendPos::UpperRight => (fr - inset - bw, ft + inset),
             LegendPos::LowerLeft => (fl + inset, fb - inset - bh),
             LegendPos::LowerRight => (fr - inset - bw, fb - inset - bh),
         };
+        let pos = if self.legend == LegendPos::Best {
+            // Count what the legend box would hide: curve samples, polygon and markers.
+            let mut pts: Vec<(f32, f32)> = Vec::new();
+            for se in &self.series {
+                match &se.curve {
+                    Curve::Bezier(segs) => {
+                        for b in segs {
+                            pts.extend((0..=32).map(|k| f.px(b.eval(f64::from(k) / 32.0))));
+                        }
+                    }
+                    Curve::Polyline(p) => pts.extend(p.iter().map(|&q| f.px(q))),
+                }
+                pts.extend(se.markers.iter().map(|m| f.px(m.at)));
+                for w in se.polygon.windows(2) {
+                    pts.extend((0..8).map(|k| f.px(w[0].lerp(w[1], f64::from(k) / 8.0))));
+                }
+            }
+            let grow = 4.0 * s;
+            [
+                LegendPos::UpperRight,
+                LegendPos::UpperLeft,
+                LegendPos::LowerLeft,
+                LegendPos::LowerRight,
+            ]
+            .into_iter()
+            .min_by_key(|&p| {
+                let (x, y) = corner(p);
+                pts.iter()
+                    .filter(|q| {
+                        q.0 >= x - grow
+                            && q.0 <= x + bw + grow
+                            && q.1 >= y - grow
+                            && q.1 <= y + bh + grow
+                    })
+                    .count()
+            })
+            .unwrap_or(LegendPos::UpperRight)
+        } else {
+            self.legend
+        };
+        let (x0, y0) = corner(pos);
         let (x0, y0) = (x0.round(), y0.round());
         let id = Transform::identity();
         if let Some(r) = Rect::from_xywh(x0, y0, bw.round(), bh.round()) {
