@@ -259,17 +259,38 @@ impl Plot {
         }
 
         // Series, clipped to the plot area.
-        let mut clip = Mask::new(w, h).expect("mask size");
-        if let Some(r) = Rect::from_ltrb(
-            f.left.floor() as f32,
-            f.top.floor() as f32,
-            f.right.ceil() as f32,
-            f.bottom.ceil() as f32,
-        ) {
-            clip.fill_path(&PathBuilder::from_rect(r), FillRule::Winding, false, id);
-        }
+        // Clipping through a mask costs about a third of W2's drawing time, so it is used only
+        // when something drawn (grown by the widest stroke or marker) leaves the plot area.
+        let reach = self
+            .series
+            .iter()
+            .map(|se| se.width.max(se.polygon_width).max(2.0 * se.marker_radius) + 10.0)
+            .fold(0.0, f64::max)
+            * s;
+        let inside = extent(&self.series).is_some_and(|(lo, hi)| {
+            let (x0, y1) = f.px(lo);
+            let (x1, y0) = f.px(hi);
+            f64::from(x0) - reach >= f.left
+                && f64::from(x1) + reach <= f.right
+                && f64::from(y0) - reach >= f.top
+                && f64::from(y1) + reach <= f.bottom
+        });
+        let clip = if inside {
+            None
+        } else {
+            let mut m = Mask::new(w, h).expect("mask size");
+            if let Some(r) = Rect::from_ltrb(
+                f.left.floor() as f32,
+                f.top.floor() as f32,
+                f.right.ceil() as f32,
+                f.bottom.ceil() as f32,
+            ) {
+                m.fill_path(&PathBuilder::from_rect(r), FillRule::Winding, false, id);
+            }
+            Some(m)
+        };
         for series in &self.series {
-            draw_series(&mut pm, &mut text, series, &f, s, font, bg, &clip);
+            draw_series(&mut pm, &mut text, series, &f, s, font, bg, clip.as_ref());
         }
 
         self.draw_axes(&mut pm, &mut text, &f, font);
@@ -613,10 +634,9 @@ fn draw_series(
     s: f64,
     font: f32,
     bg: Rgba8,
-    clip: &Mask,
+    clip: Option<&Mask>,
 ) {
     let id = Transform::identity();
-    let clip = Some(clip);
     // Control polygon, under the curve.
     if se.polygon.len() >= 2 && se.polygon_width > 0.0 {
         if let Some(p) = polyline(f, &se.polygon) {
@@ -813,9 +833,9 @@ fn to_image(pm: Pixmap, opaque: bool) -> Image {
     let (w, h) = (pm.width(), pm.height());
     if opaque {
         let data = pm.data();
-        let mut px = Vec::with_capacity(w as usize * h as usize * 3);
-        for p in data.chunks_exact(4) {
-            px.extend_from_slice(&p[..3]);
+        let mut px = vec![0u8; w as usize * h as usize * 3];
+        for (d, p) in px.chunks_exact_mut(3).zip(data.chunks_exact(4)) {
+            d.copy_from_slice(&p[..3]);
         }
         Image {
             width: w,
