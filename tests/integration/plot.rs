@@ -77,6 +77,17 @@ fn bernstein(p: &[(f64, f64); 4], u: f64) -> (f64, f64) {
 /// Every sampled curve point is inked in the series colour, and every plot-area pixel
 /// farther than `far` px from all samples is background.
 fn assert_curve_drawn(img: &Image, samples: &[(f64, f64)], color: [u8; 3], far: f64) {
+    assert_curve_drawn_except(img, samples, color, far, |_, _| false);
+}
+
+/// As [`assert_curve_drawn`], not checking the background where `skip(x, y)`.
+fn assert_curve_drawn_except(
+    img: &Image,
+    samples: &[(f64, f64)],
+    color: [u8; 3],
+    far: f64,
+    skip: impl Fn(u32, u32) -> bool,
+) {
     let px: Vec<(f64, f64)> = samples.iter().map(|&(x, y)| to_px(x, y)).collect();
     for (k, &(x, y)) in px.iter().enumerate() {
         let d = nearest_ink(img, x, y, 1, color);
@@ -93,7 +104,7 @@ fn assert_curve_drawn(img: &Image, samples: &[(f64, f64)], color: [u8; 3], far: 
                 .iter()
                 .map(|&(x, y)| ((x - cx).powi(2) + (y - cy).powi(2)).sqrt())
                 .fold(f64::INFINITY, f64::min);
-            if near > far {
+            if near > far && !skip(qx, py) {
                 assert_eq!(
                     rgb(img, i64::from(qx), i64::from(py)),
                     [255, 255, 255],
@@ -552,4 +563,121 @@ fn channel_plot_draws_keys_at_their_times_and_values() {
     ]));
     assert_status(&o, 0);
     assert!(dir.path().join("c.png").exists());
+}
+
+#[test]
+fn de_casteljau_points_are_drawn_at_their_lerps() {
+    let c = [(1.0, 1.0), (2.0, 9.0), (8.0, 9.0), (9.0, 1.0)];
+    let u = 0.3;
+    let img = plot(&format!(
+        "{HEAD}[[series]]\nkind = \"bezier\"\npoints = [[1, 1], [2, 9], [8, 9], [9, 1]]\nwidth = 0\npolygon = \"none\"\nmarkers = \"none\"\nconstruction = {u}\n"
+    ))
+    .render();
+    let lerp = |a: (f64, f64), b: (f64, f64)| (a.0 + u * (b.0 - a.0), a.1 + u * (b.1 - a.1));
+    let (f, g, h) = (lerp(c[0], c[1]), lerp(c[1], c[2]), lerp(c[2], c[3]));
+    let (m, n) = (lerp(f, g), lerp(g, h));
+    let p = lerp(m, n);
+    let orange = [0xff, 0x7f, 0x0e];
+    let green = [0x2c, 0xa0, 0x2c];
+    for (q, col, name) in [
+        (f, orange, "f"),
+        (g, orange, "g"),
+        (h, orange, "h"),
+        (m, green, "m"),
+        (n, green, "n"),
+    ] {
+        let (x, y) = to_px(q.0, q.1);
+        assert!(
+            dist(rgb(&img, x as i64, y as i64), col) <= 30,
+            "{name} at {q:?}"
+        );
+    }
+    // The segment f–g is drawn (its midpoint is orange), and the point c(u) is red.
+    let (x, y) = to_px((f.0 + g.0) / 2.0, (f.1 + g.1) / 2.0);
+    assert!(nearest_ink(&img, x, y, 1, orange) <= 40);
+    let (x, y) = to_px(p.0, p.1);
+    assert!(
+        dist(rgb(&img, x as i64, y as i64), [0xd6, 0x27, 0x28]) <= 30,
+        "c(u)"
+    );
+}
+
+#[test]
+fn a_3d_bezier_is_drawn_where_its_projected_samples_are() {
+    // Sample in 3D with Bernstein, then project: the renderer projects the controls instead,
+    // which must give the same curve (Bezier curves are affine invariant).
+    let c3 = [
+        [1.0, 1.0, 2.0],
+        [3.0, 8.0, -4.0],
+        [9.0, 6.0, 5.0],
+        [6.0, 2.0, -1.0],
+    ];
+    let iso = |p: [f64; 3]| {
+        (
+            (p[0] - p[2]) / 2f64.sqrt(),
+            (-p[0] + 2.0 * p[1] - p[2]) / 6f64.sqrt(),
+        )
+    };
+    let head = HEAD
+        .replace("x_range = [0, 10]", "x_range = [-5, 5]")
+        .replace("y_range = [0, 10]", "y_range = [-3, 7]");
+    let img = Plot::parse(
+        &format!("{head}aspect = \"auto\"\nview = \"isometric\"\n[[series]]\nkind = \"bezier\"\npoints = [[1, 1, 2], [3, 8, -4], [9, 6, 5], [6, 2, -1]]\ncolor = \"#8c564b\"\npolygon = \"none\"\nmarkers = \"none\"\n"),
+        Path::new("t.toml"),
+    )
+    .unwrap()
+    .render();
+    let samples: Vec<(f64, f64)> = (0..=300)
+        .map(|k| {
+            let u = f64::from(k) / 300.0;
+            let v = 1.0 - u;
+            let w = [v * v * v, 3.0 * v * v * u, 3.0 * v * u * u, u * u * u];
+            let p = [0, 1, 2].map(|j| (0..4).map(|i| w[i] * c3[i][j]).sum::<f64>());
+            let (x, y) = iso(p);
+            (x + 5.0, y + 3.0) // into HEAD's [0, 10] window, which to_px assumes
+        })
+        .collect();
+    // The x/y/z triad sits in the lower-left corner of projected views.
+    assert_curve_drawn_except(&img, &samples, [0x8c, 0x56, 0x4b], 4.0, |x, y| {
+        x < 150 && y > 150
+    });
+}
+
+#[test]
+fn tangent_arrows_end_at_key_plus_velocity() {
+    // Uniform Catmull-Rom, reflect ends: c′(t_1) = (c_2 − c_0)/2.
+    let img = plot(&format!(
+        "{HEAD}[[series]]\nkind = \"catmull-rom\"\npoints = [[1, 1], [5, 2], [9, 7]]\nwidth = 0\npolygon = \"none\"\nmarkers = \"none\"\ntangents = true\n"
+    ))
+    .render();
+    let tip = (5.0 + (9.0 - 1.0) / 2.0, 2.0 + (7.0 - 1.0) / 2.0);
+    let (x, y) = to_px(tip.0 - 0.15 * 4.0 / 5.0, tip.1 - 0.15 * 3.0 / 5.0);
+    assert!(
+        nearest_ink(&img, x, y, 1, [0x44, 0x44, 0x44]) <= 60,
+        "arrow head near {tip:?}"
+    );
+    let (x, y) = to_px(5.0 + 2.0, 2.0 + 1.5);
+    assert!(
+        nearest_ink(&img, x, y, 1, [0x44, 0x44, 0x44]) <= 60,
+        "arrow shaft"
+    );
+}
+
+#[test]
+fn a_transparent_background_gives_straight_alpha_rgba() {
+    let src = HEAD.replace("background = \"#ffffff\"", "background = \"#ffffff00\"");
+    let img = plot(&format!("{src}[[series]]\nkind = \"polyline\"\npoints = [[0, 5], [10, 5]]\ncolor = \"#ff0000\"\nwidth = 4\n")).render();
+    assert_eq!(img.format, PixelFormat::Rgba8);
+    let at = |x: usize, y: usize| {
+        let i = (y * 400 + x) * 4;
+        [
+            img.pixels[i],
+            img.pixels[i + 1],
+            img.pixels[i + 2],
+            img.pixels[i + 3],
+        ]
+    };
+    assert_eq!(at(5, 5)[3], 0);
+    let (_, y) = to_px(5.0, 5.0);
+    assert_eq!(at(200, y as usize), [255, 0, 0, 255]);
 }
