@@ -309,7 +309,15 @@ pub fn write_golden_report(
                 ],
             )?;
         }
-        report::footer_with(w, title, failed.len() as u64, checked, summary, tolerance)
+        report::footer_with(
+            w,
+            title,
+            "images",
+            failed.len() as u64,
+            checked,
+            summary,
+            tolerance,
+        )
     })
     .map_err(|source| DiffError::Write {
         path: path.to_path_buf(),

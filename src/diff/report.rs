@@ -125,6 +125,7 @@ pub(crate) fn footer(w: &mut dyn Write, s: &DiffSummary, tol: &Tolerance) -> io:
     footer_with(
         w,
         "flipbook diff",
+        "pairs",
         s.failed,
         s.pairs,
         &super::summary_line(s),
@@ -136,15 +137,16 @@ pub(crate) fn footer(w: &mut dyn Write, s: &DiffSummary, tol: &Tolerance) -> io:
 pub(crate) fn footer_with(
     w: &mut dyn Write,
     title: &str,
+    noun: &str,
     failed: u64,
     pairs: u64,
     summary: &str,
     tol: &Tolerance,
 ) -> io::Result<()> {
     let verdict = if failed == 0 {
-        "<span class=\"ok\">all pairs match</span>".to_string()
+        format!("<span class=\"ok\">all {noun} match</span>")
     } else {
-        format!("<span class=\"fail\">{failed} of {pairs} pairs differ</span>")
+        format!("<span class=\"fail\">{failed} of {pairs} {noun} differ</span>")
     };
     write!(
         w,

@@ -1,1 +1,227 @@
-//! Golden images of every example scene and plot, through the library API. OWNER: issue 5.
+//! Golden images of every example scene and plot, checked through the library API
+//! (`flipbook::GoldenCheck`), and `flipbook check` failing on a deliberately changed scene.
+//!
+//! Scenes: the first, middle and last frame of every `scenes/*.toml` (except the heavy
+//! benchmark scene) at 160×90 → `golden/scenes/NAME/frame_kkkk.png`. Plots: every
+//! `scenes/plots/*.toml` at its own size → `golden/plots/NAME.png`. Bless with
+//! `FLIPBOOK_UPDATE=1 cargo test golden` (the run fails; look at the images, run again).
+
+use std::path::{Path, PathBuf};
+
+use flipbook::{
+    frame_file_name, GoldenCheck, GoldenOutcome, Plot, RenderOptions, Renderer, Scene, Tolerance,
+};
+use rayon::prelude::*;
+
+use crate::util::{assert_status, flipbook, repo, run, stdout, tmp};
+
+/// Size of the scene goldens.
+pub const SIZE: (u32, u32) = (160, 90);
+/// Scenes too heavy for `cargo test` (workload W1: 24 312 triangles, 24 frames).
+const SKIPPED_SCENES: &[&str] = &["bench-w1"];
+
+/// `dir/*.toml`, sorted, without the skipped ones.
+fn tomls(dir: &Path, skip: &[&str]) -> Vec<(String, PathBuf)> {
+    let mut v: Vec<(String, PathBuf)> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .map(|p| (p.file_stem().unwrap().to_string_lossy().into_owned(), p))
+        .filter(|(n, _)| !skip.contains(&n.as_str()))
+        .collect();
+    v.sort();
+    v
+}
+
+/// First, middle and last frame.
+pub fn golden_frames(count: u64) -> Vec<u64> {
+    let mut f = vec![0, count / 2, count.saturating_sub(1)];
+    f.dedup();
+    f
+}
+
+fn renderer(path: &Path) -> Renderer {
+    let scene = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
+    let opts = RenderOptions {
+        size: Some(SIZE),
+        ..RenderOptions::default()
+    };
+    Renderer::new(&scene, &opts).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Asserts that every outcome passed, listing all failures at once.
+fn assert_all_pass(what: &str, outcomes: Vec<GoldenOutcome>) {
+    let failed: Vec<String> = outcomes
+        .iter()
+        .filter(|o| !o.passed())
+        .map(|o| format!("  {}", o.describe()))
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "{} of {} {what} golden images fail:\n{}\n\
+         If the change is intended: FLIPBOOK_UPDATE=1 cargo test golden (that run fails), \
+         look at every rewritten image, commit, run again.",
+        failed.len(),
+        outcomes.len(),
+        failed.join("\n")
+    );
+}
+
+#[test]
+fn every_example_scene_matches_its_golden_frames() {
+    let check = GoldenCheck::new(Tolerance::default());
+    let scenes = tomls(&repo("scenes"), SKIPPED_SCENES);
+    assert!(scenes.len() >= 3, "example scenes: {scenes:?}");
+    let jobs: Vec<(String, Renderer)> = scenes
+        .iter()
+        .map(|(name, path)| (name.clone(), renderer(path)))
+        .collect();
+    let work: Vec<(&str, &Renderer, u64)> = jobs
+        .iter()
+        .flat_map(|(n, r)| {
+            golden_frames(r.frame_count())
+                .into_iter()
+                .map(move |k| (n.as_str(), r, k))
+        })
+        .collect();
+    let outcomes: Vec<GoldenOutcome> = work
+        .par_iter()
+        .map(|&(name, r, k)| {
+            let golden = repo("golden/scenes").join(name).join(frame_file_name(k));
+            check
+                .check(&r.render_frame(k), &golden)
+                .unwrap_or_else(|e| panic!("{e}"))
+        })
+        .collect();
+    assert_all_pass("scene", outcomes);
+}
+
+#[test]
+fn every_example_plot_matches_its_golden() {
+    let check = GoldenCheck::new(Tolerance::default());
+    let plots = tomls(&repo("scenes/plots"), &[]);
+    assert!(!plots.is_empty());
+    let outcomes: Vec<GoldenOutcome> = plots
+        .par_iter()
+        .map(|(name, path)| {
+            let plot = Plot::load(path).unwrap_or_else(|e| panic!("{e}"));
+            let golden = repo("golden/plots").join(format!("{name}.png"));
+            check
+                .check(&plot.render(), &golden)
+                .unwrap_or_else(|e| panic!("{e}"))
+        })
+        .collect();
+    assert_all_pass("plot", outcomes);
+}
+
+#[test]
+fn every_golden_belongs_to_an_example() {
+    // A golden left behind by a renamed or deleted scene would never be checked.
+    let scenes: Vec<String> = tomls(&repo("scenes"), SKIPPED_SCENES)
+        .into_iter()
+        .map(|(n, _)| n)
+        .collect();
+    let plots: Vec<String> = tomls(&repo("scenes/plots"), &[])
+        .into_iter()
+        .map(|(n, _)| format!("{n}.png"))
+        .collect();
+    for e in std::fs::read_dir(repo("golden/scenes")).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        assert!(
+            scenes.contains(&name),
+            "golden/scenes/{name} has no scenes/{name}.toml"
+        );
+    }
+    for e in std::fs::read_dir(repo("golden/plots")).unwrap() {
+        let name = e.unwrap().file_name().into_string().unwrap();
+        if name.ends_with(".actual.png") || name.ends_with(".diff.png") {
+            continue;
+        }
+        assert!(
+            plots.contains(&name),
+            "golden/plots/{name} has no plot file"
+        );
+    }
+}
+
+/// Copies `golden/scenes/NAME/frame_*.png` and the scene into a temp dir.
+fn scene_copy(t: &Path, name: &str) -> (PathBuf, PathBuf) {
+    let gold = t.join("golden");
+    std::fs::create_dir_all(&gold).unwrap();
+    for e in std::fs::read_dir(repo("golden/scenes").join(name)).unwrap() {
+        let p = e.unwrap().path();
+        let n = p.file_name().unwrap().to_string_lossy().into_owned();
+        if n.starts_with("frame_") && !n.contains(".actual") && !n.contains(".diff") {
+            std::fs::copy(&p, gold.join(&n)).unwrap();
+        }
+    }
+    let scene = t.join(format!("{name}.toml"));
+    std::fs::copy(repo("scenes").join(format!("{name}.toml")), &scene).unwrap();
+    (scene, gold)
+}
+
+#[test]
+fn check_passes_on_the_goldens_and_fails_on_a_changed_scene() {
+    let t = tmp();
+    let (scene, gold) = scene_copy(t.path(), "robot-arm");
+    let size = format!("{}x{}", SIZE.0, SIZE.1);
+    let check = |report: &str| {
+        run(flipbook(t.path())
+            .args(["check"])
+            .arg(&scene)
+            .arg("--golden")
+            .arg(&gold)
+            .args(["--size", &size, "--report", report]))
+    };
+    // Unchanged: the CLI agrees with the library harness.
+    let o = check("ok.html");
+    assert_status(&o, 0);
+    assert!(stdout(&o).contains(" 0 fail"), "{}", stdout(&o));
+
+    // A deliberate change: the upper bone turns from terracotta to bright green.
+    let text = std::fs::read_to_string(&scene).unwrap();
+    assert!(text.contains("#e07a5f"));
+    std::fs::write(&scene, text.replace("#e07a5f", "#00ff00")).unwrap();
+    let o = check("report.html");
+    assert_status(&o, 1);
+    let out = stdout(&o);
+    assert!(out.contains("FAIL"), "{out}");
+    let diff = gold.join("frame_0000.diff.png");
+    assert!(diff.exists(), "no diff image; stdout:\n{out}");
+    assert!(gold.join("frame_0000.actual.png").exists());
+    let d = flipbook::read_png(&diff).unwrap().image;
+    let reds = d.pixels.chunks(3).filter(|p| *p == [255, 0, 0]).count();
+    assert!(reds > 20, "the recoloured bone shows in red: {reds} pixels");
+    let html = std::fs::read_to_string(t.path().join("report.html")).unwrap();
+    assert!(
+        html.contains("<h2>frame_0000.png</h2>"),
+        "report names the failing frame"
+    );
+    assert!(html.contains("data:image/png;base64,"));
+}
+
+#[test]
+fn update_blesses_and_still_fails_then_passes() {
+    let t = tmp();
+    let (scene, gold) = scene_copy(t.path(), "robot-arm");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    std::fs::write(&scene, text.replace("#e07a5f", "#00ff00")).unwrap();
+    let size = format!("{}x{}", SIZE.0, SIZE.1);
+    let check = |update: bool| {
+        let mut cmd = flipbook(t.path());
+        cmd.args(["check"])
+            .arg(&scene)
+            .arg("--golden")
+            .arg(&gold)
+            .args(["--size", &size]);
+        if update {
+            cmd.env("FLIPBOOK_UPDATE", "1");
+        }
+        run(&mut cmd)
+    };
+    let o = check(true);
+    assert_status(&o, 1);
+    assert!(stdout(&o).contains("NEW"), "{}", stdout(&o));
+    assert!(!gold.join("frame_0000.diff.png").exists());
+    assert_status(&check(false), 0);
+}
