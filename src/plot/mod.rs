@@ -36,15 +36,13 @@ use std::path::PathBuf;
 use glam::DVec2;
 
 use crate::diag::SourceError;
+use crate::output::MAX_SIDE;
 use crate::spline::{CubicBezier, DeCasteljau};
 
 pub use channel::{ChannelComponent, ChannelSpec};
 pub use geometry::View;
 pub use text::TextMetrics;
 pub use ticks::{format_tick, nice_step, tick_values};
-
-/// The largest output side, in pixels (after [`Plot::scale`]).
-pub const MAX_SIDE: u32 = 16384;
 
 /// An 8-bit sRGB colour with straight alpha.
 pub type Rgba8 = [u8; 4];

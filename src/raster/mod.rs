@@ -24,6 +24,6 @@ pub use job::{FrameRange, FrameSet, JobReport, RenderJob, Shard, MAX_FRAMES};
 pub use mesh::Mesh;
 pub use pipeline::{
     blinn_phong, rasterize, visibility, world_at_centres, DrawList, Material, SamplePattern,
-    Shading, Triangle, Vertex, Viewport, BACKGROUND, MAX_SAMPLES, MAX_SIDE, SUB_BITS, TILE,
+    Shading, Triangle, Vertex, Viewport, BACKGROUND, MAX_SAMPLES, SUB_BITS, TILE,
 };
 pub use renderer::{check_size, RenderError, RenderOptions, Renderer, MAX_PIXELS};

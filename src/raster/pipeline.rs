@@ -40,9 +40,10 @@ pub const TILE: usize = 32;
 const BLOCK: i32 = 8;
 /// Most samples a pixel.
 pub const MAX_SAMPLES: usize = 16;
-/// Largest image side. With the guard band below, snapped coordinates stay under 2^17 px,
-/// so edge functions (products of two differences under 2^30) fit an `i64`.
-pub const MAX_SIDE: u32 = 16384;
+// The largest image side (crate::output::MAX_SIDE). With the guard band below, snapped
+// coordinates stay under 2^17 px, so edge functions (products of two differences under
+// 2^30) fit an `i64`.
+pub use crate::output::MAX_SIDE;
 /// Clip planes `|x| ≤ GUARD·w`, `|y| ≤ GUARD·w`: triangles reaching past the image by more
 /// than 1.5 image widths are clipped; the rest is rasterized as it is (bounding boxes are
 /// clamped to the image).

@@ -33,7 +33,7 @@ pub enum LoadError {
 }
 
 /// Limits refused up front (README "Scene format").
-pub const MAX_SIDE: i64 = 16384;
+pub const MAX_SIDE: i64 = crate::output::MAX_SIDE as i64;
 pub const MAX_PIXELS: i64 = 64 << 20;
 pub const MAX_FPS: f64 = 10_000.0;
 pub const MAX_FRAMES: f64 = 10_000_000.0;
