@@ -256,3 +256,31 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         ExitCode::from(1)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_lists_merge_sort_and_stay_in_range() {
+        assert_eq!(parse_frames("12,0,3..5", 24).unwrap(), vec![0, 3, 4, 12]);
+        assert_eq!(parse_frames("20..", 24).unwrap(), vec![20, 21, 22, 23]);
+        assert_eq!(parse_frames("1..=2, 2", 24).unwrap(), vec![1, 2]);
+        assert!(parse_frames("24", 24).unwrap_err().contains("24 frames"));
+        assert!(parse_frames("3..30", 24).is_err());
+        assert!(parse_frames(",", 24).unwrap_err().contains("names no frame"));
+        assert!(parse_frames("x", 24).unwrap_err().contains("not a frame range"));
+    }
+
+    #[test]
+    fn goldens_on_disk_pick_the_default_frames() {
+        let dir = tempfile::tempdir().unwrap();
+        for name in ["frame_0002.png", "frame_0010.png", "frame_0099.png", "frame_2.png"] {
+            std::fs::write(dir.path().join(name), b"").unwrap();
+        }
+        std::fs::write(dir.path().join("frame_0002.diff.png"), b"").unwrap();
+        // frame_0099 is past the last frame; frame_2.png is not a frame file name.
+        assert_eq!(golden_frames(dir.path(), 50), vec![2, 10]);
+        assert!(golden_frames(&dir.path().join("none"), 50).is_empty());
+    }
+}

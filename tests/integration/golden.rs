@@ -225,3 +225,135 @@ fn update_blesses_and_still_fails_then_passes() {
     assert!(!gold.join("frame_0000.diff.png").exists());
     assert_status(&check(false), 0);
 }
+
+#[test]
+fn check_handles_plots_and_picks_frames() {
+    let t = tmp();
+    let gold = t.path().join("g");
+    let plot = repo("scenes/plots/catmull-rom.toml");
+    // A plot checks against DIR/NAME.png: missing → exit 1 naming the fix, then bless.
+    let o = run(flipbook(t.path())
+        .arg("check")
+        .arg(&plot)
+        .arg("--golden")
+        .arg(&gold));
+    assert_status(&o, 1);
+    assert!(stdout(&o).contains("FLIPBOOK_UPDATE=1"), "{}", stdout(&o));
+    let o = run(flipbook(t.path())
+        .arg("check")
+        .arg(&plot)
+        .arg("--golden")
+        .arg(&gold)
+        .arg("--update"));
+    assert_status(&o, 1);
+    assert!(gold.join("catmull-rom.png").exists());
+    let o = run(flipbook(t.path())
+        .arg("check")
+        .arg(&plot)
+        .arg("--golden")
+        .arg(&gold));
+    assert_status(&o, 0);
+
+    // Scenes: --frames picks the frames; later runs check the frames that have goldens.
+    let scene = repo("scenes/loop.toml");
+    let sg = t.path().join("s");
+    let run_check = |size: &str, extra: &[&str]| {
+        run(flipbook(t.path())
+            .arg("check")
+            .arg(&scene)
+            .arg("--golden")
+            .arg(&sg)
+            .args(["--size", size])
+            .args(extra))
+    };
+    assert_status(
+        &run_check("32x18", &["--frames", "3,10..12", "--update"]),
+        1,
+    );
+    let mut made: Vec<String> = std::fs::read_dir(&sg)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    made.sort();
+    assert_eq!(made, ["frame_0003.png", "frame_0010.png", "frame_0011.png"]);
+    let o = run_check("32x18", &[]);
+    assert_status(&o, 0);
+    assert!(
+        stdout(&o).contains("total: 3 images checked, 3 match, 0 fail"),
+        "{}",
+        stdout(&o)
+    );
+    // At another size every frame is a size mismatch.
+    let o = run_check("16x9", &[]);
+    assert_status(&o, 1);
+    assert!(
+        stdout(&o).contains("size differs: golden 32×18, actual 16×9"),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn check_refuses_bad_input_with_exit_2() {
+    let t = tmp();
+    let scene = repo("scenes/loop.toml");
+    let plot = repo("scenes/plots/catmull-rom.toml");
+    std::fs::write(t.path().join("file"), "x").unwrap();
+    let cases: Vec<(Vec<&std::ffi::OsStr>, &str)> = vec![
+        (
+            vec!["nope.toml".as_ref(), "--golden".as_ref(), "g".as_ref()],
+            "`nope.toml` does not exist",
+        ),
+        (
+            vec![scene.as_os_str(), "--golden".as_ref(), "file".as_ref()],
+            "is a file",
+        ),
+        (
+            vec![
+                scene.as_os_str(),
+                "--golden".as_ref(),
+                "g".as_ref(),
+                "--frames".as_ref(),
+                "5000".as_ref(),
+            ],
+            "the scene has 48 frames",
+        ),
+        (
+            vec![
+                scene.as_os_str(),
+                "--golden".as_ref(),
+                "g".as_ref(),
+                "--frames".as_ref(),
+                "a-b".as_ref(),
+            ],
+            "not a frame range",
+        ),
+        (
+            vec![
+                plot.as_os_str(),
+                "--golden".as_ref(),
+                "g".as_ref(),
+                "--frames".as_ref(),
+                "1".as_ref(),
+            ],
+            "is a plot file",
+        ),
+        (
+            vec![
+                scene.as_os_str(),
+                "--golden".as_ref(),
+                "g".as_ref(),
+                "--threshold".as_ref(),
+                "7".as_ref(),
+            ],
+            "outside [0, 1]",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = run(flipbook(t.path()).arg("check").args(&args));
+        assert_status(&o, 2);
+        let e = crate::util::stderr(&o);
+        assert!(e.contains(needle), "{args:?}: no `{needle}` in\n{e}");
+    }
+    assert!(!t.path().join("g").exists(), "a refused run writes nothing");
+}
