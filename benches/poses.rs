@@ -77,7 +77,7 @@ fn times(a: f64, b: f64) -> Vec<f64> {
     ts
 }
 
-#[divan::bench]
+#[divan::bench(sample_count = 200, sample_size = 1000)]
 fn pose_10_keys(b: Bencher) {
     let anim = Animation {
         translation: s1_channel(),
@@ -91,7 +91,7 @@ fn pose_10_keys(b: Bencher) {
     });
 }
 
-#[divan::bench]
+#[divan::bench(sample_count = 200, sample_size = 1000)]
 fn translation_s1(b: Bencher) {
     let c = s1_channel();
     let ts = times(1.0, 8.0);
@@ -103,7 +103,7 @@ fn translation_s1(b: Bencher) {
 }
 
 /// S1 in the peer's own order: increasing times (the branch predictor learns the segment).
-#[divan::bench]
+#[divan::bench(sample_count = 200, sample_size = 1000)]
 fn translation_s1_in_order(b: Bencher) {
     let c = s1_channel();
     let ts: Vec<f64> = (0..N).map(|i| 1.0 + 7.0 * (i as f64 / N as f64)).collect();
@@ -114,7 +114,7 @@ fn translation_s1_in_order(b: Bencher) {
     });
 }
 
-#[divan::bench]
+#[divan::bench(sample_count = 200, sample_size = 1000)]
 fn rotation_10_keys(b: Bencher) {
     let c = rotation_channel();
     let ts = times(0.0, 9.0);
@@ -125,7 +125,7 @@ fn rotation_10_keys(b: Bencher) {
     });
 }
 
-#[divan::bench]
+#[divan::bench(sample_count = 200, sample_size = 1000)]
 fn world_poses_robot_arm(b: Bencher) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/robot-arm.toml");
     let scene = Scene::load(&path).unwrap();
