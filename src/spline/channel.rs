@@ -71,8 +71,9 @@ pub struct Channel<T: SplineValue> {
     segments: Vec<Segment<T>>,
     /// `segments[i].t0`, kept apart so that the search touches one cache line.
     starts: Vec<f64>,
-    /// `segments[i].bezier`, prepared for evaluation.
-    prepared: Vec<PreparedBezier<T>>,
+    /// `segments[i].bezier`, prepared for evaluation, and the midpoint `lerp(c_i, c_{i+1}, ½)`
+    /// whose hemisphere the segment's output keeps (quaternions; see `eval`).
+    prepared: Vec<(PreparedBezier<T>, T)>,
     /// `(lo, hi)`: the channel holds `lo.1` at and before `lo.0`, `hi.1` at and after
     /// `hi.0`; `None` without keys.
     bounds: Option<((f64, T), (f64, T))>,
@@ -240,7 +241,10 @@ impl<T: SplineValue> Channel<T> {
         let starts = segments.iter().map(|s| s.t0).collect();
         let prepared = segments
             .iter()
-            .map(|s| PreparedBezier::new(&s.bezier))
+            .map(|s| {
+                let b = &s.bezier;
+                (PreparedBezier::new(b), T::lerp(b.c0, b.c1, 0.5))
+            })
             .collect();
         let (lo, hi) = match ends {
             Ends::Phantom => ((t[1], c[1]), (t[n - 1], c[n - 1])),
@@ -320,7 +324,13 @@ impl<T: SplineValue> Channel<T> {
             Interpolation::Step => b.c0,
             Interpolation::Linear => T::lerp(b.c0, b.c1, (t - seg.t0) / (seg.t1 - seg.t0)),
             Interpolation::CatmullRom | Interpolation::Bezier => {
-                self.prepared[i].eval((t - seg.t0) / (seg.t1 - seg.t0))
+                // The sign of a quaternion result is a free choice (q ≡ −q); taking the one on
+                // the side of the segment's midpoint keeps it continuous across keys, where
+                // it meets ±c_{i+1} (exactly c_i at u = 0, since c_i · mid > 0).
+                let (bezier, mid) = &self.prepared[i];
+                bezier
+                    .eval((t - seg.t0) / (seg.t1 - seg.t0))
+                    .aligned_to(*mid)
             }
         })
     }

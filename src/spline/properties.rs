@@ -302,6 +302,29 @@ proptest! {
         prop_assert!(DQuat::distance(got, want) < 1e-13, "{got} vs {want}");
     }
 
+    /// The output quaternion's sign is continuous too: sampled densely, neighbouring samples
+    /// are close as 4-vectors (not just as rotations), across keys included.
+    #[test]
+    fn quaternion_components_are_continuous(
+        qs in smooth_rotations(6),
+        signs in prop::collection::vec(any::<bool>(), 6),
+        gaps in gaps(6),
+        mode in prop_oneof![Just(Interpolation::Linear), Just(Interpolation::CatmullRom)],
+    ) {
+        let t = times(&gaps);
+        let keys = t.iter().zip(&qs).zip(&signs)
+            .map(|((&t, &q), &neg)| key(t, if neg { -q } else { q }))
+            .collect();
+        let c = Channel::new(keys, mode, Ends::Reflect).unwrap();
+        let n = 2000;
+        let mut prev = c.eval(t[0]).unwrap();
+        for i in 1..=n {
+            let q = c.eval(t[0] + (t[5] - t[0]) * i as f64 / n as f64).unwrap();
+            prop_assert!((q - prev).length() < 0.05, "step {i}: {prev} → {q}");
+            prev = q;
+        }
+    }
+
     /// `qpow` is `[cos αθ; sin αθ k]` for every angle, tiny and near 180° included.
     #[test]
     fn qpow_matches_the_closed_form(
