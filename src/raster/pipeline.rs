@@ -802,7 +802,8 @@ impl Batch {
 /// `round(255 · c)` for `c` in [0, 1], without a libm call.
 #[inline]
 fn to8(c: f32) -> u8 {
-    ((c.clamp(0.0, 1.0) * 255.0 + 0.5) as u32).min(255) as u8
+    // In [0.5, 255.5]: the truncating i32 conversion is one SIMD instruction.
+    ((c.clamp(0.0, 1.0) * 255.0 + 0.5) as i32).min(255) as u8
 }
 
 /// Shades and resolves one tile into `pixels` (RGB8, the whole image).
@@ -818,7 +819,7 @@ fn resolve_tile<const S: usize>(
     acc: &mut [[f32; 3]],
     batch: &mut Batch,
 ) {
-    let offsets: Vec<(f32, f32)> = (0..S).map(|k| vp.pattern.offset(k)).collect();
+    let offsets: [(f32, f32); S] = std::array::from_fn(|k| vp.pattern.offset(k));
     let bg = sh.background.to_array();
     let tw = (tile[2] - tile[0]) as usize;
     for py in tile[1]..tile[3] {
