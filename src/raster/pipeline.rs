@@ -44,6 +44,10 @@ pub const MAX_SAMPLES: usize = 16;
 // coordinates stay under 2^17 px, so edge functions (products of two differences under
 // 2^30) fit an `i64`.
 pub use crate::output::MAX_SIDE;
+const _: () = assert!(
+    MAX_SIDE <= 16384,
+    "the guard band and i64 edge functions assume it"
+);
 /// Clip planes `|x| ≤ GUARD·w`, `|y| ≤ GUARD·w`: triangles reaching past the image by more
 /// than 1.5 image widths are clipped; the rest is rasterized as it is (bounding boxes are
 /// clamped to the image).
