@@ -226,9 +226,22 @@ impl Plot {
     pub fn render(&self) -> Image {
         let (w, h) = self.pixel_size();
         let (w, h) = (w.min(MAX_SIDE), h.min(MAX_SIDE));
-        let mut pm = Pixmap::new(w, h).expect("size is 1..=16384 a side");
         let bg = self.background;
-        pm.fill(tiny_skia::Color::from_rgba8(bg[0], bg[1], bg[2], bg[3]));
+        // One pass that writes the background (premultiplied), instead of zeroing then filling.
+        let pre = tiny_skia::ColorU8::from_rgba(bg[0], bg[1], bg[2], bg[3]).premultiply();
+        let px = [pre.red(), pre.green(), pre.blue(), pre.alpha()];
+        let len = w as usize * h as usize * 4;
+        let data = if px.iter().all(|&b| b == px[0]) {
+            vec![px[0]; len] // white or transparent: a memset
+        } else {
+            let mut d = vec![0u8; len];
+            for c in d.chunks_exact_mut(4) {
+                c.copy_from_slice(&px);
+            }
+            d
+        };
+        let size = tiny_skia::IntSize::from_wh(w, h).expect("size is 1..=16384 a side");
+        let mut pm = Pixmap::from_vec(data, size).expect("buffer matches the size");
         let mut text = TextEngine::new();
         let f = self.layout(&text);
         let s = self.scale;
@@ -832,11 +845,13 @@ fn draw_series(
 fn to_image(pm: Pixmap, opaque: bool) -> Image {
     let (w, h) = (pm.width(), pm.height());
     if opaque {
-        let data = pm.data();
-        let mut px = vec![0u8; w as usize * h as usize * 3];
-        for (d, p) in px.chunks_exact_mut(3).zip(data.chunks_exact(4)) {
-            d.copy_from_slice(&p[..3]);
+        // Drop alpha in place: pixel i moves from 4i to 3i; reads stay ahead of writes.
+        let mut px = pm.take();
+        let n = w as usize * h as usize;
+        for i in 0..n {
+            px.copy_within(4 * i..4 * i + 3, 3 * i);
         }
+        px.truncate(3 * n);
         Image {
             width: w,
             height: h,
