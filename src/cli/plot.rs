@@ -51,6 +51,9 @@ pub struct Args {
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     // Validate everything before any work.
+    if args.plot.is_some() && !args.channel.is_empty() {
+        return Err("--channel plots a scene's channels: use it with --scene SCENE, not with a plot file (a plot file takes kind = \"channel\" series)".into());
+    }
     if let Some(s) = args.scale {
         if !(s.is_finite() && (0.01..=16.0).contains(&s)) {
             return Err(

@@ -681,3 +681,37 @@ fn a_transparent_background_gives_straight_alpha_rgba() {
     let (_, y) = to_px(5.0, 5.0);
     assert_eq!(at(200, y as usize), [255, 0, 0, 255]);
 }
+
+#[test]
+fn channel_series_in_plot_files_are_checked_against_the_scene() {
+    let dir = tmp();
+    write(dir.path(), "s.toml", SCENE);
+    write(
+        dir.path(),
+        "good.toml",
+        "[[series]]\nkind = \"channel\"\nscene = \"s.toml\"\nchannel = \"arm.rotation.angle\"\n",
+    );
+    let o = run(flipbook(dir.path()).args(["plot", "good.toml", "-o", "g.png"]));
+    assert_status(&o, 0);
+    write(
+        dir.path(),
+        "bad.toml",
+        "[[series]]\nkind = \"channel\"\nscene = \"s.toml\"\nchannel = \"leg.rotation.angle\"\n",
+    );
+    let o = run(flipbook(dir.path()).args(["plot", "bad.toml", "-o", "b.png"]));
+    assert_status(&o, 2);
+    let err = stderr(&o);
+    assert!(
+        err.contains("bad.toml:4:11")
+            && err.contains("no object `leg`")
+            && err.contains("arm.translation"),
+        "{err}"
+    );
+    write(dir.path(), "bad2.toml", "[[series]]\nkind = \"channel\"\nscene = \"missing.toml\"\nchannel = \"arm.translation.x\"\n");
+    let o = run(flipbook(dir.path()).args(["plot", "bad2.toml", "-o", "b.png"]));
+    assert_status(&o, 2);
+    assert!(stderr(&o).contains("bad2.toml:3:9"), "{}", stderr(&o));
+    // --channel belongs to --scene.
+    let o = run(flipbook(dir.path()).args(["plot", "good.toml", "--channel", "arm.translation.x"]));
+    assert_status(&o, 2);
+}
