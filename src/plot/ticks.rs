@@ -155,4 +155,28 @@ mod tests {
         assert_eq!(auto_range(3.0, 3.0, 0.05), (2.5, 3.5));
         assert_eq!(auto_range(100.0, 100.0, 0.05), (90.0, 110.0));
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+        /// For any window and target: ticks inside the window, exactly one step apart, at
+        /// most `target + 1` of them, and labels that read back to the tick value.
+        #[test]
+        fn ticks_cover_the_window_evenly(lo in -1e6f64..1e6, span_exp in -6f64..6.0, target in 1usize..15) {
+            let span = 10f64.powf(span_exp);
+            let hi = lo + span;
+            let step = nice_step(span, target);
+            let t = tick_values(lo, hi, step);
+            proptest::prop_assert!(t.len() <= target + 1, "{} ticks for target {}", t.len(), target);
+            for w in t.windows(2) {
+                proptest::prop_assert!(((w[1] - w[0]) - step).abs() <= 1e-9 * step.max(w[1].abs()));
+            }
+            for &v in &t {
+                let tol = 1e-9 * step.max(v.abs());
+                proptest::prop_assert!(v >= lo - tol && v <= hi + tol, "{v} outside [{lo}, {hi}]");
+                let label = format_tick(v, step).replace('\u{2212}', "-");
+                let back: f64 = label.parse().unwrap();
+                proptest::prop_assert!((back - v).abs() <= 1e-6 * step + 1e-15 * v.abs(), "{label} for {v}");
+            }
+        }
+    }
 }

@@ -715,3 +715,54 @@ fn channel_series_in_plot_files_are_checked_against_the_scene() {
     let o = run(flipbook(dir.path()).args(["plot", "good.toml", "--channel", "arm.translation.x"]));
     assert_status(&o, 2);
 }
+
+#[test]
+fn catmull_rom_controls_are_marked_at_the_book_s_d_i_and_e_i() {
+    // Uniform times: d_i = c_i + (c_{i+1} − c_{i−1})/6, e_i = c_{i+1} − (c_{i+2} − c_i)/6.
+    let c = [(1.0, 2.0), (3.0, 8.0), (6.0, 3.0), (9.0, 7.0)];
+    let img = plot(&format!(
+        "{HEAD}[[series]]\nkind = \"catmull-rom\"\npoints = [[1, 2], [3, 8], [6, 3], [9, 7]]\nwidth = 0\npolygon = \"none\"\nmarker_radius = 6\nmarker_color = \"#000000\"\n"
+    ))
+    .render();
+    let d1 = (
+        c[1].0 + (c[2].0 - c[0].0) / 6.0,
+        c[1].1 + (c[2].1 - c[0].1) / 6.0,
+    );
+    let e1 = (
+        c[2].0 - (c[3].0 - c[1].0) / 6.0,
+        c[2].1 - (c[3].1 - c[1].1) / 6.0,
+    );
+    for (p, name) in [(d1, "d1"), (e1, "e1")] {
+        let (x, y) = to_px(p.0, p.1);
+        // A hollow square centred there: white centre, ink 5 px to the left and right.
+        assert_eq!(
+            rgb(&img, x as i64, y as i64),
+            [255, 255, 255],
+            "{name} centre"
+        );
+        assert!(
+            nearest_ink(&img, x - 5.1, y, 1, [0, 0, 0]) < 110,
+            "{name} left edge"
+        );
+        assert!(
+            nearest_ink(&img, x + 5.1, y, 1, [0, 0, 0]) < 110,
+            "{name} right edge"
+        );
+    }
+}
+
+#[test]
+fn curves_are_clipped_to_an_explicit_window() {
+    // The line y = x runs out of the window [0, 10]² at both ends.
+    let img = plot(&format!(
+        "{HEAD}[[series]]\nkind = \"polyline\"\npoints = [[-5, -5], [15, 15]]\ncolor = \"#000000\"\nwidth = 3\n"
+    ))
+    .render();
+    let (x, y) = to_px(5.0, 5.0);
+    assert_eq!(rgb(&img, x as i64, y as i64), [0, 0, 0]);
+    // Beyond the plot area (x < 40 px, y > 260 px) the line's continuation is not drawn.
+    let (x, y) = to_px(-0.5, -0.5);
+    assert_eq!(nearest_ink(&img, x, y, 2, [255, 255, 255]), 0);
+    let (x, y) = to_px(10.2, 10.2);
+    assert_eq!(nearest_ink(&img, x, y, 2, [255, 255, 255]), 0);
+}
