@@ -393,7 +393,8 @@ fn create_parent(path: &Path) -> Result<(), DiffError> {
 }
 
 /// The `*.png` file names directly in `dir` (not hidden, case-insensitive extension),
-/// sorted.
+/// sorted; the failure artifacts `*.actual.png` and `*.diff.png` that golden checks leave
+/// beside a golden are not frames and are skipped.
 fn list_pngs(dir: &Path) -> Result<Vec<String>, DiffError> {
     let err = |source| DiffError::Read {
         path: dir.to_path_buf(),
@@ -403,7 +404,12 @@ fn list_pngs(dir: &Path) -> Result<Vec<String>, DiffError> {
     for entry in fs::read_dir(dir).map_err(err)? {
         let entry = entry.map_err(err)?;
         let name = entry.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') || !name.to_ascii_lowercase().ends_with(".png") {
+        let lower = name.to_ascii_lowercase();
+        if name.starts_with('.')
+            || !lower.ends_with(".png")
+            || lower.ends_with(".actual.png")
+            || lower.ends_with(".diff.png")
+        {
             continue;
         }
         if entry.path().is_file() {

@@ -131,6 +131,9 @@ fn frame_dirs(t: &Path) {
     png(t, "expected/frame_0003.png", &[]);
     png(t, "actual/frame_0004.png", &[]);
     write(t, "actual/notes.txt", "not an image");
+    // Artifacts of a failed golden check are not frames.
+    png(t, "expected/frame_0000.diff.png", &[]);
+    png(t, "expected/frame_0000.actual.png", &[]);
 }
 
 #[test]
@@ -158,7 +161,7 @@ fn directories_report_missing_extra_and_size_mismatch() {
     ] {
         assert!(s.contains(line), "no `{line}` in\n{s}");
     }
-    assert!(!s.contains("notes.txt"), "{s}");
+    assert!(!s.contains("notes.txt") && !s.contains(".diff.png"), "{s}");
     // One diff image, for the one pair with a pixel over the threshold.
     let mut made: Vec<_> = std::fs::read_dir(t.path().join("diffs"))
         .unwrap()

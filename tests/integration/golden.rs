@@ -357,3 +357,29 @@ fn check_refuses_bad_input_with_exit_2() {
     }
     assert!(!t.path().join("g").exists(), "a refused run writes nothing");
 }
+
+#[test]
+fn rendered_frames_diff_against_the_golden_directory() {
+    // `flipbook render` + `flipbook diff` on directories: the rendered frame matches its
+    // golden, the two goldens not rendered are reported missing.
+    let t = tmp();
+    let size = format!("{}x{}", SIZE.0, SIZE.1);
+    let o = run(flipbook(t.path())
+        .arg("render")
+        .arg(repo("scenes/robot-arm.toml"))
+        .args(["-o", "out", "--size", &size, "--frames", "36", "-q"]));
+    assert_status(&o, 0);
+    let o = run(flipbook(t.path())
+        .arg("diff")
+        .arg(repo("golden/scenes/robot-arm"))
+        .args(["out", "--report", "r.html"]));
+    assert_status(&o, 1);
+    let s = stdout(&o);
+    assert!(s.contains("ok   frame_0036.png: 0 pixels differ"), "{s}");
+    assert!(s.contains("FAIL frame_0000.png: missing"), "{s}");
+    assert!(s.contains("FAIL frame_0072.png: missing"), "{s}");
+    assert!(
+        s.contains("total: 3 pairs, 1 match, 2 differ (2 missing)"),
+        "{s}"
+    );
+}
