@@ -1,9 +1,10 @@
 //! Golden images of every example scene and plot, checked through the library API
 //! (`flipbook::GoldenCheck`), and `flipbook check` failing on a deliberately changed scene.
 //!
-//! Scenes: the first, middle and last frame of every `scenes/*.toml` (except the heavy
-//! benchmark scene) at 160×90 → `golden/scenes/NAME/frame_kkkk.png`. Plots: every
-//! `scenes/plots/*.toml` at its own size → `golden/plots/NAME.png`. Bless with
+//! Scenes: the first, middle and last frame of every scene file under `scenes/` (also the
+//! helper scenes of the plots, `scenes/plots/scenes/`; not the heavy benchmark scene) at
+//! 160×90 → `golden/scenes/NAME/frame_kkkk.png`. Plots: every plot file under `scenes/`
+//! at its own size → `golden/plots/NAME.png`. Bless with
 //! `FLIPBOOK_UPDATE=1 cargo test golden` (the run fails; look at the images, run again).
 
 use std::path::{Path, PathBuf};
@@ -20,17 +21,46 @@ pub const SIZE: (u32, u32) = (160, 90);
 /// Scenes too heavy for `cargo test` (workload W1: 24 312 triangles, 24 frames).
 const SKIPPED_SCENES: &[&str] = &["bench-w1"];
 
-/// `dir/*.toml`, sorted, without the skipped ones.
-fn tomls(dir: &Path, skip: &[&str]) -> Vec<(String, PathBuf)> {
-    let mut v: Vec<(String, PathBuf)> = std::fs::read_dir(dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .map(|p| (p.file_stem().unwrap().to_string_lossy().into_owned(), p))
-        .filter(|(n, _)| !skip.contains(&n.as_str()))
-        .collect();
-    v.sort();
-    v
+/// Every `*.toml` under `scenes/` (recursively), split into scenes and plot files (a plot
+/// file has `[figure]` or `[[series]]`, as `flipbook check` decides), each as (file stem,
+/// path), sorted, without the skipped scenes. Stems must be unique: they name the goldens.
+fn examples() -> (Vec<(String, PathBuf)>, Vec<(String, PathBuf)>) {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "toml") {
+                out.push(p);
+            }
+        }
+    }
+    let mut files = Vec::new();
+    walk(&repo("scenes"), &mut files);
+    let (mut scenes, mut plots) = (Vec::new(), Vec::new());
+    for p in files {
+        let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
+        let table: toml::Table = std::fs::read_to_string(&p)
+            .unwrap()
+            .parse()
+            .unwrap_or_default();
+        if table.contains_key("figure") || table.contains_key("series") {
+            plots.push((stem, p));
+        } else if !SKIPPED_SCENES.contains(&stem.as_str()) {
+            scenes.push((stem, p));
+        }
+    }
+    for list in [&mut scenes, &mut plots] {
+        list.sort();
+        let mut stems: Vec<&String> = list.iter().map(|(s, _)| s).collect();
+        stems.dedup();
+        assert_eq!(
+            stems.len(),
+            list.len(),
+            "two examples share a file name: {list:?}"
+        );
+    }
+    (scenes, plots)
 }
 
 /// First, middle and last frame.
@@ -70,7 +100,7 @@ fn assert_all_pass(what: &str, outcomes: Vec<GoldenOutcome>) {
 #[test]
 fn every_example_scene_matches_its_golden_frames() {
     let check = GoldenCheck::new(Tolerance::default());
-    let scenes = tomls(&repo("scenes"), SKIPPED_SCENES);
+    let scenes = examples().0;
     assert!(scenes.len() >= 3, "example scenes: {scenes:?}");
     let jobs: Vec<(String, Renderer)> = scenes
         .iter()
@@ -99,7 +129,7 @@ fn every_example_scene_matches_its_golden_frames() {
 #[test]
 fn every_example_plot_matches_its_golden() {
     let check = GoldenCheck::new(Tolerance::default());
-    let plots = tomls(&repo("scenes/plots"), &[]);
+    let plots = examples().1;
     assert!(!plots.is_empty());
     let outcomes: Vec<GoldenOutcome> = plots
         .par_iter()
@@ -117,14 +147,9 @@ fn every_example_plot_matches_its_golden() {
 #[test]
 fn every_golden_belongs_to_an_example() {
     // A golden left behind by a renamed or deleted scene would never be checked.
-    let scenes: Vec<String> = tomls(&repo("scenes"), SKIPPED_SCENES)
-        .into_iter()
-        .map(|(n, _)| n)
-        .collect();
-    let plots: Vec<String> = tomls(&repo("scenes/plots"), &[])
-        .into_iter()
-        .map(|(n, _)| format!("{n}.png"))
-        .collect();
+    let (scenes, plots) = examples();
+    let scenes: Vec<String> = scenes.into_iter().map(|(n, _)| n).collect();
+    let plots: Vec<String> = plots.into_iter().map(|(n, _)| format!("{n}.png")).collect();
     for e in std::fs::read_dir(repo("golden/scenes")).unwrap() {
         let name = e.unwrap().file_name().into_string().unwrap();
         assert!(
