@@ -21,10 +21,13 @@ pub const SIZE: (u32, u32) = (160, 90);
 /// Scenes too heavy for `cargo test` (workload W1: 24 312 triangles, 24 frames).
 const SKIPPED_SCENES: &[&str] = &["bench-w1"];
 
+/// (file stem, path) of example files.
+type Examples = Vec<(String, PathBuf)>;
+
 /// Every `*.toml` under `scenes/` (recursively), split into scenes and plot files (a plot
 /// file has `[figure]` or `[[series]]`, as `flipbook check` decides), each as (file stem,
 /// path), sorted, without the skipped scenes. Stems must be unique: they name the goldens.
-fn examples() -> (Vec<(String, PathBuf)>, Vec<(String, PathBuf)>) {
+fn examples() -> (Examples, Examples) {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
         for e in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
             let p = e.unwrap().path();
