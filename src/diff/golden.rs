@@ -276,11 +276,16 @@ pub fn write_golden_report(
             let golden = read(Some(&o.golden));
             let actual = read(o.actual_file.as_ref());
             let diff = read(o.diff_file.as_ref());
-            let name = o
-                .golden
-                .file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default();
+            // `scene/frame_0003.png`: the file and its folder, which names the scene.
+            let part = |p: Option<&std::ffi::OsStr>| {
+                p.map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            };
+            let file = part(o.golden.file_name());
+            let name = match o.golden.parent().and_then(Path::file_name) {
+                Some(dir) => format!("{}/{file}", part(Some(dir))),
+                None => file,
+            };
             let (golden_label, actual_label) = if o.status == GoldenStatus::Updated {
                 ("golden (rewritten)", "actual")
             } else {

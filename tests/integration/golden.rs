@@ -10,7 +10,8 @@
 use std::path::{Path, PathBuf};
 
 use flipbook::{
-    frame_file_name, GoldenCheck, GoldenOutcome, Plot, RenderOptions, Renderer, Scene, Tolerance,
+    frame_file_name, write_golden_report, GoldenCheck, GoldenOutcome, Plot, RenderOptions,
+    Renderer, Scene, Tolerance,
 };
 use rayon::prelude::*;
 
@@ -84,19 +85,38 @@ fn renderer(path: &Path) -> Renderer {
 
 /// Asserts that every outcome passed, listing all failures at once.
 fn assert_all_pass(what: &str, outcomes: Vec<GoldenOutcome>) {
-    let failed: Vec<String> = outcomes
+    let failed: Vec<GoldenOutcome> = outcomes.iter().filter(|o| !o.passed()).cloned().collect();
+    if failed.is_empty() {
+        return;
+    }
+    let lines: Vec<String> = failed
         .iter()
-        .filter(|o| !o.passed())
         .map(|o| format!("  {}", o.describe()))
         .collect();
-    assert!(
-        failed.is_empty(),
-        "{} of {} {what} golden images fail:\n{}\n\
+    let summary = format!(
+        "{} of {} {what} golden images fail",
+        failed.len(),
+        outcomes.len()
+    );
+    // The HTML report (golden, actual and diff side by side) goes to cargo's scratch
+    // directory for integration tests, target/tmp/.
+    let report = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("golden-{what}s.html"));
+    let report_line = match write_golden_report(
+        &report,
+        &format!("cargo test golden: {what}s"),
+        outcomes.len() as u64,
+        &failed,
+        &summary,
+        &Tolerance::default(),
+    ) {
+        Ok(()) => format!("report: {}", report.display()),
+        Err(e) => format!("(no report: {e})"),
+    };
+    panic!(
+        "{summary}:\n{}\n{report_line}\n\
          If the change is intended: FLIPBOOK_UPDATE=1 cargo test golden (that run fails), \
          look at every rewritten image, commit, run again.",
-        failed.len(),
-        outcomes.len(),
-        failed.join("\n")
+        lines.join("\n")
     );
 }
 
@@ -222,7 +242,7 @@ fn check_passes_on_the_goldens_and_fails_on_a_changed_scene() {
     assert!(reds > 20, "the recoloured bone shows in red: {reds} pixels");
     let html = std::fs::read_to_string(t.path().join("report.html")).unwrap();
     assert!(
-        html.contains("<h2>frame_0000.png</h2>"),
+        html.contains("<h2>golden/frame_0000.png</h2>"),
         "report names the failing frame"
     );
     assert!(html.contains("data:image/png;base64,"));
