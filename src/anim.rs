@@ -96,3 +96,59 @@ impl Animation {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn rbt() -> impl Strategy<Value = Rbt> {
+        (
+            prop::array::uniform3(-10.0..10.0f64),
+            prop::array::uniform3(-1.0..1.0f64),
+            -7.0..7.0f64,
+        )
+            .prop_filter_map("axis", |(t, a, angle)| {
+                let a = DVec3::from_array(a);
+                (a.length() > 0.1).then(|| {
+                    Rbt::new(
+                        DVec3::from_array(t),
+                        DQuat::from_axis_angle(a.normalize(), angle),
+                    )
+                })
+            })
+    }
+
+    fn point() -> impl Strategy<Value = DVec3> {
+        prop::array::uniform3(-10.0..10.0f64).prop_map(DVec3::from_array)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+
+        /// `(a ∘ b)(p) = a(b(p))`, and the matrix applies the same transform.
+        #[test]
+        fn compose_applies_the_right_one_first(a in rbt(), b in rbt(), p in point()) {
+            let ab = a.compose(&b);
+            let want = a.apply(b.apply(p));
+            prop_assert!((ab.apply(p) - want).length() < 1e-12, "{} vs {want}", ab.apply(p));
+            let m = ab.to_mat4().transform_point3(p);
+            prop_assert!((m - want).length() < 1e-12);
+        }
+
+        #[test]
+        fn inverse_undoes(a in rbt(), p in point()) {
+            let back = a.inverse().apply(a.apply(p));
+            prop_assert!((back - p).length() < 1e-12, "{back} vs {p}");
+            let id = a.compose(&a.inverse());
+            prop_assert!(id.t.length() < 1e-12 && (id.r.w.abs() - 1.0).abs() < 1e-12);
+        }
+
+        #[test]
+        fn composition_is_associative(a in rbt(), b in rbt(), c in rbt(), p in point()) {
+            let l = a.compose(&b).compose(&c).apply(p);
+            let r = a.compose(&b.compose(&c)).apply(p);
+            prop_assert!((l - r).length() < 1e-11);
+        }
+    }
+}

@@ -1252,6 +1252,54 @@ keys = [
     }
 
     #[test]
+    fn euler_angles_are_extrinsic_in_the_named_order() {
+        let (x, y, z) = (20f64, -35f64, 70f64);
+        let q = euler_rotation(DVec3::new(x, y, z), "xyz");
+        // Extrinsic x, then y, then z = R_z R_y R_x = glam's intrinsic ZYX.
+        let want = DQuat::from_euler(
+            glam::EulerRot::ZYX,
+            z.to_radians(),
+            y.to_radians(),
+            x.to_radians(),
+        );
+        assert!(q.abs_diff_eq(want, 1e-15), "{q} vs {want}");
+        let q = euler_rotation(DVec3::new(x, y, z), "zxy");
+        let want = DQuat::from_rotation_y(y.to_radians())
+            * DQuat::from_rotation_x(x.to_radians())
+            * DQuat::from_rotation_z(z.to_radians());
+        assert!(q.abs_diff_eq(want, 1e-15), "{q} vs {want}");
+        let s = parse("[[object]]\nname = \"a\"\nkeys = [{ t = 0, rotation = { euler = [90, 0, 0], order = \"yzx\" } }]\n").unwrap();
+        let r = s.objects[0].animation.rotation.eval(0.0).unwrap();
+        assert!(
+            r.abs_diff_eq(DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2), 1e-15),
+            "{r}"
+        );
+    }
+
+    #[test]
+    fn look_at_aims_minus_z_at_the_target_with_y_up() {
+        let s = parse(
+            "[camera]\nkeys = [{ t = 0, translation = [4, 3, 5], rotation = { look_at = [1, 1, -1] } }, { t = 1, translation = [0, 0, 0], rotation = { look_at = [0, 0, -5], up = [1, 0, 0] } }]\n",
+        )
+        .unwrap();
+        let cam = s.camera_pose(0.0);
+        let fwd = cam.r * DVec3::NEG_Z;
+        let want = (DVec3::new(1.0, 1.0, -1.0) - DVec3::new(4.0, 3.0, 5.0)).normalize();
+        assert!((fwd - want).length() < 1e-14, "{fwd} vs {want}");
+        // The target lands on the view axis: x = y = 0, z < 0 in camera space.
+        let c = cam.inverse().apply(DVec3::new(1.0, 1.0, -1.0));
+        assert!(c.x.abs() < 1e-14 && c.y.abs() < 1e-14 && c.z < 0.0, "{c}");
+        // Local +y leans toward up (+y here) and stays perpendicular to the view.
+        let up = cam.r * DVec3::Y;
+        assert!(up.y > 0.0 && up.dot(fwd).abs() < 1e-14, "{up}");
+        let cam = s.camera_pose(1.0);
+        assert!((cam.r * DVec3::Y - DVec3::X).length() < 1e-14);
+        let refuse = |src: &str| parse(src).unwrap_err().message;
+        assert!(refuse("[camera]\nkeys = [{ t = 0, translation = [0, 0, 0], rotation = { look_at = [0, 5, 0] } }]\n").contains("parallel"));
+        assert!(refuse("[camera]\nkeys = [{ t = 0, translation = [1, 2, 3], rotation = { look_at = [1, 2, 3] } }]\n").contains("no direction"));
+    }
+
+    #[test]
     fn world_poses_follow_parent_chains_declared_in_any_order() {
         let s = parse(
             r#"

@@ -42,7 +42,8 @@ impl<T: SplineValue> CubicBezier<T> {
     }
 
     /// The value at `u ∈ [0, 1]` by de Casteljau (with `slerp` for quaternions).
-    /// Exactly `c0` at `u = 0` and `c1` at `u = 1`.
+    /// Exactly `c0` at `u = 0`; `c1` at `u = 1` (vectors exactly, quaternions up to rounding
+    /// and sign).
     #[must_use]
     #[inline]
     pub fn eval(&self, u: f64) -> T {
