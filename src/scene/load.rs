@@ -969,8 +969,10 @@ impl Loader<'_> {
                 c.iter_mut()
                     .zip([(&f.w, "w"), (&f.x, "x"), (&f.y, "y"), (&f.z, "z")])
             {
-                let v = v.as_ref().ok_or_else(|| missing(name, "{ w, x, y, z }"))?;
-                *slot = self.finite(v, name)?;
+                // A missing component is 0: `{ w = 0, y = 1 }` is 180° about y.
+                if let Some(v) = v {
+                    *slot = self.finite(v, name)?;
+                }
             }
             let q = DQuat::from_xyzw(c[1], c[2], c[3], c[0]);
             let len = q.length();
@@ -1249,6 +1251,15 @@ keys = [
             }
         }
         assert!(bad.is_empty(), "{}", bad.join("\n"));
+    }
+
+    #[test]
+    fn quaternion_components_default_to_zero_and_are_normalised() {
+        let s =
+            parse("[[object]]\nname = \"a\"\nkeys = [{ t = 0, rotation = { w = 0, y = 2 } }]\n")
+                .unwrap();
+        let r = s.objects[0].animation.rotation.eval(0.0).unwrap();
+        assert_eq!(r, DQuat::from_xyzw(0.0, 1.0, 0.0, 0.0));
     }
 
     #[test]
