@@ -2,7 +2,11 @@
 //!
 //! OWNER: issue 2 (loader). The model in `model.rs` is what the renderer and the plots read.
 
+mod keys;
 mod load;
+#[cfg(test)]
+mod load_tests;
+mod mesh;
 mod model;
 mod raw;
 
