@@ -647,4 +647,37 @@ mod tests {
         let v = c.eval(4.5).unwrap();
         assert!(close(v, DVec3::new(4.5, -1.554384, -2.704222), 1e-6), "{v}");
     }
+
+    /// The controls are the spec's formulas for uneven spacing, ends included.
+    #[test]
+    fn uneven_spacing_controls_follow_the_spec() {
+        let t = [0.0, 0.4, 1.5, 1.7, 3.0];
+        let c: Vec<DVec3> = (0..5)
+            .map(|k| DVec3::new(k as f64, (k * k) as f64 * 0.3, -(k as f64).sqrt()))
+            .collect();
+        let keys: Vec<_> = t.iter().zip(&c).map(|(&t, &v)| key(t, v)).collect();
+        let ch = Channel::new(keys.clone(), Interpolation::CatmullRom, Ends::Reflect).unwrap();
+        let s = ch.segments();
+        for i in 1..3 {
+            let h = t[i + 1] - t[i];
+            let a = h / (3.0 * (t[i + 1] - t[i - 1]));
+            let b = h / (3.0 * (t[i + 2] - t[i]));
+            assert_eq!(s[i].bezier.d, c[i] + (c[i + 1] - c[i - 1]) * a, "d_{i}");
+            assert_eq!(s[i].bezier.e, c[i + 1] + (c[i + 2] - c[i]) * -b, "e_{i}");
+        }
+        // Reflect: d_0 = c_0 + (c_1 − c_0)/3, e_{n−1} = c_n − (c_n − c_{n−1})/3.
+        assert!(close(s[0].bezier.d, c[0] + (c[1] - c[0]) / 3.0, 1e-15));
+        assert!(close(s[3].bezier.e, c[4] - (c[4] - c[3]) / 3.0, 1e-15));
+        // Cyclic: c_{−1} = c_{n−1} at t_{n−1} − P, c_{n+1} = c_1 at t_1 + P.
+        let mut ck = keys;
+        ck[4].value = c[0];
+        let cy = Channel::new(ck, Interpolation::CatmullRom, Ends::Cyclic).unwrap();
+        let p = t[4] - t[0];
+        let a0 = (t[1] - t[0]) / (3.0 * (t[1] - (t[3] - p)));
+        let d0 = c[0] + (c[1] - c[3]) * a0;
+        assert!(close(cy.segments()[0].bezier.d, d0, 1e-15));
+        let b3 = (t[4] - t[3]) / (3.0 * (t[1] + p - t[3]));
+        let e3 = c[0] - (c[1] - c[3]) * b3;
+        assert!(close(cy.segments()[3].bezier.e, e3, 1e-15));
+    }
 }
