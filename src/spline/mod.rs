@@ -7,6 +7,18 @@
 //! multiplication. [`SplineValue`] names those operations; [`CubicBezier`] and [`Channel`]
 //! use nothing else.
 //!
+//! # Evaluation cost, and the design it replaced
+//!
+//! [`Channel::new`] does everything that does not depend on the time: it checks the keys,
+//! computes every segment's controls `d_i, e_i` and prepares each segment
+//! ([`PreparedBezier`]), so [`Channel::eval`] is a binary search over the segment start times
+//! and one de Casteljau evaluation. The simpler design — [`CubicBezier::eval`] on the stored
+//! controls, six full slerps per quaternion value — measured 281 ns per rotation and 337 ns
+//! per pose (`benches/poses.rs`, 2-core Xeon). Its three first-level slerps run between fixed
+//! controls, so preparing them as axis and angle ([`QuatArc`]) leaves one `sin_cos` and one
+//! product each: 196 ns per rotation, 212 ns per pose, the same formula to rounding. Vectors
+//! keep exactly the same arithmetic (14.5 ns per S1 translation).
+//!
 //! OWNER: issue 2 (spline core). Public names listed here are used by `anim`, `plot` and
 //! `raster`; extend them freely, rename only with a grep.
 
