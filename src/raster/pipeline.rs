@@ -884,11 +884,11 @@ fn resolve_tile<const S: usize>(
     batch.flush(sh, acc);
     for py in tile[1]..tile[3] {
         let row = (py as usize * vp.width as usize + tile[0] as usize) * 3;
-        let src = &acc[(py - tile[1]) as usize * tw..(py - tile[1]) as usize * tw + tw];
-        for (out, c) in pixels[row..row + tw * 3].chunks_exact_mut(3).zip(src) {
-            out[0] = to8(c[0]);
-            out[1] = to8(c[1]);
-            out[2] = to8(c[2]);
+        let r0 = (py - tile[1]) as usize * tw;
+        // Flat channel-by-channel, so that the conversion vectorizes without shuffles.
+        let src = acc[r0..r0 + tw].as_flattened();
+        for (out, &c) in pixels[row..row + tw * 3].iter_mut().zip(src) {
+            *out = to8(c);
         }
     }
 }
