@@ -268,14 +268,23 @@ mod tests {
         assert_eq!(parse_frames("1..=2, 2", 24).unwrap(), vec![1, 2]);
         assert!(parse_frames("24", 24).unwrap_err().contains("24 frames"));
         assert!(parse_frames("3..30", 24).is_err());
-        assert!(parse_frames(",", 24).unwrap_err().contains("names no frame"));
-        assert!(parse_frames("x", 24).unwrap_err().contains("not a frame range"));
+        assert!(parse_frames(",", 24)
+            .unwrap_err()
+            .contains("names no frame"));
+        assert!(parse_frames("x", 24)
+            .unwrap_err()
+            .contains("not a frame range"));
     }
 
     #[test]
     fn goldens_on_disk_pick_the_default_frames() {
         let dir = tempfile::tempdir().unwrap();
-        for name in ["frame_0002.png", "frame_0010.png", "frame_0099.png", "frame_2.png"] {
+        for name in [
+            "frame_0002.png",
+            "frame_0010.png",
+            "frame_0099.png",
+            "frame_2.png",
+        ] {
             std::fs::write(dir.path().join(name), b"").unwrap();
         }
         std::fs::write(dir.path().join("frame_0002.diff.png"), b"").unwrap();
