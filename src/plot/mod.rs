@@ -39,7 +39,7 @@ use crate::diag::SourceError;
 use crate::output::MAX_SIDE;
 use crate::spline::{CubicBezier, DeCasteljau};
 
-pub use channel::{ChannelComponent, ChannelSpec};
+pub use channel::{available_channels, ChannelComponent, ChannelSpec};
 pub use geometry::View;
 pub use text::TextMetrics;
 pub use ticks::{format_tick, nice_step, tick_values};

@@ -845,13 +845,33 @@ fn draw_series(
 fn to_image(pm: Pixmap, opaque: bool) -> Image {
     let (w, h) = (pm.width(), pm.height());
     if opaque {
-        // Drop alpha in place: pixel i moves from 4i to 3i; reads stay ahead of writes.
-        let mut px = pm.take();
+        // Drop alpha, four pixels (16 bytes → 12) at a time as little-endian words: the
+        // byte-by-byte loop was a quarter of W2's drawing time.
+        let src = pm.data();
         let n = w as usize * h as usize;
-        for i in 0..n {
-            px.copy_within(4 * i..4 * i + 3, 3 * i);
+        let mut px = vec![0u8; 3 * n];
+        let word = |b: &[u8], i: usize| u32::from_le_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+        let mut dst_chunks = px.chunks_exact_mut(12);
+        let mut src_chunks = src.chunks_exact(16);
+        for (d, s4) in (&mut dst_chunks).zip(&mut src_chunks) {
+            let (a, b, c, e) = (
+                word(s4, 0) & 0x00ff_ffff,
+                word(s4, 4) & 0x00ff_ffff,
+                word(s4, 8) & 0x00ff_ffff,
+                word(s4, 12) & 0x00ff_ffff,
+            );
+            d[0..4].copy_from_slice(&(a | b << 24).to_le_bytes());
+            d[4..8].copy_from_slice(&(b >> 8 | c << 16).to_le_bytes());
+            d[8..12].copy_from_slice(&(c >> 16 | e << 8).to_le_bytes());
         }
-        px.truncate(3 * n);
+        let tail = src_chunks.remainder();
+        for (d, s1) in dst_chunks
+            .into_remainder()
+            .chunks_exact_mut(3)
+            .zip(tail.chunks_exact(4))
+        {
+            d.copy_from_slice(&s1[..3]);
+        }
         Image {
             width: w,
             height: h,
@@ -870,5 +890,33 @@ fn to_image(pm: Pixmap, opaque: bool) -> Image {
             format: PixelFormat::Rgba8,
             pixels: px,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dropping_alpha_keeps_every_pixel_s_rgb_including_the_tail() {
+        // 3 × 3 = 9 pixels: two 4-pixel words and a one-pixel tail.
+        let data: Vec<u8> = (0..36u8)
+            .map(|i| if i % 4 == 3 { 255 } else { i })
+            .collect();
+        let size = tiny_skia::IntSize::from_wh(3, 3).unwrap();
+        let img = to_image(Pixmap::from_vec(data.clone(), size).unwrap(), true);
+        let want: Vec<u8> = data
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        assert_eq!(img.format, PixelFormat::Rgb8);
+        assert_eq!(img.pixels, want);
+    }
+
+    #[test]
+    fn snapped_lines_sit_on_pixel_centres_for_odd_widths() {
+        assert_eq!(snap(60.0, 1.0), 60.5);
+        assert_eq!(snap(60.7, 1.0), 60.5);
+        assert_eq!(snap(60.7, 2.0), 61.0);
     }
 }
