@@ -8,7 +8,7 @@ use flipbook::{ChannelSpec, Plot, PngLevel, Scene, MAX_SIDE};
 /// Arguments of `flipbook plot`.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  flipbook plot scenes/plots/bezier-construction.toml -o bezier.png\n  flipbook plot --scene scenes/robot-arm.toml --channel arm.translation.x,arm.rotation.angle -o arm.png"
+    after_help = "Examples:\n  flipbook plot scenes/plots/bezier-construction.toml -o bezier.png\n  flipbook plot --scene scenes/robot-arm.toml --channel upper.rotation.angle,lower.rotation.angle -o arm.png"
 )]
 pub struct Args {
     /// The plot file (TOML; see the README's "Plot format").

@@ -15,8 +15,8 @@
 //! Rotations: the components `.w .x .y .z` are those of the unit quaternions the channel
 //! holds (keys as loaded, normalised; the controls `d_i, e_i` are quaternions too, and their
 //! components are plotted). `q` and `−q` are one rotation and no sign is changed for the
-//! plot. `.angle` is the rotation angle `2·atan2(|(x, y, z)|, |w|)` in degrees, in `[0, 180]`,
-//! of the key, of the control rotation, and of the sampled value. Step channels are drawn as
+//! plot. `.angle` is the rotation angle in degrees of the key, of the control rotation, and of
+//! the sampled value, signed about the channel's reference axis (see [`angle_degrees`]). Step channels are drawn as
 //! steps, with no controls; linear ones without controls (their controls lie on the line).
 
 use std::path::Path;
@@ -145,11 +145,35 @@ fn find<'a>(scene: &'a Scene, name: &str) -> Option<&'a Animation> {
         .or_else(|| (name == "camera").then_some(&scene.camera.animation))
 }
 
-/// Rotation angle of `q` in degrees, `2·atan2(|(x, y, z)|, |w|)` ∈ [0, 180].
+/// Signed rotation angle of `q` in degrees, in `[−180, 180]`: the magnitude is the rotation
+/// angle `2·atan2(|v|, |w|)` (`v = (x, y, z)`), the sign is `+` when the rotation's axis
+/// (taken for `q` or `−q`, whichever has `w ≥ 0`) points along the reference axis `a`
+/// (`v·a·sign(w) ≥ 0`). For rotations about one fixed axis this is the angle about it,
+/// continuous through zero.
 #[must_use]
-fn angle_degrees(q: DQuat) -> f64 {
-    let v = DVec3::new(q.x, q.y, q.z).length();
-    2.0 * v.atan2(q.w.abs()).to_degrees()
+fn angle_degrees(q: DQuat, a: DVec3) -> f64 {
+    let v = DVec3::new(q.x, q.y, q.z);
+    let mag = 2.0 * v.length().atan2(q.w.abs()).to_degrees();
+    let w_sign = if q.w < 0.0 { -1.0 } else { 1.0 };
+    if v.dot(a) * w_sign < 0.0 {
+        -mag
+    } else {
+        mag
+    }
+}
+
+/// The reference axis of a rotation channel's `.angle`: the axis of its key with the largest
+/// rotation (oriented for `w ≥ 0`); `+z` when every key is the identity.
+fn reference_axis(ch: &Channel<DQuat>) -> DVec3 {
+    ch.keys()
+        .iter()
+        .map(|k| {
+            let q = if k.value.w < 0.0 { -k.value } else { k.value };
+            DVec3::new(q.x, q.y, q.z)
+        })
+        .max_by(|a, b| a.length().total_cmp(&b.length()))
+        .filter(|v| v.length() > 1e-9)
+        .map_or(DVec3::Z, |v| v.normalize())
 }
 
 /// Samples per segment of a channel plot's curve.
@@ -260,7 +284,10 @@ pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8)
         C::TranslationX => channel_series(tr, |v: DVec3| v.x, DVec3::ZERO, span),
         C::TranslationY => channel_series(tr, |v: DVec3| v.y, DVec3::ZERO, span),
         C::TranslationZ => channel_series(tr, |v: DVec3| v.z, DVec3::ZERO, span),
-        C::RotationAngle => channel_series(rot, angle_degrees, DQuat::IDENTITY, span),
+        C::RotationAngle => {
+            let a = reference_axis(rot);
+            channel_series(rot, |q| angle_degrees(q, a), DQuat::IDENTITY, span)
+        }
         C::RotationW => channel_series(rot, |q: DQuat| q.w, DQuat::IDENTITY, span),
         C::RotationX => channel_series(rot, |q: DQuat| q.x, DQuat::IDENTITY, span),
         C::RotationY => channel_series(rot, |q: DQuat| q.y, DQuat::IDENTITY, span),
@@ -342,12 +369,63 @@ mod tests {
     }
 
     #[test]
-    fn angle_is_the_rotation_angle_up_to_sign() {
-        let q = DQuat::from_axis_angle(DVec3::new(0.0, 1.0, 0.0), 90f64.to_radians());
-        assert!((angle_degrees(q) - 90.0).abs() < 1e-9);
-        assert!((angle_degrees(-q) - 90.0).abs() < 1e-9);
-        assert!(angle_degrees(DQuat::IDENTITY).abs() < 1e-12);
-        let q = DQuat::from_axis_angle(DVec3::X, 3.0);
-        assert!((angle_degrees(q) - 3f64.to_degrees()).abs() < 1e-9);
+    fn angle_is_the_signed_rotation_angle_about_the_reference_axis() {
+        let y = DVec3::Y;
+        let q = DQuat::from_axis_angle(y, 90f64.to_radians());
+        assert!((angle_degrees(q, y) - 90.0).abs() < 1e-9);
+        // q and −q are one rotation: one angle.
+        assert!((angle_degrees(-q, y) - 90.0).abs() < 1e-9);
+        assert!(angle_degrees(DQuat::IDENTITY, y).abs() < 1e-12);
+        // About −y, or by a negative angle about y: negative.
+        let r = DQuat::from_axis_angle(y, -30f64.to_radians());
+        assert!((angle_degrees(r, y) + 30.0).abs() < 1e-9);
+        assert!((angle_degrees(-r, y) + 30.0).abs() < 1e-9);
+        // Any rotation: the magnitude is its angle.
+        let q = DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 2.0).normalize(), 2.5);
+        assert!((angle_degrees(q, y).abs() - 2.5f64.to_degrees()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn angle_plot_of_a_one_axis_rotation_is_signed_and_passes_through_its_keys() {
+        let key = |t: f64, deg: f64| crate::spline::Key {
+            t,
+            value: DQuat::from_axis_angle(DVec3::Z, deg.to_radians()),
+            inn: None,
+            out: None,
+        };
+        let ch = Channel::new(
+            vec![key(0.0, 25.0), key(1.0, -10.0), key(2.0, 30.0)],
+            Interpolation::CatmullRom,
+            Ends::Reflect,
+        )
+        .unwrap();
+        let a = reference_axis(&ch);
+        assert!((a - DVec3::Z).length() < 1e-12, "{a}");
+        let (curve, polygon, markers) =
+            channel_series(&ch, |q| angle_degrees(q, a), DQuat::IDENTITY, (0.0, 2.0));
+        let keys: Vec<DVec2> = markers
+            .iter()
+            .filter(|m| m.kind == MarkerKind::Key)
+            .map(|m| m.at)
+            .collect();
+        for (k, (t, deg)) in keys.iter().zip([(0.0, 25.0), (1.0, -10.0), (2.0, 30.0)]) {
+            assert!((k.x - t).abs() < 1e-12 && (k.y - deg).abs() < 1e-9, "{k}");
+        }
+        // Controls at t_i + h/3 and t_i + 2h/3; polygon c0 d0 e0 c1 d1 e1 c2.
+        assert_eq!(polygon.len(), 7);
+        assert!(
+            (polygon[1].x - 1.0 / 3.0).abs() < 1e-12 && (polygon[2].x - 2.0 / 3.0).abs() < 1e-12
+        );
+        // The sampled curve goes through every key and has no jumps.
+        let Curve::Polyline(pts) = curve else {
+            panic!("polyline")
+        };
+        for (t, deg) in [(0.0, 25.0), (1.0, -10.0), (2.0, 30.0)] {
+            let p = pts.iter().find(|p| (p.x - t).abs() < 1e-12).unwrap();
+            assert!((p.y - deg).abs() < 1e-6, "{p}");
+        }
+        for w in pts.windows(2) {
+            assert!((w[1].y - w[0].y).abs() < 3.0, "jump {} → {}", w[0], w[1]);
+        }
     }
 }
