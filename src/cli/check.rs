@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use flipbook::{
-    frame_file_name, update_requested, write_golden_report, FrameRange, GoldenCheck, GoldenOutcome,
-    GoldenStatus, Image, Plot, RenderOptions, Renderer, Scene, Tolerance,
+    frame_file_name, update_requested, write_golden_report, DiffError, FrameRange, GoldenCheck,
+    GoldenOutcome, GoldenStatus, Plot, RenderOptions, Renderer, Scene, Tolerance,
 };
+use rayon::prelude::*;
 
 use super::diff::ToleranceArgs;
 
@@ -193,8 +194,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     let mut stdout = std::io::stdout().lock();
     let mut failed: Vec<GoldenOutcome> = Vec::new();
     let (mut checked, mut updated) = (0u64, 0u64);
-    let mut one = |image: Image, golden: PathBuf| -> Result<(), super::Error> {
-        let outcome = check.check(&image, &golden)?;
+    let mut record = |outcome: GoldenOutcome| {
         checked += 1;
         let tag = match outcome.status {
             GoldenStatus::Matched => "ok  ",
@@ -210,16 +210,23 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         if !outcome.passed() {
             failed.push(outcome);
         }
-        Ok(())
     };
     match &subject {
-        Subject::Plot(plot, golden) => one(plot.render(), golden.clone())?,
+        Subject::Plot(plot, golden) => record(check.check(&plot.render(), golden)?),
         Subject::Scene { renderer, frames } => {
-            for &k in frames {
-                one(
-                    renderer.render_frame(k),
-                    args.golden.join(frame_file_name(k)),
-                )?;
+            // Frames render and compare in parallel, a chunk at a time, so the lines come
+            // out in frame order as they are ready and memory stays bounded.
+            for chunk in frames.chunks(16) {
+                let outcomes: Vec<Result<GoldenOutcome, DiffError>> = chunk
+                    .par_iter()
+                    .map(|&k| {
+                        let golden = args.golden.join(frame_file_name(k));
+                        check.check(&renderer.render_frame(k), &golden)
+                    })
+                    .collect();
+                for outcome in outcomes {
+                    record(outcome?);
+                }
             }
         }
     }
