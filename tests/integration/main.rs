@@ -7,4 +7,5 @@ mod diff;
 mod golden;
 mod plot;
 mod poses;
+mod raycast;
 mod render;
