@@ -10,7 +10,8 @@
 //!             3D → 2D projections
 //! ticks.rs    "nice" 1-2-5 tick steps and their labels
 //! text.rs     DejaVu Sans through ab_glyph, with a glyph cache
-//! render.rs   Plot → tiny-skia pixmap → flipbook::Image
+//! layout.rs   data window, ticks, insets
+//! render.rs   Plot → tiny-skia pixmap → flipbook::Image (decor.rs: axes, legend, triad)
 //! ```
 //!
 //! A [`Plot`] holds only finished 2D geometry in data coordinates: Bezier segments (or a
@@ -25,8 +26,10 @@
 //! [`Plot::scale`] when drawn, so `scale = 2` gives the same figure at twice the density.
 
 mod channel;
+mod decor;
 mod file;
 mod geometry;
+mod layout;
 mod render;
 mod text;
 mod ticks;

@@ -1,5 +1,6 @@
-//! [`Plot`] → pixels: layout (ranges, ticks, insets), then tiny-skia strokes and fills, text
-//! through [`TextEngine`], and the pixmap turned into a [`flipbook::Image`](crate::Image).
+//! [`Plot`] → pixels: tiny-skia strokes and fills, text through [`TextEngine`], and the pixmap
+//! turned into a [`flipbook::Image`](crate::Image). The layout is in `layout.rs`; axes, legend
+//! and triad are in `decor.rs`.
 //!
 //! Drawing order (later on top): background, grid, then per series its control polygon,
 //! curve, de Casteljau construction, tangents and markers (clipped to the plot area), then
@@ -11,55 +12,34 @@ use tiny_skia::{
     FillRule, LineCap, LineJoin, Mask, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform,
 };
 
+use super::layout::{extent, Frame};
 use super::text::{HAlign, TextEngine, VAlign};
-use super::ticks::{auto_range, format_tick, nice_step, tick_values};
-use super::{Curve, LegendPos, MarkerKind, Plot, Rgba8, Series, Spines, MAX_SIDE};
+use super::ticks::tick_values;
+use super::{Curve, MarkerKind, Plot, Rgba8, Series, MAX_SIDE};
 use crate::output::{Image, PixelFormat};
 
-const BLACK: Rgba8 = [0, 0, 0, 255];
-const TEXT: Rgba8 = [0x22, 0x22, 0x22, 255];
-const GRID: Rgba8 = [0xe3, 0xe3, 0xe3, 255];
-const LEVEL1: Rgba8 = [0xff, 0x7f, 0x0e, 255];
-const LEVEL2: Rgba8 = [0x2c, 0xa0, 0x2c, 255];
-const POINT: Rgba8 = [0xd6, 0x27, 0x28, 255];
-const TRIAD: [Rgba8; 3] = [
+pub(super) const BLACK: Rgba8 = [0, 0, 0, 255];
+pub(super) const TEXT: Rgba8 = [0x22, 0x22, 0x22, 255];
+pub(super) const GRID: Rgba8 = [0xe3, 0xe3, 0xe3, 255];
+pub(super) const LEVEL1: Rgba8 = [0xff, 0x7f, 0x0e, 255];
+pub(super) const LEVEL2: Rgba8 = [0x2c, 0xa0, 0x2c, 255];
+pub(super) const POINT: Rgba8 = [0xd6, 0x27, 0x28, 255];
+/// Tangent arrows: dark grey, so they read against any series colour.
+pub(super) const TANGENT: Rgba8 = [0x44, 0x44, 0x44, 255];
+pub(super) const TRIAD: [Rgba8; 3] = [
     [0xd6, 0x27, 0x28, 255],
     [0x2c, 0xa0, 0x2c, 255],
     [0x1f, 0x77, 0xb4, 255],
 ];
 
-/// The plot area in pixels and the data window it shows.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Frame {
-    pub left: f64,
-    pub top: f64,
-    pub right: f64,
-    pub bottom: f64,
-    pub x: (f64, f64),
-    pub y: (f64, f64),
-    pub x_ticks: Option<f64>,
-    pub y_ticks: Option<f64>,
-}
-
-impl Frame {
-    /// Data → pixel: `px = left + (x − x0)/(x1 − x0)·(right − left)`,
-    /// `py = top + (y1 − y)/(y1 − y0)·(bottom − top)` (data y up, pixel y down).
-    #[must_use]
-    pub fn px(&self, p: DVec2) -> (f32, f32) {
-        let px = self.left + (p.x - self.x.0) / (self.x.1 - self.x.0) * (self.right - self.left);
-        let py = self.top + (self.y.1 - p.y) / (self.y.1 - self.y.0) * (self.bottom - self.top);
-        (px as f32, py as f32)
-    }
-}
-
-fn paint(c: Rgba8) -> Paint<'static> {
+pub(super) fn paint(c: Rgba8) -> Paint<'static> {
     let mut p = Paint::default();
     p.set_color_rgba8(c[0], c[1], c[2], c[3]);
     p.anti_alias = true;
     p
 }
 
-fn stroke(width: f64, cap: LineCap) -> Stroke {
+pub(super) fn stroke(width: f64, cap: LineCap) -> Stroke {
     Stroke {
         width: width as f32,
         line_cap: cap,
@@ -70,7 +50,7 @@ fn stroke(width: f64, cap: LineCap) -> Stroke {
 
 /// A pixel-grid coordinate for a line of width `w`: on a pixel centre for odd widths, on a
 /// pixel edge for even ones.
-fn snap(v: f64, w: f64) -> f32 {
+pub(super) fn snap(v: f64, w: f64) -> f32 {
     if (w.round() as i64) % 2 == 1 {
         (v.floor() + 0.5) as f32
     } else {
@@ -78,149 +58,7 @@ fn snap(v: f64, w: f64) -> f32 {
     }
 }
 
-/// Everything a series draws, for the automatic range.
-fn extent(series: &[Series]) -> Option<(DVec2, DVec2)> {
-    let mut lo = DVec2::splat(f64::INFINITY);
-    let mut hi = DVec2::splat(f64::NEG_INFINITY);
-    let mut add = |p: DVec2| {
-        lo = lo.min(p);
-        hi = hi.max(p);
-    };
-    for s in series {
-        match &s.curve {
-            Curve::Bezier(segs) => {
-                for b in segs {
-                    for k in 0..=16 {
-                        add(b.eval(f64::from(k) / 16.0));
-                    }
-                }
-            }
-            Curve::Polyline(p) => p.iter().copied().for_each(&mut add),
-        }
-        s.polygon.iter().copied().for_each(&mut add);
-        s.markers.iter().for_each(|m| add(m.at));
-        for &(p, v) in &s.tangents {
-            add(p);
-            add(p + v);
-        }
-        if let Some(c) = &s.construction {
-            let q = c.points;
-            for p in [c.bezier.c0, c.bezier.d, c.bezier.e, c.bezier.c1, q.value] {
-                add(p);
-            }
-        }
-    }
-    (lo.x.is_finite() && hi.x.is_finite()).then_some((lo, hi))
-}
-
 impl Plot {
-    /// The plot area and data window this plot is drawn with.
-    pub(crate) fn layout(&self, text: &TextEngine) -> Frame {
-        let s = self.scale;
-        let (w, h) = self.pixel_size();
-        let (w, h) = (f64::from(w.min(MAX_SIDE)), f64::from(h.min(MAX_SIDE)));
-        let ext = extent(&self.series);
-        let auto = |r: Option<(f64, f64)>, k: usize| {
-            r.unwrap_or_else(|| match ext {
-                Some((lo, hi)) => auto_range(lo[k], hi[k], self.margin),
-                None => (0.0, 1.0),
-            })
-        };
-        let mut xr = auto(self.x_range, 0);
-        let mut yr = auto(self.y_range, 1);
-        let ticks = self.spines != Spines::None && self.triad.is_none();
-        let font = (self.font_size * s) as f32;
-        let tick_len = 5.0 * s;
-        let pad = 5.0 * s;
-
-        // Insets: explicit, or fitted to the labels (two passes: the y tick labels' width
-        // depends on the ticks, which depend on the plot height).
-        let mut ins = match self.insets {
-            Some(i) => [i.left * s, i.right * s, i.top * s, i.bottom * s],
-            None => [60.0 * s, 20.0 * s, 20.0 * s, 50.0 * s],
-        };
-        let mut frame = Frame {
-            left: 0.0,
-            top: 0.0,
-            right: 0.0,
-            bottom: 0.0,
-            x: xr,
-            y: yr,
-            x_ticks: None,
-            y_ticks: None,
-        };
-        for _pass in 0..2 {
-            frame.left = ins[0];
-            frame.right = (w - ins[1]).max(ins[0] + 1.0);
-            frame.top = ins[2];
-            frame.bottom = (h - ins[3]).max(ins[2] + 1.0);
-            let (pw, ph) = (frame.right - frame.left, frame.bottom - frame.top);
-            if self.equal_aspect {
-                // Widen one range so both axes have the same units per pixel.
-                let ux = (xr.1 - xr.0) / pw;
-                let uy = (yr.1 - yr.0) / ph;
-                let u = ux.max(uy);
-                let widen = |r: (f64, f64), len: f64| {
-                    let c = 0.5 * (r.0 + r.1);
-                    (c - 0.5 * u * len, c + 0.5 * u * len)
-                };
-                xr = widen(xr, pw);
-                yr = widen(yr, ph);
-            }
-            frame.x = xr;
-            frame.y = yr;
-            if ticks {
-                let tx = (pw / (80.0 * s)).round().max(2.0) as usize;
-                let ty = (ph / (60.0 * s)).round().max(2.0) as usize;
-                frame.x_ticks = Some(self.x_step.unwrap_or_else(|| nice_step(xr.1 - xr.0, tx)));
-                frame.y_ticks = Some(self.y_step.unwrap_or_else(|| nice_step(yr.1 - yr.0, ty)));
-            }
-            if self.insets.is_some() {
-                break;
-            }
-            // Fit: left = y label + y tick labels + ticks; bottom = ticks + x tick labels +
-            // x label; top = title or half a label; right = half the last x tick label.
-            let m = text.measure("0", font);
-            let line = f64::from(m.ascent - m.descent);
-            let ylw = frame.y_ticks.map_or(0.0, |st| {
-                tick_values(yr.0, yr.1, st)
-                    .iter()
-                    .map(|&v| f64::from(text.measure(&format_tick(v, st), font).width))
-                    .fold(0.0, f64::max)
-            });
-            let last_x = frame.x_ticks.map_or(0.0, |st| {
-                tick_values(xr.0, xr.1, st).last().map_or(0.0, |&v| {
-                    f64::from(text.measure(&format_tick(v, st), font).width)
-                })
-            });
-            let label_line = line * 1.1;
-            let mut left = 10.0 * s;
-            let mut bottom = 10.0 * s;
-            if ticks {
-                left += ylw + tick_len + pad;
-                bottom += line + tick_len + pad;
-            }
-            if !self.y_label.is_empty() {
-                left += label_line + pad;
-            }
-            if !self.x_label.is_empty() {
-                bottom += label_line + pad;
-            }
-            let top = if self.title.is_empty() {
-                (line * 0.75).max(12.0 * s)
-            } else {
-                line * 1.25 + 3.0 * pad
-            };
-            let right = (last_x / 2.0 + 6.0 * s).max(15.0 * s);
-            ins = [left.ceil(), right.ceil(), top.ceil(), bottom.ceil()];
-            if (w - ins[0] - ins[1]) < 20.0 || (h - ins[2] - ins[3]) < 20.0 {
-                // A tiny figure: no room for labels; use almost all of it.
-                ins = [2.0, 2.0, 2.0, 2.0];
-            }
-        }
-        frame
-    }
-
     /// Draws the plot. Deterministic: the same plot gives the same pixels on every run.
     #[must_use]
     pub fn render(&self) -> Image {
@@ -311,288 +149,17 @@ impl Plot {
         self.draw_triad(&mut pm, &mut text, &f, font);
         to_image(pm, bg[3] == 255)
     }
-
-    fn draw_axes(&self, pm: &mut Pixmap, text: &mut TextEngine, f: &Frame, font: f32) {
-        let s = self.scale;
-        let id = Transform::identity();
-        let lw = s.max(1.0);
-        let (l, r, t, b) = (
-            snap(f.left, lw),
-            snap(f.right - 1.0, lw),
-            snap(f.top, lw),
-            snap(f.bottom - 1.0, lw),
-        );
-        let mut pb = PathBuilder::new();
-        match self.spines {
-            Spines::None => {}
-            Spines::LeftBottom => {
-                pb.move_to(l, t);
-                pb.line_to(l, b);
-                pb.line_to(r, b);
-            }
-            Spines::Box => {
-                pb.move_to(l, t);
-                pb.line_to(l, b);
-                pb.line_to(r, b);
-                pb.line_to(r, t);
-                pb.close();
-            }
-        }
-        let tick_len = (5.0 * s) as f32;
-        let pad = (5.0 * s) as f32;
-        let mut labels: Vec<(String, f32, f32, HAlign, VAlign)> = Vec::new();
-        if let Some(st) = f.x_ticks {
-            for v in tick_values(f.x.0, f.x.1, st) {
-                let x = snap(f64::from(f.px(DVec2::new(v, 0.0)).0), lw);
-                pb.move_to(x, b);
-                pb.line_to(x, b + tick_len);
-                labels.push((
-                    format_tick(v, st),
-                    x,
-                    b + tick_len + pad,
-                    HAlign::Center,
-                    VAlign::Top,
-                ));
-            }
-        }
-        if let Some(st) = f.y_ticks {
-            for v in tick_values(f.y.0, f.y.1, st) {
-                let y = snap(f64::from(f.px(DVec2::new(0.0, v)).1), lw);
-                pb.move_to(l, y);
-                pb.line_to(l - tick_len, y);
-                labels.push((
-                    format_tick(v, st),
-                    l - tick_len - pad,
-                    y,
-                    HAlign::Right,
-                    VAlign::Middle,
-                ));
-            }
-        }
-        if let Some(p) = pb.finish() {
-            pm.stroke_path(&p, &paint(BLACK), &stroke(lw, LineCap::Square), id, None);
-        }
-        for (txt, x, y, ha, va) in labels {
-            text.draw(pm, &txt, font, x, y, ha, va, TEXT, false);
-        }
-        let m = text.measure("0", font);
-        let line = m.ascent - m.descent;
-        let label_font = font * 1.1;
-        if !self.x_label.is_empty() {
-            let y = if f.x_ticks.is_some() {
-                b + tick_len + 2.0 * pad + line
-            } else {
-                b + pad
-            };
-            let x = ((f.left + f.right) / 2.0) as f32;
-            text.draw(
-                pm,
-                &self.x_label,
-                label_font,
-                x,
-                y,
-                HAlign::Center,
-                VAlign::Top,
-                TEXT,
-                false,
-            );
-        }
-        if !self.y_label.is_empty() {
-            let widest = f.y_ticks.map_or(0.0, |st| {
-                tick_values(f.y.0, f.y.1, st)
-                    .iter()
-                    .map(|&v| text.measure(&format_tick(v, st), font).width)
-                    .fold(0.0, f32::max)
-            });
-            let x = if f.y_ticks.is_some() {
-                l - tick_len - 2.0 * pad - widest
-            } else {
-                l - pad
-            };
-            let y = ((f.top + f.bottom) / 2.0) as f32;
-            // Rotated: "Bottom" puts the descent at the anchor, i.e. the text left of x.
-            text.draw(
-                pm,
-                &self.y_label,
-                label_font,
-                x,
-                y,
-                HAlign::Center,
-                VAlign::Bottom,
-                TEXT,
-                true,
-            );
-        }
-        if !self.title.is_empty() {
-            let x = ((f.left + f.right) / 2.0) as f32;
-            let y = f.top as f32 - 2.0 * pad;
-            text.draw(
-                pm,
-                &self.title,
-                font * 1.25,
-                x,
-                y,
-                HAlign::Center,
-                VAlign::Bottom,
-                BLACK,
-                false,
-            );
-        }
-    }
-
-    fn draw_legend(&self, pm: &mut Pixmap, text: &mut TextEngine, f: &Frame, font: f32) {
-        let entries: Vec<&Series> = self.series.iter().filter(|s| !s.label.is_empty()).collect();
-        if entries.is_empty() || self.legend == LegendPos::None {
-            return;
-        }
-        let s = self.scale as f32;
-        let pad = 8.0 * s;
-        let sample = 28.0 * s;
-        let m = text.measure("0", font);
-        let row = (m.ascent - m.descent) * 1.35;
-        let tw = entries
-            .iter()
-            .map(|e| text.measure(&e.label, font).width)
-            .fold(0.0, f32::max);
-        let bw = pad + sample + pad * 0.75 + tw + pad;
-        let bh = pad * 0.75 * 2.0 + row * entries.len() as f32;
-        let inset = 10.0 * s;
-        let (fl, ft, fr, fb) = (f.left as f32, f.top as f32, f.right as f32, f.bottom as f32);
-        let corner = |pos: LegendPos| match pos {
-            LegendPos::UpperLeft | LegendPos::None | LegendPos::Best => (fl + inset, ft + inset),
-            LegendPos::UpperRight => (fr - inset - bw, ft + inset),
-            LegendPos::LowerLeft => (fl + inset, fb - inset - bh),
-            LegendPos::LowerRight => (fr - inset - bw, fb - inset - bh),
-        };
-        let pos = if self.legend == LegendPos::Best {
-            // Count what the legend box would hide: curve samples, polygon and markers.
-            let mut pts: Vec<(f32, f32)> = Vec::new();
-            for se in &self.series {
-                match &se.curve {
-                    Curve::Bezier(segs) => {
-                        for b in segs {
-                            pts.extend((0..=32).map(|k| f.px(b.eval(f64::from(k) / 32.0))));
-                        }
-                    }
-                    Curve::Polyline(p) => pts.extend(p.iter().map(|&q| f.px(q))),
-                }
-                pts.extend(se.markers.iter().map(|m| f.px(m.at)));
-                for w in se.polygon.windows(2) {
-                    pts.extend((0..8).map(|k| f.px(w[0].lerp(w[1], f64::from(k) / 8.0))));
-                }
-            }
-            let grow = 4.0 * s;
-            [
-                LegendPos::UpperRight,
-                LegendPos::UpperLeft,
-                LegendPos::LowerLeft,
-                LegendPos::LowerRight,
-            ]
-            .into_iter()
-            .min_by_key(|&p| {
-                let (x, y) = corner(p);
-                pts.iter()
-                    .filter(|q| {
-                        q.0 >= x - grow
-                            && q.0 <= x + bw + grow
-                            && q.1 >= y - grow
-                            && q.1 <= y + bh + grow
-                    })
-                    .count()
-            })
-            .unwrap_or(LegendPos::UpperRight)
-        } else {
-            self.legend
-        };
-        let (x0, y0) = corner(pos);
-        let (x0, y0) = (x0.round(), y0.round());
-        let id = Transform::identity();
-        if let Some(r) = Rect::from_xywh(x0, y0, bw.round(), bh.round()) {
-            let path = PathBuilder::from_rect(r);
-            let mut bgc = self.background;
-            bgc[3] = 230;
-            pm.fill_path(&path, &paint(bgc), FillRule::Winding, id, None);
-            let edge = Rect::from_xywh(x0 + 0.5, y0 + 0.5, bw.round() - 1.0, bh.round() - 1.0)
-                .unwrap_or(r);
-            pm.stroke_path(
-                &PathBuilder::from_rect(edge),
-                &paint([0xcc, 0xcc, 0xcc, 255]),
-                &stroke(1.0, LineCap::Butt),
-                id,
-                None,
-            );
-        }
-        for (k, e) in entries.iter().enumerate() {
-            let cy = y0 + pad * 0.75 + row * (k as f32 + 0.5);
-            let mut pb = PathBuilder::new();
-            pb.move_to(x0 + pad, cy);
-            pb.line_to(x0 + pad + sample, cy);
-            if let Some(p) = pb.finish() {
-                pm.stroke_path(
-                    &p,
-                    &paint(e.color),
-                    &stroke(e.width * f64::from(s), LineCap::Butt),
-                    id,
-                    None,
-                );
-            }
-            if e.markers.iter().any(|m| m.kind == MarkerKind::Key) {
-                let r = (e.marker_radius * f64::from(s)) as f32;
-                if let Some(c) = PathBuilder::from_circle(x0 + pad + sample / 2.0, cy, r) {
-                    pm.fill_path(&c, &paint(e.marker_color), FillRule::Winding, id, None);
-                }
-            }
-            text.draw(
-                pm,
-                &e.label,
-                font,
-                x0 + pad + sample + pad * 0.75,
-                cy,
-                HAlign::Left,
-                VAlign::Middle,
-                TEXT,
-                false,
-            );
-        }
-    }
-
-    fn draw_triad(&self, pm: &mut Pixmap, text: &mut TextEngine, f: &Frame, font: f32) {
-        let Some(axes) = self.triad else { return };
-        let s = self.scale as f32;
-        let len = 34.0 * s;
-        let longest = axes.iter().map(|a| a.length()).fold(0.0, f64::max);
-        if longest <= 0.0 {
-            return;
-        }
-        let o = (
-            f.left as f32 + 14.0 * s + len,
-            f.bottom as f32 - 14.0 * s - len,
-        );
-        let names = ["x", "y", "z"];
-        for k in 0..3 {
-            let v = axes[k] / longest;
-            let tip = (o.0 + len * v.x as f32, o.1 - len * v.y as f32);
-            arrow(pm, o, tip, TRIAD[k], 1.5 * s, 7.0 * s);
-            let lv = (v.x as f32, -v.y as f32);
-            let ln = (lv.0 * lv.0 + lv.1 * lv.1).sqrt().max(1e-6);
-            let lp = (tip.0 + 9.0 * s * lv.0 / ln, tip.1 + 9.0 * s * lv.1 / ln);
-            text.draw(
-                pm,
-                names[k],
-                font,
-                lp.0,
-                lp.1,
-                HAlign::Center,
-                VAlign::Middle,
-                TRIAD[k],
-                false,
-            );
-        }
-    }
 }
 
 /// An arrow from `a` to `b` (pixels) with a filled head of length `head`.
-fn arrow(pm: &mut Pixmap, a: (f32, f32), b: (f32, f32), color: Rgba8, width: f32, head: f32) {
+pub(super) fn arrow(
+    pm: &mut Pixmap,
+    a: (f32, f32),
+    b: (f32, f32),
+    color: Rgba8,
+    width: f32,
+    head: f32,
+) {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let len = (dx * dx + dy * dy).sqrt();
     if len < 1e-3 {
@@ -625,7 +192,7 @@ fn arrow(pm: &mut Pixmap, a: (f32, f32), b: (f32, f32), color: Rgba8, width: f32
     }
 }
 
-fn polyline(f: &Frame, pts: &[DVec2]) -> Option<tiny_skia::Path> {
+pub(super) fn polyline(f: &Frame, pts: &[DVec2]) -> Option<tiny_skia::Path> {
     let mut pb = PathBuilder::new();
     for (i, &p) in pts.iter().enumerate() {
         let (x, y) = f.px(p);
@@ -639,7 +206,7 @@ fn polyline(f: &Frame, pts: &[DVec2]) -> Option<tiny_skia::Path> {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn draw_series(
+pub(super) fn draw_series(
     pm: &mut Pixmap,
     text: &mut TextEngine,
     se: &Series,
@@ -797,14 +364,7 @@ fn draw_series(
     for &(p, v) in &se.tangents {
         let a = f.px(p);
         let b = f.px(p + v);
-        arrow(
-            pm,
-            a,
-            b,
-            super::file::TANGENT_COLOR,
-            (1.5 * s) as f32,
-            (8.0 * s) as f32,
-        );
+        arrow(pm, a, b, TANGENT, (1.5 * s) as f32, (8.0 * s) as f32);
     }
     // Markers: keys filled discs, controls hollow squares, phantoms hollow discs.
     let r = (se.marker_radius * s) as f32;
@@ -842,7 +402,7 @@ fn draw_series(
 
 /// The pixmap as an 8-bit image: RGB when the background is opaque (every pixel then is),
 /// else straight-alpha RGBA (tiny-skia stores premultiplied alpha).
-fn to_image(pm: Pixmap, opaque: bool) -> Image {
+pub(super) fn to_image(pm: Pixmap, opaque: bool) -> Image {
     let (w, h) = (pm.width(), pm.height());
     if opaque {
         // Drop alpha, four pixels (16 bytes → 12) at a time as little-endian words: the
