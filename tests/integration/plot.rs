@@ -766,3 +766,42 @@ fn curves_are_clipped_to_an_explicit_window() {
     let (x, y) = to_px(10.2, 10.2);
     assert_eq!(nearest_ink(&img, x, y, 2, [255, 255, 255]), 0);
 }
+
+#[test]
+fn cli_defaults_the_output_name_and_overrides_size_and_scale() {
+    let dir = tmp();
+    let w2 = repo("scenes/plots/bench-w2.toml");
+    let o = run(flipbook(dir.path()).args(["plot", w2.to_str().unwrap()]));
+    assert_status(&o, 0);
+    let img = image::open(dir.path().join("bench-w2.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (800, 600));
+    let o = run(flipbook(dir.path()).args([
+        "plot",
+        w2.to_str().unwrap(),
+        "--width",
+        "400",
+        "--height",
+        "300",
+        "--scale",
+        "1.5",
+        "-o",
+        "small.png",
+    ]));
+    assert_status(&o, 0);
+    let img = image::open(dir.path().join("small.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (600, 450));
+    // Absurd sizes are refused before any work, and nothing is written.
+    let o = run(flipbook(dir.path()).args([
+        "plot",
+        w2.to_str().unwrap(),
+        "--width",
+        "2000",
+        "--scale",
+        "16",
+        "-o",
+        "huge.png",
+    ]));
+    assert_status(&o, 2);
+    assert!(stderr(&o).contains("32000 × 9600"), "{}", stderr(&o));
+    assert!(!dir.path().join("huge.png").exists());
+}
