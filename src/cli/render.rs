@@ -124,8 +124,9 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         } else {
             String::new()
         };
+        let plural = if report.rendered == 1 { "" } else { "s" };
         eprintln!(
-            "rendered {} frames{skipped} at {w}×{h} in {:.2} s ({:.1} frames/s) → {}",
+            "rendered {} frame{plural}{skipped} at {w}×{h} in {:.2} s ({:.1} frames/s) → {}",
             report.rendered,
             report.seconds,
             report.rendered as f64 / report.seconds.max(1e-9),
