@@ -88,6 +88,21 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         )
         .into());
     }
+    for (flag, path) in [
+        ("--preview", &args.preview),
+        ("--contact-sheet", &args.contact_sheet),
+    ] {
+        if let Some(p) = path {
+            let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
+            if parent.is_some_and(|d| !d.is_dir()) || p.is_dir() {
+                return Err(format!(
+                    "{flag} {}: not a file in an existing directory",
+                    p.display()
+                )
+                .into());
+            }
+        }
+    }
     let job = RenderJob {
         out_dir: args.output.clone(),
         frames,

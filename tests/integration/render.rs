@@ -293,6 +293,16 @@ fn bad_input_exits_2_and_leaves_the_output_directory_alone() {
         (scene.clone(), vec!["--size", "200000x200000"], "size"),
         (scene.clone(), vec!["--antialias", "64"], "antialias"),
         (scene.clone(), vec!["--png", "max"], "best"),
+        (
+            scene.clone(),
+            vec!["--preview", "no/such/dir/p.gif"],
+            "--preview",
+        ),
+        (
+            scene.clone(),
+            vec!["--contact-sheet", "no/sheet.png"],
+            "--contact-sheet",
+        ),
     ];
     for (path, args, needle) in cases {
         let o = run(flipbook(t.path())
