@@ -2,7 +2,7 @@
 //! (vertex stage, clipping, binning, rasterization, shading, resolve), its PNG encode time
 //! at both levels, and a whole frame as `flipbook render` does it (render + encode + write).
 //!
-//! `cargo bench --bench render`
+//! `cargo bench --bench render` (one worker thread: per-core figures)
 
 use std::path::Path;
 
@@ -11,6 +11,15 @@ use flipbook::{encode_png, Image, PngLevel, RenderOptions, Renderer, Scene};
 
 fn main() {
     divan::main();
+}
+
+/// One worker thread: `render_frame` splits a frame's tile rows over rayon's pool, and the
+/// figures here are per core.
+fn one_thread() -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
 }
 
 fn w1() -> Renderer {
@@ -23,10 +32,11 @@ fn w1() -> Renderer {
 #[divan::bench(sample_count = 30)]
 fn w1_frame_raster(b: Bencher) {
     let r = w1();
+    let pool = one_thread();
     let mut k = 0;
     b.bench_local(|| {
         k = (k + 5) % 24;
-        r.render_frame(k)
+        pool.install(|| r.render_frame(k))
     });
 }
 
@@ -40,7 +50,8 @@ fn w1_frame_raster_1spp(b: Bencher) {
         ..RenderOptions::default()
     };
     let r = Renderer::new(&scene, &opts).unwrap();
-    b.bench_local(|| r.render_frame(3));
+    let pool = one_thread();
+    b.bench_local(|| pool.install(|| r.render_frame(3)));
 }
 
 fn encode(img: &Image, level: PngLevel) -> Vec<u8> {

@@ -29,6 +29,8 @@
 
 use glam::{DVec4, Vec3};
 
+use rayon::prelude::*;
+
 use crate::output::{Image, PixelFormat};
 
 /// Sub-pixel bits of the fixed-point vertex positions: a vertex snaps to 1/4096 px.
@@ -601,6 +603,28 @@ fn for_each_tile<const S: usize>(
     vp: &Viewport,
     mut resolve: impl FnMut(&DrawList, &[Setup], [i32; 4], &[u32]),
 ) {
+    let (setups, bins, tiles_x, tiles_y) = prepare(draw, vp);
+    let mut depth = vec![0f32; TILE * TILE * S];
+    let mut ids = vec![BACKGROUND; TILE * TILE * S];
+    for ty in 0..tiles_y {
+        for tx in 0..tiles_x {
+            let tile = tile_rect(tx, ty, vp);
+            draw_tile::<S>(
+                &setups,
+                &bins[ty * tiles_x + tx],
+                tile,
+                vp,
+                &mut depth,
+                &mut ids,
+            );
+            resolve(draw, &setups, tile, &ids);
+        }
+    }
+}
+
+/// Clips and sets up every triangle and bins it into the tiles its bounding box touches.
+/// Returns the setups, the bins (row-major), and the number of tiles across and down.
+fn prepare(draw: &mut DrawList, vp: &Viewport) -> (Vec<Setup>, Vec<Vec<u32>>, usize, usize) {
     let triangles = std::mem::take(&mut draw.triangles);
     let setups = setup_all(&triangles, &mut draw.vertices, vp);
     draw.triangles = triangles;
@@ -618,30 +642,32 @@ fn for_each_tile<const S: usize>(
             }
         }
     }
-    let mut depth = vec![0f32; TILE * TILE * S];
-    let mut ids = vec![BACKGROUND; TILE * TILE * S];
-    for ty in 0..tiles_y {
-        for tx in 0..tiles_x {
-            let tile = [
-                (tx * TILE) as i32,
-                (ty * TILE) as i32,
-                ((tx + 1) * TILE).min(vp.width as usize) as i32,
-                ((ty + 1) * TILE).min(vp.height as usize) as i32,
-            ];
-            depth.fill(0.0);
-            ids.fill(BACKGROUND);
-            for &i in &bins[ty * tiles_x + tx] {
-                raster_tile::<S>(
-                    &setups[i as usize],
-                    &vp.pattern.fixed,
-                    tile,
-                    i,
-                    &mut depth,
-                    &mut ids,
-                );
-            }
-            resolve(draw, &setups, tile, &ids);
-        }
+    (setups, bins, tiles_x, tiles_y)
+}
+
+/// Pixel rectangle `[x0, x1) × [y0, y1)` of tile `(tx, ty)`.
+fn tile_rect(tx: usize, ty: usize, vp: &Viewport) -> [i32; 4] {
+    [
+        (tx * TILE) as i32,
+        (ty * TILE) as i32,
+        ((tx + 1) * TILE).min(vp.width as usize) as i32,
+        ((ty + 1) * TILE).min(vp.height as usize) as i32,
+    ]
+}
+
+/// Clears a tile's visibility buffer and rasterizes its triangles, in draw-list order.
+fn draw_tile<const S: usize>(
+    setups: &[Setup],
+    bin: &[u32],
+    tile: [i32; 4],
+    vp: &Viewport,
+    depth: &mut [f32],
+    ids: &mut [u32],
+) {
+    depth.fill(0.0);
+    ids.fill(BACKGROUND);
+    for &i in bin {
+        raster_tile::<S>(&setups[i as usize], &vp.pattern.fixed, tile, i, depth, ids);
     }
 }
 
@@ -811,7 +837,7 @@ fn to8(c: f32) -> u8 {
     ((c.clamp(0.0, 1.0) * 255.0 + 0.5) as i32).min(255) as u8
 }
 
-/// Shades and resolves one tile into `pixels` (RGB8, the whole image).
+/// Shades and resolves one tile into `pixels` (RGB8, the band of image rows the tile is in).
 #[allow(clippy::too_many_arguments)]
 fn resolve_tile<const S: usize>(
     draw: &DrawList,
@@ -883,7 +909,8 @@ fn resolve_tile<const S: usize>(
     }
     batch.flush(sh, acc);
     for py in tile[1]..tile[3] {
-        let row = (py as usize * vp.width as usize + tile[0] as usize) * 3;
+        // `pixels` is the band of image rows that starts with the tile's first row.
+        let row = ((py - tile[1]) as usize * vp.width as usize + tile[0] as usize) * 3;
         let r0 = (py - tile[1]) as usize * tw;
         // Flat channel-by-channel, so that the conversion vectorizes without shuffles.
         let src = acc[r0..r0 + tw].as_flattened();
@@ -917,22 +944,34 @@ macro_rules! dispatch_samples {
 }
 
 fn rasterize_n<const S: usize>(draw: &mut DrawList, vp: &Viewport, sh: &Shading) -> Image {
-    let mut pixels = vec![0u8; vp.width as usize * vp.height as usize * 3];
-    let mut acc = vec![[0f32; 3]; TILE * TILE];
-    let mut batch = Batch::new();
-    for_each_tile::<S>(draw, vp, |draw, setups, tile, ids| {
-        resolve_tile::<S>(
-            draw,
-            setups,
-            tile,
-            ids,
-            vp,
-            sh,
-            &mut pixels,
-            &mut acc,
-            &mut batch,
+    let (setups, bins, tiles_x, _) = prepare(draw, vp);
+    let draw = &*draw;
+    let width = vp.width as usize;
+    let mut pixels = vec![0u8; width * vp.height as usize * 3];
+    // Rows of tiles in parallel (rayon): each band of TILE image rows is one task with its
+    // own buffers. Every tile is computed the same way whichever thread takes it, so the
+    // image does not depend on the thread count. Inside a frame-parallel job this only
+    // helps when there are fewer frames than threads.
+    pixels
+        .par_chunks_mut(TILE * width * 3)
+        .enumerate()
+        .for_each_init(
+            || {
+                (
+                    vec![0f32; TILE * TILE * S],
+                    vec![BACKGROUND; TILE * TILE * S],
+                    vec![[0f32; 3]; TILE * TILE],
+                    Batch::new(),
+                )
+            },
+            |(depth, ids, acc, batch), (ty, band)| {
+                for tx in 0..tiles_x {
+                    let tile = tile_rect(tx, ty, vp);
+                    draw_tile::<S>(&setups, &bins[ty * tiles_x + tx], tile, vp, depth, ids);
+                    resolve_tile::<S>(draw, &setups, tile, ids, vp, sh, band, acc, batch);
+                }
+            },
         );
-    });
     Image {
         width: vp.width,
         height: vp.height,
