@@ -88,6 +88,21 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         )
         .into());
     }
+    for (flag, path) in [
+        ("--preview", &args.preview),
+        ("--contact-sheet", &args.contact_sheet),
+    ] {
+        if let Some(p) = path {
+            let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
+            if parent.is_some_and(|d| !d.is_dir()) || p.is_dir() {
+                return Err(format!(
+                    "{flag} {}: not a file in an existing directory",
+                    p.display()
+                )
+                .into());
+            }
+        }
+    }
     let job = RenderJob {
         out_dir: args.output.clone(),
         frames,
@@ -124,8 +139,9 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         } else {
             String::new()
         };
+        let plural = if report.rendered == 1 { "" } else { "s" };
         eprintln!(
-            "rendered {} frames{skipped} at {w}×{h} in {:.2} s ({:.1} frames/s) → {}",
+            "rendered {} frame{plural}{skipped} at {w}×{h} in {:.2} s ({:.1} frames/s) → {}",
             report.rendered,
             report.seconds,
             report.rendered as f64 / report.seconds.max(1e-9),
