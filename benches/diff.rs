@@ -11,7 +11,7 @@
 use std::sync::OnceLock;
 
 use divan::{black_box, Bencher};
-use flipbook::{compare_images, decode_png, encode_png, Image, PixelFormat, PngLevel, Tolerance};
+use flipbook::{compare_images, decode_png, Image, PixelFormat, PngLevel, Tolerance};
 
 fn main() {
     divan::main();
@@ -100,17 +100,7 @@ fn w3() -> &'static (Image, Image) {
 }
 
 fn png_of(img: &Image, level: PngLevel) -> Vec<u8> {
-    let mut out = Vec::new();
-    encode_png(
-        &mut out,
-        &img.pixels,
-        img.width,
-        img.height,
-        img.format,
-        level,
-    )
-    .unwrap();
-    out
+    img.to_png(level).unwrap()
 }
 
 /// Decoding one W3 PNG (written with best compression, like the Pillow level-6 originals).

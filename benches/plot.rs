@@ -6,7 +6,7 @@
 
 use std::path::{Path, PathBuf};
 
-use flipbook::{encode_png, Plot, PngLevel};
+use flipbook::{Plot, PngLevel};
 
 fn main() {
     divan::main();
@@ -33,19 +33,8 @@ fn w2_render(b: divan::Bencher) {
 #[divan::bench]
 fn w2_whole_plot(b: divan::Bencher) {
     let path = w2_path();
-    let mut out = Vec::with_capacity(1 << 20);
     b.bench_local(|| {
         let img = Plot::load(&path).unwrap().render();
-        out.clear();
-        encode_png(
-            &mut out,
-            &img.pixels,
-            img.width,
-            img.height,
-            img.format,
-            PngLevel::Fast,
-        )
-        .unwrap();
-        divan::black_box(out.len())
+        divan::black_box(img.to_png(PngLevel::Fast).unwrap().len())
     });
 }

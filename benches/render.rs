@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use divan::Bencher;
-use flipbook::{encode_png, Image, PngLevel, RenderOptions, Renderer, Scene};
+use flipbook::{Image, PngLevel, RenderOptions, Renderer, Scene};
 
 fn main() {
     divan::main();
@@ -55,17 +55,7 @@ fn w1_frame_raster_1spp(b: Bencher) {
 }
 
 fn encode(img: &Image, level: PngLevel) -> Vec<u8> {
-    let mut out = Vec::with_capacity(1 << 20);
-    encode_png(
-        &mut out,
-        &img.pixels,
-        img.width,
-        img.height,
-        img.format,
-        level,
-    )
-    .unwrap();
-    out
+    img.to_png(level).unwrap()
 }
 
 /// PNG-encode one W1 frame, fast level (the default of `flipbook render`).

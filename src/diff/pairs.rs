@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use super::compare::{compare_images, PixelDiff, SizeMismatch, Tolerance};
 use super::load::{read_png, DiffError, LoadedPng};
 use super::report;
-use crate::{encode_png, write_atomic, Image, PngLevel};
+use crate::{write_atomic, Image, PngLevel};
 
 /// What to compare and where the results go.
 #[derive(Debug, Clone)]
@@ -369,17 +369,9 @@ fn diff_pair(
 
 /// The diff image as PNG bytes (fast compression: it is looked at once).
 pub(crate) fn encode(image: &Image) -> Vec<u8> {
-    let mut bytes = Vec::with_capacity(1 << 16);
-    encode_png(
-        &mut bytes,
-        &image.pixels,
-        image.width,
-        image.height,
-        image.format,
-        PngLevel::Fast,
-    )
-    .expect("encoding an in-memory image of the right size cannot fail");
-    bytes
+    image
+        .to_png(PngLevel::Fast)
+        .expect("encoding an in-memory image of the right size cannot fail")
 }
 
 fn create_parent(path: &Path) -> Result<(), DiffError> {

@@ -65,6 +65,20 @@ impl Image {
             level,
         )
     }
+
+    /// The image as PNG bytes in memory (for reports, benchmarks and tests).
+    pub fn to_png(&self, level: PngLevel) -> io::Result<Vec<u8>> {
+        let mut out = Vec::with_capacity(self.pixels.len() / 8 + 1024);
+        encode_png(
+            &mut out,
+            &self.pixels,
+            self.width,
+            self.height,
+            self.format,
+            level,
+        )?;
+        Ok(out)
+    }
 }
 
 /// Encodes `pixels` (`width × height`, `format`) as PNG into `out`.
