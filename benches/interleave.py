@@ -1,25 +1,44 @@
 #!/usr/bin/env python3
-"""Interleaved whole-process timing (README, Performance, Rendering).
+"""Interleaved whole-process timing for the README's peer comparisons (W1, W3).
 
-usage: python3 benches/interleave.py ROUNDS WARMUP "CMD A" "CMD B" ...
+usage: python3 benches/interleave.py ROUNDS WARMUP [NAME=]COMMAND ...
 
-Runs each command once per round, in turn, so that a busy machine slows all of them alike;
-the first WARMUP rounds are not counted. Prints min / median / max wall seconds and the
-median user + sys CPU seconds of each command (stdout and stderr discarded).
+Each round runs every command once, in turn (through `sh -c`, so `cd … &&` works), so a
+load change on the machine hits all commands alike; the first WARMUP rounds are not
+counted. Like ../shared/peers/common/time_runs.py it discards stdout and stderr and reports
+per command min / median / max wall ms, median user + sys CPU ms and median peak RSS
+(os.wait4). NAME= is optional: a leading word without spaces, then '='.
 """
-import os, subprocess, sys, time, statistics
+import os, re, statistics, subprocess, sys, time
 
-rounds = int(sys.argv[1]); warm = int(sys.argv[2]); cmds = sys.argv[3:]
-res = {c: [] for c in cmds}; cpu = {c: [] for c in cmds}
+rounds, warm = int(sys.argv[1]), int(sys.argv[2])
+cmds = []
+for a in sys.argv[3:]:
+    m = re.match(r"^([A-Za-z0-9_.-]+)=(.*)$", a, re.S)
+    cmds.append((m.group(1), m.group(2)) if m else (a.split()[0], a))
+
+
+def one(cmd):
+    t0 = time.monotonic()
+    p = subprocess.Popen(["sh", "-c", cmd], stdin=subprocess.DEVNULL,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, ru = os.wait4(p.pid, 0)
+    if os.waitstatus_to_exitcode(status) not in (0, 1, 22):  # diff tools exit 1/22 on a difference
+        sys.exit(f"command failed: {cmd}")
+    return time.monotonic() - t0, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024
+
+
+res = {i: [] for i in range(len(cmds))}
 for r in range(warm + rounds):
-    for c in cmds:
-        t0 = time.perf_counter(); u0 = os.times()
-        subprocess.run(c, shell=True, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        t1 = time.perf_counter(); u1 = os.times()
+    for i, (_, c) in enumerate(cmds):
+        m = one(c)
         if r >= warm:
-            res[c].append(t1 - t0)
-            cpu[c].append((u1.children_user - u0.children_user) + (u1.children_system - u0.children_system))
-for c in cmds:
-    v = res[c]
-    print(f"min {min(v):.3f}  median {statistics.median(v):.3f}  max {max(v):.3f}  "
-          f"cpu {statistics.median(cpu[c]):.3f}  n={len(v)}  {c}")
+            res[i].append(m)
+print(f"{'command':14}{'min ms':>9}{'median':>9}{'max':>9}{'cpu med':>9}{'MiB':>7}"
+      f"  (n={rounds}, warm-up {warm}, interleaved)")
+for i, (n, _) in enumerate(cmds):
+    ws = [x[0] * 1e3 for x in res[i]]
+    cs = [x[1] * 1e3 for x in res[i]]
+    ms = [x[2] for x in res[i]]
+    print(f"{n:14}{min(ws):9.1f}{statistics.median(ws):9.1f}{max(ws):9.1f}"
+          f"{statistics.median(cs):9.1f}{statistics.median(ms):7.0f}")
