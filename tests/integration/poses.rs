@@ -258,7 +258,7 @@ const BROKEN: &[(&str, usize, usize, &str)] = &[
     ("[render]\nstart = 3\nend = 1\n", 2, 9, "comes after end"),
     ("[render]\nend = 1e7\n", 2, 7, "too many"),
             ("[render]\nend = 1e15\n", 2, 7, "at most 1e9 seconds"),
-    ("[render]\nantialias = 0\n", 2, 13, "from 1 to 64"),
+    ("[render]\nantialias = 0\n", 2, 13, "from 1 to 16"),
     ("[camera]\nnear = 0\n", 2, 8, "near must be above 0"),
     ("[[object]]\nname = \"a\"\ninterpolation = \"smooth\"\n", 3, 17, "expected one of `step`, `linear`, `catmull-rom`, `bezier`"),
     ("[[object]]\nname = \"a\"\nkeys = [{ t = 0, translation = [1, 2] }]\n", 3, 32, "invalid length 2, expected an array of 3 numbers"),
