@@ -286,7 +286,7 @@ impl Mesh {
         self.triangles
             .extend(other.triangles.iter().map(|t| t.map(|i| i + base)));
         self.tri_palette
-            .extend(std::iter::repeat(part).take(other.triangles.len()));
+            .extend(std::iter::repeat_n(part, other.triangles.len()));
     }
 
     /// An axes gizmo: arrows of length 1 along `+x` (red), `+y` (green), `+z` (blue), and a
