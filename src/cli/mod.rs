@@ -47,6 +47,15 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
     }
 }
 
+/// `--png fast|best`, shared by `render` and `plot`.
+pub fn parse_png(s: &str) -> Result<flipbook::PngLevel, String> {
+    match s {
+        "fast" => Ok(flipbook::PngLevel::Fast),
+        "best" => Ok(flipbook::PngLevel::Best),
+        _ => Err(format!("`{s}`: use fast or best")),
+    }
+}
+
 /// `error: <message>: <cause>: <cause>…`, each cause once.
 pub fn format_error(err: &(dyn std::error::Error + 'static)) -> String {
     // A located error (`file:line:col: error: …`, see `SourceError`) already says "error".

@@ -44,9 +44,10 @@ pub struct Args {
     #[arg(long)]
     title: Option<String>,
 
-    /// Compress the PNG harder (slower; for committed images).
-    #[arg(long)]
-    best: bool,
+    /// PNG compression: fast (default) or best (smaller files, for committed images), as
+    /// for `render`.
+    #[arg(long, value_name = "LEVEL", default_value = "fast", value_parser = super::parse_png)]
+    png: PngLevel,
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
@@ -100,12 +101,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         PathBuf::from(stem).with_extension("png")
     });
     let img = plot.render();
-    let level = if args.best {
-        PngLevel::Best
-    } else {
-        PngLevel::Fast
-    };
-    img.write_png(&out, level)
+    img.write_png(&out, args.png)
         .map_err(|e| format!("{}: cannot write the PNG: {e}", out.display()))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -39,7 +39,7 @@ pub struct Args {
     #[arg(long)]
     pub resume: bool,
     /// PNG compression: fast (default) or best (smaller files, for committed images).
-    #[arg(long, value_name = "LEVEL", default_value = "fast", value_parser = parse_png)]
+    #[arg(long, value_name = "LEVEL", default_value = "fast", value_parser = super::parse_png)]
     pub png: PngLevel,
     /// Also write an animated GIF preview of the frames (at most 120, 320 px wide).
     #[arg(long, value_name = "FILE.gif")]
@@ -62,14 +62,6 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let h: u32 = h.trim().parse().map_err(|_| bad())?;
     flipbook::check_size(w, h).map_err(|e| e.to_string())?;
     Ok((w, h))
-}
-
-fn parse_png(s: &str) -> Result<PngLevel, String> {
-    match s {
-        "fast" => Ok(PngLevel::Fast),
-        "best" => Ok(PngLevel::Best),
-        _ => Err(format!("`{s}`: use fast or best")),
-    }
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
