@@ -51,9 +51,18 @@ fn hit(b: &BoxObj, o: DVec3, d: DVec3) -> Option<f64> {
 
 #[test]
 fn unlit_boxes_match_an_independent_ray_caster_pixel_for_pixel() {
+    compare_with_ray_caster(DVec3::new(1.5, 2.0, 6.0), DVec3::new(0.0, 0.4, 0.0));
+}
+
+/// The eye stands on the floor box, low, between the objects: the floor's triangles cross
+/// the camera plane (rendering.md: "renders its visible part, never wraps around").
+#[test]
+fn geometry_crossing_the_camera_plane_matches_the_ray_caster() {
+    compare_with_ray_caster(DVec3::new(0.3, 0.35, 1.6), DVec3::new(-0.5, 0.6, -2.0));
+}
+
+fn compare_with_ray_caster(eye: DVec3, target: DVec3) {
     let (w, h, fov) = (160u32, 90u32, 50.0f64);
-    let eye = DVec3::new(1.5, 2.0, 6.0);
-    let target = DVec3::new(0.0, 0.4, 0.0);
     let scene = format!(
         r##"
 [render]
