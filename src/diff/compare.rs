@@ -368,18 +368,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn rgb(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 3]) -> Image {
-        let mut pixels = Vec::with_capacity((w * h * 3) as usize);
-        for y in 0..h {
-            for x in 0..w {
-                pixels.extend_from_slice(&f(x, y));
-            }
-        }
-        Image {
-            width: w,
-            height: h,
-            format: PixelFormat::Rgb8,
-            pixels,
-        }
+        Image::from_fn_rgb(w, h, f)
     }
 
     /// A smooth gradient: no two neighbours equal, like a rendered background.

@@ -333,21 +333,9 @@ pub fn write_golden_report(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::PixelFormat;
 
     fn img(w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 3]) -> Image {
-        let mut pixels = Vec::new();
-        for y in 0..h {
-            for x in 0..w {
-                pixels.extend_from_slice(&f(x, y));
-            }
-        }
-        Image {
-            width: w,
-            height: h,
-            format: PixelFormat::Rgb8,
-            pixels,
-        }
+        Image::from_fn_rgb(w, h, f)
     }
 
     fn base(x: u32, y: u32) -> [u8; 3] {

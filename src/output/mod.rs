@@ -66,6 +66,23 @@ impl Image {
         )
     }
 
+    /// An RGB image whose pixel `(x, y)` (origin top-left) is `f(x, y)`.
+    #[must_use]
+    pub fn from_fn_rgb(width: u32, height: u32, mut f: impl FnMut(u32, u32) -> [u8; 3]) -> Image {
+        let mut pixels = Vec::with_capacity(width as usize * height as usize * 3);
+        for y in 0..height {
+            for x in 0..width {
+                pixels.extend_from_slice(&f(x, y));
+            }
+        }
+        Image {
+            width,
+            height,
+            format: PixelFormat::Rgb8,
+            pixels,
+        }
+    }
+
     /// The image as PNG bytes in memory (for reports, benchmarks and tests).
     pub fn to_png(&self, level: PngLevel) -> io::Result<Vec<u8>> {
         let mut out = Vec::with_capacity(self.pixels.len() / 8 + 1024);
