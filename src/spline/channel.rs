@@ -71,9 +71,9 @@ pub struct Channel<T: SplineValue> {
     segments: Vec<Segment<T>>,
     /// `segments[i].t0`, kept apart so that the search touches one cache line.
     starts: Vec<f64>,
-    /// `segments[i].bezier`, prepared for evaluation, and the midpoint `lerp(c_i, c_{i+1}, ½)`
-    /// whose hemisphere the segment's output keeps (quaternions; see `eval`).
-    prepared: Vec<(PreparedBezier<T>, T)>,
+    /// `segments[i].bezier`, prepared for evaluation, and whether the segment's output is
+    /// given as its antipode (quaternions only; see `new`).
+    prepared: Vec<(PreparedBezier<T>, bool)>,
     /// `(lo, hi)`: the channel holds `lo.1` at and before `lo.0`, `hi.1` at and after
     /// `hi.0`; `None` without keys.
     bounds: Option<((f64, T), (f64, T))>,
@@ -106,8 +106,10 @@ impl<T: SplineValue> Channel<T> {
     /// controls (the points at 1/3 and 2/3 of the way), so that plots can draw them.
     ///
     /// Quaternion values are first put on one hemisphere (each key `±c_i` with
-    /// `c_i · c_{i−1} ≥ 0`, controls beside their key): the same rotations, so the results are
-    /// unchanged up to sign, but the output is continuous in time component by component.
+    /// `c_i · c_{i−1} ≥ 0`, controls beside their key), and a cubic segment whose
+    /// construction arrives at `−c_{i+1}` makes every later segment's output flip sign: the
+    /// same rotations, so the results are unchanged up to sign, but the output is continuous
+    /// in time component by component (a cyclic loop may still change sign at its seam).
     ///
     /// A phantom channel with no keys is allowed (it is the identity, like any empty channel).
     pub fn new(
@@ -239,16 +241,23 @@ impl<T: SplineValue> Channel<T> {
             });
         }
         let starts = segments.iter().map(|s| s.t0).collect();
-        let prepared = segments
-            .iter()
-            .map(|s| {
-                let b = &s.bezier;
-                (PreparedBezier::new(b), T::lerp(b.c0, b.c1, 0.5))
-            })
-            .collect();
+        // Quaternion signs: a cubic segment's output is continuous in u and starts at exactly
+        // c_i, but wild controls can bring it to −c_{i+1} at u = 1. Each segment's output is
+        // then flipped as a whole (the same rotations) so that it starts with the sign the
+        // previous one ended with: the output components stay continuous across keys.
+        let mut flip = false;
+        let mut prepared = Vec::with_capacity(segments.len());
+        for s in &segments {
+            let p = PreparedBezier::new(&s.bezier);
+            prepared.push((p, flip));
+            if cubic && T::opposes(p.eval(1.0), s.bezier.c1) {
+                flip = !flip;
+            }
+        }
+        let signed = |v: T| if flip { v.antipode() } else { v };
         let (lo, hi) = match ends {
-            Ends::Phantom => ((t[1], c[1]), (t[n - 1], c[n - 1])),
-            _ => ((t[0], c[0]), (t[n], c[n])),
+            Ends::Phantom => ((t[1], c[1]), (t[n - 1], signed(c[n - 1]))),
+            _ => ((t[0], c[0]), (t[n], signed(c[n]))),
         };
         Ok(Channel {
             keys,
@@ -324,13 +333,14 @@ impl<T: SplineValue> Channel<T> {
             Interpolation::Step => b.c0,
             Interpolation::Linear => T::lerp(b.c0, b.c1, (t - seg.t0) / (seg.t1 - seg.t0)),
             Interpolation::CatmullRom | Interpolation::Bezier => {
-                // The sign of a quaternion result is a free choice (q ≡ −q); taking the one on
-                // the side of the segment's midpoint keeps it continuous across keys, where
-                // it meets ±c_{i+1} (exactly c_i at u = 0, since c_i · mid > 0).
-                let (bezier, mid) = &self.prepared[i];
-                bezier
-                    .eval((t - seg.t0) / (seg.t1 - seg.t0))
-                    .aligned_to(*mid)
+                // q ≡ −q: the segment's sign was chosen in `new` to continue the previous one.
+                let (bezier, flip) = &self.prepared[i];
+                let v = bezier.eval((t - seg.t0) / (seg.t1 - seg.t0));
+                if *flip {
+                    v.antipode()
+                } else {
+                    v
+                }
             }
         })
     }

@@ -325,6 +325,31 @@ proptest! {
         }
     }
 
+    /// Even with wild explicit Bezier controls, a segment's output meets the next key with
+    /// the key's own sign (no jump from −c to c in the printed components).
+    #[test]
+    fn bezier_segments_meet_their_keys_with_the_same_sign(
+        qs in prop::collection::vec(rotation(), 3),
+        outs in prop::collection::vec(rotation(), 3),
+        ins in prop::collection::vec(rotation(), 3),
+    ) {
+        let keys: Vec<Key<DQuat>> = (0..3)
+            .map(|i| Key { t: i as f64, value: qs[i], inn: Some(ins[i]), out: Some(outs[i]) })
+            .collect();
+        let c = Channel::new(keys, Interpolation::Bezier, Ends::Reflect).unwrap();
+        let at_key = c.eval(1.0).unwrap();
+        let before = c.eval(1.0 - 1e-9).unwrap();
+        prop_assert!((at_key - before).length() < 1e-6, "{before} → {at_key}");
+        // And no sign jump inside the segments either.
+        let n = 4000;
+        let mut prev = c.eval(0.0).unwrap();
+        for i in 1..=n {
+            let q = c.eval(2.0 * i as f64 / n as f64).unwrap();
+            prop_assert!((q - prev).length() < 0.2, "step {i}: {prev} → {q}");
+            prev = q;
+        }
+    }
+
     /// `qpow` is `[cos αθ; sin αθ k]` for every angle, tiny and near 180° included.
     #[test]
     fn qpow_matches_the_closed_form(

@@ -12,6 +12,8 @@ use glam::{DQuat, DVec2, DVec3, DVec4};
 /// | `lerp(a, b, u)` | `(1−u) a + u b` | `slerp(a, b, u) = short(b a⁻¹)^u a` |
 /// | `distance(a, b)` | `‖b − a‖` | `min(‖b − a‖, ‖b + a‖)` (4-vector norm; `q ≡ −q`) |
 /// | `aligned_to(a, r)` | `a` | `a` or `−a`, whichever has `a·r ≥ 0` |
+/// | `antipode(a)` | `a` | `−a` |
+/// | `opposes(a, b)` | never | `a·b < 0` |
 pub trait SplineValue: Copy + std::fmt::Debug {
     /// What [`SplineValue::between`] returns: a vector, or a rotation between two rotations.
     type Delta: Copy;
@@ -33,6 +35,13 @@ pub trait SplineValue: Copy + std::fmt::Debug {
     /// continuous in time.
     #[must_use]
     fn aligned_to(self, reference: Self) -> Self;
+
+    /// The other representative of the same value: `−q` for quaternions (the same rotation);
+    /// `self` for vectors, which have only one.
+    #[must_use]
+    fn antipode(self) -> Self;
+    /// True when `a` is on the far side of `b` (quaternions: `a · b < 0`); never for vectors.
+    fn opposes(a: Self, b: Self) -> bool;
 
     /// A fixed pair `(a, b)` prepared for [`SplineValue::arc_at`]: whatever of `lerp(a, b, u)`
     /// does not depend on `u`, computed once.
@@ -73,6 +82,14 @@ macro_rules! linear_value {
             #[inline]
             fn aligned_to(self, _reference: Self) -> Self {
                 self
+            }
+            #[inline]
+            fn antipode(self) -> Self {
+                self
+            }
+            #[inline]
+            fn opposes(_a: Self, _b: Self) -> bool {
+                false
             }
             type Arc = ($t, $t);
             #[inline]
@@ -121,6 +138,14 @@ impl SplineValue for DQuat {
         } else {
             self
         }
+    }
+    #[inline]
+    fn antipode(self) -> Self {
+        -self
+    }
+    #[inline]
+    fn opposes(a: Self, b: Self) -> bool {
+        a.dot(b) < 0.0
     }
     type Arc = QuatArc;
     #[inline]
