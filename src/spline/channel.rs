@@ -690,4 +690,38 @@ mod tests {
         let e3 = c[0] - (c[1] - c[3]) * b3;
         assert!(close(cy.segments()[3].bezier.e, e3, 1e-15));
     }
+
+    /// Regression: with these bezier controls (identities) the second segment's construction
+    /// arrives at −c_2; before the sign was carried from segment to segment, the output
+    /// components jumped from −c_2 to c_2 at t_2 (found by
+    /// `properties::bezier_segments_meet_their_keys_with_the_same_sign`).
+    #[test]
+    fn a_segment_arriving_at_the_antipode_flips_what_follows() {
+        let q = |z: f64, w: f64| DQuat::from_xyzw(0.0, 0.0, z, w);
+        let keys: Vec<Key<DQuat>> = [
+            q(0.0, 1.0),
+            q(-0.9277663991493313, 0.3731615047261487),
+            q(0.964844924269254, 0.26281984725636237),
+        ]
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| Key {
+            t: i as f64,
+            value: v,
+            inn: Some(DQuat::IDENTITY),
+            out: Some(DQuat::IDENTITY),
+        })
+        .collect();
+        let c = Channel::new(keys, Interpolation::Bezier, Ends::Reflect).unwrap();
+        let (before, at, after) = (
+            c.eval(2.0 - 1e-9).unwrap(),
+            c.eval(2.0).unwrap(),
+            c.eval(3.0).unwrap(),
+        );
+        assert!(
+            (before - at).length() < 1e-6 && at == after,
+            "{before} {at} {after}"
+        );
+        assert!(qclose(at, q(0.964844924269254, 0.26281984725636237), 1e-15));
+    }
 }
