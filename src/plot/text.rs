@@ -166,9 +166,15 @@ impl TextEngine {
             }
             let g = &self.cache[&key];
             if vertical {
-                blit_rotated(pixmap, g, across as i32, -(along_floor as i32), color);
+                blit(
+                    pixmap,
+                    g,
+                    (across as i32, -(along_floor as i32)),
+                    color,
+                    true,
+                );
             } else {
-                blit(pixmap, g, along_floor as i32, across as i32, color);
+                blit(pixmap, g, (along_floor as i32, across as i32), color, false);
             }
             pen += adv;
             prev = Some(id);
@@ -221,47 +227,33 @@ fn blend(px: &mut [u8], color: Rgba8, cov: u8) {
     px[3] = ((u32::from(px[3]) * inv + 255 * a + 127) / 255) as u8;
 }
 
-fn blit(pixmap: &mut tiny_skia::Pixmap, g: &GlyphBitmap, ox: i32, oy: i32, color: Rgba8) {
+/// Blends glyph `g` into the pixmap with its origin at `(ox, oy)`. `rotated` turns it 90°
+/// counter-clockwise (its `+x` goes up, its `+y` goes right), for vertical labels.
+fn blit(
+    pixmap: &mut tiny_skia::Pixmap,
+    g: &GlyphBitmap,
+    (ox, oy): (i32, i32),
+    color: Rgba8,
+    rotated: bool,
+) {
     let (pw, ph) = (pixmap.width() as i32, pixmap.height() as i32);
     let data = pixmap.data_mut();
     for row in 0..g.h {
-        let y = oy + g.top + row as i32;
-        if y < 0 || y >= ph {
-            continue;
-        }
         for col in 0..g.w {
-            let x = ox + g.left + col as i32;
-            if x < 0 || x >= pw {
+            let cov = g.coverage[row * g.w + col];
+            if cov == 0 {
                 continue;
             }
-            let cov = g.coverage[row * g.w + col];
-            if cov > 0 {
-                let i = (y as usize * pw as usize + x as usize) * 4;
-                blend(&mut data[i..i + 4], color, cov);
-            }
-        }
-    }
-}
-
-/// The glyph turned 90° counter-clockwise: its `+x` goes up, its `+y` goes right.
-fn blit_rotated(pixmap: &mut tiny_skia::Pixmap, g: &GlyphBitmap, ox: i32, oy: i32, color: Rgba8) {
-    let (pw, ph) = (pixmap.width() as i32, pixmap.height() as i32);
-    let data = pixmap.data_mut();
-    for row in 0..g.h {
-        let x = ox + g.top + row as i32;
-        if x < 0 || x >= pw {
-            continue;
-        }
-        for col in 0..g.w {
-            let y = oy - (g.left + col as i32) - 1;
-            if y < 0 || y >= ph {
+            let (x, y) = if rotated {
+                (ox + g.top + row as i32, oy - (g.left + col as i32) - 1)
+            } else {
+                (ox + g.left + col as i32, oy + g.top + row as i32)
+            };
+            if x < 0 || x >= pw || y < 0 || y >= ph {
                 continue;
             }
-            let cov = g.coverage[row * g.w + col];
-            if cov > 0 {
-                let i = (y as usize * pw as usize + x as usize) * 4;
-                blend(&mut data[i..i + 4], color, cov);
-            }
+            let i = (y as usize * pw as usize + x as usize) * 4;
+            blend(&mut data[i..i + 4], color, cov);
         }
     }
 }
