@@ -32,6 +32,7 @@
 mod anim;
 mod diag;
 mod diff;
+mod mesh;
 mod output;
 mod plot;
 mod raster;
@@ -41,6 +42,7 @@ mod spline;
 pub use anim::*;
 pub use diag::*;
 pub use diff::*;
+pub use mesh::*;
 pub use output::*;
 pub use plot::*;
 pub use raster::*;

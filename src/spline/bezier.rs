@@ -47,7 +47,8 @@ impl<T: SplineValue> CubicBezier<T> {
     #[must_use]
     #[inline]
     pub fn eval(&self, u: f64) -> T {
-        self.construction(u).value
+        let mut points = [self.c0, self.d, self.e, self.c1];
+        de_casteljau(&mut points, u)
     }
 
     /// All intermediate points of de Casteljau's construction at `u`.
@@ -67,6 +68,36 @@ impl<T: SplineValue> CubicBezier<T> {
             m,
             n,
             value,
+        }
+    }
+}
+
+/// De Casteljau's algorithm for a Bezier curve of any degree `n = points.len() − 1`, in any
+/// [`SplineValue`] space: `n` levels of repeated interpolation,
+///
+/// ```text
+/// b_i^0 = points[i]      b_i^r = lerp(b_i^{r−1}, b_{i+1}^{r−1}, u)   (r = 1 … n)
+/// value = b_0^n
+/// ```
+///
+/// done in place (`points[i]` holds `b_i^r` after level `r`; the slice is used up). For a
+/// cubic this is exactly [`CubicBezier::construction`]'s sequence of `lerp`s; surface patches
+/// use it too, so curves and surfaces share one algorithm. Exactly `points[0]` at `u = 0`.
+/// Returns `points[0]` unchanged for a single point; an empty slice is not a curve (panics).
+#[must_use]
+pub fn de_casteljau<T: SplineValue>(points: &mut [T], u: f64) -> T {
+    de_casteljau_levels(points, u, 0);
+    points[0]
+}
+
+/// Runs de Casteljau's levels on `points` until `keep` + 1 points remain (`keep = 1` stops at
+/// the last level's two points `b_0^{n−1}, b_1^{n−1}`, whose difference gives the derivative
+/// `n (b_1^{n−1} − b_0^{n−1})`). `keep` ≥ the degree leaves `points` as they are.
+pub fn de_casteljau_levels<T: SplineValue>(points: &mut [T], u: f64, keep: usize) {
+    let n = points.len().saturating_sub(1);
+    for level in 0..n.saturating_sub(keep) {
+        for i in 0..n - level {
+            points[i] = T::lerp(points[i], points[i + 1], u);
         }
     }
 }
@@ -156,6 +187,23 @@ mod tests {
         }
         assert_eq!(b.eval(0.0), b.c0);
         assert_eq!(b.eval(1.0), b.c1);
+    }
+
+    #[test]
+    fn generic_de_casteljau_is_the_cubic_construction_bit_for_bit() {
+        let b = vec_bezier();
+        for i in 0..=32 {
+            let u = i as f64 / 32.0;
+            let c = b.construction(u);
+            assert_eq!(b.eval(u), c.value, "u = {u}");
+            let mut p = [b.c0, b.d, b.e, b.c1];
+            de_casteljau_levels(&mut p, u, 1);
+            assert_eq!((p[0], p[1]), (c.m, c.n), "u = {u}");
+        }
+        // Degree 1 is lerp; degree 0 is the point itself.
+        let (a, c) = (DVec3::new(1.0, 2.0, 3.0), DVec3::new(-1.0, 0.5, 4.0));
+        assert_eq!(de_casteljau(&mut [a, c], 0.25), a * 0.75 + c * 0.25);
+        assert_eq!(de_casteljau(&mut [a], 0.7), a);
     }
 
     #[test]

@@ -24,13 +24,15 @@
 
 mod bezier;
 mod channel;
+mod patch;
 mod quat;
 mod value;
 
 #[cfg(test)]
 mod properties;
 
-pub use bezier::{CubicBezier, DeCasteljau, PreparedBezier};
+pub use bezier::{de_casteljau, de_casteljau_levels, CubicBezier, DeCasteljau, PreparedBezier};
 pub use channel::{Channel, ChannelError, Ends, Interpolation, Key, Segment};
+pub use patch::{bernstein, BezierPatch, PatchSample, MAX_PATCH_DEGREE};
 pub use quat::{qpow, short, slerp};
 pub use value::{QuatArc, SplineValue};
