@@ -2,6 +2,7 @@
 //!
 //! OWNER: issue 2 (loader). The model in `model.rs` is what the renderer and the plots read.
 
+mod arcball;
 mod keys;
 mod load;
 #[cfg(test)]
@@ -13,5 +14,6 @@ mod raw;
 #[cfg(test)]
 mod fuzz;
 
+pub use arcball::{arcball_drag, arcball_key, arcball_point};
 pub use load::LoadError;
 pub use model::*;
