@@ -14,6 +14,7 @@
 
 mod job;
 mod mesh;
+mod motion;
 mod overlay;
 mod pipeline;
 mod renderer;
@@ -22,6 +23,7 @@ mod tests;
 
 pub use job::{FrameRange, FrameSet, JobReport, RenderJob, Shard, MAX_FRAMES};
 pub use mesh::Mesh;
+pub use motion::{draw_path, PathDrawing};
 pub use pipeline::{
     blinn_phong, rasterize, visibility, world_at_centres, DrawList, Material, SamplePattern,
     Shading, Triangle, Vertex, Viewport, BACKGROUND, MAX_SAMPLES, SUB_BITS, TILE,
