@@ -29,6 +29,7 @@
 //! points = [[0, 1], [1, 3], [2, 2]]   # 2D or 3D, all alike
 //! ```
 
+mod patch;
 mod series;
 
 use std::ops::Range;
@@ -95,6 +96,8 @@ enum Kind {
     Polyline,
     /// A scene's animation channel against time: `scene = "…"`, `channel = "arm.translation.x"`.
     Channel,
+    /// A Bezier surface patch: its control net and iso-curves (`file/patch.rs`).
+    Patch,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
@@ -154,6 +157,9 @@ struct RawSeries {
     tangent_scale: Option<Spanned<f64>>,
     construction: Option<Spanned<f64>>,
     construction_segment: Option<Spanned<i64>>,
+    patches: Option<Spanned<String>>,
+    degree: Option<Spanned<Vec<i64>>>,
+    iso: Option<Spanned<i64>>,
 }
 
 /// Validation context: the file name and text for error locations.
@@ -392,6 +398,24 @@ impl Plot {
         }
         let mut dims = None;
         for (k, s) in raw.series.iter().enumerate() {
+            let r = s.get_ref();
+            if r.kind == Kind::Patch {
+                plot.series
+                    .extend(patch::patch_series(&cx, s, k, view, &mut dims)?);
+                continue;
+            }
+            if let Some((name, span)) = [
+                ("patches", r.patches.as_ref().map(|v| v.span())),
+                ("degree", r.degree.as_ref().map(|v| v.span())),
+                ("iso", r.iso.as_ref().map(|v| v.span())),
+            ]
+            .into_iter()
+            .find_map(|(n, sp)| sp.map(|sp| (n, sp)))
+            {
+                return Err(cx
+                    .err(span, format!("`{name}` applies only to kind = \"patch\""))
+                    .with_help(format!("remove `{name}`, or use kind = \"patch\"")));
+            }
             let series = series::build_series(&cx, s, k, view, &mut dims)?;
             plot.series.push(series);
         }

@@ -138,7 +138,7 @@ pub(super) fn build_series(
             };
             (Some(segs), key_idx)
         }
-        Kind::Polyline | Kind::Channel => {
+        Kind::Polyline | Kind::Channel | Kind::Patch => {
             if n < 2 {
                 return Err(cx
                     .err(
@@ -322,7 +322,7 @@ pub(super) fn build_series(
 }
 
 /// The options every kind of series shares: label, widths, colours of markers and polygon.
-fn style(cx: &Ctx, r: &RawSeries, series: &mut Series) -> Result<(), SourceError> {
+pub(super) fn style(cx: &Ctx, r: &RawSeries, series: &mut Series) -> Result<(), SourceError> {
     if let Some(l) = &r.label {
         series.label = l.clone();
     }
