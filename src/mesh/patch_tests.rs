@@ -176,3 +176,22 @@ fn a_pole_collapses_to_one_vertex_with_the_limit_normal() {
         .iter()
         .all(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]));
 }
+
+#[test]
+fn the_teapot_welds_into_one_surface_with_only_its_real_openings() {
+    let src = include_str!("../../scenes/teapot.bpt");
+    let patches = crate::mesh::parse_bpt(src, std::path::Path::new("teapot.bpt")).unwrap();
+    assert_eq!(patches.len(), 32);
+    for s in [4, 9] {
+        let m = patch_mesh(&patches, s);
+        let uses = edge_uses(&m);
+        assert!(uses.values().all(|&u| u <= 2), "s = {s}: an edge used 3 times");
+        // The openings, s edges a patch side: the lid's outer edge and the rim's inner edge
+        // (4 quarters each), both ends of the handle and of the spout (2 halves each). Every
+        // other patch boundary is shared and welded: body quarters, body to rim and to
+        // bottom, lid to knob, the mirrored halves of handle and spout; the poles at the
+        // knob's top and the bottom's centre collapse.
+        let open = uses.values().filter(|&&u| u == 1).count();
+        assert_eq!(open, 16 * s as usize, "s = {s}");
+    }
+}
