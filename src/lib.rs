@@ -32,6 +32,7 @@
 mod anim;
 mod diag;
 mod diff;
+pub mod limits;
 mod output;
 mod plot;
 mod raster;

@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use flipbook::{ChannelSpec, Plot, PngLevel, Scene, MAX_SIDE};
+use flipbook::limits::MAX_SIDE;
+use flipbook::{ChannelSpec, Plot, PngLevel, Scene};
 
 /// Arguments of `flipbook plot`.
 #[derive(Debug, clap::Args)]

@@ -3,11 +3,8 @@
 use std::io;
 use std::path::{Path, PathBuf};
 
+use crate::limits::MAX_DIFF_PIXELS;
 use crate::{Image, PixelFormat};
-
-/// The largest image flipbook will decode for a comparison: 2²⁸ pixels (16384 × 16384).
-/// Larger headers are refused before any pixel memory is allocated.
-pub const MAX_DIFF_PIXELS: u64 = 1 << 28;
 
 /// The 8-byte signature every PNG file starts with.
 const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];

@@ -26,7 +26,7 @@ pub use golden::{
     artifact_path, assert_golden, update_requested, write_golden_report, GoldenCheck,
     GoldenOutcome, GoldenStatus, UPDATE_ENV,
 };
-pub use load::{decode_png, read_png, DiffError, LoadedPng, MAX_DIFF_PIXELS};
+pub use load::{decode_png, read_png, DiffError, LoadedPng};
 pub use pairs::{run_diff, DiffJob, DiffMode, DiffSummary, PairOutcome, PairResult};
 pub use pixel::{brightness_delta, color_delta, faded_grey, MAX_YIQ_DELTA};
 

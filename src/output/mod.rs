@@ -7,10 +7,6 @@ use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// The largest image side flipbook makes or reads, in pixels: larger sizes are refused up
-/// front rather than allocated.
-pub const MAX_SIDE: u32 = 16384;
-
 /// How hard the PNG encoder works.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PngLevel {

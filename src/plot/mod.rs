@@ -39,7 +39,7 @@ use std::path::PathBuf;
 use glam::DVec2;
 
 use crate::diag::SourceError;
-use crate::output::MAX_SIDE;
+use crate::limits::MAX_SIDE;
 use crate::spline::{CubicBezier, DeCasteljau};
 
 pub use channel::{available_channels, ChannelComponent, ChannelSpec};

@@ -8,10 +8,8 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::renderer::{RenderError, Renderer};
+use crate::limits::MAX_FRAMES;
 use crate::output::{frame_file_name, write_atomic, Image, PixelFormat, PngLevel};
-
-/// Most frames one job renders (a limit against typos such as `fps = 24000000`).
-pub const MAX_FRAMES: u64 = 10_000_000;
 
 /// A frame range as written on the command line: `A..B` (B excluded), `A..=B` (B included),
 /// `A..` (to the last frame), `..B`, `..=B`, or a single frame `A`.

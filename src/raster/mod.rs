@@ -20,10 +20,10 @@ mod renderer;
 #[cfg(test)]
 mod tests;
 
-pub use job::{FrameRange, FrameSet, JobReport, RenderJob, Shard, MAX_FRAMES};
+pub use job::{FrameRange, FrameSet, JobReport, RenderJob, Shard};
 pub use mesh::Mesh;
 pub use pipeline::{
     blinn_phong, rasterize, visibility, world_at_centres, DrawList, Material, SamplePattern,
-    Shading, Triangle, Vertex, Viewport, BACKGROUND, MAX_SAMPLES, SUB_BITS, TILE,
+    Shading, Triangle, Vertex, Viewport, BACKGROUND, SUB_BITS, TILE,
 };
-pub use renderer::{check_size, RenderError, RenderOptions, Renderer, MAX_PIXELS};
+pub use renderer::{check_size, RenderError, RenderOptions, Renderer};

@@ -40,12 +40,9 @@ const ONE: i64 = 1 << SUB_BITS;
 pub const TILE: usize = 32;
 /// Side of the blocks inside a tile that are skipped or accepted whole.
 const BLOCK: i32 = 8;
-/// Most samples a pixel.
-pub const MAX_SAMPLES: usize = 16;
-// The largest image side (crate::output::MAX_SIDE). With the guard band below, snapped
-// coordinates stay under 2^17 px, so edge functions (products of two differences under
-// 2^30) fit an `i64`.
-pub use crate::output::MAX_SIDE;
+// The largest image side. With the guard band below, snapped coordinates stay under
+// 2^17 px, so edge functions (products of two differences under 2^30) fit an `i64`.
+use crate::limits::MAX_SIDE;
 const _: () = assert!(
     MAX_SIDE <= 16384,
     "the guard band and i64 edge functions assume it"

@@ -7,9 +7,10 @@ use glam::{DMat4, DVec3, DVec4, Vec3};
 
 use super::mesh::Mesh;
 use super::pipeline::{
-    rasterize, DrawList, Material, SamplePattern, Shading, Triangle, Vertex, Viewport, MAX_SIDE,
+    rasterize, DrawList, Material, SamplePattern, Shading, Triangle, Vertex, Viewport,
 };
 use crate::anim::Rbt;
+use crate::limits::{MAX_PIXELS, MAX_SIDE};
 use crate::output::Image;
 use crate::scene::{MeshSpec, Scene};
 
@@ -40,9 +41,6 @@ pub struct RenderOptions {
     /// Draw the motion path of every object, not only those with `motion_path = true`.
     pub motion_paths: bool,
 }
-
-/// Largest number of pixels in a frame (64 Mpx, e.g. 8192 × 8192).
-pub const MAX_PIXELS: u64 = 1 << 26;
 
 struct DrawObject {
     mesh: Arc<Mesh>,

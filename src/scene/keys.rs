@@ -6,10 +6,11 @@ use std::ops::Range;
 use glam::{DMat3, DQuat, DVec3};
 use toml::Spanned;
 
-use super::load::{Loader, Result, MAX_TIME};
+use super::load::{Loader, Result};
 use super::raw;
 use crate::anim::Animation;
 use crate::diag::SourceError;
+use crate::limits::MAX_TIME;
 use crate::spline::{Channel, ChannelError, Ends, Interpolation, Key};
 
 impl Loader<'_> {

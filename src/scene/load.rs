@@ -17,6 +17,9 @@ use super::raw;
 use super::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};
 use crate::anim::Animation;
 use crate::diag::SourceError;
+use crate::limits::{
+    MAX_COORDINATE, MAX_FPS, MAX_FRAMES, MAX_PIXELS, MAX_SAMPLES, MAX_SIDE, MAX_TIME,
+};
 
 /// Why a scene could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -31,16 +34,6 @@ pub enum LoadError {
     #[error(transparent)]
     Invalid(#[from] SourceError),
 }
-
-/// Limits refused up front (README "Scene format").
-pub const MAX_SIDE: i64 = crate::output::MAX_SIDE as i64;
-pub const MAX_PIXELS: i64 = 64 << 20;
-pub const MAX_FPS: f64 = 10_000.0;
-pub const MAX_FRAMES: f64 = 10_000_000.0;
-pub const MAX_ANTIALIAS: i64 = crate::raster::MAX_SAMPLES as i64;
-pub const MAX_TESSELLATION: i64 = 1024;
-pub const MAX_COORDINATE: f64 = 1e12;
-pub const MAX_TIME: f64 = 1e9;
 
 pub(super) const SHAPES: &str = "cube, sphere, plane, cylinder, cone, torus, axes";
 const FORMAT_HELP: &str = "the scene format is described in README.md, section \"Scene format\"";
@@ -245,14 +238,14 @@ impl Loader<'_> {
             ambient: None,
         });
         let width = match &r.width {
-            Some(v) => self.int_in(v, "width", 1, MAX_SIDE)?,
+            Some(v) => self.int_in(v, "width", 1, i64::from(MAX_SIDE))?,
             None => 640,
         };
         let height = match &r.height {
-            Some(v) => self.int_in(v, "height", 1, MAX_SIDE)?,
+            Some(v) => self.int_in(v, "height", 1, i64::from(MAX_SIDE))?,
             None => 360,
         };
-        if width * height > MAX_PIXELS {
+        if width * height > MAX_PIXELS as i64 {
             let at = r
                 .height
                 .as_ref()
@@ -274,7 +267,7 @@ impl Loader<'_> {
             None => 24.0,
         };
         let antialias = match &r.antialias {
-            Some(v) => self.int_in(v, "antialias", 1, MAX_ANTIALIAS)?,
+            Some(v) => self.int_in(v, "antialias", 1, MAX_SAMPLES as i64)?,
             None => 4,
         };
         let ambient = match &r.ambient {
@@ -314,7 +307,7 @@ impl Loader<'_> {
             ));
         }
         let frames = ((end - start) * fps + 1e-9).floor() + 1.0;
-        if frames.is_nan() || frames > MAX_FRAMES {
+        if frames.is_nan() || frames > MAX_FRAMES as f64 {
             let at = r.fps.as_ref().map_or(at, |v| v.span());
             return Err(self.err(
                 at,

@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 
 use toml::Spanned;
 
-use super::load::{Loader, Result, MAX_TESSELLATION, SHAPES};
+use super::load::{Loader, Result, SHAPES};
 use super::raw;
 use super::{BuiltinMesh, MeshSpec};
+use crate::limits::MAX_TESSELLATION;
 
 impl Loader<'_> {
     pub(super) fn mesh(&self, m: &Spanned<raw::Mesh>) -> Result<MeshSpec> {
@@ -91,13 +92,13 @@ impl Loader<'_> {
         };
         let segments = |default: u32| -> Result<u32> {
             t.segments.as_ref().map_or(Ok(default), |v| {
-                self.int_in(v, "segments", 3, MAX_TESSELLATION)
+                self.int_in(v, "segments", 3, i64::from(MAX_TESSELLATION))
                     .map(|x| x as u32)
             })
         };
         let rings = |default: u32| -> Result<u32> {
             t.rings.as_ref().map_or(Ok(default), |v| {
-                self.int_in(v, "rings", 2, MAX_TESSELLATION)
+                self.int_in(v, "rings", 2, i64::from(MAX_TESSELLATION))
                     .map(|x| x as u32)
             })
         };
