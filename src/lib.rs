@@ -33,9 +33,11 @@ mod anim;
 mod diag;
 mod diff;
 pub mod limits;
+pub mod mesh;
 mod output;
 mod plot;
 mod raster;
+mod render;
 mod scene;
 mod spline;
 
@@ -45,5 +47,6 @@ pub use diff::*;
 pub use output::*;
 pub use plot::*;
 pub use raster::*;
+pub use render::*;
 pub use scene::*;
 pub use spline::*;

@@ -38,3 +38,70 @@ pub const MAX_DIFF_PIXELS: u64 = 1 << 28;
 
 const _: () = assert!(MAX_PIXELS <= MAX_SIDE as u64 * MAX_SIDE as u64);
 const _: () = assert!(MAX_DIFF_PIXELS == MAX_SIDE as u64 * MAX_SIDE as u64);
+
+/// The most frames one `flipbook check --frames` item may name.
+pub const MAX_CHECK_FRAMES: u64 = 100_000;
+
+/// Why an image size is refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SizeError {
+    /// Not `WIDTHxHEIGHT`.
+    #[error("`{text}` is not a size: use WIDTHxHEIGHT, e.g. 640x360")]
+    Syntax { text: String },
+    /// A side is 0 or above [`MAX_SIDE`].
+    #[error("image size {width}×{height}: each side must be 1 to {MAX_SIDE} pixels")]
+    Side { width: u32, height: u32 },
+    /// More than [`MAX_PIXELS`] pixels.
+    #[error("image size {width}×{height}: more than {MAX_PIXELS} pixels (64 Mpx) a frame")]
+    Pixels { width: u32, height: u32 },
+}
+
+/// Refuses frame sizes that cannot be rendered or would not fit in memory: each side 1 to
+/// [`MAX_SIDE`], at most [`MAX_PIXELS`] pixels.
+pub fn check_size(width: u32, height: u32) -> Result<(), SizeError> {
+    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
+        return Err(SizeError::Side { width, height });
+    }
+    if u64::from(width) * u64::from(height) > MAX_PIXELS {
+        return Err(SizeError::Pixels { width, height });
+    }
+    Ok(())
+}
+
+/// `WIDTHxHEIGHT` (also `X` or `×`), e.g. `640x360`, checked by [`check_size`].
+pub fn parse_size(s: &str) -> Result<(u32, u32), SizeError> {
+    let bad = || SizeError::Syntax {
+        text: s.to_string(),
+    };
+    let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    check_size(w, h)?;
+    Ok((w, h))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_are_checked_against_the_limits() {
+        assert_eq!(parse_size("640x360"), Ok((640, 360)));
+        assert_eq!(parse_size(" 16 × 9 "), Ok((16, 9)));
+        assert_eq!(parse_size("8X2"), Ok((8, 2)));
+        assert!(matches!(parse_size("640"), Err(SizeError::Syntax { .. })));
+        assert!(matches!(parse_size("ax2"), Err(SizeError::Syntax { .. })));
+        assert!(matches!(parse_size("0x10"), Err(SizeError::Side { .. })));
+        let over = MAX_SIDE + 1;
+        assert!(matches!(
+            parse_size(&format!("{over}x1")),
+            Err(SizeError::Side { .. })
+        ));
+        // Both sides allowed, the product not.
+        assert!(matches!(
+            check_size(MAX_SIDE, MAX_SIDE),
+            Err(SizeError::Pixels { .. })
+        ));
+        assert_eq!(check_size(8192, 8192), Ok(()));
+    }
+}

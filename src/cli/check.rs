@@ -4,9 +4,11 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use flipbook::limits::parse_size;
+use flipbook::parse_frame_list;
 use flipbook::{
-    frame_file_name, update_requested, write_golden_report, DiffError, FrameRange, GoldenCheck,
-    GoldenOutcome, GoldenStatus, Plot, RenderOptions, Renderer, Scene, Tolerance,
+    frame_file_name, update_requested, write_golden_report, DiffError, GoldenCheck, GoldenOutcome,
+    GoldenStatus, Plot, RenderOptions, Renderer, Scene, Tolerance,
 };
 use rayon::prelude::*;
 
@@ -51,44 +53,6 @@ pub struct Args {
     /// Print only the failures and the total.
     #[arg(short, long)]
     quiet: bool,
-}
-
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("`{s}` is not a size: use WIDTHxHEIGHT, e.g. 160x90");
-    let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
-    let w: u32 = w.trim().parse().map_err(|_| bad())?;
-    let h: u32 = h.trim().parse().map_err(|_| bad())?;
-    flipbook::check_size(w, h).map_err(|e| e.to_string())?;
-    Ok((w, h))
-}
-
-/// `0,12,20..24` → the frames, sorted, without repeats, all below `total`.
-fn parse_frames(list: &str, total: u64) -> Result<Vec<u64>, String> {
-    let mut frames = Vec::new();
-    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let r: FrameRange = item.parse()?;
-        let end = r.end.unwrap_or(total);
-        if r.start >= total || end > total {
-            return Err(format!(
-                "--frames {item}: the scene has {total} frames (0..{total})"
-            ));
-        }
-        if end - r.start > 100_000 {
-            return Err(format!(
-                "--frames {item}: {} frames; check at most 100000 at a time",
-                end - r.start
-            ));
-        }
-        frames.extend(r.start..end);
-    }
-    if frames.is_empty() {
-        return Err(format!(
-            "--frames `{list}` names no frame: use e.g. 0,12,23 or 0..24"
-        ));
-    }
-    frames.sort_unstable();
-    frames.dedup();
-    Ok(frames)
 }
 
 /// Frames `k` with a golden `DIR/frame_kkkk.png` (k < total).
@@ -175,11 +139,11 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         let renderer = Renderer::new(&scene, &opts)?;
         let total = renderer.frame_count();
         let frames = match &args.frames {
-            Some(list) => parse_frames(list, total)?,
+            Some(list) => parse_frame_list(list, total)?,
             None => {
                 let found = golden_frames(&args.golden, total);
                 if found.is_empty() {
-                    parse_frames("0..", total)?
+                    parse_frame_list("0..", total)?
                 } else {
                     found
                 }
@@ -267,21 +231,6 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn frame_lists_merge_sort_and_stay_in_range() {
-        assert_eq!(parse_frames("12,0,3..5", 24).unwrap(), vec![0, 3, 4, 12]);
-        assert_eq!(parse_frames("20..", 24).unwrap(), vec![20, 21, 22, 23]);
-        assert_eq!(parse_frames("1..=2, 2", 24).unwrap(), vec![1, 2]);
-        assert!(parse_frames("24", 24).unwrap_err().contains("24 frames"));
-        assert!(parse_frames("3..30", 24).is_err());
-        assert!(parse_frames(",", 24)
-            .unwrap_err()
-            .contains("names no frame"));
-        assert!(parse_frames("x", 24)
-            .unwrap_err()
-            .contains("not a frame range"));
-    }
 
     #[test]
     fn goldens_on_disk_pick_the_default_frames() {

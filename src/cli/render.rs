@@ -7,6 +7,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use flipbook::limits::parse_size;
 use flipbook::{FrameRange, FrameSet, PngLevel, RenderJob, RenderOptions, Renderer, Scene, Shard};
 
 /// Arguments of `flipbook render`.
@@ -44,7 +45,8 @@ pub struct Args {
     /// Also write an animated GIF preview of the frames (at most 120, 320 px wide).
     #[arg(long, value_name = "FILE.gif")]
     pub preview: Option<PathBuf>,
-    /// Also write a contact sheet: up to 48 frames in a grid, 240 px wide each.
+    /// Also write a contact sheet: up to 48 frames, six to a row, each 240 px wide
+    /// (narrower frames keep their width).
     #[arg(long, value_name = "FILE.png")]
     pub contact_sheet: Option<PathBuf>,
     /// Draw every object's motion path (the curve its origin traces) over the frames.
@@ -53,15 +55,6 @@ pub struct Args {
     /// No progress bar and no summary line.
     #[arg(short, long)]
     pub quiet: bool,
-}
-
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("`{s}` is not a size: use WIDTHxHEIGHT, e.g. 640x360");
-    let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
-    let w: u32 = w.trim().parse().map_err(|_| bad())?;
-    let h: u32 = h.trim().parse().map_err(|_| bad())?;
-    flipbook::check_size(w, h).map_err(|e| e.to_string())?;
-    Ok((w, h))
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {

@@ -1,29 +1,43 @@
-//! The CPU triangle rasterizer and `flipbook render`'s job runner.
+//! The CPU triangle rasterizer: clip-space triangles in, an RGB image out.
 //!
 //! ```text
-//! mesh.rs      built-in meshes and OBJ files → indexed triangles (object space)
-//! renderer.rs  Scene → per frame: poses → clip-space vertices (the vertex stage)
-//! pipeline.rs  clip, cull, snap, bin, half-space rasterize, visibility buffer, shade, resolve
+//! pipeline.rs  the rasterizer's driver and design; its stages:
+//!   draw.rs      what a frame hands the rasterizer (vertices, triangles, viewport)
+//!   samples.rs   sample patterns
+//!   clip.rs      homogeneous clipping, back-face culling
+//!   setup.rs     projection, snapping, top-left rule, gradients, interpolation
+//!   tile.rs      binning and the half-space tile rasterizer (visibility buffer)
+//!   shade.rs     Blinn-Phong, scalar and eight-lane SIMD side by side
+//!   resolve.rs   per-pixel shading of distinct triangles, averaging, rounding
+//!   dispatch.rs  runtime sample count → const-generic instance
 //! overlay.rs   motion paths drawn over the frame
-//! job.rs       frame ranges, shards, threads, resume, preview GIF, contact sheet
 //! ```
 //!
-//! Conventions (`../../shared/spec/rendering.md`): the camera looks along its local `−z`;
-//! OpenGL-style clip space; pixel `(px, py)` has its origin top-left and its single sample at
-//! `(px + ½, py + ½)`; colours are used as stored (no gamma); shading is Blinn-Phong.
+//! Conventions: the camera looks along its local `−z`; OpenGL-style clip space; pixel
+//! `(px, py)` has its origin top-left and its single sample at `(px + ½, py + ½)`; colours
+//! are used as stored (no gamma); shading is Blinn-Phong.
 
-mod job;
-mod mesh;
-mod overlay;
+// Lane, sample and edge loops index several arrays in step; iterators would hide that.
+#![allow(clippy::needless_range_loop)]
+
+mod clip;
+mod dispatch;
+mod draw;
+pub(crate) mod overlay;
 mod pipeline;
-mod renderer;
+mod resolve;
+mod samples;
+mod setup;
+mod shade;
 #[cfg(test)]
 mod tests;
+mod tile;
 
-pub use job::{FrameRange, FrameSet, JobReport, RenderJob, Shard};
-pub use mesh::Mesh;
-pub use pipeline::{
-    blinn_phong, rasterize, visibility, world_at_centres, DrawList, Material, SamplePattern,
-    Shading, Triangle, Vertex, Viewport, BACKGROUND, SUB_BITS, TILE,
-};
-pub use renderer::{check_size, RenderError, RenderOptions, Renderer};
+pub use draw::{DrawList, Triangle, Vertex, Viewport};
+pub use pipeline::rasterize;
+#[cfg(test)]
+use pipeline::{visibility, world_at_centres};
+pub use samples::SamplePattern;
+pub use setup::SUB_BITS;
+pub use shade::{blinn_phong, Material, Shading, Surface};
+pub use tile::{BACKGROUND, TILE};

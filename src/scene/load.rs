@@ -35,7 +35,6 @@ pub enum LoadError {
     Invalid(#[from] SourceError),
 }
 
-pub(super) const SHAPES: &str = "cube, sphere, plane, cylinder, cone, torus, axes";
 const FORMAT_HELP: &str = "the scene format is described in README.md, section \"Scene format\"";
 
 impl Scene {
@@ -556,6 +555,7 @@ impl Loader<'_> {
         Ok(Object {
             name,
             mesh,
+            mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
             color,
             scale,
             unlit: o.unlit.unwrap_or(false),

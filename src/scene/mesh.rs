@@ -1,14 +1,16 @@
-//! Checking `mesh = …`: built-in names, `.obj` paths and tessellation tables.
+//! Checking `mesh = …`: built-in names, `.obj` paths and tessellation tables. The shapes,
+//! their parameters, limits and defaults come from the one table in `crate::mesh`.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use toml::Spanned;
 
-use super::load::{Loader, Result, SHAPES};
+use super::load::{Loader, Result};
 use super::raw;
-use super::{BuiltinMesh, MeshSpec};
+use super::MeshSpec;
 use crate::limits::MAX_TESSELLATION;
+use crate::mesh::{ParamKind, Shape};
 
 impl Loader<'_> {
     pub(super) fn mesh(&self, m: &Spanned<raw::Mesh>) -> Result<MeshSpec> {
@@ -17,31 +19,17 @@ impl Loader<'_> {
                 if name.to_ascii_lowercase().ends_with(".obj") {
                     return self.obj_path(name, m.span());
                 }
-                let mesh = match name.as_str() {
-                    "cube" => BuiltinMesh::Cube,
-                    "sphere" => BuiltinMesh::Sphere {
-                        segments: 32,
-                        rings: 16,
-                    },
-                    "plane" => BuiltinMesh::Plane,
-                    "cylinder" => BuiltinMesh::Cylinder { segments: 32 },
-                    "cone" => BuiltinMesh::Cone { segments: 32 },
-                    "torus" => BuiltinMesh::Torus {
-                        major: 0.35,
-                        minor: 0.15,
-                        segments: 48,
-                        rings: 24,
-                    },
-                    "axes" => BuiltinMesh::Axes,
-                    _ => {
-                        return Err(self.err(
-                            m.span(),
-                            format!("unknown mesh `{name}`"),
-                            format!("use a built-in mesh ({SHAPES}) or a path ending in .obj"),
-                        ))
-                    }
-                };
-                Ok(MeshSpec::Builtin(mesh))
+                match Shape::find(name) {
+                    Some(shape) => Ok(MeshSpec::Builtin(shape.default_mesh())),
+                    None => Err(self.err(
+                        m.span(),
+                        format!("unknown mesh `{name}`"),
+                        format!(
+                            "use a built-in mesh ({}) or a path ending in .obj",
+                            Shape::names()
+                        ),
+                    )),
+                }
             }
             raw::Mesh::Table(t) => self.mesh_table(t, m.span()),
         }
@@ -90,18 +78,6 @@ impl Loader<'_> {
             }
             Ok(())
         };
-        let segments = |default: u32| -> Result<u32> {
-            t.segments.as_ref().map_or(Ok(default), |v| {
-                self.int_in(v, "segments", 3, i64::from(MAX_TESSELLATION))
-                    .map(|x| x as u32)
-            })
-        };
-        let rings = |default: u32| -> Result<u32> {
-            t.rings.as_ref().map_or(Ok(default), |v| {
-                self.int_in(v, "rings", 2, i64::from(MAX_TESSELLATION))
-                    .map(|x| x as u32)
-            })
-        };
         match (&t.shape, &t.obj) {
             (Some(_), Some(o)) => Err(self.err(
                 o.span(),
@@ -121,54 +97,41 @@ impl Loader<'_> {
             }
             (Some(shape), None) => {
                 let s = shape.get_ref().as_str();
-                let mesh = match s {
-                    "cube" | "plane" | "axes" => {
-                        refuse_others(&[], s)?;
-                        match s {
-                            "cube" => BuiltinMesh::Cube,
-                            "plane" => BuiltinMesh::Plane,
-                            _ => BuiltinMesh::Axes,
-                        }
-                    }
-                    "sphere" => {
-                        refuse_others(&["segments", "rings"], s)?;
-                        BuiltinMesh::Sphere {
-                            segments: segments(32)?,
-                            rings: rings(16)?,
-                        }
-                    }
-                    "cylinder" | "cone" => {
-                        refuse_others(&["segments"], s)?;
-                        let segments = segments(32)?;
-                        if s == "cylinder" {
-                            BuiltinMesh::Cylinder { segments }
-                        } else {
-                            BuiltinMesh::Cone { segments }
-                        }
-                    }
-                    "torus" => {
-                        refuse_others(&["segments", "rings", "major", "minor"], s)?;
-                        let radius = |v: &Option<Spanned<f64>>, what: &str, d: f64| {
-                            v.as_ref().map_or(Ok(d), |v| {
-                                self.number(v, what, |x| x > 0.0, "above 0")
-                            })
-                        };
-                        BuiltinMesh::Torus {
-                            major: radius(&t.major, "major", 0.35)? as f32,
-                            minor: radius(&t.minor, "minor", 0.15)? as f32,
-                            segments: segments(48)?,
-                            rings: rings(24)?,
-                        }
-                    }
-                    _ => {
-                        return Err(self.err(
-                            shape.span(),
-                            format!("unknown shape `{s}`"),
-                            format!("shape is one of {SHAPES}"),
-                        ))
-                    }
+                let Some(sh) = Shape::find(s) else {
+                    return Err(self.err(
+                        shape.span(),
+                        format!("unknown shape `{s}`"),
+                        format!("shape is one of {}", Shape::names()),
+                    ));
                 };
-                Ok(MeshSpec::Builtin(mesh))
+                let keys: Vec<&str> = sh.params.iter().map(|p| p.key).collect();
+                refuse_others(&keys, s)?;
+                let mut values = Vec::with_capacity(sh.params.len());
+                for p in sh.params {
+                    let v = match p.kind {
+                        ParamKind::Count { min } => {
+                            let given = match p.key {
+                                "segments" => &t.segments,
+                                _ => &t.rings,
+                            };
+                            given.as_ref().map_or(Ok(p.default), |v| {
+                                self.int_in(v, p.key, i64::from(min), i64::from(MAX_TESSELLATION))
+                                    .map(|x| x as f64)
+                            })?
+                        }
+                        ParamKind::Radius => {
+                            let given = match p.key {
+                                "major" => &t.major,
+                                _ => &t.minor,
+                            };
+                            given.as_ref().map_or(Ok(p.default), |v| {
+                                self.number(v, p.key, |x| x > 0.0, "above 0")
+                            })?
+                        }
+                    };
+                    values.push(v);
+                }
+                Ok(MeshSpec::Builtin(sh.make(&values)))
             }
             (None, None) => Err(self.err(
                 span,
@@ -176,5 +139,62 @@ impl Loader<'_> {
                 "write e.g. { shape = \"sphere\", segments = 32, rings = 16 } or { obj = \"model.obj\" }",
             )),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use crate::diag::SourceError;
+    use crate::mesh::{BuiltinMesh, Shape, SHAPES};
+    use crate::scene::{MeshSpec, Scene};
+
+    fn mesh_of(value: &str) -> Result<MeshSpec, SourceError> {
+        let src = format!("[[object]]\nname = \"a\"\nmesh = {value}\n");
+        Scene::parse(&src, Path::new("test.toml")).map(|s| s.objects[0].mesh.clone())
+    }
+
+    #[test]
+    fn names_and_tables_give_the_table_defaults() {
+        for shape in SHAPES {
+            let want = MeshSpec::Builtin(shape.default_mesh());
+            assert_eq!(mesh_of(&format!("\"{}\"", shape.name)).unwrap(), want);
+            let table = format!("{{ shape = \"{}\" }}", shape.name);
+            assert_eq!(mesh_of(&table).unwrap(), want, "{table}");
+        }
+        assert_eq!(
+            Shape::find("torus").unwrap().default_mesh(),
+            BuiltinMesh::Torus {
+                major: 0.35,
+                minor: 0.15,
+                segments: 48,
+                rings: 24
+            }
+        );
+    }
+
+    #[test]
+    fn parameters_are_checked_against_the_table() {
+        assert_eq!(
+            mesh_of("{ shape = \"sphere\", segments = 5, rings = 2 }").unwrap(),
+            MeshSpec::Builtin(BuiltinMesh::Sphere {
+                segments: 5,
+                rings: 2
+            })
+        );
+        // A torus needs three rings around its tube: two are refused at the value, not
+        // clamped.
+        let e = mesh_of("{ shape = \"torus\", rings = 2 }").unwrap_err();
+        assert_eq!((e.line, e.column), (3, 35), "{e:?}");
+        assert!(e.message.contains("rings = 2"), "{e:?}");
+        assert!(e.help.unwrap().contains("from 3 to 1024"));
+        let e = mesh_of("{ shape = \"cone\", rings = 4 }").unwrap_err();
+        assert!(
+            e.message.contains("`rings` does not apply to cone"),
+            "{e:?}"
+        );
+        let e = mesh_of("{ shape = \"torus\", minor = 0 }").unwrap_err();
+        assert!(e.message.contains("minor"), "{e:?}");
     }
 }

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use glam::{DVec3, Vec3};
 
 use crate::anim::{Animation, Rbt};
+pub use crate::mesh::BuiltinMesh;
 
 /// A colour with components in `[0, 1]` (8-bit sRGB values divided by 255; no gamma).
 pub type Color = Vec3;
@@ -56,6 +57,9 @@ pub struct Camera {
 pub struct Object {
     pub name: String,
     pub mesh: MeshSpec,
+    /// Line and column (1-based) of the object's `mesh =` value, for errors found later
+    /// (an unreadable mesh file); `None` when the object has no `mesh =`.
+    pub mesh_at: Option<(usize, usize)>,
     pub color: Color,
     /// Static scale, applied before the pose; never interpolated or inherited.
     pub scale: DVec3,
@@ -77,30 +81,6 @@ pub enum MeshSpec {
     Builtin(BuiltinMesh),
     /// A Wavefront OBJ file, already resolved against the scene's directory.
     Obj(PathBuf),
-}
-
-/// Built-in meshes and their tessellation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum BuiltinMesh {
-    /// Side 1, flat faces.
-    Cube,
-    /// Radius 0.5, UV sphere (W1 uses 32 segments × 16 rings), smooth normals.
-    Sphere { segments: u32, rings: u32 },
-    /// 1 × 1 in the xz plane, normal +y.
-    Plane,
-    /// Radius 0.5, height 1 along y.
-    Cylinder { segments: u32 },
-    /// Base radius 0.5 at y = −0.5, apex at y = +0.5.
-    Cone { segments: u32 },
-    /// In the xz plane: ring radius `major`, tube radius `minor`.
-    Torus {
-        major: f32,
-        minor: f32,
-        segments: u32,
-        rings: u32,
-    },
-    /// Three arrows along +x (red), +y (green), +z (blue), length 1.
-    Axes,
 }
 
 /// `[[light]]`: a directional light.

@@ -269,8 +269,21 @@ fn obj_meshes_render_and_broken_ones_are_refused_before_any_output() {
         .arg(&scene)
         .args(["-o", "bad"]));
     assert_status(&o, 2);
-    assert!(stderr(&o).contains("tri.obj"), "{}", stderr(&o));
+    // The OBJ file, and the scene line and column of the `mesh =` that names it.
+    let err = stderr(&o);
+    assert!(err.contains("tri.obj"), "{err}");
+    assert!(err.contains("s.toml:14:8: error:"), "{err}");
     assert!(!t.path().join("bad").exists());
+
+    // A file that went missing after the scene was checked: the same location.
+    fs::remove_file(t.path().join("tri.obj")).unwrap();
+    let o = run(flipbook(t.path())
+        .arg("render")
+        .arg(&scene)
+        .args(["-o", "bad"]));
+    assert_status(&o, 2);
+    let err = stderr(&o);
+    assert!(err.contains("s.toml:14:8: error:"), "{err}");
 }
 
 /// Every refusal: exit 2, a message, and no output directory.

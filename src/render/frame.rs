@@ -1,35 +1,19 @@
-//! A scene's renderer: meshes built once, then any frame drawn on demand.
+//! A scene's renderer: meshes built once, then any frame drawn on demand. This is the
+//! vertex stage: poses → clip-space vertices, handed to the rasterizer.
 
-use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::{DMat4, DVec3, DVec4, Vec3};
 
-use super::mesh::Mesh;
-use super::pipeline::{
-    rasterize, DrawList, Material, SamplePattern, Shading, Triangle, Vertex, Viewport,
-};
+use super::RenderError;
 use crate::anim::Rbt;
-use crate::limits::{MAX_PIXELS, MAX_SIDE};
+use crate::limits::check_size;
+use crate::mesh::Mesh;
 use crate::output::Image;
+use crate::raster::{
+    overlay, rasterize, DrawList, Material, SamplePattern, Shading, Triangle, Vertex, Viewport,
+};
 use crate::scene::{MeshSpec, Scene};
-
-/// Why a scene cannot be rendered (before any frame is drawn), or a job failed.
-#[derive(Debug, thiserror::Error)]
-pub enum RenderError {
-    /// A mesh file is missing or broken.
-    #[error("{}: {message}", path.display())]
-    Mesh { path: PathBuf, message: String },
-    /// A setting or argument is out of range.
-    #[error("{0}")]
-    Setting(String),
-    /// Writing frames failed.
-    #[error("{}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-}
 
 /// Overrides of the scene's `[render]` table (command-line options).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -74,24 +58,18 @@ impl Renderer {
             .unwrap_or((scene.render.width, scene.render.height));
         check_size(width, height)?;
         let samples = opts.antialias.unwrap_or(scene.render.antialias);
-        let pattern = SamplePattern::new(samples).ok_or_else(|| {
-            RenderError::Setting(format!(
-                "antialias = {samples}: the number of samples a pixel must be 1 to 16 \
-                 (1 = one sample at the pixel centre; 4 is a good default)"
-            ))
-        })?;
+        let pattern = SamplePattern::new(samples).ok_or(RenderError::Samples { samples })?;
         let cam = &scene.camera;
         if !(cam.near > 0.0 && cam.far > cam.near && cam.far.is_finite()) {
-            return Err(RenderError::Setting(format!(
-                "camera near = {} and far = {}: need 0 < near < far",
-                cam.near, cam.far
-            )));
+            return Err(RenderError::ClipDistances {
+                near: cam.near,
+                far: cam.far,
+            });
         }
         if !(cam.fov_degrees > 0.0 && cam.fov_degrees < 180.0) {
-            return Err(RenderError::Setting(format!(
-                "camera fov_degrees = {}: must be between 0 and 180",
-                cam.fov_degrees
-            )));
+            return Err(RenderError::FieldOfView {
+                fov: cam.fov_degrees,
+            });
         }
         let mut cache: Vec<(MeshSpec, Arc<Mesh>)> = Vec::new();
         let mut objects = Vec::with_capacity(scene.objects.len());
@@ -102,7 +80,16 @@ impl Renderer {
                 None => {
                     let m = Arc::new(match &o.mesh {
                         MeshSpec::Builtin(b) => Mesh::builtin(*b),
-                        MeshSpec::Obj(path) => Mesh::load_obj(path)?,
+                        MeshSpec::Obj(path) => Mesh::load_obj(path).map_err(|source| {
+                            let (line, column) = o.mesh_at.unwrap_or((1, 1));
+                            RenderError::Mesh {
+                                scene: scene.path.clone(),
+                                line,
+                                column,
+                                object: o.name.clone(),
+                                source,
+                            }
+                        })?,
                     });
                     cache.push((o.mesh.clone(), m.clone()));
                     m
@@ -242,7 +229,7 @@ impl Renderer {
         };
         let mut img = rasterize(&mut draw, &self.viewport, &shading);
         for p in &self.paths {
-            super::overlay::polyline(&mut img, &view_proj, self.viewport.near, &p.points, p.color);
+            overlay::polyline(&mut img, &view_proj, self.viewport.near, &p.points, p.color);
         }
         img
     }
@@ -284,19 +271,4 @@ impl Renderer {
             })
             .collect()
     }
-}
-
-/// Refuses sizes that cannot be rendered or would not fit in memory.
-pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
-    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
-        return Err(RenderError::Setting(format!(
-            "image size {width}×{height}: each side must be 1 to {MAX_SIDE} pixels"
-        )));
-    }
-    if u64::from(width) * u64::from(height) > MAX_PIXELS {
-        return Err(RenderError::Setting(format!(
-            "image size {width}×{height}: more than {MAX_PIXELS} pixels (64 Mpx) a frame"
-        )));
-    }
-    Ok(())
 }

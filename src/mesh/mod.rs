@@ -1,0 +1,52 @@
+//! Triangle meshes in object space: the built-in shapes and imported files.
+//!
+//! ```text
+//! builtin.rs  BuiltinMesh and the one table of shapes: names, parameters, limits, defaults
+//! shapes.rs   the geometry of each built-in (centred on the origin, counter-clockwise
+//!             seen from outside)
+//! obj.rs      Wavefront OBJ files
+//! ```
+//!
+//! Adding a built-in shape touches `builtin.rs` (its variant, its row in [`SHAPES`] and its
+//! arm in [`Mesh::builtin`]) and `shapes.rs` (its geometry); the scene loader reads the table.
+
+mod builtin;
+mod obj;
+mod shapes;
+#[cfg(test)]
+mod tests;
+
+use glam::Vec3;
+
+pub use builtin::{BuiltinMesh, Param, ParamKind, Shape, SHAPES};
+pub use obj::MeshError;
+
+/// An indexed triangle mesh in object space.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    /// One per position, unit length.
+    pub normals: Vec<Vec3>,
+    /// Counter-clockwise seen from the side the normals point to.
+    pub triangles: Vec<[u32; 3]>,
+    /// Closed meshes are drawn with back faces culled; open ones (plane, OBJ files) are
+    /// two-sided: a back face is drawn with its normal flipped.
+    pub closed: bool,
+    /// Colours of parts (the axes gizmo); empty: the whole mesh has the object's colour.
+    pub palette: Vec<Vec3>,
+    /// Per triangle, an index into `palette` (empty when `palette` is).
+    pub tri_palette: Vec<u8>,
+}
+
+impl Mesh {
+    pub(crate) fn empty(closed: bool) -> Mesh {
+        Mesh {
+            positions: Vec::new(),
+            normals: Vec::new(),
+            triangles: Vec::new(),
+            closed,
+            palette: Vec::new(),
+            tri_palette: Vec::new(),
+        }
+    }
+}

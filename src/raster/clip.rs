@@ -1,0 +1,123 @@
+//! Homogeneous clipping (Sutherland–Hodgman against near, far and a guard band) and
+//! back-face culling, ahead of [`snap`](super::setup::snap).
+
+use glam::DVec4;
+
+use super::draw::{Triangle, Vertex, Viewport};
+use super::setup::{snap, Setup};
+
+/// Clip planes `|x| ≤ GUARD·w`, `|y| ≤ GUARD·w`: triangles reaching past the image by more
+/// than 1.5 image widths are clipped; the rest is rasterized as it is (bounding boxes are
+/// clamped to the image).
+const GUARD: f64 = 4.0;
+
+/// The planes a vertex must be inside of, as signed distances (≥ 0 inside).
+fn plane_distances(c: DVec4, near: f64, far: f64) -> [f64; 6] {
+    [
+        c.w - near,
+        far - c.w,
+        GUARD * c.w - c.x,
+        GUARD * c.w + c.x,
+        GUARD * c.w - c.y,
+        GUARD * c.w + c.y,
+    ]
+}
+
+fn lerp_vertex(a: &Vertex, b: &Vertex, t: f64) -> Vertex {
+    let tf = t as f32;
+    Vertex {
+        clip: a.clip + (b.clip - a.clip) * t,
+        world: a.world + (b.world - a.world) * tf,
+        normal: a.normal + (b.normal - a.normal) * tf,
+    }
+}
+
+/// Clips the polygon `poly` (vertex indices into `verts`) against plane `p`, appending new
+/// vertices to `verts`. An edge's intersection is always computed from its inside end, so
+/// two triangles sharing an edge get the same new vertex.
+fn clip_polygon(
+    poly: &[u32],
+    verts: &mut Vec<Vertex>,
+    p: usize,
+    near: f64,
+    far: f64,
+    out: &mut Vec<u32>,
+) {
+    out.clear();
+    let n = poly.len();
+    for i in 0..n {
+        let a = poly[i];
+        let b = poly[(i + 1) % n];
+        let da = plane_distances(verts[a as usize].clip, near, far)[p];
+        let db = plane_distances(verts[b as usize].clip, near, far)[p];
+        if da >= 0.0 {
+            out.push(a);
+        }
+        if (da >= 0.0) != (db >= 0.0) {
+            let (i_, o_, di, do_) = if da >= 0.0 {
+                (a, b, da, db)
+            } else {
+                (b, a, db, da)
+            };
+            let t = di / (di - do_);
+            let v = lerp_vertex(&verts[i_ as usize], &verts[o_ as usize], t);
+            verts.push(v);
+            out.push((verts.len() - 1) as u32);
+        }
+    }
+}
+
+/// Clips, culls, snaps and sets up every triangle. Appends clipped vertices to `verts`.
+pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewport) -> Vec<Setup> {
+    let mut setups = Vec::with_capacity(tris.len());
+    let mut poly = Vec::with_capacity(12);
+    let mut tmp = Vec::with_capacity(12);
+    for tri in tris {
+        let c = tri.v.map(|i| verts[i as usize].clip);
+        // Orientation seen from the eye, valid on either side of the camera plane:
+        // det[(x, y, w)_0; (x, y, w)_1; (x, y, w)_2] > 0 ⇔ counter-clockwise in NDC.
+        let r = |v: DVec4| glam::DVec3::new(v.x, v.y, v.w);
+        let det = r(c[0]).dot(r(c[1]).cross(r(c[2])));
+        if det == 0.0 || !det.is_finite() || (tri.cull_back && det < 0.0) {
+            continue;
+        }
+        let flip = det < 0.0;
+        let d = c.map(|v| plane_distances(v, vp.near, vp.far));
+        let mut outside_all = false;
+        let mut any_outside = [false; 6];
+        for p in 0..6 {
+            let outs = d.iter().filter(|d| d[p] < 0.0).count();
+            outside_all |= outs == 3;
+            any_outside[p] = outs > 0;
+        }
+        if outside_all {
+            continue;
+        }
+        if !any_outside.contains(&true) {
+            if let Some(s) = snap(tri.v, verts, vp, tri.material, flip) {
+                setups.push(s);
+            }
+            continue;
+        }
+        poly.clear();
+        poly.extend_from_slice(&tri.v);
+        for (p, &out) in any_outside.iter().enumerate() {
+            if out && poly.len() >= 3 {
+                clip_polygon(&poly, verts, p, vp.near, vp.far, &mut tmp);
+                std::mem::swap(&mut poly, &mut tmp);
+            }
+        }
+        for i in 1..poly.len().saturating_sub(1) {
+            if let Some(s) = snap(
+                [poly[0], poly[i], poly[i + 1]],
+                verts,
+                vp,
+                tri.material,
+                flip,
+            ) {
+                setups.push(s);
+            }
+        }
+    }
+    setups
+}

@@ -1,0 +1,46 @@
+//! What a frame hands the rasterizer: clip-space vertices, triangles, materials, and the
+//! viewport (image size, samples, clip distances).
+
+use glam::{DVec4, Vec3};
+
+use super::samples::SamplePattern;
+use super::shade::Material;
+
+/// A vertex after the vertex stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vertex {
+    /// Clip-space position (OpenGL convention; `w` is the distance in front of the eye).
+    pub clip: DVec4,
+    /// World-space position, for the view vector.
+    pub world: Vec3,
+    /// World-space normal (need not be unit length; it is renormalised after interpolation).
+    pub normal: Vec3,
+}
+
+/// A triangle of a draw list: vertex indices (counter-clockwise seen from its front),
+/// its material, and whether back faces are culled (closed meshes) or drawn with the normal
+/// flipped (open meshes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Triangle {
+    pub v: [u32; 3],
+    pub material: u32,
+    pub cull_back: bool,
+}
+
+/// Everything one frame draws.
+#[derive(Debug, Clone, Default)]
+pub struct DrawList {
+    pub vertices: Vec<Vertex>,
+    pub triangles: Vec<Triangle>,
+    pub materials: Vec<Material>,
+}
+
+/// Image size, samples and clip distances of a frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Viewport {
+    pub width: u32,
+    pub height: u32,
+    pub near: f64,
+    pub far: f64,
+    pub pattern: SamplePattern,
+}

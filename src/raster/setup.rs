@@ -1,0 +1,161 @@
+//! Triangle setup: project to pixels, snap to 1/4096 px, orient, apply the top-left rule,
+//! and prepare the screen-space gradients of the barycentrics and of the depth `1/w`.
+
+use super::draw::{DrawList, Vertex, Viewport};
+use super::shade::Surface;
+use crate::limits::MAX_SIDE;
+
+/// Sub-pixel bits of the fixed-point vertex positions: a vertex snaps to 1/4096 px.
+pub const SUB_BITS: u32 = 12;
+/// One pixel in fixed point.
+pub(super) const ONE: i64 = 1 << SUB_BITS;
+// With the guard band of the clipper, snapped coordinates stay under 2^17 px, so edge
+// functions (products of two differences under 2^30) fit an `i64`.
+const _: () = assert!(
+    MAX_SIDE <= 16384,
+    "the guard band and i64 edge functions assume it"
+);
+
+/// A triangle ready for the tile loop.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Setup {
+    /// Snapped vertices (1/4096 px), ordered so that `(v1 − v0) × (v2 − v0) > 0` with `y`
+    /// growing downward.
+    pub(super) x: [i64; 3],
+    pub(super) y: [i64; 3],
+    /// Edge `i` runs from vertex `i+1` to `i+2` (it is opposite vertex `i`); its function
+    /// `E_i(p) = (b − a) × (p − a)` is ≥ 0 inside. `bias` is 0 on top and left edges and −1
+    /// on the others, so that `E + bias ≥ 0` is the top-left rule.
+    pub(super) bias: [i64; 3],
+    /// Pixel bounding box, clamped to the image: `[x0, x1) × [y0, y1)`.
+    pub(super) bbox: [i32; 4],
+    /// Vertex 0 in pixels, and the screen-space barycentrics `λ1`, `λ2` as
+    /// `(∂/∂x, ∂/∂y)` from it.
+    pub(super) origin: [f32; 2],
+    pub(super) l1: [f32; 2],
+    pub(super) l2: [f32; 2],
+    /// `1/w` at the vertices and its screen-space gradient.
+    pub(super) iw: [f32; 3],
+    pub(super) dz: [f32; 2],
+    /// Vertex indices (same order as `x`, `y`), material, and whether the normal flips.
+    pub(super) v: [u32; 3],
+    pub(super) material: u32,
+    pub(super) flip: bool,
+}
+
+/// Projects and snaps one triangle (all vertices inside the clip volume).
+pub(super) fn snap(
+    v: [u32; 3],
+    verts: &[Vertex],
+    vp: &Viewport,
+    material: u32,
+    flip: bool,
+) -> Option<Setup> {
+    let (w, h) = (f64::from(vp.width), f64::from(vp.height));
+    let mut x = [0i64; 3];
+    let mut y = [0i64; 3];
+    let mut iw = [0f32; 3];
+    for k in 0..3 {
+        let c = verts[v[k] as usize].clip;
+        let inv = 1.0 / c.w;
+        let px = (c.x * inv + 1.0) * 0.5 * w;
+        let py = (1.0 - c.y * inv) * 0.5 * h;
+        x[k] = (px * ONE as f64).round() as i64;
+        y[k] = (py * ONE as f64).round() as i64;
+        iw[k] = inv as f32;
+    }
+    let mut v = v;
+    let mut area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    // Front faces are counter-clockwise with y up, so clockwise here (y down): swap to make
+    // the area positive. Back faces (drawn flipped) already are.
+    if !flip {
+        x.swap(1, 2);
+        y.swap(1, 2);
+        iw.swap(1, 2);
+        v.swap(1, 2);
+        area = -area;
+    }
+    if area <= 0 {
+        // Degenerate, or turned over by snapping: covers no sample consistently.
+        return None;
+    }
+    let mut bias = [0i64; 3];
+    for (i, b) in bias.iter_mut().enumerate() {
+        let (a, e) = ((i + 1) % 3, (i + 2) % 3);
+        let (dx, dy) = (x[e] - x[a], y[e] - y[a]);
+        let top_left = dy < 0 || (dy == 0 && dx > 0);
+        *b = if top_left { 0 } else { -1 };
+    }
+    let min_x = *x.iter().min().unwrap();
+    let max_x = *x.iter().max().unwrap();
+    let min_y = *y.iter().min().unwrap();
+    let max_y = *y.iter().max().unwrap();
+    let bbox = [
+        (min_x >> SUB_BITS).max(0) as i32,
+        (min_y >> SUB_BITS).max(0) as i32,
+        ((max_x >> SUB_BITS) + 1).min(i64::from(vp.width)) as i32,
+        ((max_y >> SUB_BITS) + 1).min(i64::from(vp.height)) as i32,
+    ];
+    if bbox[0] >= bbox[2] || bbox[1] >= bbox[3] {
+        return None;
+    }
+    let s = 1.0 / ONE as f64;
+    let fx = x.map(|v| v as f64 * s);
+    let fy = y.map(|v| v as f64 * s);
+    let area_f = area as f64 * s * s;
+    // λ1 = E_1(p)/area with edge 1 from v2 to v0; λ2 = E_2(p)/area with edge 2 from v0 to v1;
+    // both vanish at v0, so relative to v0 they are linear: E(p) = −Δy·(px − x0) + Δx·(py − y0).
+    let l1 = [-(fy[0] - fy[2]) / area_f, (fx[0] - fx[2]) / area_f];
+    let l2 = [-(fy[1] - fy[0]) / area_f, (fx[1] - fx[0]) / area_f];
+    let (d1, d2) = (f64::from(iw[1] - iw[0]), f64::from(iw[2] - iw[0]));
+    let dz = [l1[0] * d1 + l2[0] * d2, l1[1] * d1 + l2[1] * d2];
+    Some(Setup {
+        x,
+        y,
+        bias,
+        bbox,
+        origin: [fx[0] as f32, fy[0] as f32],
+        l1: l1.map(|v| v as f32),
+        l2: l2.map(|v| v as f32),
+        iw,
+        dz: dz.map(|v| v as f32),
+        v,
+        material,
+        flip,
+    })
+}
+
+/// Perspective-correct barycentric weights of pixel position `(x, y)`:
+/// `μ_i = (λ_i / w_i) / Σ_j (λ_j / w_j)` with `λ` the screen-space barycentrics.
+#[inline]
+pub(super) fn perspective_weights(s: &Setup, x: f32, y: f32) -> [f32; 3] {
+    let (dx, dy) = (x - s.origin[0], y - s.origin[1]);
+    let l1 = s.l1[0] * dx + s.l1[1] * dy;
+    let l2 = s.l2[0] * dx + s.l2[1] * dy;
+    let l0 = 1.0 - l1 - l2;
+    let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
+    let inv = 1.0 / (q[0] + q[1] + q[2]);
+    q.map(|q| q * inv)
+}
+
+impl Setup {
+    /// The surface of this triangle at pixel position `(x, y)`, with perspective-correct
+    /// attributes `attribute = Σ μ_i a_i` (see [`perspective_weights`]); the normal is
+    /// flipped on a back face that is drawn.
+    #[inline]
+    pub(super) fn surface(&self, x: f32, y: f32, draw: &DrawList) -> Surface {
+        let material = draw.materials[self.material as usize];
+        let mu = perspective_weights(self, x, y);
+        let vs = self.v.map(|k| &draw.vertices[k as usize]);
+        let position = vs[0].world * mu[0] + vs[1].world * mu[1] + vs[2].world * mu[2];
+        let mut normal = vs[0].normal * mu[0] + vs[1].normal * mu[1] + vs[2].normal * mu[2];
+        if self.flip {
+            normal = -normal;
+        }
+        Surface {
+            position,
+            normal,
+            material,
+        }
+    }
+}

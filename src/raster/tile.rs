@@ -1,0 +1,204 @@
+//! The tile rasterizer: bin triangles into 32×32-pixel tiles, then per tile evaluate the
+//! half-space edge functions per sample (top-left rule) and depth-test `1/w` into a
+//! visibility buffer of (depth, triangle id) per sample.
+
+use super::clip::setup_all;
+use super::draw::{DrawList, Viewport};
+use super::setup::{Setup, ONE, SUB_BITS};
+
+/// Tile side in pixels.
+pub const TILE: usize = 32;
+/// Side of the blocks inside a tile that are skipped or accepted whole.
+const BLOCK: i32 = 8;
+/// The id of a sample no triangle covers.
+pub const BACKGROUND: u32 = u32::MAX;
+
+/// Rasterizes triangle `s` (id `id`) into one tile's visibility buffer.
+///
+/// `tile` is the tile's pixel rectangle `[x0, x1) × [y0, y1)`; buffers are `TILE × TILE × S`,
+/// sample-major inside a pixel.
+#[inline]
+fn raster_tile<const S: usize>(
+    s: &Setup,
+    pattern: &[(i64, i64)],
+    tile: [i32; 4],
+    id: u32,
+    depth: &mut [f32],
+    ids: &mut [u32],
+) {
+    let x0 = s.bbox[0].max(tile[0]);
+    let y0 = s.bbox[1].max(tile[1]);
+    let x1 = s.bbox[2].min(tile[2]);
+    let y1 = s.bbox[3].min(tile[3]);
+    if x0 >= x1 || y0 >= y1 {
+        return;
+    }
+    // Edge i: from a = vertex i+1 to b = vertex i+2; E(p) = A·px + B·py + C.
+    let mut ea = [0i64; 3];
+    let mut eb = [0i64; 3];
+    let mut row = [0i64; 3];
+    let (ox, oy) = (i64::from(x0) << SUB_BITS, i64::from(y0) << SUB_BITS);
+    for i in 0..3 {
+        let (a, b) = ((i + 1) % 3, (i + 2) % 3);
+        ea[i] = -(s.y[b] - s.y[a]);
+        eb[i] = s.x[b] - s.x[a];
+        row[i] = ea[i] * (ox - s.x[a]) + eb[i] * (oy - s.y[a]) + s.bias[i];
+    }
+    // Per-sample offsets of each edge function and of the depth.
+    let mut so = [[0i64; S]; 3];
+    let mut sz = [0f32; S];
+    for k in 0..S {
+        let (sx, sy) = pattern[k];
+        for i in 0..3 {
+            so[i][k] = ea[i] * sx + eb[i] * sy;
+        }
+        sz[k] = s.dz[0] * (sx as f32 / ONE as f32) + s.dz[1] * (sy as f32 / ONE as f32);
+    }
+    let step_x = ea.map(|a| a * ONE);
+    let step_y = eb.map(|b| b * ONE);
+    let z_at = |px: i32, py: i32| {
+        s.iw[0] + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1])
+    };
+    // Blocks of BLOCK × BLOCK pixels on the tile's grid: a block whose box is outside an
+    // edge is skipped, one inside all three needs depth tests only. (An edge function is
+    // linear, so its extremes over a box are at the corners; samples lie inside the box.)
+    let bx_start = tile[0] + (x0 - tile[0]) / BLOCK * BLOCK;
+    let by_start = tile[1] + (y0 - tile[1]) / BLOCK * BLOCK;
+    for by in (by_start..y1).step_by(BLOCK as usize) {
+        for bx in (bx_start..x1).step_by(BLOCK as usize) {
+            let (cx0, cy0) = (bx.max(x0), by.max(y0));
+            let (cx1, cy1) = ((bx + BLOCK).min(x1), (by + BLOCK).min(y1));
+            let dxp = i64::from(cx0 - x0);
+            let dyp = i64::from(cy0 - y0);
+            let e00: [i64; 3] = std::array::from_fn(|i| row[i] + step_x[i] * dxp + step_y[i] * dyp);
+            let wx = i64::from(cx1 - cx0) << SUB_BITS;
+            let wy = i64::from(cy1 - cy0) << SUB_BITS;
+            let mut outside = false;
+            let mut full = true;
+            for i in 0..3 {
+                let (ax, by_) = (ea[i] * wx, eb[i] * wy);
+                let emax = e00[i] + ax.max(0) + by_.max(0);
+                let emin = e00[i] + ax.min(0) + by_.min(0);
+                outside |= emax < 0;
+                full &= emin >= 0;
+            }
+            if outside {
+                continue;
+            }
+            let mut erow = e00;
+            for py in cy0..cy1 {
+                let base_row = (py - tile[1]) as usize * TILE;
+                let mut e = erow;
+                for px in cx0..cx1 {
+                    let base = (base_row + (px - tile[0]) as usize) * S;
+                    let z = z_at(px, py);
+                    let dst = &mut depth[base..base + S];
+                    let idst = &mut ids[base..base + S];
+                    if full {
+                        for k in 0..S {
+                            let d = z + sz[k];
+                            if d > dst[k] {
+                                dst[k] = d;
+                                idst[k] = id;
+                            }
+                        }
+                    } else {
+                        for k in 0..S {
+                            let inside =
+                                ((e[0] + so[0][k]) | (e[1] + so[1][k]) | (e[2] + so[2][k])) >= 0;
+                            let d = z + sz[k];
+                            if inside && d > dst[k] {
+                                dst[k] = d;
+                                idst[k] = id;
+                            }
+                        }
+                    }
+                    for i in 0..3 {
+                        e[i] += step_x[i];
+                    }
+                }
+                for i in 0..3 {
+                    erow[i] += step_y[i];
+                }
+            }
+        }
+    }
+}
+
+/// Runs the tile loop, calling `resolve` with each tile's rectangle and visibility buffer.
+#[cfg(test)]
+pub(super) fn for_each_tile<const S: usize>(
+    draw: &mut DrawList,
+    vp: &Viewport,
+    mut resolve: impl FnMut(&DrawList, &[Setup], [i32; 4], &[u32]),
+) {
+    let (setups, bins, tiles_x, tiles_y) = prepare(draw, vp);
+    let mut depth = vec![0f32; TILE * TILE * S];
+    let mut ids = vec![BACKGROUND; TILE * TILE * S];
+    for ty in 0..tiles_y {
+        for tx in 0..tiles_x {
+            let tile = tile_rect(tx, ty, vp);
+            draw_tile::<S>(
+                &setups,
+                &bins[ty * tiles_x + tx],
+                tile,
+                vp,
+                &mut depth,
+                &mut ids,
+            );
+            resolve(draw, &setups, tile, &ids);
+        }
+    }
+}
+
+/// Clips and sets up every triangle and bins it into the tiles its bounding box touches.
+/// Returns the setups, the bins (row-major), and the number of tiles across and down.
+pub(super) fn prepare(
+    draw: &mut DrawList,
+    vp: &Viewport,
+) -> (Vec<Setup>, Vec<Vec<u32>>, usize, usize) {
+    let triangles = std::mem::take(&mut draw.triangles);
+    let setups = setup_all(&triangles, &mut draw.vertices, vp);
+    draw.triangles = triangles;
+    let tiles_x = (vp.width as usize).div_ceil(TILE);
+    let tiles_y = (vp.height as usize).div_ceil(TILE);
+    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); tiles_x * tiles_y];
+    for (i, s) in setups.iter().enumerate() {
+        let tx0 = s.bbox[0] as usize / TILE;
+        let ty0 = s.bbox[1] as usize / TILE;
+        let tx1 = (s.bbox[2] as usize - 1) / TILE;
+        let ty1 = (s.bbox[3] as usize - 1) / TILE;
+        for ty in ty0..=ty1 {
+            for tx in tx0..=tx1 {
+                bins[ty * tiles_x + tx].push(i as u32);
+            }
+        }
+    }
+    (setups, bins, tiles_x, tiles_y)
+}
+
+/// Pixel rectangle `[x0, x1) × [y0, y1)` of tile `(tx, ty)`.
+pub(super) fn tile_rect(tx: usize, ty: usize, vp: &Viewport) -> [i32; 4] {
+    [
+        (tx * TILE) as i32,
+        (ty * TILE) as i32,
+        ((tx + 1) * TILE).min(vp.width as usize) as i32,
+        ((ty + 1) * TILE).min(vp.height as usize) as i32,
+    ]
+}
+
+/// Clears a tile's visibility buffer and rasterizes its triangles, in draw-list order.
+pub(super) fn draw_tile<const S: usize>(
+    setups: &[Setup],
+    bin: &[u32],
+    tile: [i32; 4],
+    vp: &Viewport,
+    depth: &mut [f32],
+    ids: &mut [u32],
+) {
+    depth.fill(0.0);
+    ids.fill(BACKGROUND);
+    for &i in bin {
+        raster_tile::<S>(&setups[i as usize], &vp.pattern.fixed, tile, i, depth, ids);
+    }
+}

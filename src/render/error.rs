@@ -1,0 +1,73 @@
+//! Why a render cannot start, or a job failed.
+
+use std::path::PathBuf;
+
+use super::frames::FrameError;
+use crate::limits::SizeError;
+use crate::mesh::MeshError;
+
+/// Why a scene cannot be rendered (before any frame is drawn), or a job failed. Causes are
+/// chained as sources, not pasted into the message.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// The image size is out of range.
+    #[error(transparent)]
+    Size(#[from] SizeError),
+    /// The samples a pixel are out of range.
+    #[error(
+        "antialias = {samples}: the number of samples a pixel must be 1 to 16 (1 = one sample \
+         at the pixel centre; 4 is a good default)"
+    )]
+    Samples { samples: u32 },
+    /// The camera's clip distances are unusable.
+    #[error("camera near = {near} and far = {far}: need 0 < near < far")]
+    ClipDistances { near: f64, far: f64 },
+    /// The camera's field of view is unusable.
+    #[error("camera fov_degrees = {fov}: must be between 0 and 180")]
+    FieldOfView { fov: f64 },
+    /// A mesh file named by the scene is missing or broken. `line` and `column` locate the
+    /// object's `mesh =` value in the scene file.
+    #[error("{}:{line}:{column}: error: the mesh of object `{object}` cannot be used", scene.display())]
+    Mesh {
+        scene: PathBuf,
+        line: usize,
+        column: usize,
+        object: String,
+        #[source]
+        source: MeshError,
+    },
+    /// The frame range or shard does not fit the scene.
+    #[error(transparent)]
+    Frames(#[from] FrameError),
+    /// The output directory cannot be created.
+    #[error("{}: cannot create the output directory", path.display())]
+    CreateDir {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The output directory exists but cannot be written into.
+    #[error("{}: cannot write into the output directory", path.display())]
+    Unwritable {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A frame kept by `--resume` cannot be read back for the preview or contact sheet.
+    #[error("{}: cannot read the existing frame back", path.display())]
+    Resume {
+        path: PathBuf,
+        #[source]
+        source: image::ImageError,
+    },
+    /// The worker threads cannot be started.
+    #[error("cannot start worker threads")]
+    Threads(#[source] rayon::ThreadPoolBuildError),
+    /// Writing a frame, the preview or the contact sheet failed.
+    #[error("{}: cannot write the file", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
