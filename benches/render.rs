@@ -1,4 +1,4 @@
-//! W1 (`../shared/peers/WORKLOADS.md`, `scenes/bench-w1.toml`): one frame's raster time
+//! Workload W1 (`scenes/bench-w1.toml`: 24 312 triangles, 1280×720, 4 samples): one frame's raster time
 //! (vertex stage, clipping, binning, rasterization, shading, resolve), its PNG encode time
 //! at both levels, and a whole frame as `flipbook render` does it (render + encode + write).
 //!

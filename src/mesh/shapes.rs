@@ -17,7 +17,8 @@ impl Mesh {
     }
 
     /// Cube of side 1, flat faces: 24 vertices, 12 triangles, each face split along the
-    /// same diagonal as W1's reference geometry (`peers/common/w1_scene.py`).
+    /// same diagonal as the W1 benchmark's reference geometry (peers render the same
+    /// triangles).
     #[must_use]
     pub fn cube() -> Mesh {
         let mut m = Mesh::empty(true);
@@ -68,7 +69,7 @@ impl Mesh {
         m
     }
 
-    /// UV sphere of radius 0.5 (WORKLOADS.md W1): poles `(0, ±½, 0)`, rings `r = 1 … N−1` of
+    /// UV sphere of radius 0.5 (the W1 benchmark's construction): poles `(0, ±½, 0)`, rings `r = 1 … N−1` of
     /// `S` vertices `p = ½ (sin φ cos θ, cos φ, −sin φ sin θ)`, `φ = π r/N`, `θ = 2π s/S`;
     /// cap fans `(pole, v(1,s), v(1,s+1))` and `(pole, v(N−1,s+1), v(N−1,s))`, quads
     /// `v(r,s) v(r+1,s) v(r+1,s+1) v(r,s+1)` split (0,1,2) (0,2,3); smooth normals `p/R`.

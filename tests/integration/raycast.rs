@@ -1,4 +1,4 @@
-//! Conformance with `shared/spec/rendering.md`: unlit cubes at one sample a pixel, rendered by
+//! Conformance with the rendering rules: unlit cubes at one sample a pixel, rendered by
 //! the real binary, against an independent ray caster written from the spec alone (the kind
 //! of check the external tests make). The ray caster shares no code with flipbook: poses are
 //! composed by hand from the scene's numbers, each cube is a slab test in its own frame, and

@@ -1,5 +1,5 @@
 //! CLI tests of `flipbook render`, through the real binary, on tiny scenes (64×36) so that
-//! the whole file runs in a few seconds. OWNER: issue 3.
+//! the whole file runs in a few seconds.
 
 use std::fs;
 use std::path::{Path, PathBuf};
