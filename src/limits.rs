@@ -47,13 +47,26 @@ pub const MAX_CHECK_FRAMES: u64 = 100_000;
 pub enum SizeError {
     /// Not `WIDTHxHEIGHT`.
     #[error("`{text}` is not a size: use WIDTHxHEIGHT, e.g. 640x360")]
-    Syntax { text: String },
+    Syntax {
+        /// The text given.
+        text: String,
+    },
     /// A side is 0 or above [`MAX_SIDE`].
     #[error("image size {width}×{height}: each side must be 1 to {MAX_SIDE} pixels")]
-    Side { width: u32, height: u32 },
+    Side {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+    },
     /// More than [`MAX_PIXELS`] pixels.
     #[error("image size {width}×{height}: more than {MAX_PIXELS} pixels (64 Mpx) a frame")]
-    Pixels { width: u32, height: u32 },
+    Pixels {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+    },
 }
 
 /// Refuses frame sizes that cannot be rendered or would not fit in memory: each side 1 to

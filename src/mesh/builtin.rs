@@ -10,18 +10,33 @@ pub enum BuiltinMesh {
     /// Side 1, flat faces.
     Cube,
     /// Radius 0.5, UV sphere (W1 uses 32 segments × 16 rings), smooth normals.
-    Sphere { segments: u32, rings: u32 },
+    Sphere {
+        /// Divisions around the y axis.
+        segments: u32,
+        /// Divisions from pole to pole.
+        rings: u32,
+    },
     /// 1 × 1 in the xz plane, normal +y.
     Plane,
     /// Radius 0.5, height 1 along y.
-    Cylinder { segments: u32 },
+    Cylinder {
+        /// Divisions around the y axis.
+        segments: u32,
+    },
     /// Base radius 0.5 at y = −0.5, apex at y = +0.5.
-    Cone { segments: u32 },
+    Cone {
+        /// Divisions around the y axis.
+        segments: u32,
+    },
     /// In the xz plane: ring radius `major`, tube radius `minor`.
     Torus {
+        /// Ring radius.
         major: f32,
+        /// Tube radius.
         minor: f32,
+        /// Divisions around the ring.
         segments: u32,
+        /// Divisions around the tube.
         rings: u32,
     },
     /// Three arrows along +x (red), +y (green), +z (blue), length 1.
@@ -32,7 +47,10 @@ pub enum BuiltinMesh {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ParamKind {
     /// A whole number from `min` to [`MAX_TESSELLATION`].
-    Count { min: u32 },
+    Count {
+        /// The smallest value allowed.
+        min: u32,
+    },
     /// A number above 0.
     Radius,
 }
@@ -42,6 +60,7 @@ pub enum ParamKind {
 pub struct Param {
     /// The table key.
     pub key: &'static str,
+    /// What values it takes.
     pub kind: ParamKind,
     /// The value when the key is absent (and for the bare name, `mesh = "torus"`).
     pub default: f64,
@@ -63,7 +82,9 @@ impl Param {
 /// A built-in shape: its name in scenes, its parameters, and how they make a [`BuiltinMesh`].
 #[derive(Debug, Clone, Copy)]
 pub struct Shape {
+    /// The name in scenes: `mesh = "torus"`, `{ shape = "torus" }`.
     pub name: &'static str,
+    /// The table keys it takes, in the order [`Shape::make`] reads them.
     pub params: &'static [Param],
     /// Builds the mesh from one value per parameter, in `params` order.
     make: fn(&[f64]) -> BuiltinMesh,

@@ -24,6 +24,7 @@ pub use obj::MeshError;
 /// An indexed triangle mesh in object space.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
+    /// Vertex positions.
     pub positions: Vec<Vec3>,
     /// One per position, unit length.
     pub normals: Vec<Vec3>,

@@ -9,9 +9,12 @@ use super::Mesh;
 /// Why a mesh file cannot be used. Every message names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum MeshError {
+    /// The file cannot be read.
     #[error("{}: cannot read the mesh file", path.display())]
     Read {
+        /// The mesh file.
         path: PathBuf,
+        /// The cause.
         #[source]
         source: std::io::Error,
     },
@@ -19,27 +22,44 @@ pub enum MeshError {
         "{}: not a valid Wavefront OBJ file; faces must index existing `v` lines",
         path.display()
     )]
+    /// The file is not valid OBJ.
     Parse {
+        /// The mesh file.
         path: PathBuf,
+        /// The cause.
         #[source]
         source: tobj::LoadError,
     },
+    /// A vertex is not finite.
     #[error("{}: object `{object}` has a vertex that is not a finite number", path.display())]
-    NotFinite { path: PathBuf, object: String },
+    NotFinite {
+        /// The mesh file.
+        path: PathBuf,
+        /// The OBJ object.
+        object: String,
+    },
+    /// A face indexes a vertex that does not exist.
     #[error(
         "{}: object `{object}` has a face with a vertex index past its {count} vertices",
         path.display()
     )]
     IndexPastEnd {
+        /// The mesh file.
         path: PathBuf,
+        /// The OBJ object.
         object: String,
+        /// Its vertex count.
         count: usize,
     },
+    /// The file has no face.
     #[error(
         "{}: the file has no faces (`f` lines); a mesh needs at least one triangle",
         path.display()
     )]
-    NoFaces { path: PathBuf },
+    NoFaces {
+        /// The mesh file.
+        path: PathBuf,
+    },
 }
 
 impl Mesh {

@@ -42,8 +42,11 @@ impl PixelFormat {
 /// what the diff compares.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Image {
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// Bytes a pixel and their meaning.
     pub format: PixelFormat,
     /// `width × height × format.bytes_per_pixel()` bytes.
     pub pixels: Vec<u8>,

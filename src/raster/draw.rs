@@ -22,25 +22,36 @@ pub struct Vertex {
 /// flipped (open meshes).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Triangle {
+    /// Indices into [`DrawList::vertices`].
     pub v: [u32; 3],
+    /// Index into [`DrawList::materials`].
     pub material: u32,
+    /// Cull the back face (closed meshes) instead of drawing it with the normal flipped.
     pub cull_back: bool,
 }
 
 /// Everything one frame draws.
 #[derive(Debug, Clone, Default)]
 pub struct DrawList {
+    /// Vertices after the vertex stage; clipping appends to them.
     pub vertices: Vec<Vertex>,
+    /// Triangles in drawing order (ties in depth go to the earlier one).
     pub triangles: Vec<Triangle>,
+    /// Materials the triangles index.
     pub materials: Vec<Material>,
 }
 
 /// Image size, samples and clip distances of a frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Viewport {
+    /// Image width in pixels.
     pub width: u32,
+    /// Image height in pixels.
     pub height: u32,
+    /// Near clip distance, above 0.
     pub near: f64,
+    /// Far clip distance, beyond `near`.
     pub far: f64,
+    /// Sample positions inside a pixel.
     pub pattern: SamplePattern,
 }

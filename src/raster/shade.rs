@@ -14,7 +14,9 @@ use glam::Vec3;
 pub struct Material {
     /// Albedo, 0–1.
     pub color: Vec3,
+    /// Specular factor `ks`, 0 or more.
     pub ks: f32,
+    /// Specular exponent, above 0.
     pub shininess: f32,
     /// Write `color` unchanged.
     pub unlit: bool,
@@ -29,6 +31,7 @@ pub struct Shading {
     pub ambient: f32,
     /// Directional lights: (`L`, the unit direction toward the light; colour).
     pub lights: Vec<(Vec3, Vec3)>,
+    /// Colour of pixels (or samples) no triangle covers, 0–1.
     pub background: Vec3,
 }
 
@@ -39,6 +42,7 @@ pub struct Surface {
     pub position: Vec3,
     /// World-space normal, not necessarily unit length (shading renormalises it).
     pub normal: Vec3,
+    /// The material of the triangle seen.
     pub material: Material,
 }
 

@@ -18,21 +18,37 @@ pub enum RenderError {
         "antialias = {samples}: the number of samples a pixel must be 1 to 16 (1 = one sample \
          at the pixel centre; 4 is a good default)"
     )]
-    Samples { samples: u32 },
+    Samples {
+        /// Samples asked for.
+        samples: u32,
+    },
     /// The camera's clip distances are unusable.
     #[error("camera near = {near} and far = {far}: need 0 < near < far")]
-    ClipDistances { near: f64, far: f64 },
+    ClipDistances {
+        /// The camera's `near`.
+        near: f64,
+        /// The camera's `far`.
+        far: f64,
+    },
     /// The camera's field of view is unusable.
     #[error("camera fov_degrees = {fov}: must be between 0 and 180")]
-    FieldOfView { fov: f64 },
+    FieldOfView {
+        /// The camera's `fov_degrees`.
+        fov: f64,
+    },
     /// A mesh file named by the scene is missing or broken. `line` and `column` locate the
     /// object's `mesh =` value in the scene file.
     #[error("{}:{line}:{column}: error: the mesh of object `{object}` cannot be used", scene.display())]
     Mesh {
+        /// The scene file.
         scene: PathBuf,
+        /// 1-based line of the `mesh =` value.
         line: usize,
+        /// 1-based column of the `mesh =` value.
         column: usize,
+        /// The object's name.
         object: String,
+        /// What is wrong with the mesh file.
         #[source]
         source: MeshError,
     },
@@ -42,21 +58,27 @@ pub enum RenderError {
     /// The output directory cannot be created.
     #[error("{}: cannot create the output directory", path.display())]
     CreateDir {
+        /// The file or directory.
         path: PathBuf,
+        /// The cause.
         #[source]
         source: std::io::Error,
     },
     /// The output directory exists but cannot be written into.
     #[error("{}: cannot write into the output directory", path.display())]
     Unwritable {
+        /// The file or directory.
         path: PathBuf,
+        /// The cause.
         #[source]
         source: std::io::Error,
     },
     /// A frame kept by `--resume` cannot be read back for the preview or contact sheet.
     #[error("{}: cannot read the existing frame back", path.display())]
     Resume {
+        /// The file or directory.
         path: PathBuf,
+        /// The cause.
         #[source]
         source: image::ImageError,
     },
@@ -66,7 +88,9 @@ pub enum RenderError {
     /// Writing a frame, the preview or the contact sheet failed.
     #[error("{}: cannot write the file", path.display())]
     Write {
+        /// The file or directory.
         path: PathBuf,
+        /// The cause.
         #[source]
         source: std::io::Error,
     },

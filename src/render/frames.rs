@@ -6,32 +6,65 @@ use crate::limits::{MAX_CHECK_FRAMES, MAX_FRAMES};
 /// Why a frame range, list or shard is refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum FrameError {
+    /// Not a frame range.
     #[error(
         "`{text}` is not a frame range: use A..B (B excluded), A..=B (B included), A.. or a \
          single frame number, e.g. 0..24"
     )]
-    RangeSyntax { text: String },
+    RangeSyntax {
+        /// The text given.
+        text: String,
+    },
+    /// A range whose end is not after its start.
     #[error("`{text}` is an empty frame range: the end must come after the start")]
-    EmptyRange { text: String },
+    EmptyRange {
+        /// The text given.
+        text: String,
+    },
+    /// Not a shard `I/N` with `1 ≤ I ≤ N`.
     #[error("`{text}` is not a shard: use I/N with 1 ≤ I ≤ N, e.g. 2/4 for the second of four")]
-    ShardSyntax { text: String },
+    ShardSyntax {
+        /// The text given.
+        text: String,
+    },
+    /// A range reaching past the scene's last frame.
     #[error("--frames {text}: the scene has {total} frames (0..{total})")]
-    PastEnd { text: String, total: u64 },
+    PastEnd {
+        /// The range given.
+        text: String,
+        /// Frames in the scene.
+        total: u64,
+    },
+    /// More than [`MAX_FRAMES`] frames to render.
     #[error(
         "{count} frames to render: more than {MAX_FRAMES}; pick a range with --frames or lower \
          the scene's fps"
     )]
-    TooMany { count: u64 },
+    TooMany {
+        /// Frames asked for.
+        count: u64,
+    },
+    /// More than [`MAX_CHECK_FRAMES`] frames in one `check --frames` item.
     #[error("--frames {text}: {count} frames; check at most {MAX_CHECK_FRAMES} at a time")]
-    TooManyToCheck { text: String, count: u64 },
+    TooManyToCheck {
+        /// The item given.
+        text: String,
+        /// Frames it names.
+        count: u64,
+    },
+    /// A frame list naming no frame.
     #[error("--frames `{text}` names no frame: use e.g. 0,12,23 or 0..24")]
-    NoFrame { text: String },
+    NoFrame {
+        /// The text given.
+        text: String,
+    },
 }
 
 /// A frame range as written on the command line: `A..B` (B excluded), `A..=B` (B included),
 /// `A..` (to the last frame), `..B`, `..=B`, or a single frame `A`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FrameRange {
+    /// The first frame.
     pub start: u64,
     /// Exclusive end; `None` = the scene's frame count.
     pub end: Option<u64>,
@@ -120,6 +153,7 @@ pub fn parse_frame_list(list: &str, total: u64) -> Result<Vec<u64>, FrameError> 
 pub struct Shard {
     /// 1-based.
     pub index: u64,
+    /// How many parts.
     pub count: u64,
 }
 
@@ -142,8 +176,11 @@ impl std::str::FromStr for Shard {
 /// The frames a job renders, already checked against the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FrameSet {
+    /// The first frame.
     pub first: u64,
+    /// Frames between two of the set (the shard count).
     pub step: u64,
+    /// Frames in the set.
     pub count: u64,
 }
 

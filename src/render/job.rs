@@ -20,12 +20,15 @@ use crate::output::{frame_file_name, write_atomic, Image, PixelFormat, PngLevel}
 /// Everything `flipbook render` does after the scene is loaded.
 #[derive(Debug, Clone)]
 pub struct RenderJob {
+    /// Where the frames go (created if missing).
     pub out_dir: PathBuf,
+    /// Which frames.
     pub frames: FrameSet,
     /// Worker threads; `None` = one per core.
     pub threads: Option<usize>,
     /// Skip frames whose file exists (files are written atomically, so they are complete).
     pub resume: bool,
+    /// PNG compression level.
     pub png: PngLevel,
     /// An animated GIF of the frames, downscaled.
     pub preview: Option<PathBuf>,
@@ -36,8 +39,11 @@ pub struct RenderJob {
 /// What a job did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JobReport {
+    /// Frames rendered and written.
     pub rendered: u64,
+    /// Frames skipped by `resume` (their file existed).
     pub skipped: u64,
+    /// Wall time of the job.
     pub seconds: f64,
 }
 
