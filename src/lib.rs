@@ -32,10 +32,12 @@
 mod anim;
 mod diag;
 mod diff;
-mod mesh;
+pub mod limits;
+pub mod mesh;
 mod output;
 mod plot;
 mod raster;
+mod render;
 mod scene;
 mod spline;
 
@@ -46,5 +48,6 @@ pub use mesh::*;
 pub use output::*;
 pub use plot::*;
 pub use raster::*;
+pub use render::*;
 pub use scene::*;
 pub use spline::*;
