@@ -22,8 +22,8 @@ mod tests;
 
 use glam::Vec3;
 
-pub use builtin::{BuiltinMesh, Param, ParamKind, Shape, SHAPES};
 pub use bpt::{parse_bpt, MAX_PATCHES};
+pub use builtin::{BuiltinMesh, Param, ParamKind, Shape, SHAPES};
 pub use obj::MeshError;
 pub use patch::{patch_mesh, DEFAULT_SUBDIVISIONS, MAX_SUBDIVISIONS};
 

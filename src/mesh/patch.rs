@@ -30,8 +30,8 @@ use std::collections::HashMap;
 
 use glam::{DVec3, Vec3};
 
-use crate::spline::{de_casteljau, BezierPatch};
 use super::Mesh;
+use crate::spline::{de_casteljau, BezierPatch};
 
 /// `subdivisions` is allowed from 1 to this (steps per patch side).
 pub const MAX_SUBDIVISIONS: u32 = 256;

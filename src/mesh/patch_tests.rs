@@ -185,7 +185,10 @@ fn the_teapot_welds_into_one_surface_with_only_its_real_openings() {
     for s in [4, 9] {
         let m = patch_mesh(&patches, s);
         let uses = edge_uses(&m);
-        assert!(uses.values().all(|&u| u <= 2), "s = {s}: an edge used 3 times");
+        assert!(
+            uses.values().all(|&u| u <= 2),
+            "s = {s}: an edge used 3 times"
+        );
         // The openings, s edges a patch side: the lid's outer edge and the rim's inner edge
         // (4 quarters each), both ends of the handle and of the spout (2 halves each). Every
         // other patch boundary is shared and welded: body quarters, body to rim and to

@@ -10,8 +10,7 @@
 //!   shade.rs     Blinn-Phong, scalar and eight-lane SIMD side by side
 //!   resolve.rs   per-pixel shading of distinct triangles, averaging, rounding
 //!   dispatch.rs  runtime sample count → const-generic instance
-//! overlay.rs   a plain polyline drawn over the frame
-//! motion.rs    motion paths as animators read them: depth-tested, antialiased, dots, keys
+//! overlay.rs   motion paths over the frame: depth-tested, antialiased, a dot per frame, keys
 //! ```
 //!
 //! Conventions: the camera looks along its local `−z`; OpenGL-style clip space; pixel
@@ -24,7 +23,6 @@
 mod clip;
 mod dispatch;
 mod draw;
-pub(crate) mod motion;
 pub(crate) mod overlay;
 mod pipeline;
 mod resolve;
@@ -36,7 +34,7 @@ mod tests;
 mod tile;
 
 pub use draw::{DrawList, Triangle, Vertex, Viewport};
-pub use pipeline::rasterize;
+pub use pipeline::{rasterize, rasterize_with_depth};
 #[cfg(test)]
 use pipeline::{visibility, world_at_centres};
 pub use samples::SamplePattern;

@@ -53,17 +53,34 @@ use super::tile::for_each_tile;
 use super::tile::{draw_tile, prepare, tile_rect, BACKGROUND, TILE};
 use crate::output::{Image, PixelFormat};
 
-fn rasterize_n<const S: usize>(draw: &mut DrawList, vp: &Viewport, sh: &Shading) -> Image {
+fn rasterize_n<const S: usize>(
+    draw: &mut DrawList,
+    vp: &Viewport,
+    sh: &Shading,
+    want_depth: bool,
+) -> (Image, Vec<f32>) {
     let (setups, bins, tiles_x, _) = prepare(draw, vp);
     let draw = &*draw;
     let width = vp.width as usize;
     let mut pixels = vec![0u8; width * vp.height as usize * 3];
+    let mut depth_out = if want_depth {
+        vec![f32::INFINITY; width * vp.height as usize]
+    } else {
+        Vec::new()
+    };
+    let bands = (vp.height as usize).div_ceil(TILE);
+    let mut depth_bands: Vec<&mut [f32]> = if want_depth {
+        depth_out.chunks_mut(TILE * width).collect()
+    } else {
+        (0..bands).map(|_| Default::default()).collect()
+    };
     // Rows of tiles in parallel (rayon): each band of TILE image rows is one task with its
     // own buffers. Every tile is computed the same way whichever thread takes it, so the
     // image does not depend on the thread count. Inside a frame-parallel job this only
     // helps when there are fewer frames than threads.
     pixels
         .par_chunks_mut(TILE * width * 3)
+        .zip(depth_bands.par_iter_mut())
         .enumerate()
         .for_each_init(
             || {
@@ -74,26 +91,61 @@ fn rasterize_n<const S: usize>(draw: &mut DrawList, vp: &Viewport, sh: &Shading)
                     Batch::new(),
                 )
             },
-            |(depth, ids, acc, batch), (ty, band)| {
+            |(depth, ids, acc, batch), (ty, (band, depth_band))| {
                 for tx in 0..tiles_x {
                     let tile = tile_rect(tx, ty, vp);
                     draw_tile::<S>(&setups, &bins[ty * tiles_x + tx], tile, vp, depth, ids);
+                    if !depth_band.is_empty() {
+                        eye_depth::<S>(tile, ty, width, depth, depth_band);
+                    }
                     resolve_tile::<S>(draw, &setups, tile, ids, vp, sh, band, acc, batch);
                 }
             },
         );
-    Image {
+    let img = Image {
         width: vp.width,
         height: vp.height,
         format: PixelFormat::Rgb8,
         pixels,
+    };
+    (img, depth_out)
+}
+
+/// One tile's per-pixel eye depth: `w = 1 / max_k(1/w_k)` over the pixel's samples (the
+/// nearest surface in it), `∞` where no sample is covered.
+fn eye_depth<const S: usize>(
+    tile: [i32; 4],
+    ty: usize,
+    width: usize,
+    depth: &[f32],
+    out: &mut [f32],
+) {
+    for py in tile[1]..tile[3] {
+        for px in tile[0]..tile[2] {
+            let base = ((py - tile[1]) as usize * TILE + (px - tile[0]) as usize) * S;
+            let nearest = depth[base..base + S].iter().fold(0f32, |a, &b| a.max(b));
+            let row = py as usize - ty * TILE;
+            out[row * width + px as usize] = if nearest > 0.0 {
+                1.0 / nearest
+            } else {
+                f32::INFINITY
+            };
+        }
     }
 }
 
 /// Rasterizes and shades a draw list. Clipping appends vertices to `draw.vertices`.
 #[must_use]
 pub fn rasterize(draw: &mut DrawList, vp: &Viewport, sh: &Shading) -> Image {
-    dispatch_samples!(vp.pattern.len(), rasterize_n, draw, vp, sh)
+    dispatch_samples!(vp.pattern.len(), rasterize_n, draw, vp, sh, false).0
+}
+
+/// [`rasterize`], and the eye depth `w` (distance along the view axis) of the nearest
+/// visible surface in each pixel, row-major, `f32::INFINITY` for the background: what the
+/// motion-path overlay is depth-tested against. The image is the same as [`rasterize`]'s.
+#[must_use]
+pub fn rasterize_with_depth(draw: &mut DrawList, vp: &Viewport, sh: &Shading) -> (Image, Vec<f32>) {
+    dispatch_samples!(vp.pattern.len(), rasterize_n, draw, vp, sh, true)
 }
 
 #[cfg(test)]

@@ -10,8 +10,10 @@ use crate::anim::Rbt;
 use crate::limits::check_size;
 use crate::mesh::Mesh;
 use crate::output::Image;
+use crate::raster::overlay::{draw_path, PathDrawing};
 use crate::raster::{
-    overlay, rasterize, DrawList, Material, SamplePattern, Shading, Triangle, Vertex, Viewport,
+    rasterize, rasterize_with_depth, DrawList, Material, SamplePattern, Shading, Triangle, Vertex,
+    Viewport,
 };
 use crate::scene::{MeshSpec, Scene};
 
@@ -34,11 +36,6 @@ struct DrawObject {
     scale: DVec3,
 }
 
-struct MotionPath {
-    points: Vec<DVec3>,
-    color: [u8; 3],
-}
-
 /// Renders the frames of one scene. Built once (all meshes loaded and tessellated), then
 /// [`Renderer::render_frame`] draws any frame; it is pure and can run on many threads.
 pub struct Renderer {
@@ -47,7 +44,7 @@ pub struct Renderer {
     objects: Vec<DrawObject>,
     materials: Vec<Material>,
     lights: Vec<(Vec3, Vec3)>,
-    paths: Vec<MotionPath>,
+    paths: Vec<PathDrawing>,
 }
 
 impl Renderer {
@@ -132,7 +129,7 @@ impl Renderer {
             lights,
             paths: Vec::new(),
         };
-        r.paths = r.motion_paths(opts.motion_paths);
+        r.paths = super::paths::motion_paths(&r.scene, opts.motion_paths, |_| false);
         Ok(r)
     }
 
@@ -227,48 +224,13 @@ impl Renderer {
             lights: self.lights.clone(),
             background: self.scene.render.background,
         };
-        let mut img = rasterize(&mut draw, &self.viewport, &shading);
+        if self.paths.is_empty() {
+            return rasterize(&mut draw, &self.viewport, &shading);
+        }
+        let (mut img, depth) = rasterize_with_depth(&mut draw, &self.viewport, &shading);
         for p in &self.paths {
-            overlay::polyline(&mut img, &view_proj, self.viewport.near, &p.points, p.color);
+            draw_path(&mut img, &depth, &view_proj, self.viewport.near, p);
         }
         img
-    }
-
-    /// The world positions each object's origin passes through over the scene's time range,
-    /// for the objects that ask for it (or all, with `all`).
-    fn motion_paths(&self, all: bool) -> Vec<MotionPath> {
-        let wanted: Vec<usize> = (0..self.scene.objects.len())
-            .filter(|&i| all || self.scene.objects[i].motion_path)
-            .collect();
-        if wanted.is_empty() {
-            return Vec::new();
-        }
-        let r = &self.scene.render;
-        // Dense enough for a smooth curve: 8 points a frame, at least 200, at most 4000.
-        let n = (self.frame_count().saturating_mul(8)).clamp(200, 4000) as usize;
-        let span = r.end - r.start;
-        let mut poses = Vec::new();
-        let mut paths: Vec<Vec<DVec3>> = vec![Vec::with_capacity(n + 1); wanted.len()];
-        for i in 0..=n {
-            let t = r.start + span * i as f64 / n as f64;
-            self.scene.world_poses(t, &mut poses);
-            for (path, &o) in paths.iter_mut().zip(&wanted) {
-                path.push(poses[o].t);
-            }
-        }
-        paths
-            .into_iter()
-            .zip(&wanted)
-            // An object that does not move has no path to draw.
-            .filter(|(points, _)| points.iter().any(|p| p.distance(points[0]) > 1e-9))
-            .map(|(points, &o)| {
-                // The object's colour, halfway to white, so the path stands out from it.
-                let c = (self.scene.objects[o].color + Vec3::ONE) * 0.5 * 255.0;
-                MotionPath {
-                    points,
-                    color: [c.x.round() as u8, c.y.round() as u8, c.z.round() as u8],
-                }
-            })
-            .collect()
     }
 }

@@ -5,6 +5,7 @@
 //! ```text
 //! frame.rs    Scene → per frame: poses → clip-space draw list → raster → motion paths
 //! frames.rs   frame ranges, frame lists, shards, the checked frame set
+//! paths.rs    motion paths in world space: the curve, frame dots, keys, Bezier handles
 //! job.rs      threads, resume, atomic writes, the frame loop
 //! preview.rs  preview GIF and contact sheet
 //! error.rs    RenderError
@@ -14,6 +15,7 @@ mod error;
 mod frame;
 mod frames;
 mod job;
+mod paths;
 mod preview;
 
 pub use error::RenderError;
