@@ -1,7 +1,7 @@
-//! `flipbook diff` on workload W3 (../shared/peers/WORKLOADS.md): two 1920×1080 RGB images,
+//! `flipbook diff` on workload W3 of the peer comparison (`benches/README.md`): two 1920×1080 RGB images,
 //! 21 804 pixels differ (five inverted blobs and a disc shifted by one pixel).
 //!
-//! The pair is generated here by the recipe of `common/gen_w3.py` (same raw pixels), so the
+//! The pair is generated here by the peers' W3 recipe (same raw pixels), so the
 //! benchmark needs nothing outside the repository. Stages: decode one PNG, compare (with and
 //! without painting the diff image), encode the diff image. The whole process is timed
 //! against the peers with hyperfine (README, Performance).

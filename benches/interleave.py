@@ -5,7 +5,7 @@ usage: python3 benches/interleave.py ROUNDS WARMUP [NAME=]COMMAND ...
 
 Each round runs every command once, in turn (through `sh -c`, so `cd … &&` works), so a
 load change on the machine hits all commands alike; the first WARMUP rounds are not
-counted. Like ../shared/peers/common/time_runs.py it discards stdout and stderr and reports
+counted. Like the peers' own timing script it discards stdout and stderr and reports
 per command min / median / max wall ms, median user + sys CPU ms and median peak RSS
 (os.wait4). NAME= is optional: a leading word without spaces, then '='.
 """

@@ -1,4 +1,4 @@
-//! Workload W2 (../shared/peers/WORKLOADS.md) in-process: one 800 × 600 plot of a Catmull-Rom
+//! Workload W2 of the peer comparison (`benches/README.md`) in-process: one 800 × 600 plot of a Catmull-Rom
 //! curve through 8 points, with control polygon, markers, axes and tick labels.
 //!
 //! `cargo bench --bench plot`. Compare `w2_whole_plot` with matplotlib's per-plot figure

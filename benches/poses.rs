@@ -1,10 +1,10 @@
-//! Pose evaluation (issue 2). Run with `cargo bench --bench poses`.
+//! Pose evaluation. Run with `cargo bench --bench poses`.
 //!
 //! - `pose_10_keys`: an object with 10 keys, translation and rotation, catmull-rom,
 //!   reflect ends: one whole pose (`Animation::pose_at`) per iteration, at times that walk
 //!   over every segment.
 //! - `translation_s1` / `rotation_10_keys`: the two channels alone; `translation_s1` is the
-//!   peers' workload S1 (`../shared/peers/WORKLOADS.md`: 10 Vec3 keys at t = k,
+//!   peers' workload S1 (10 Vec3 keys at t = k,
 //!   P_k = (k, 2 sin 0.9k, 3 cos 0.6k), times 1 + 7i/N), comparable with the `splines` crate.
 //! - `world_poses_robot_arm`: every object of `scenes/robot-arm.toml` at one time, parent
 //!   chains included.

@@ -1,6 +1,4 @@
 //! Rigid body transforms (RBTs) and animated poses.
-//!
-//! OWNER: issue 2.
 
 use glam::{DMat4, DQuat, DVec3};
 

@@ -1,4 +1,4 @@
-//! `flipbook poses`. OWNER: issue 2.
+//! `flipbook poses`.
 //!
 //! Streams one row per frame per object (then the camera) to a buffered stdout: memory stays
 //! flat however many frames there are, and `flipbook poses … | head` stops early (a broken

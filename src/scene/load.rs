@@ -4,8 +4,6 @@
 //! unknown fields), then [`Loader`] checks every value and builds the model, so that every
 //! refusal points at the offending value and says what is allowed. Meshes are checked in
 //! `mesh.rs`, keys and rotations in `keys.rs`.
-//!
-//! OWNER: issue 2.
 
 use std::ops::Range;
 use std::path::Path;

@@ -1,6 +1,6 @@
 //! Scene files: TOML → a validated [`Scene`].
 //!
-//! OWNER: issue 2 (loader). The model in `model.rs` is what the renderer and the plots read.
+//! The model in `model.rs` is what the renderer and the plots read.
 
 mod keys;
 mod load;

@@ -1,6 +1,4 @@
 //! The validated scene model: everything the renderer needs, already checked.
-//!
-//! OWNER: issue 2. The renderer (issue 3) reads these types; add fields as features need them.
 
 use std::path::PathBuf;
 
@@ -65,7 +63,7 @@ pub struct Object {
     /// Blinn-Phong specular factor (default 0.5) and exponent (default 32).
     pub ks: f32,
     pub shininess: f32,
-    /// Draw the path that the object's origin traces (issue 3, "motion paths").
+    /// Draw the path that the object's origin traces ("motion paths" in the README).
     pub motion_path: bool,
     pub animation: Animation,
 }

@@ -1,7 +1,5 @@
 //! A keyframed channel: keys at strictly increasing times, an interpolation mode and an end
 //! rule, precomputed into Bezier segments so that evaluation is a search and a de Casteljau.
-//!
-//! OWNER: issue 2.
 
 use super::{CubicBezier, PreparedBezier, SplineValue};
 

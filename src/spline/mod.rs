@@ -18,9 +18,6 @@
 //! controls, so preparing them as axis and angle ([`QuatArc`]) leaves one `sin_cos` and one
 //! product each: 196 ns per rotation, 212 ns per pose, the same formula to rounding. Vectors
 //! keep exactly the same arithmetic (14.5 ns per S1 translation).
-//!
-//! OWNER: issue 2 (spline core). Public names listed here are used by `anim`, `plot` and
-//! `raster`; extend them freely, rename only with a grep.
 
 mod bezier;
 mod channel;

@@ -1,4 +1,4 @@
-//! CLI tests of `flipbook poses` and the scene loader. OWNER: issue 2.
+//! CLI tests of `flipbook poses` and the scene loader.
 
 use std::io::Read;
 use std::process::Stdio;
