@@ -4,6 +4,10 @@ use glam::{DMat4, DQuat, DVec3};
 
 use crate::spline::Channel;
 
+mod hierarchy;
+
+pub use hierarchy::{Hierarchy, HierarchyError};
+
 /// A rigid body transform: rotation `r` (unit quaternion) then translation `t`;
 /// maps a point `p` to `t + r·p`.
 #[derive(Debug, Clone, Copy, PartialEq)]

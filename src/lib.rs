@@ -29,7 +29,11 @@
 //! Source of the interpolation method: S. Gortler, *Foundations of 3D Computer Graphics*
 //! (MIT Press, 2012), chapter 9.
 
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
 mod anim;
+mod color;
 mod diag;
 mod diff;
 mod output;
@@ -38,11 +42,49 @@ mod raster;
 mod scene;
 mod spline;
 
-pub use anim::*;
-pub use diag::*;
-pub use diff::*;
-pub use output::*;
-pub use plot::*;
-pub use raster::*;
-pub use scene::*;
-pub use spline::*;
+// Scene files → the validated model.
+pub use scene::{
+    BuiltinMesh, Camera, Color, Light, LoadError, MeshSpec, Object, RenderSettings, Scene,
+};
+
+// Keys → values at time t.
+pub use spline::{
+    qpow, short, slerp, Channel, ChannelError, CubicBezier, DeCasteljau, Ends, Interpolation,
+    Key, PreparedBezier, QuatArc, Segment, SplineValue,
+};
+
+// Channels and parent chains → poses.
+pub use anim::{Animation, Hierarchy, HierarchyError, Rbt};
+
+// Triangles → pixels, and `flipbook render`'s jobs.
+pub use raster::{
+    blinn_phong, check_size, rasterize, visibility, world_at_centres, DrawList, FrameRange,
+    FrameSet, JobReport, Material, Mesh, RenderError, RenderJob, RenderOptions, Renderer,
+    SamplePattern, Shading, Shard, Triangle, Vertex, Viewport, BACKGROUND, MAX_FRAMES,
+    MAX_PIXELS, MAX_SAMPLES, SUB_BITS, TILE,
+};
+
+// Curves → plots.
+pub use plot::{
+    available_channels, format_tick, nice_step, subscript, tick_values, ChannelComponent,
+    ChannelSpec, Construction, Curve, Insets, LegendPos, Marker, MarkerKind, Plot, PlotError,
+    Rgba8, Series, Spines, TextMetrics, View, TAB10,
+};
+
+// Images → PNG files.
+pub use output::{
+    encode_png, frame_file_name, write_atomic, write_png_atomic, Image, PixelFormat, PngLevel,
+    MAX_SIDE,
+};
+
+// Golden-image comparison.
+pub use diff::{
+    artifact_path, assert_golden, brightness_delta, color_delta, compare_images, decode_png,
+    faded_grey, pair_line, read_png, run_diff, summary_line, update_requested,
+    write_golden_report, DiffError, DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome,
+    GoldenStatus, LoadedPng, PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance,
+    ToleranceError, AA_YELLOW, DIFF_RED, MAX_DIFF_PIXELS, MAX_YIQ_DELTA, UPDATE_ENV,
+};
+
+// Errors located in a source file.
+pub use diag::{line_col, SourceError};

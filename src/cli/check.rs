@@ -114,18 +114,14 @@ fn golden_frames(dir: &Path, total: u64) -> Vec<u64> {
 
 /// True when the TOML file is a plot file ([figure] or [[series]] at the top level).
 fn is_plot(path: &Path) -> Result<bool, super::Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => format!(
-            "`{}` does not exist: give a scene or plot file",
-            path.display()
-        ),
-        _ => format!("cannot read `{}`: {e}", path.display()),
+    let text = std::fs::read_to_string(path).map_err(|source| match source.kind() {
+        std::io::ErrorKind::NotFound => super::IoError::Missing(path.to_path_buf()),
+        _ => super::IoError::Read {
+            path: path.to_path_buf(),
+            source,
+        },
     })?;
-    Ok(match text.parse::<toml::Table>() {
-        Ok(t) => t.contains_key("figure") || t.contains_key("series"),
-        // Broken TOML: let the loader that fits report it with its location.
-        Err(_) => text.contains("[figure]") || text.contains("[[series]]"),
-    })
+    Ok(Plot::is_plot_text(&text))
 }
 
 /// What is checked: the images, one at a time, with their golden paths.

@@ -13,6 +13,28 @@ use clap::{Parser, Subcommand};
 /// The error type of the glue: any library error, printed once with its chain.
 pub type Error = Box<dyn std::error::Error + Send + Sync>;
 
+/// The glue's own I/O failures (the library's errors carry theirs).
+#[derive(Debug, thiserror::Error)]
+pub enum IoError {
+    /// The input file does not exist.
+    #[error("`{}` does not exist: give a scene or plot file", .0.display())]
+    Missing(std::path::PathBuf),
+    /// The input file exists but cannot be read.
+    #[error("cannot read `{}`", .path.display())]
+    Read {
+        path: std::path::PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The output file cannot be written.
+    #[error("{}: cannot write the PNG", .path.display())]
+    WritePng {
+        path: std::path::PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
 /// Headless software renderer: keyframed animations to PNG frames, spline plots,
 /// golden-image diffs.
 #[derive(Debug, Parser)]
@@ -56,7 +78,8 @@ pub fn parse_png(s: &str) -> Result<flipbook::PngLevel, String> {
     }
 }
 
-/// `error: <message>: <cause>: <cause>…`, each cause once.
+/// `error: <message>: <cause>: <cause>…`: the `#[source]` chain, each error's own message
+/// once (no message pastes its source's text).
 pub fn format_error(err: &(dyn std::error::Error + 'static)) -> String {
     // A located error (`file:line:col: error: …`, see `SourceError`) already says "error".
     let top = err.to_string();
@@ -67,11 +90,8 @@ pub fn format_error(err: &(dyn std::error::Error + 'static)) -> String {
     };
     let mut cur = err.source();
     while let Some(cause) = cur {
-        let text = cause.to_string();
-        if !s.contains(&text) {
-            s.push_str(": ");
-            s.push_str(&text);
-        }
+        s.push_str(": ");
+        s.push_str(&cause.to_string());
         cur = cause.source();
     }
     s
@@ -89,4 +109,15 @@ pub fn is_broken_pipe(err: &(dyn std::error::Error + 'static)) -> bool {
         cur = e.source();
     }
     false
+}
+
+#[cfg(test)]
+mod tests {
+    /// clap's own consistency checks of the whole command tree (conflicting names, bad
+    /// defaults, …), which otherwise run only when an affected argument is used.
+    #[test]
+    fn the_command_tree_is_consistent() {
+        use clap::CommandFactory;
+        super::Cli::command().debug_assert();
+    }
 }

@@ -84,22 +84,28 @@ impl Tolerance {
     }
 
     /// Checks the ranges: threshold and ratio finite and in `[0, 1]`.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ToleranceError> {
         if !(0.0..=1.0).contains(&self.threshold) {
-            return Err(format!(
-                "threshold {} is outside [0, 1]: 0 flags any change, 0.1 is the usual value",
-                self.threshold
-            ));
+            return Err(ToleranceError::Threshold(self.threshold));
         }
         if let Some(r) = self.max_diff_ratio {
             if !(0.0..=1.0).contains(&r) {
-                return Err(format!(
-                    "max-diff-ratio {r} is outside [0, 1]: it is a fraction of the pixels (0.01 = 1 %)"
-                ));
+                return Err(ToleranceError::Ratio(r));
             }
         }
         Ok(())
     }
+}
+
+/// A [`Tolerance`] outside its ranges.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ToleranceError {
+    /// The YIQ threshold is outside `[0, 1]`.
+    #[error("threshold {0} is outside [0, 1]: 0 flags any change, 0.1 is the usual value")]
+    Threshold(f64),
+    /// The largest allowed fraction of differing pixels is outside `[0, 1]`.
+    #[error("max-diff-ratio {0} is outside [0, 1]: it is a fraction of the pixels (0.01 = 1 %)")]
+    Ratio(f64),
 }
 
 /// What the comparison of two same-sized images found.
@@ -524,7 +530,7 @@ mod tests {
             max_diff_ratio: Some(2.0),
             ..Tolerance::default()
         };
-        assert!(tol.validate().unwrap_err().contains("max-diff-ratio"));
+        assert!(tol.validate().unwrap_err().to_string().contains("max-diff-ratio"));
     }
 
     #[test]

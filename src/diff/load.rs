@@ -17,7 +17,7 @@ const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n
 pub enum DiffError {
     #[error("`{}` does not exist: give the path of a PNG file or a directory of PNG frames", .path.display())]
     Missing { path: PathBuf },
-    #[error("cannot read `{}`: {source}", .path.display())]
+    #[error("cannot read `{}`", .path.display())]
     Read {
         path: PathBuf,
         #[source]
@@ -35,14 +35,24 @@ pub enum DiffError {
     },
     #[error("`{}` is a directory but `{}` is a file: give two PNG files or two directories", .dir.display(), .file.display())]
     KindMismatch { dir: PathBuf, file: PathBuf },
-    #[error("cannot write `{}`: {source}", .path.display())]
+    #[error("cannot write `{}`", .path.display())]
     Write {
         path: PathBuf,
         #[source]
         source: io::Error,
     },
-    #[error("{0}")]
-    Invalid(String),
+    /// The comparison's tolerance is out of range.
+    #[error(transparent)]
+    Tolerance(#[from] super::compare::ToleranceError),
+    /// `-o` names a directory where a file is written (two files compared).
+    #[error("-o `{}` is a directory: when comparing two files, -o names the diff PNG to write", .0.display())]
+    OutIsDir(PathBuf),
+    /// `-o` names a file where a directory is written (two directories compared).
+    #[error("-o `{}` is a file: when comparing two directories, -o names a directory for the diff images", .0.display())]
+    OutIsFile(PathBuf),
+    /// `--report` names a directory.
+    #[error("--report `{}` is a directory: give the name of the HTML file to write", .0.display())]
+    ReportIsDir(PathBuf),
 }
 
 /// A PNG read from disk: the decoded pixels and the file's bytes (embedded as they are in

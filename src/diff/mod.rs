@@ -21,7 +21,9 @@ mod pairs;
 mod pixel;
 mod report;
 
-pub use compare::{compare_images, PixelDiff, SizeMismatch, Tolerance, AA_YELLOW, DIFF_RED};
+pub use compare::{
+    compare_images, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW, DIFF_RED,
+};
 pub use golden::{
     artifact_path, assert_golden, update_requested, write_golden_report, GoldenCheck,
     GoldenOutcome, GoldenStatus, UPDATE_ENV,

@@ -108,7 +108,7 @@ impl DiffJob {
     /// Checks the paths and the tolerance before any work: both exist, are of one kind, and
     /// `out` fits the mode.
     pub fn validate(&self) -> Result<DiffMode, DiffError> {
-        self.tolerance.validate().map_err(DiffError::Invalid)?;
+        self.tolerance.validate()?;
         let kind = |p: &Path| -> Result<bool, DiffError> {
             match fs::metadata(p) {
                 Ok(m) => Ok(m.is_dir()),
@@ -141,26 +141,17 @@ impl DiffJob {
             let is_dir = out.is_dir();
             match mode {
                 DiffMode::Files if is_dir => {
-                    return Err(DiffError::Invalid(format!(
-                        "-o `{}` is a directory: when comparing two files, -o names the diff PNG to write",
-                        out.display()
-                    )))
+                    return Err(DiffError::OutIsDir(out.clone()))
                 }
                 DiffMode::Dirs if out.exists() && !is_dir => {
-                    return Err(DiffError::Invalid(format!(
-                        "-o `{}` is a file: when comparing two directories, -o names a directory for the diff images",
-                        out.display()
-                    )))
+                    return Err(DiffError::OutIsFile(out.clone()))
                 }
                 _ => {}
             }
         }
         if let Some(r) = &self.report {
             if r.is_dir() {
-                return Err(DiffError::Invalid(format!(
-                    "--report `{}` is a directory: give the name of the HTML file to write",
-                    r.display()
-                )));
+                return Err(DiffError::ReportIsDir(r.clone()));
             }
         }
         Ok(mode)

@@ -14,8 +14,10 @@
 //!
 //! Rotations: the components `.w .x .y .z` are those of the unit quaternions the channel
 //! holds (keys as loaded, normalised; the controls `d_i, e_i` are quaternions too, and their
-//! components are plotted). `q` and `−q` are one rotation and no sign is changed for the
-//! plot. `.angle` is the rotation angle in degrees of the key, of the control rotation, and of
+//! components are plotted). `q` and `−q` are one rotation: the curve carries one sign from
+//! segment to segment (see [`crate::Channel::new`]), and every key and control is drawn with
+//! the sign that puts it beside the curve (`±c` with `c · c(t) ≥ 0`), so a key written as
+//! `−q` sits on its curve. `.angle` is the rotation angle in degrees of the key, of the control rotation, and of
 //! the sampled value, signed about the channel's reference axis (see [`angle_degrees`]). Step channels are drawn as
 //! steps, with no controls; linear ones without controls (their controls lie on the line).
 
@@ -180,13 +182,21 @@ fn reference_axis(ch: &Channel<DQuat>) -> DVec3 {
 const SAMPLES_PER_SEGMENT: usize = 64;
 
 /// Keys, controls and a dense curve of one scalar view of a channel.
+///
+/// `align(v, r)` returns the representative of value `v` that lies beside the curve's value
+/// `r` (for quaternions `±v`, whichever has `v·r ≥ 0`; the identity for vectors): keys and
+/// controls are drawn with it, so that a key written as `−q` sits on the curve, which carries
+/// one sign from segment to segment.
 fn channel_series<T: SplineValue>(
     ch: &Channel<T>,
     comp: impl Fn(T) -> f64,
+    align: impl Fn(T, T) -> T,
     identity: T,
     fallback_span: (f64, f64),
 ) -> (Curve, Vec<DVec2>, Vec<Marker>) {
     let keys = ch.keys();
+    // The curve's own representative of `v` at time `t`.
+    let on_curve = |v: T, t: f64| ch.eval(t).map_or(v, |r| align(v, r));
     if keys.is_empty() {
         let v = comp(identity);
         let curve = Curve::Polyline(vec![
@@ -196,10 +206,7 @@ fn channel_series<T: SplineValue>(
         return (curve, Vec::new(), Vec::new());
     }
     let (t0, tn) = (keys[0].t, keys[keys.len() - 1].t);
-    let cubic = matches!(
-        ch.interpolation(),
-        Interpolation::CatmullRom | Interpolation::Bezier
-    );
+    let cubic = ch.interpolation().is_cubic();
     let phantom = ch.ends() == Ends::Phantom && cubic;
     let mut markers = Vec::new();
     let mut polygon = Vec::new();
@@ -211,7 +218,7 @@ fn channel_series<T: SplineValue>(
             MarkerKind::Key
         };
         markers.push(Marker {
-            at: DVec2::new(k.t, comp(k.value)),
+            at: DVec2::new(k.t, comp(on_curve(k.value, k.t))),
             kind,
             label: String::new(),
         });
@@ -221,11 +228,12 @@ fn channel_series<T: SplineValue>(
         for (i, seg) in ch.segments().iter().enumerate() {
             let h = seg.t1 - seg.t0;
             let b = seg.bezier;
+            // d lies beside c0 and e beside c1: each takes the curve's sign at its key.
             let pts = [
-                DVec2::new(seg.t0, comp(b.c0)),
-                DVec2::new(seg.t0 + h / 3.0, comp(b.d)),
-                DVec2::new(seg.t0 + 2.0 * h / 3.0, comp(b.e)),
-                DVec2::new(seg.t1, comp(b.c1)),
+                DVec2::new(seg.t0, comp(on_curve(b.c0, seg.t0))),
+                DVec2::new(seg.t0 + h / 3.0, comp(on_curve(b.d, seg.t0))),
+                DVec2::new(seg.t0 + 2.0 * h / 3.0, comp(on_curve(b.e, seg.t1))),
+                DVec2::new(seg.t1, comp(on_curve(b.c1, seg.t1))),
             ];
             if i == 0 {
                 polygon.push(pts[0]);
@@ -243,14 +251,14 @@ fn channel_series<T: SplineValue>(
     // The curve.
     let mut pts = Vec::new();
     if keys.len() == 1 {
-        let v = comp(keys[0].value);
+        let v = comp(on_curve(keys[0].value, t0));
         pts.push(DVec2::new(fallback_span.0.min(t0), v));
         pts.push(DVec2::new(fallback_span.1.max(t0), v));
     } else if ch.interpolation() == Interpolation::Step {
         for (i, k) in keys.iter().enumerate() {
-            let v = comp(k.value);
+            let v = comp(on_curve(k.value, k.t));
             if i > 0 {
-                let prev = comp(keys[i - 1].value);
+                let prev = comp(on_curve(keys[i - 1].value, keys[i - 1].t));
                 pts.push(DVec2::new(k.t, prev));
             }
             pts.push(DVec2::new(k.t, v));
@@ -272,6 +280,16 @@ fn channel_series<T: SplineValue>(
     (Curve::Polyline(pts), polygon, markers)
 }
 
+/// `±q`, whichever lies on the hemisphere of `r` (`q·r ≥ 0`).
+#[must_use]
+fn hemisphere(q: DQuat, r: DQuat) -> DQuat {
+    if q.dot(r) < 0.0 {
+        -q
+    } else {
+        q
+    }
+}
+
 /// The series of one channel spec in `scene`, in colour `color`; `None` when the scene has
 /// no such object.
 pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8) -> Option<Series> {
@@ -280,18 +298,19 @@ pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8)
     use ChannelComponent as C;
     let tr = &anim.translation;
     let rot = &anim.rotation;
+    let same = |v: DVec3, _: DVec3| v;
     let (curve, polygon, markers) = match spec.component {
-        C::TranslationX => channel_series(tr, |v: DVec3| v.x, DVec3::ZERO, span),
-        C::TranslationY => channel_series(tr, |v: DVec3| v.y, DVec3::ZERO, span),
-        C::TranslationZ => channel_series(tr, |v: DVec3| v.z, DVec3::ZERO, span),
+        C::TranslationX => channel_series(tr, |v: DVec3| v.x, same, DVec3::ZERO, span),
+        C::TranslationY => channel_series(tr, |v: DVec3| v.y, same, DVec3::ZERO, span),
+        C::TranslationZ => channel_series(tr, |v: DVec3| v.z, same, DVec3::ZERO, span),
         C::RotationAngle => {
             let a = reference_axis(rot);
-            channel_series(rot, |q| angle_degrees(q, a), DQuat::IDENTITY, span)
+            channel_series(rot, |q| angle_degrees(q, a), hemisphere, DQuat::IDENTITY, span)
         }
-        C::RotationW => channel_series(rot, |q: DQuat| q.w, DQuat::IDENTITY, span),
-        C::RotationX => channel_series(rot, |q: DQuat| q.x, DQuat::IDENTITY, span),
-        C::RotationY => channel_series(rot, |q: DQuat| q.y, DQuat::IDENTITY, span),
-        C::RotationZ => channel_series(rot, |q: DQuat| q.z, DQuat::IDENTITY, span),
+        C::RotationW => channel_series(rot, |q: DQuat| q.w, hemisphere, DQuat::IDENTITY, span),
+        C::RotationX => channel_series(rot, |q: DQuat| q.x, hemisphere, DQuat::IDENTITY, span),
+        C::RotationY => channel_series(rot, |q: DQuat| q.y, hemisphere, DQuat::IDENTITY, span),
+        C::RotationZ => channel_series(rot, |q: DQuat| q.z, hemisphere, DQuat::IDENTITY, span),
     };
     let mut s = Series::new(curve, color);
     s.label = spec.to_string();
@@ -402,7 +421,7 @@ mod tests {
         let a = reference_axis(&ch);
         assert!((a - DVec3::Z).length() < 1e-12, "{a}");
         let (curve, polygon, markers) =
-            channel_series(&ch, |q| angle_degrees(q, a), DQuat::IDENTITY, (0.0, 2.0));
+            channel_series(&ch, |q| angle_degrees(q, a), hemisphere, DQuat::IDENTITY, (0.0, 2.0));
         let keys: Vec<DVec2> = markers
             .iter()
             .filter(|m| m.kind == MarkerKind::Key)
@@ -426,6 +445,53 @@ mod tests {
         }
         for w in pts.windows(2) {
             assert!((w[1].y - w[0].y).abs() < 3.0, "jump {} → {}", w[0], w[1]);
+        }
+    }
+
+    /// A key written as `−q` (the second key below is the rotation of +60° about z, written
+    /// with `w < 0`) must be drawn on its curve, for every component: keys, controls and curve
+    /// on one hemisphere.
+    #[test]
+    fn a_key_written_as_minus_q_sits_on_its_curve() {
+        let (s, c) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
+        let src = format!(
+            "[[object]]\nname = \"a\"\nkeys = [\n  {{ t = 0, rotation = {{ w = 1, x = 0, y = 0, z = 0 }} }},\n  {{ t = 1, rotation = {{ w = {}, x = 0, y = 0, z = {} }} }},\n  {{ t = 2, rotation = {{ w = 1, x = 0, y = 0, z = 0 }} }},\n]\n",
+            -c, -s
+        );
+        let scene = Scene::parse(&src, Path::new("minus-q.toml")).unwrap();
+        for comp in ["w", "x", "y", "z", "angle"] {
+            let spec = ChannelSpec::parse(&format!("a.rotation.{comp}")).unwrap();
+            let series = series_for(&scene, &spec, TAB10[0]).unwrap();
+            let Curve::Polyline(pts) = &series.curve else {
+                panic!("polyline")
+            };
+            let keys: Vec<DVec2> = series
+                .markers
+                .iter()
+                .filter(|m| m.kind == MarkerKind::Key)
+                .map(|m| m.at)
+                .collect();
+            assert_eq!(keys.len(), 3);
+            for k in &keys {
+                let p = pts.iter().find(|p| (p.x - k.x).abs() < 1e-12).unwrap();
+                assert!((p.y - k.y).abs() < 1e-9, "{comp}: key {k} off its curve at {p}");
+            }
+            // The control polygon starts and ends at the keys, and every control lies
+            // within reach of the curve's value at its key (one hemisphere: no point near
+            // the far side, at distance ≈ 2|c|).
+            let first = series.polygon[0];
+            let last = series.polygon[series.polygon.len() - 1];
+            assert!((first - keys[0]).length() < 1e-9 && (last - keys[2]).length() < 1e-9);
+            for (i, p) in series.polygon.iter().enumerate() {
+                let key = keys[(i + 1) / 3];
+                let tol = if comp == "angle" { 40.0 } else { 0.5 };
+                assert!((p.y - key.y).abs() < tol, "{comp}: point {i} {p} far from key {key}");
+            }
+            // The curve itself has no jump.
+            let jump = if comp == "angle" { 5.0 } else { 0.1 };
+            for w in pts.windows(2) {
+                assert!((w[1].y - w[0].y).abs() < jump, "{comp}: jump {} → {}", w[0], w[1]);
+            }
         }
     }
 }

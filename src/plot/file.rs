@@ -40,7 +40,9 @@ use toml::Spanned;
 
 use super::geometry::{Times, View};
 use super::{Insets, LegendPos, Plot, PlotError, Rgba8, Spines, MAX_SIDE};
+use crate::color::ColorLiteral;
 use crate::diag::SourceError;
+use crate::spline::Ends;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -97,14 +99,6 @@ enum Kind {
     Channel,
 }
 
-#[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-enum RawEnds {
-    Reflect,
-    Phantom,
-    Cyclic,
-}
-
 /// Which points the control polygon joins.
 #[derive(Deserialize, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
@@ -140,7 +134,7 @@ struct RawSeries {
     label: Option<String>,
     color: Option<Spanned<toml::Value>>,
     width: Option<Spanned<f64>>,
-    ends: Option<RawEnds>,
+    ends: Option<Ends>,
     times: Option<Times>,
     samples: Option<Spanned<i64>>,
     polygon: Option<PolygonKind>,
@@ -239,48 +233,29 @@ impl Ctx<'_> {
     }
 
     fn color(&self, v: &Spanned<toml::Value>) -> Result<Rgba8, SourceError> {
-        parse_color(v.get_ref()).ok_or_else(|| {
-            self.err(v.span(), format!("`{}` is not a colour", v.get_ref()))
-                .with_help(
-                    "write \"#rrggbb\", \"#rrggbbaa\", or [r, g, b] with components from 0 to 1",
-                )
-        })
-    }
-}
-
-/// `"#rrggbb"`, `"#rrggbbaa"`, or `[r, g, b]` / `[r, g, b, a]` with components in `[0, 1]`.
-#[must_use]
-pub(crate) fn parse_color(v: &toml::Value) -> Option<Rgba8> {
-    match v {
-        toml::Value::String(s) => {
-            let hex = s.strip_prefix('#')?;
-            if !(hex.len() == 6 || hex.len() == 8) || !hex.is_ascii() {
-                return None;
-            }
-            let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).ok();
-            let a = if hex.len() == 8 { byte(6)? } else { 255 };
-            Some([byte(0)?, byte(2)?, byte(4)?, a])
-        }
-        toml::Value::Array(items) if items.len() == 3 || items.len() == 4 => {
-            let mut c = [255u8; 4];
-            for (k, it) in items.iter().enumerate() {
-                let x = match it {
-                    toml::Value::Float(f) => *f,
-                    toml::Value::Integer(i) => *i as f64,
-                    _ => return None,
-                };
-                if !(0.0..=1.0).contains(&x) {
-                    return None;
-                }
-                c[k] = (x * 255.0).round() as u8;
-            }
-            Some(c)
-        }
-        _ => None,
+        ColorLiteral::parse(v.get_ref())
+            .map(|(c, _)| c.to_rgba8())
+            .map_err(|_| {
+                self.err(v.span(), format!("`{}` is not a colour", v.get_ref()))
+                    .with_help(
+                        "write \"#rgb\", \"#rrggbb\", \"#rrggbbaa\", or [r, g, b] / [r, g, b, a] with components from 0 to 1",
+                    )
+            })
     }
 }
 
 impl Plot {
+    /// True when TOML text is a plot file rather than a scene: it has a `[figure]` table or
+    /// `[[series]]` at the top level. Text that is not valid TOML counts as a plot when it
+    /// contains one of those headers, so that the loader that fits reports its error.
+    #[must_use]
+    pub fn is_plot_text(src: &str) -> bool {
+        match src.parse::<toml::Table>() {
+            Ok(t) => t.contains_key("figure") || t.contains_key("series"),
+            Err(_) => src.contains("[figure]") || src.contains("[[series]]"),
+        }
+    }
+
     /// Reads and validates the plot file at `path`.
     pub fn load(path: &Path) -> Result<Plot, PlotError> {
         let src = std::fs::read_to_string(path).map_err(|source| PlotError::Io {

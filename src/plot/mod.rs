@@ -207,7 +207,7 @@ pub struct Construction {
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
     /// A file could not be read.
-    #[error("{path}: cannot read the file: {source}")]
+    #[error("{path}: cannot read the file")]
     Io {
         path: PathBuf,
         source: std::io::Error,

@@ -17,22 +17,13 @@ impl Loader<'_> {
     pub(super) fn animation(
         &self,
         owner: &str,
-        interpolation: Option<Spanned<raw::Interpolation>>,
-        ends: Option<Spanned<raw::Ends>>,
+        interpolation: Option<Spanned<Interpolation>>,
+        ends: Option<Spanned<Ends>>,
         keys: &[Spanned<raw::Key>],
     ) -> Result<Animation> {
-        let mode = match interpolation.as_ref().map(|v| *v.get_ref()) {
-            None | Some(raw::Interpolation::CatmullRom) => Interpolation::CatmullRom,
-            Some(raw::Interpolation::Step) => Interpolation::Step,
-            Some(raw::Interpolation::Linear) => Interpolation::Linear,
-            Some(raw::Interpolation::Bezier) => Interpolation::Bezier,
-        };
-        let end_rule = match ends.as_ref().map(|v| *v.get_ref()) {
-            None | Some(raw::Ends::Reflect) => Ends::Reflect,
-            Some(raw::Ends::Phantom) => Ends::Phantom,
-            Some(raw::Ends::Cyclic) => Ends::Cyclic,
-        };
-        let mode_name = mode_name(mode);
+        let mode = interpolation.as_ref().map_or_else(Interpolation::default, |v| *v.get_ref());
+        let end_rule = ends.as_ref().map_or_else(Ends::default, |v| *v.get_ref());
+        let mode_name = mode.name();
         // Per channel: the keys, and for each the index in `keys` and the value's span.
         let mut tk: Vec<Key<DVec3>> = Vec::new();
         let mut tk_src: Vec<(usize, Range<usize>)> = Vec::new();
@@ -356,13 +347,4 @@ pub fn euler_rotation(angles: DVec3, order: &str) -> DQuat {
         q = DQuat::from_axis_angle(axis, a.to_radians()) * q;
     }
     q
-}
-
-fn mode_name(m: Interpolation) -> &'static str {
-    match m {
-        Interpolation::Step => "step",
-        Interpolation::Linear => "linear",
-        Interpolation::CatmullRom => "catmull-rom",
-        Interpolation::Bezier => "bezier",
-    }
 }

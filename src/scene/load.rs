@@ -13,14 +13,15 @@ use toml::Spanned;
 
 use super::raw;
 use super::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};
-use crate::anim::Animation;
+use crate::anim::{Animation, Hierarchy, HierarchyError};
+use crate::color::{ColorLiteral, ColorProblem};
 use crate::diag::SourceError;
 
 /// Why a scene could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     /// The file could not be read.
-    #[error("{path}: cannot read the scene file: {source}")]
+    #[error("{path}: cannot read the scene file")]
     Io {
         path: std::path::PathBuf,
         source: std::io::Error,
@@ -98,7 +99,7 @@ impl Loader<'_> {
 
     fn scene(&self, file: raw::File) -> Result<Scene> {
         let camera = self.camera(file.camera)?;
-        let (objects, order) = self.objects(file.object)?;
+        let (objects, hierarchy) = self.objects(file.object)?;
         let lights = if file.light.is_empty() {
             vec![Light {
                 direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
@@ -123,7 +124,7 @@ impl Loader<'_> {
             camera,
             objects,
             lights,
-            order,
+            hierarchy,
         })
     }
 
@@ -173,23 +174,31 @@ impl Loader<'_> {
         }
     }
 
-    fn color(&self, c: &Spanned<raw::Color>, what: &str) -> Result<Color> {
-        match *c.get_ref() {
-            raw::Color::Hex([r, g, b]) => Ok(Vec3::new(r as f32, g as f32, b as f32) / 255.0),
-            raw::Color::Rgb(v) => {
-                if v.iter().all(|x| (0.0..=1.0).contains(x)) {
-                    Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
-                } else {
-                    Err(self.err(
-                        c.span(),
-                        format!(
-                            "{what} [{}, {}, {}] has a component outside [0, 1]",
-                            v[0], v[1], v[2]
-                        ),
-                        r##"write [r, g, b] with each component in [0, 1], or "#rrggbb""##,
-                    ))
-                }
+    /// A scene colour: the shared grammar (`crate::color`) without alpha.
+    fn color(&self, c: &Spanned<toml::Value>, what: &str) -> Result<Color> {
+        let v = c.get_ref();
+        match ColorLiteral::parse(v) {
+            Ok((_, true)) => Err(self.err(
+                c.span(),
+                format!("{what} {v} has an alpha component, and scene colours are opaque"),
+                r##"drop the alpha: write "#rrggbb", "#rgb" or [r, g, b]"##,
+            )),
+            Ok((ColorLiteral::Hex([r, g, b, _]), false)) => {
+                Ok(Vec3::new(r as f32, g as f32, b as f32) / 255.0)
             }
+            Ok((ColorLiteral::Components(v), false)) => {
+                Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
+            }
+            Err(ColorProblem::OutOfRange) => Err(self.err(
+                c.span(),
+                format!("{what} {v} has a component outside [0, 1]"),
+                r##"write [r, g, b] with each component in [0, 1], or "#rrggbb""##,
+            )),
+            Err(ColorProblem::NotAColour) => Err(self.err(
+                c.span(),
+                format!("{what} {v} is not a colour"),
+                r##"write "#rrggbb" or "#rgb" (hex digits), or [r, g, b] with components in [0, 1]"##,
+            )),
         }
     }
 
@@ -401,8 +410,8 @@ impl Loader<'_> {
         })
     }
 
-    /// Objects in file order, and an order in which every parent comes before its children.
-    fn objects(&self, raws: Vec<Spanned<raw::Object>>) -> Result<(Vec<Object>, Vec<usize>)> {
+    /// Objects in file order, and their parent links.
+    fn objects(&self, raws: Vec<Spanned<raw::Object>>) -> Result<(Vec<Object>, Hierarchy)> {
         let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
         for o in &raws {
             let Some(name) = &o.get_ref().name else {
@@ -455,65 +464,38 @@ impl Loader<'_> {
             };
             parents.push(p);
         }
-        let order = self.parent_order(&raws, &parents, &names)?;
+        let hierarchy = self.hierarchy(&raws, &parents, &names)?;
         let mut objects = Vec::with_capacity(raws.len());
         for (o, parent) in raws.into_iter().zip(parents) {
             objects.push(self.object(o.into_inner(), parent)?);
         }
-        Ok((objects, order))
+        Ok((objects, hierarchy))
     }
 
-    /// Parents before children, refusing loops (each chain is walked once).
-    fn parent_order(
+    /// The parent links as a [`Hierarchy`]; a loop is refused at the `parent =` that closes it.
+    fn hierarchy(
         &self,
         raws: &[Spanned<raw::Object>],
         parents: &[Option<usize>],
         names: &[(String, Range<usize>)],
-    ) -> Result<Vec<usize>> {
-        // 0 = not visited, 1 = on the current chain, 2 = placed.
-        let mut state = vec![0u8; parents.len()];
-        let mut order = Vec::with_capacity(parents.len());
-        let mut chain: Vec<usize> = Vec::new();
-        for i in 0..parents.len() {
-            let mut j = i;
-            chain.clear();
-            loop {
-                match state[j] {
-                    2 => break,
-                    1 => {
-                        let start = chain.iter().position(|&k| k == j).unwrap_or(0);
-                        let mut path: Vec<&str> = chain[start..]
-                            .iter()
-                            .map(|&k| names[k].0.as_str())
-                            .collect();
-                        path.push(names[j].0.as_str());
-                        let span = raws[j]
-                            .get_ref()
-                            .parent
-                            .as_ref()
-                            .map_or(names[j].1.clone(), |p| p.span());
-                        return Err(self.err(
-                            span,
-                            format!("parents form a loop: {}", path.join(" → ")),
-                            "parent chains must end at an object without a parent",
-                        ));
-                    }
-                    _ => {
-                        state[j] = 1;
-                        chain.push(j);
-                        match parents[j] {
-                            Some(p) => j = p,
-                            None => break,
-                        }
-                    }
-                }
-            }
-            for &k in chain.iter().rev() {
-                state[k] = 2;
-                order.push(k);
-            }
-        }
-        Ok(order)
+    ) -> Result<Hierarchy> {
+        Hierarchy::new(parents.to_vec()).map_err(|e| {
+            let (j, path) = match e {
+                HierarchyError::Loop { cycle } => (cycle[cycle.len() - 1], cycle),
+                HierarchyError::NoSuchParent { object, .. } => (object, vec![object]),
+            };
+            let path: Vec<&str> = path.iter().map(|&k| names[k].0.as_str()).collect();
+            let span = raws[j]
+                .get_ref()
+                .parent
+                .as_ref()
+                .map_or(names[j].1.clone(), |p| p.span());
+            self.err(
+                span,
+                format!("parents form a loop: {}", path.join(" → ")),
+                "parent chains must end at an object without a parent",
+            )
+        })
     }
 
     fn object(&self, o: raw::Object, parent: Option<usize>) -> Result<Object> {

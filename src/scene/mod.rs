@@ -14,4 +14,4 @@ mod raw;
 mod fuzz;
 
 pub use load::LoadError;
-pub use model::*;
+pub use model::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use glam::{DVec3, Vec3};
 
-use crate::anim::{Animation, Rbt};
+use crate::anim::{Animation, Hierarchy, Rbt};
 
 /// A colour with components in `[0, 1]` (8-bit sRGB values divided by 255; no gamma).
 pub type Color = Vec3;
@@ -20,8 +20,8 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Directional lights; the default is one white light along `normalize(−0.5, −1, −0.3)`.
     pub lights: Vec<Light>,
-    /// Object indices with every parent before its children (set by the loader).
-    pub(crate) order: Vec<usize>,
+    /// The parent links of `objects`, checked acyclic by the loader.
+    pub(crate) hierarchy: Hierarchy,
 }
 
 /// `[render]`.
@@ -123,19 +123,11 @@ impl Scene {
         self.render.start + k as f64 / self.render.fps
     }
 
-    /// World RBTs of every object at time `t`, in file order, into `out` (cleared first).
-    /// Parents are resolved in order, each once: `world_i = world_{parent(i)} ∘ local_i`.
+    /// World RBTs of every object at time `t`, in file order, into `out` (cleared first):
+    /// `world_i = world_{parent(i)} ∘ local_i` (see [`Hierarchy::world_poses`]).
     pub fn world_poses(&self, t: f64, out: &mut Vec<Rbt>) {
-        out.clear();
-        out.resize(self.objects.len(), Rbt::IDENTITY);
-        for &i in &self.order {
-            let o = &self.objects[i];
-            let local = o.animation.pose_at(t);
-            out[i] = match o.parent {
-                Some(p) => out[p].compose(&local),
-                None => local,
-            };
-        }
+        self.hierarchy
+            .world_poses(|i| self.objects[i].animation.pose_at(t), out);
     }
 
     /// Local (parent-relative) RBTs of every object at time `t`, in file order, into `out`

@@ -2,7 +2,7 @@
 //! value (`toml::Spanned`) so that validation (`load.rs`) can point at the offending text.
 //!
 //! Every table denies unknown fields: a typo is an error that lists the allowed names. Fields
-//! that take several forms (a colour as `"#rrggbb"` or `[r, g, b]`, a scale as a number or a
+//! that take several forms (a scale as a number or a
 //! vector, a mesh as a name or a table, a rotation as one of four tables) have hand-written
 //! visitors so that a wrong form gets a message that names the allowed ones.
 
@@ -11,6 +11,8 @@ use std::fmt;
 use serde::de::{self, value::MapAccessDeserializer, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::Deserialize;
 use toml::Spanned;
+
+pub use crate::spline::{Ends, Interpolation};
 
 /// The whole file.
 #[derive(Debug, Deserialize)]
@@ -79,23 +81,6 @@ pub struct Light {
     pub intensity: Option<Spanned<f64>>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Interpolation {
-    Step,
-    Linear,
-    CatmullRom,
-    Bezier,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Ends {
-    Reflect,
-    Phantom,
-    Cyclic,
-}
-
 /// One key of `keys = [ … ]`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -151,55 +136,8 @@ impl<'de> Visitor<'de> for V3Visitor {
     }
 }
 
-/// A colour: `"#rrggbb"`, `"#rgb"` or `[r, g, b]` (each in `[0, 1]`, checked in `load.rs`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Color {
-    /// 8-bit sRGB components.
-    Hex([u8; 3]),
-    Rgb([f64; 3]),
-}
-
-impl<'de> Deserialize<'de> for Color {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(ColorVisitor)
-    }
-}
-
-struct ColorVisitor;
-
-impl<'de> Visitor<'de> for ColorVisitor {
-    type Value = Color;
-    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str(r##"a colour: "#rrggbb", "#rgb" or [r, g, b] with components in [0, 1]"##)
-    }
-    fn visit_str<E: de::Error>(self, s: &str) -> Result<Color, E> {
-        parse_hex(s).map(Color::Hex).ok_or_else(|| {
-            E::custom(format!(
-                r##"`{s}` is not a colour: write "#rrggbb" or "#rgb" (hex digits), or [r, g, b] with components in [0, 1]"##
-            ))
-        })
-    }
-    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Color, A::Error> {
-        V3Visitor.visit_seq(seq).map(|v| Color::Rgb(v.0))
-    }
-}
-
-/// `"#rrggbb"` or `"#rgb"` → 8-bit components.
-fn parse_hex(s: &str) -> Option<[u8; 3]> {
-    let h = s.strip_prefix('#')?;
-    if !h.bytes().all(|b| b.is_ascii_hexdigit()) {
-        return None;
-    }
-    let digit = |i: usize| u8::from_str_radix(&h[i..i + 1], 16).ok();
-    match h.len() {
-        6 => {
-            let byte = |i: usize| u8::from_str_radix(&h[i..i + 2], 16).ok();
-            Some([byte(0)?, byte(2)?, byte(4)?])
-        }
-        3 => Some([digit(0)? * 17, digit(1)? * 17, digit(2)? * 17]),
-        _ => None,
-    }
-}
+/// A colour as written (the grammar of `crate::color`, checked in `load.rs`).
+pub type Color = toml::Value;
 
 /// `scale`: one number for all axes or `[x, y, z]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -311,21 +249,5 @@ impl<'de> Visitor<'de> for RotationVisitor {
     }
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Rotation, A::Error> {
         RotationFields::deserialize(MapAccessDeserializer::new(map)).map(Rotation)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn hex_colours() {
-        assert_eq!(parse_hex("#ff8000"), Some([255, 128, 0]));
-        assert_eq!(parse_hex("#F80"), Some([255, 136, 0]));
-        assert_eq!(parse_hex("ff8000"), None);
-        assert_eq!(parse_hex("#ff800"), None);
-        assert_eq!(parse_hex("#gg0000"), None);
-        // Multi-byte characters must not panic on slicing.
-        assert_eq!(parse_hex("#é12"), None);
     }
 }

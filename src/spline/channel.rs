@@ -1,26 +1,7 @@
 //! A keyframed channel: keys at strictly increasing times, an interpolation mode and an end
 //! rule, precomputed into Bezier segments so that evaluation is a search and a de Casteljau.
 
-use super::{CubicBezier, PreparedBezier, SplineValue};
-
-/// How a channel moves between keys (spec "Interpolation modes").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Interpolation {
-    Step,
-    Linear,
-    #[default]
-    CatmullRom,
-    Bezier,
-}
-
-/// What a Catmull-Rom or Bezier channel uses for the missing neighbours (spec "Ends").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Ends {
-    #[default]
-    Reflect,
-    Phantom,
-    Cyclic,
-}
+use super::{CubicBezier, Ends, Interpolation, PreparedBezier, SplineValue};
 
 /// One key of a channel: a time, a value, and optional explicit Bezier controls
 /// (`out` is `d_i` of the segment that starts here, `inn` is `e_{i−1}` of the one that ends here).
@@ -128,10 +109,7 @@ impl<T: SplineValue> Channel<T> {
             }
         }
         if ends == Ends::Phantom {
-            if !matches!(
-                interpolation,
-                Interpolation::CatmullRom | Interpolation::Bezier
-            ) {
+            if !interpolation.is_cubic() {
                 return Err(ChannelError::PhantomNeedsCubic);
             }
             if !keys.is_empty() && keys.len() < 4 {
@@ -202,10 +180,7 @@ impl<T: SplineValue> Channel<T> {
             Ends::Phantom => 1..n - 1,
             _ => 0..n,
         };
-        let cubic = matches!(
-            interpolation,
-            Interpolation::CatmullRom | Interpolation::Bezier
-        );
+        let cubic = interpolation.is_cubic();
         let mut segments = Vec::with_capacity(range.len());
         for i in range {
             let (t0, t1, c0, c1) = (t[i], t[i + 1], c[i], c[i + 1]);

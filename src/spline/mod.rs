@@ -21,6 +21,7 @@
 
 mod bezier;
 mod channel;
+mod mode;
 mod quat;
 mod value;
 
@@ -28,6 +29,7 @@ mod value;
 mod properties;
 
 pub use bezier::{CubicBezier, DeCasteljau, PreparedBezier};
-pub use channel::{Channel, ChannelError, Ends, Interpolation, Key, Segment};
+pub use channel::{Channel, ChannelError, Key, Segment};
+pub use mode::{Ends, Interpolation};
 pub use quat::{qpow, short, slerp};
 pub use value::{QuatArc, SplineValue};

@@ -44,11 +44,7 @@ fn examples() -> (Examples, Examples) {
     let (mut scenes, mut plots) = (Vec::new(), Vec::new());
     for p in files {
         let stem = p.file_stem().unwrap().to_string_lossy().into_owned();
-        let table: toml::Table = std::fs::read_to_string(&p)
-            .unwrap()
-            .parse()
-            .unwrap_or_default();
-        if table.contains_key("figure") || table.contains_key("series") {
+        if flipbook::Plot::is_plot_text(&std::fs::read_to_string(&p).unwrap()) {
             plots.push((stem, p));
         } else if !SKIPPED_SCENES.contains(&stem.as_str()) {
             scenes.push((stem, p));

@@ -7,7 +7,7 @@ use std::path::Path;
 use glam::{DVec2, DVec3};
 use toml::Spanned;
 
-use super::{Ctx, Kind, MarkerSet, PolygonKind, RawEnds, RawSeries};
+use super::{Ctx, Kind, MarkerSet, PolygonKind, RawSeries};
 use crate::diag::SourceError;
 use crate::plot::geometry::{self, View};
 use crate::plot::{subscript, Construction, Curve, Marker, MarkerKind, Series, TAB10};
@@ -77,11 +77,7 @@ pub(super) fn build_series(
             .with_help("thin the data"));
     }
     let n = pts.len();
-    let ends = match r.ends {
-        None | Some(RawEnds::Reflect) => Ends::Reflect,
-        Some(RawEnds::Phantom) => Ends::Phantom,
-        Some(RawEnds::Cyclic) => Ends::Cyclic,
-    };
+    let ends = r.ends.unwrap_or_default();
     if r.kind != Kind::CatmullRom && (r.ends.is_some() || r.times.is_some()) {
         return Err(cx
             .err(
@@ -118,7 +114,7 @@ pub(super) fn build_series(
             };
             if n < need {
                 return Err(cx
-                    .err(pspan, format!("a Catmull-Rom curve with {} ends needs at least {need} points, found {n}", ends_name(ends)))
+                    .err(pspan, format!("a Catmull-Rom curve with {} ends needs at least {need} points, found {n}", ends.name()))
                     .with_help("add points, or choose other ends"));
             }
             let times = r.times.unwrap_or_default().of(&pts);
@@ -421,12 +417,4 @@ fn channel_series(cx: &Ctx, s: &Spanned<RawSeries>, index: usize) -> Result<Seri
         _ => {}
     }
     Ok(series)
-}
-
-fn ends_name(e: Ends) -> &'static str {
-    match e {
-        Ends::Reflect => "reflect",
-        Ends::Phantom => "phantom",
-        Ends::Cyclic => "cyclic",
-    }
 }
