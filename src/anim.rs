@@ -12,7 +12,9 @@ pub use hierarchy::{Hierarchy, HierarchyError};
 /// maps a point `p` to `t + r·p`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rbt {
+    /// Translation: where the origin goes.
     pub t: DVec3,
+    /// Rotation (unit quaternion), applied before the translation.
     pub r: DQuat,
 }
 
@@ -23,11 +25,13 @@ impl Default for Rbt {
 }
 
 impl Rbt {
+    /// The identity: `t = 0`, `r = 1`.
     pub const IDENTITY: Rbt = Rbt {
         t: DVec3::ZERO,
         r: DQuat::IDENTITY,
     };
 
+    /// The transform `p ↦ t + r·p`.
     #[must_use]
     pub fn new(t: DVec3, r: DQuat) -> Self {
         Rbt { t, r }
@@ -72,7 +76,9 @@ impl Rbt {
 /// interpolated separately, as in Gortler ch. 9.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Animation {
+    /// The translation channel (identity `0` without keys).
     pub translation: Channel<DVec3>,
+    /// The rotation channel (identity `1` without keys).
     pub rotation: Channel<DQuat>,
 }
 

@@ -104,7 +104,10 @@ mod tests {
             parse("[1, 0.5, 0, 0.25]"),
             Ok((ColorLiteral::Components([1.0, 0.5, 0.0, 0.25]), true))
         );
-        assert_eq!(parse("[1, 0.5, 0]").unwrap().0.to_rgba8(), [255, 128, 0, 255]);
+        assert_eq!(
+            parse("[1, 0.5, 0]").unwrap().0.to_rgba8(),
+            [255, 128, 0, 255]
+        );
     }
 
     #[test]

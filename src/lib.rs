@@ -49,8 +49,8 @@ pub use scene::{
 
 // Keys → values at time t.
 pub use spline::{
-    qpow, short, slerp, Channel, ChannelError, CubicBezier, DeCasteljau, Ends, Interpolation,
-    Key, PreparedBezier, QuatArc, Segment, SplineValue,
+    qpow, short, slerp, Channel, ChannelError, CubicBezier, DeCasteljau, Ends, Interpolation, Key,
+    PreparedBezier, QuatArc, Segment, SplineValue,
 };
 
 // Channels and parent chains → poses.
@@ -60,8 +60,8 @@ pub use anim::{Animation, Hierarchy, HierarchyError, Rbt};
 pub use raster::{
     blinn_phong, check_size, rasterize, visibility, world_at_centres, DrawList, FrameRange,
     FrameSet, JobReport, Material, Mesh, RenderError, RenderJob, RenderOptions, Renderer,
-    SamplePattern, Shading, Shard, Triangle, Vertex, Viewport, BACKGROUND, MAX_FRAMES,
-    MAX_PIXELS, MAX_SAMPLES, SUB_BITS, TILE,
+    SamplePattern, Shading, Shard, Triangle, Vertex, Viewport, BACKGROUND, MAX_FRAMES, MAX_PIXELS,
+    MAX_SAMPLES, SUB_BITS, TILE,
 };
 
 // Curves → plots.
@@ -80,10 +80,10 @@ pub use output::{
 // Golden-image comparison.
 pub use diff::{
     artifact_path, assert_golden, brightness_delta, color_delta, compare_images, decode_png,
-    faded_grey, pair_line, read_png, run_diff, summary_line, update_requested,
-    write_golden_report, DiffError, DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome,
-    GoldenStatus, LoadedPng, PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance,
-    ToleranceError, AA_YELLOW, DIFF_RED, MAX_DIFF_PIXELS, MAX_YIQ_DELTA, UPDATE_ENV,
+    faded_grey, pair_line, read_png, run_diff, summary_line, update_requested, write_golden_report,
+    DiffError, DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng,
+    PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW,
+    DIFF_RED, MAX_DIFF_PIXELS, MAX_YIQ_DELTA, UPDATE_ENV,
 };
 
 // Errors located in a source file.

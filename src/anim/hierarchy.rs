@@ -127,10 +127,18 @@ mod tests {
         assert!(pos(0) < pos(2) && pos(2) < pos(1), "{:?}", h.order);
         assert_eq!(h.order.len(), 4);
         let e = Hierarchy::new(vec![Some(1), Some(2), Some(1)]).unwrap_err();
-        assert_eq!(e, HierarchyError::Loop { cycle: vec![1, 2, 1] });
+        assert_eq!(
+            e,
+            HierarchyError::Loop {
+                cycle: vec![1, 2, 1]
+            }
+        );
         assert!(matches!(
             Hierarchy::new(vec![Some(5)]),
-            Err(HierarchyError::NoSuchParent { object: 0, parent: 5 })
+            Err(HierarchyError::NoSuchParent {
+                object: 0,
+                parent: 5
+            })
         ));
         assert_eq!(
             Hierarchy::new(vec![Some(0)]),
@@ -165,7 +173,11 @@ mod tests {
         );
         assert_eq!(calls, 2);
         // The child's origin: t_p + r_p·(1, 0, 0) = (0, 1, 5).
-        assert!((out[0].t - DVec3::new(0.0, 1.0, 5.0)).length() < 1e-12, "{}", out[0].t);
+        assert!(
+            (out[0].t - DVec3::new(0.0, 1.0, 5.0)).length() < 1e-12,
+            "{}",
+            out[0].t
+        );
         assert_eq!(out[1], parent);
     }
 }

@@ -102,6 +102,9 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     });
     let img = plot.render();
     img.write_png(&out, args.png)
-        .map_err(|source| super::IoError::WritePng { path: out.clone(), source })?;
+        .map_err(|source| super::IoError::WritePng {
+            path: out.clone(),
+            source,
+        })?;
     Ok(ExitCode::SUCCESS)
 }

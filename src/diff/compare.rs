@@ -111,7 +111,9 @@ pub enum ToleranceError {
 /// What the comparison of two same-sized images found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PixelDiff {
+    /// Width of both images, in pixels.
     pub width: u32,
+    /// Height of both images, in pixels.
     pub height: u32,
     /// Pixels over the threshold that count (not antialiasing, or antialiasing counted).
     pub different: u64,
@@ -150,7 +152,9 @@ impl PixelDiff {
 /// Sizes that do not match: the images cannot be compared pixel by pixel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SizeMismatch {
+    /// `(width, height)` of the expected image.
     pub expected: (u32, u32),
+    /// `(width, height)` of the actual image.
     pub actual: (u32, u32),
 }
 
@@ -530,7 +534,11 @@ mod tests {
             max_diff_ratio: Some(2.0),
             ..Tolerance::default()
         };
-        assert!(tol.validate().unwrap_err().to_string().contains("max-diff-ratio"));
+        assert!(tol
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("max-diff-ratio"));
     }
 
     #[test]

@@ -35,6 +35,7 @@ pub fn update_requested() -> bool {
 /// How goldens are checked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoldenCheck {
+    /// When a check passes.
     pub tolerance: Tolerance,
     /// Rewrite goldens that fail (the run still fails).
     pub update: bool,
@@ -69,7 +70,9 @@ pub enum GoldenStatus {
 /// The result of one check, with the files it wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GoldenOutcome {
+    /// The golden file checked.
     pub golden: PathBuf,
+    /// What the check found.
     pub status: GoldenStatus,
     /// The comparison, when the sizes matched.
     pub diff: Option<PixelDiff>,

@@ -16,28 +16,60 @@ const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n
 #[derive(Debug, thiserror::Error)]
 pub enum DiffError {
     #[error("`{}` does not exist: give the path of a PNG file or a directory of PNG frames", .path.display())]
-    Missing { path: PathBuf },
-    #[error("cannot read `{}`", .path.display())]
-    Read {
+    /// The path does not exist.
+    Missing {
+        /// The path as given.
         path: PathBuf,
+    },
+    #[error("cannot read `{}`", .path.display())]
+    /// The file exists but cannot be read.
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
         #[source]
         source: io::Error,
     },
     #[error("`{}` is not a PNG file ({found}); flipbook compares PNG images", .path.display())]
-    NotPng { path: PathBuf, found: String },
-    #[error("`{}` is a corrupt or truncated PNG: {reason}", .path.display())]
-    BadPng { path: PathBuf, reason: String },
-    #[error("`{}` is {width}×{height} pixels, more than the {MAX_DIFF_PIXELS} pixels flipbook compares", .path.display())]
-    TooLarge {
+    /// The file does not start with the PNG signature.
+    NotPng {
+        /// The file.
         path: PathBuf,
+        /// What it starts with instead ("a GIF image", "text `hello`", …).
+        found: String,
+    },
+    #[error("`{}` is a corrupt or truncated PNG: {reason}", .path.display())]
+    /// The PNG decoder refused the file.
+    BadPng {
+        /// The file.
+        path: PathBuf,
+        /// The decoder's reason, in words.
+        reason: String,
+    },
+    #[error("`{}` is {width}×{height} pixels, more than the {MAX_DIFF_PIXELS} pixels flipbook compares", .path.display())]
+    /// The header announces more than [`MAX_DIFF_PIXELS`] pixels.
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Width from the header.
         width: u32,
+        /// Height from the header.
         height: u32,
     },
     #[error("`{}` is a directory but `{}` is a file: give two PNG files or two directories", .dir.display(), .file.display())]
-    KindMismatch { dir: PathBuf, file: PathBuf },
+    /// One path is a directory and the other a file.
+    KindMismatch {
+        /// The directory.
+        dir: PathBuf,
+        /// The file.
+        file: PathBuf,
+    },
     #[error("cannot write `{}`", .path.display())]
+    /// A diff image or report cannot be written.
     Write {
+        /// The file.
         path: PathBuf,
+        /// The I/O error.
         #[source]
         source: io::Error,
     },
@@ -59,7 +91,9 @@ pub enum DiffError {
 /// the HTML report).
 #[derive(Debug, Clone)]
 pub struct LoadedPng {
+    /// The decoded pixels.
     pub image: Image,
+    /// The file's bytes as read.
     pub bytes: Vec<u8>,
 }
 

@@ -20,6 +20,7 @@ pub struct DiffJob {
     pub expected: PathBuf,
     /// What is checked against it: the same kind as `expected`.
     pub actual: PathBuf,
+    /// When a pair matches.
     pub tolerance: Tolerance,
     /// Diff image(s): a PNG file when comparing two files, a directory when comparing two
     /// directories (one `<frame name>` per differing pair). None: no diff image.
@@ -31,7 +32,9 @@ pub struct DiffJob {
 /// Two files or two directories.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DiffMode {
+    /// Two PNG files.
     Files,
+    /// Two directories of PNG frames, paired by file name.
     Dirs,
 }
 
@@ -53,8 +56,11 @@ pub enum PairOutcome {
 pub struct PairResult {
     /// The frame's file name (directory mode) or `EXPECTED vs ACTUAL` (file mode).
     pub name: String,
+    /// The expected file, if there is one.
     pub expected: Option<PathBuf>,
+    /// The actual file, if there is one.
     pub actual: Option<PathBuf>,
+    /// What the comparison found.
     pub outcome: PairOutcome,
     /// Within the tolerance.
     pub passed: bool,
@@ -67,16 +73,23 @@ pub struct PairResult {
 /// Totals over all pairs.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct DiffSummary {
+    /// Pairs seen (including missing and extra files).
     pub pairs: u64,
+    /// Pairs that do not match.
     pub failed: u64,
+    /// Files in the expected directory only.
     pub missing: u64,
+    /// Files in the actual directory only.
     pub extra: u64,
+    /// Pairs of different sizes.
     pub size_mismatches: u64,
     /// Pixels compared (pairs of equal size).
     pub compared_pixels: u64,
     /// Counted differing pixels over all compared pairs.
     pub different_pixels: u64,
+    /// Pixels over the threshold classed as antialiasing (not counted).
     pub antialiased_pixels: u64,
+    /// The largest YIQ distance of any pixel, in `[0, 1]`.
     pub max_distance: f64,
 }
 
@@ -140,9 +153,7 @@ impl DiffJob {
         if let Some(out) = &self.out {
             let is_dir = out.is_dir();
             match mode {
-                DiffMode::Files if is_dir => {
-                    return Err(DiffError::OutIsDir(out.clone()))
-                }
+                DiffMode::Files if is_dir => return Err(DiffError::OutIsDir(out.clone())),
                 DiffMode::Dirs if out.exists() && !is_dir => {
                     return Err(DiffError::OutIsFile(out.clone()))
                 }

@@ -33,14 +33,21 @@ use crate::spline::{Channel, Ends, Interpolation, SplineValue};
 /// One component of an object's (or the camera's) translation or rotation channel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ChannelComponent {
+    /// `.translation.x`
     TranslationX,
+    /// `.translation.y`
     TranslationY,
+    /// `.translation.z`
     TranslationZ,
     /// Rotation angle in degrees.
     RotationAngle,
+    /// `.rotation.w`: the quaternion's scalar part.
     RotationW,
+    /// `.rotation.x`
     RotationX,
+    /// `.rotation.y`
     RotationY,
+    /// `.rotation.z`
     RotationZ,
 }
 
@@ -75,7 +82,9 @@ impl ChannelComponent {
 /// `OBJECT.translation.x` etc.; `camera` names the camera.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ChannelSpec {
+    /// The object's name (`camera` for the camera).
     pub object: String,
+    /// Which component of its channels.
     pub component: ChannelComponent,
 }
 
@@ -305,7 +314,13 @@ pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8)
         C::TranslationZ => channel_series(tr, |v: DVec3| v.z, same, DVec3::ZERO, span),
         C::RotationAngle => {
             let a = reference_axis(rot);
-            channel_series(rot, |q| angle_degrees(q, a), hemisphere, DQuat::IDENTITY, span)
+            channel_series(
+                rot,
+                |q| angle_degrees(q, a),
+                hemisphere,
+                DQuat::IDENTITY,
+                span,
+            )
         }
         C::RotationW => channel_series(rot, |q: DQuat| q.w, hemisphere, DQuat::IDENTITY, span),
         C::RotationX => channel_series(rot, |q: DQuat| q.x, hemisphere, DQuat::IDENTITY, span),
@@ -420,8 +435,13 @@ mod tests {
         .unwrap();
         let a = reference_axis(&ch);
         assert!((a - DVec3::Z).length() < 1e-12, "{a}");
-        let (curve, polygon, markers) =
-            channel_series(&ch, |q| angle_degrees(q, a), hemisphere, DQuat::IDENTITY, (0.0, 2.0));
+        let (curve, polygon, markers) = channel_series(
+            &ch,
+            |q| angle_degrees(q, a),
+            hemisphere,
+            DQuat::IDENTITY,
+            (0.0, 2.0),
+        );
         let keys: Vec<DVec2> = markers
             .iter()
             .filter(|m| m.kind == MarkerKind::Key)
@@ -474,7 +494,10 @@ mod tests {
             assert_eq!(keys.len(), 3);
             for k in &keys {
                 let p = pts.iter().find(|p| (p.x - k.x).abs() < 1e-12).unwrap();
-                assert!((p.y - k.y).abs() < 1e-9, "{comp}: key {k} off its curve at {p}");
+                assert!(
+                    (p.y - k.y).abs() < 1e-9,
+                    "{comp}: key {k} off its curve at {p}"
+                );
             }
             // The control polygon starts and ends at the keys, and every control lies
             // within reach of the curve's value at its key (one hemisphere: no point near
@@ -485,12 +508,20 @@ mod tests {
             for (i, p) in series.polygon.iter().enumerate() {
                 let key = keys[(i + 1) / 3];
                 let tol = if comp == "angle" { 40.0 } else { 0.5 };
-                assert!((p.y - key.y).abs() < tol, "{comp}: point {i} {p} far from key {key}");
+                assert!(
+                    (p.y - key.y).abs() < tol,
+                    "{comp}: point {i} {p} far from key {key}"
+                );
             }
             // The curve itself has no jump.
             let jump = if comp == "angle" { 5.0 } else { 0.1 };
             for w in pts.windows(2) {
-                assert!((w[1].y - w[0].y).abs() < jump, "{comp}: jump {} → {}", w[0], w[1]);
+                assert!(
+                    (w[1].y - w[0].y).abs() < jump,
+                    "{comp}: jump {} → {}",
+                    w[0],
+                    w[1]
+                );
             }
         }
     }

@@ -69,34 +69,44 @@ pub const TAB10: [Rgba8; 10] = [
 pub struct Plot {
     /// Figure size in figure pixels (the PNG is `width·scale × height·scale`).
     pub width: u32,
+    /// Figure height in pixels (before `scale`).
     pub height: u32,
     /// Pixel density: every length is multiplied by it.
     pub scale: f64,
+    /// Figure background.
     pub background: Rgba8,
     /// Empty: no title.
     pub title: String,
+    /// Label under the x axis (empty: none).
     pub x_label: String,
+    /// Label beside the y axis (empty: none).
     pub y_label: String,
     /// Explicit data window; `None` = the data's extent widened by `margin` on each side.
     pub x_range: Option<(f64, f64)>,
+    /// Fixed y data range; `None`: from the data.
     pub y_range: Option<(f64, f64)>,
     /// Fraction of the data's extent added on each side of an automatic range.
     pub margin: f64,
     /// Equal units on both axes (circles stay round); the ranges are widened to fit.
     pub equal_aspect: bool,
+    /// Draw grid lines at the ticks.
     pub grid: bool,
+    /// Which axis lines are drawn.
     pub spines: Spines,
     /// Tick steps; `None` = a "nice" 1-2-5 step giving about one tick per 80 px.
     pub x_step: Option<f64>,
+    /// Fixed y tick step; `None`: a 1-2-5 step.
     pub y_step: Option<f64>,
     /// Plot-area insets in figure pixels; `None` = fitted to the labels.
     pub insets: Option<Insets>,
+    /// Where the legend goes.
     pub legend: LegendPos,
     /// Tick-label size in pixels per em (title 1.25×, axis labels 1.1×).
     pub font_size: f64,
     /// For projected 3D views: the images of the unit x, y, z axes, drawn as a small triad
     /// instead of ticks.
     pub triad: Option<[DVec2; 3]>,
+    /// The series, drawn in order.
     pub series: Vec<Series>,
 }
 
@@ -117,9 +127,13 @@ pub enum Spines {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Insets {
+    /// Left inset in pixels.
     pub left: f64,
+    /// Right inset in pixels.
     pub right: f64,
+    /// Top inset in pixels.
     pub top: f64,
+    /// Bottom inset in pixels.
     pub bottom: f64,
 }
 
@@ -127,14 +141,19 @@ pub struct Insets {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LegendPos {
+    /// No legend.
     None,
     /// The corner where the legend covers the fewest drawn points (ties: upper right, upper
     /// left, lower left, lower right).
     #[default]
     Best,
+    /// Upper left corner.
     UpperLeft,
+    /// Upper right corner.
     UpperRight,
+    /// Lower left corner.
     LowerLeft,
+    /// Lower right corner.
     LowerRight,
 }
 
@@ -143,18 +162,23 @@ pub enum LegendPos {
 pub struct Series {
     /// Legend entry; empty = not in the legend.
     pub label: String,
+    /// Curve colour.
     pub color: Rgba8,
     /// Curve stroke width (figure px).
     pub width: f64,
+    /// The curve itself.
     pub curve: Curve,
     /// The control polygon (thin line, drawn under the curve); empty = none.
     pub polygon: Vec<DVec2>,
+    /// Control polygon colour.
     pub polygon_color: Rgba8,
+    /// Control polygon stroke width in pixels.
     pub polygon_width: f64,
     /// Control points, drawn on top of the curve.
     pub markers: Vec<Marker>,
     /// Radius of a key marker (figure px); controls are drawn slightly smaller.
     pub marker_radius: f64,
+    /// Marker fill colour.
     pub marker_color: Rgba8,
     /// Tangent (velocity) arrows: (foot, vector) in data units.
     pub tangents: Vec<(DVec2, DVec2)>,
@@ -175,7 +199,9 @@ pub enum Curve {
 /// A control point and how it is drawn.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Marker {
+    /// Position in data coordinates.
     pub at: DVec2,
+    /// What the marker shows.
     pub kind: MarkerKind,
     /// Drawn beside the marker (e.g. `c₀`, `d₀`); empty = none.
     pub label: String,
@@ -196,8 +222,11 @@ pub enum MarkerKind {
 /// the segment's controls, the first level `f, g, h`, the second `m, n`, and the point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Construction {
+    /// The parameter `u` in `[0, 1]` of the construction.
     pub u: f64,
+    /// The segment constructed.
     pub bezier: CubicBezier<DVec2>,
+    /// The construction's points at `u`.
     pub points: DeCasteljau<DVec2>,
     /// Label the points `f g h m n` and the curve point.
     pub labels: bool,
@@ -209,7 +238,9 @@ pub enum PlotError {
     /// A file could not be read.
     #[error("{path}: cannot read the file")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// The plot file was read but is not a valid plot.
@@ -220,12 +251,20 @@ pub enum PlotError {
     Scene(#[from] crate::scene::LoadError),
     /// A `--channel` spec is not of the form `OBJECT.translation.x` etc.
     #[error("`{spec}` is not a channel: {why}\n  = help: write OBJECT.translation.{{x,y,z}} or OBJECT.rotation.{{angle,w,x,y,z}} (`camera` is the camera)")]
-    BadChannelSpec { spec: String, why: String },
+    BadChannelSpec {
+        /// The spec as given.
+        spec: String,
+        /// What is wrong with it.
+        why: String,
+    },
     /// A `--channel` names an object the scene does not have.
     #[error("{scene}: no channel `{spec}`; the scene has:\n{}", list_lines(.available))]
     UnknownChannel {
+        /// The scene file.
         scene: PathBuf,
+        /// The spec as given.
         spec: String,
+        /// The channel specs the scene offers.
         available: Vec<String>,
     },
     /// Nothing to plot.

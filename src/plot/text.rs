@@ -26,9 +26,13 @@ const BINS: f32 = 4.0;
 /// height of a capital/digit (for centring numbers).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TextMetrics {
+    /// Advance width in pixels.
     pub width: f32,
+    /// Height above the baseline in pixels.
     pub ascent: f32,
+    /// Depth below the baseline in pixels (positive).
     pub descent: f32,
+    /// Height of a capital letter in pixels.
     pub cap_height: f32,
 }
 

@@ -21,7 +21,9 @@ impl Loader<'_> {
         ends: Option<Spanned<Ends>>,
         keys: &[Spanned<raw::Key>],
     ) -> Result<Animation> {
-        let mode = interpolation.as_ref().map_or_else(Interpolation::default, |v| *v.get_ref());
+        let mode = interpolation
+            .as_ref()
+            .map_or_else(Interpolation::default, |v| *v.get_ref());
         let end_rule = ends.as_ref().map_or_else(Ends::default, |v| *v.get_ref());
         let mode_name = mode.name();
         // Per channel: the keys, and for each the index in `keys` and the value's span.

@@ -23,7 +23,9 @@ pub enum LoadError {
     /// The file could not be read.
     #[error("{path}: cannot read the scene file")]
     Io {
+        /// The scene file.
         path: std::path::PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// The file was read but is not a valid scene.

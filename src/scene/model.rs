@@ -14,7 +14,9 @@ pub type Color = Vec3;
 pub struct Scene {
     /// The scene file (mesh paths are relative to its directory).
     pub path: PathBuf,
+    /// `[render]`: size, frame times, background, antialiasing, ambient.
     pub render: RenderSettings,
+    /// `[camera]`: projection and the eye's animation.
     pub camera: Camera,
     /// In file order. Parents come from `Object::parent`.
     pub objects: Vec<Object>,
@@ -27,12 +29,17 @@ pub struct Scene {
 /// `[render]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderSettings {
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
+    /// Frames per second.
     pub fps: f64,
     /// Seconds: frame `k` shows `start + k / fps`.
     pub start: f64,
+    /// Seconds: the last frame is at or before `end`.
     pub end: f64,
+    /// Background colour.
     pub background: Color,
     /// Samples per pixel; 1 = one sample at the pixel centre.
     pub antialias: u32,
@@ -43,28 +50,38 @@ pub struct RenderSettings {
 /// `[camera]`: the eye's RBT looks along its local −z, local +y up.
 #[derive(Debug, Clone)]
 pub struct Camera {
+    /// Vertical field of view in degrees.
     pub fov_degrees: f64,
+    /// Near clipping distance (> 0).
     pub near: f64,
+    /// Far clipping distance (> near).
     pub far: f64,
+    /// The eye's animated pose (world frame).
     pub animation: Animation,
 }
 
 /// `[[object]]`.
 #[derive(Debug, Clone)]
 pub struct Object {
+    /// Unique name (`camera` is reserved).
     pub name: String,
+    /// What it draws.
     pub mesh: MeshSpec,
+    /// Albedo (or flat colour when unlit).
     pub color: Color,
     /// Static scale, applied before the pose; never interpolated or inherited.
     pub scale: DVec3,
+    /// Drawn in its flat colour, without shading.
     pub unlit: bool,
     /// Index into `Scene::objects` of the parent; parents are acyclic.
     pub parent: Option<usize>,
     /// Blinn-Phong specular factor (default 0.5) and exponent (default 32).
     pub ks: f32,
+    /// Blinn-Phong exponent.
     pub shininess: f32,
     /// Draw the path that the object's origin traces ("motion paths" in the README).
     pub motion_path: bool,
+    /// The local (parent-relative) animated pose.
     pub animation: Animation,
 }
 
@@ -83,18 +100,33 @@ pub enum BuiltinMesh {
     /// Side 1, flat faces.
     Cube,
     /// Radius 0.5, UV sphere (W1 uses 32 segments × 16 rings), smooth normals.
-    Sphere { segments: u32, rings: u32 },
+    Sphere {
+        /// Divisions around the y axis.
+        segments: u32,
+        /// Divisions from pole to pole.
+        rings: u32,
+    },
     /// 1 × 1 in the xz plane, normal +y.
     Plane,
     /// Radius 0.5, height 1 along y.
-    Cylinder { segments: u32 },
+    Cylinder {
+        /// Divisions around the y axis.
+        segments: u32,
+    },
     /// Base radius 0.5 at y = −0.5, apex at y = +0.5.
-    Cone { segments: u32 },
+    Cone {
+        /// Divisions around the y axis.
+        segments: u32,
+    },
     /// In the xz plane: ring radius `major`, tube radius `minor`.
     Torus {
+        /// Ring radius.
         major: f32,
+        /// Tube radius.
         minor: f32,
+        /// Divisions around the ring.
         segments: u32,
+        /// Divisions around the tube.
         rings: u32,
     },
     /// Three arrows along +x (red), +y (green), +z (blue), length 1.

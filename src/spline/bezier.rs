@@ -26,11 +26,17 @@ pub struct CubicBezier<T> {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DeCasteljau<T> {
+    /// `lerp(c0, d, u)`
     pub f: T,
+    /// `lerp(d, e, u)`
     pub g: T,
+    /// `lerp(e, c1, u)`
     pub h: T,
+    /// `lerp(f, g, u)`
     pub m: T,
+    /// `lerp(g, h, u)`
     pub n: T,
+    /// `lerp(m, n, u)`: the point of the curve at `u`.
     pub value: T,
 }
 
@@ -84,6 +90,7 @@ pub struct PreparedBezier<T: SplineValue> {
 }
 
 impl<T: SplineValue> PreparedBezier<T> {
+    /// Prepares `b` for repeated evaluation (per value type, see [`SplineValue::arc`]).
     #[must_use]
     pub fn new(b: &CubicBezier<T>) -> Self {
         PreparedBezier {

@@ -7,32 +7,57 @@ use super::{CubicBezier, Ends, Interpolation, PreparedBezier, SplineValue};
 /// (`out` is `d_i` of the segment that starts here, `inn` is `e_{i−1}` of the one that ends here).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Key<T> {
+    /// Time in seconds.
     pub t: f64,
+    /// The value at `t`.
     pub value: T,
+    /// Bezier only: the incoming control `e_{i−1}`.
     pub inn: Option<T>,
+    /// Bezier only: the outgoing control `d_i`.
     pub out: Option<T>,
 }
 
 /// Why a set of keys cannot make a channel. `key` is the index of the offending key.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ChannelError {
+    /// Key times must increase strictly.
     #[error("key {key}: time {t} does not come after the previous key's time {prev}")]
-    NotIncreasing { key: usize, t: f64, prev: f64 },
+    NotIncreasing {
+        /// The key.
+        key: usize,
+        /// Its time.
+        t: f64,
+        /// The previous key's time.
+        prev: f64,
+    },
+    /// Phantom ends need 4 keys or more.
     #[error("phantom ends need at least 4 keys, this channel has {count}")]
-    TooFewForPhantom { count: usize },
+    TooFewForPhantom {
+        /// The number of keys.
+        count: usize,
+    },
+    /// Phantom ends with step or linear interpolation.
     #[error("phantom ends work only with catmull-rom and bezier interpolation")]
     PhantomNeedsCubic,
+    /// Cyclic ends whose last key differs from the first.
     #[error("cyclic ends: the last key must equal the first to close the loop")]
     CyclicNotClosed,
+    /// A key time is NaN or infinite.
     #[error("key {key}: time is not finite")]
-    NonFiniteTime { key: usize },
+    NonFiniteTime {
+        /// The key.
+        key: usize,
+    },
 }
 
 /// One segment `[t0, t1]` of a channel with its Bezier control values.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment<T> {
+    /// Start time.
     pub t0: f64,
+    /// End time.
     pub t1: f64,
+    /// The segment's controls `c_i, d_i, e_i, c_{i+1}`.
     pub bezier: CubicBezier<T>,
 }
 
@@ -250,11 +275,13 @@ impl<T: SplineValue> Channel<T> {
         &self.keys
     }
 
+    /// The interpolation mode.
     #[must_use]
     pub fn interpolation(&self) -> Interpolation {
         self.interpolation
     }
 
+    /// The end rule.
     #[must_use]
     pub fn ends(&self) -> Ends {
         self.ends

@@ -27,7 +27,7 @@ pub enum Interpolation {
 }
 
 impl Interpolation {
-        /// The name as written in scene and plot files (`"catmull-rom"`).
+    /// The name as written in scene and plot files (`"catmull-rom"`).
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
