@@ -36,6 +36,7 @@ mod anim;
 mod color;
 mod diag;
 mod diff;
+pub mod limits;
 mod output;
 mod plot;
 mod raster;
