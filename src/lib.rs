@@ -61,8 +61,7 @@ pub use anim::{Animation, Hierarchy, HierarchyError, Rbt};
 pub use raster::{
     blinn_phong, check_size, rasterize, visibility, world_at_centres, DrawList, FrameRange,
     FrameSet, JobReport, Material, Mesh, RenderError, RenderJob, RenderOptions, Renderer,
-    SamplePattern, Shading, Shard, Triangle, Vertex, Viewport, BACKGROUND, MAX_FRAMES, MAX_PIXELS,
-    MAX_SAMPLES, SUB_BITS, TILE,
+    SamplePattern, Shading, Shard, Triangle, Vertex, Viewport, BACKGROUND, SUB_BITS, TILE,
 };
 
 // Curves → plots.
@@ -75,7 +74,6 @@ pub use plot::{
 // Images → PNG files.
 pub use output::{
     encode_png, frame_file_name, write_atomic, write_png_atomic, Image, PixelFormat, PngLevel,
-    MAX_SIDE,
 };
 
 // Golden-image comparison.
@@ -84,7 +82,7 @@ pub use diff::{
     faded_grey, pair_line, read_png, run_diff, summary_line, update_requested, write_golden_report,
     DiffError, DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng,
     PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW,
-    DIFF_RED, MAX_DIFF_PIXELS, MAX_YIQ_DELTA, UPDATE_ENV,
+    DIFF_RED, MAX_YIQ_DELTA, UPDATE_ENV,
 };
 
 // Errors located in a source file.
