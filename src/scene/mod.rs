@@ -8,6 +8,7 @@ mod load;
 mod load_tests;
 mod mesh;
 mod model;
+mod objects;
 mod raw;
 
 #[cfg(test)]

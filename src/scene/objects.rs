@@ -1,0 +1,158 @@
+//! `[[object]]` tables → [`Object`]s: names, parents (as an [`crate::Hierarchy`]), meshes,
+//! materials and animations.
+
+use std::ops::Range;
+
+use glam::{DVec3, Vec3};
+use toml::Spanned;
+
+use super::load::{Loader, Result};
+use super::raw;
+use super::{BuiltinMesh, MeshSpec, Object};
+use crate::anim::{Hierarchy, HierarchyError};
+
+impl Loader<'_> {
+    /// Objects in file order, and their parent links.
+    pub(super) fn objects(&self, raws: Vec<Spanned<raw::Object>>) -> Result<(Vec<Object>, Hierarchy)> {
+        let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
+        for o in &raws {
+            let Some(name) = &o.get_ref().name else {
+                return Err(self.err(
+                    o.span(),
+                    "an [[object]] needs a name",
+                    "add name = \"…\", unique in the scene",
+                ));
+            };
+            let n = name.get_ref();
+            if n.is_empty() || n == "camera" {
+                return Err(self.err(
+                    name.span(),
+                    format!("`{n}` cannot be an object name"),
+                    "names must be non-empty, and `camera` is reserved for the camera",
+                ));
+            }
+            if let Some((_, first)) = names.iter().find(|(m, _)| m == n) {
+                let (line, _) = crate::diag::line_col(self.src, first.start);
+                return Err(self.err(
+                    name.span(),
+                    format!("duplicate object name `{n}` (first used on line {line})"),
+                    "object names must be unique: rename one of them",
+                ));
+            }
+            names.push((n.clone(), name.span()));
+        }
+        let mut parents = Vec::with_capacity(raws.len());
+        for o in &raws {
+            let p = match &o.get_ref().parent {
+                None => None,
+                Some(p) => match names.iter().position(|(n, _)| n == p.get_ref()) {
+                    Some(i) => Some(i),
+                    None => {
+                        let known: Vec<&str> = names.iter().map(|(n, _)| n.as_str()).collect();
+                        return Err(self.err(
+                            p.span(),
+                            format!("no object is named `{}`", p.get_ref()),
+                            format!(
+                                "parent must be the name of another object: {}",
+                                if known.is_empty() {
+                                    "this scene has none".to_string()
+                                } else {
+                                    known.join(", ")
+                                }
+                            ),
+                        ));
+                    }
+                },
+            };
+            parents.push(p);
+        }
+        let hierarchy = self.hierarchy(&raws, &parents, &names)?;
+        let mut objects = Vec::with_capacity(raws.len());
+        for (o, parent) in raws.into_iter().zip(parents) {
+            objects.push(self.object(o.into_inner(), parent)?);
+        }
+        Ok((objects, hierarchy))
+    }
+
+    /// The parent links as a [`Hierarchy`]; a loop is refused at the `parent =` that closes it.
+    fn hierarchy(
+        &self,
+        raws: &[Spanned<raw::Object>],
+        parents: &[Option<usize>],
+        names: &[(String, Range<usize>)],
+    ) -> Result<Hierarchy> {
+        Hierarchy::new(parents.to_vec()).map_err(|e| {
+            let (j, path) = match e {
+                HierarchyError::Loop { cycle } => (cycle[cycle.len() - 1], cycle),
+                HierarchyError::NoSuchParent { object, .. } => (object, vec![object]),
+            };
+            let path: Vec<&str> = path.iter().map(|&k| names[k].0.as_str()).collect();
+            let span = raws[j]
+                .get_ref()
+                .parent
+                .as_ref()
+                .map_or(names[j].1.clone(), |p| p.span());
+            self.err(
+                span,
+                format!("parents form a loop: {}", path.join(" → ")),
+                "parent chains must end at an object without a parent",
+            )
+        })
+    }
+
+    fn object(&self, o: raw::Object, parent: Option<usize>) -> Result<Object> {
+        let name = o.name.map(Spanned::into_inner).unwrap_or_default();
+        let mesh = match &o.mesh {
+            Some(m) => self.mesh(m)?,
+            None => MeshSpec::Builtin(BuiltinMesh::Cube),
+        };
+        let color = match &o.color {
+            Some(c) => self.color(c, "color")?,
+            None => Vec3::splat(0xcc as f32 / 255.0),
+        };
+        let scale = match &o.scale {
+            Some(s) => {
+                let v = s.get_ref().0;
+                if v.iter().all(|x| x.is_finite() && *x != 0.0) {
+                    DVec3::from_array(v)
+                } else {
+                    return Err(self.err(
+                        s.span(),
+                        format!(
+                            "scale [{}, {}, {}] must be finite and non-zero",
+                            v[0], v[1], v[2]
+                        ),
+                        "write a non-zero number, or [x, y, z] with non-zero finite components",
+                    ));
+                }
+            }
+            None => DVec3::ONE,
+        };
+        let ks = match &o.ks {
+            Some(v) => self.number(v, "ks", |x| x >= 0.0, "0 or more")?,
+            None => 0.5,
+        };
+        let shininess = match &o.shininess {
+            Some(v) => self.number(v, "shininess", |x| x > 0.0, "above 0")?,
+            None => 32.0,
+        };
+        let animation = self.animation(
+            &format!("object `{name}`"),
+            o.interpolation,
+            o.ends,
+            &o.keys,
+        )?;
+        Ok(Object {
+            name,
+            mesh,
+            color,
+            scale,
+            unlit: o.unlit.unwrap_or(false),
+            parent,
+            ks: ks as f32,
+            shininess: shininess as f32,
+            motion_path: o.motion_path.unwrap_or(false),
+            animation,
+        })
+    }
+}
