@@ -6,6 +6,7 @@
 //! pixel    YIQ distance, antialiasing detector (pixelmatch port)
 //! compare  two Images → PixelDiff (+ diff image), Tolerance
 //! pairs    two files or two directories → per-pair results, diff PNGs, report
+//! result   what a pair and the whole run found
 //! report   the self-contained HTML report
 //! golden   golden checks for tests and `flipbook check` (bless with FLIPBOOK_UPDATE=1)
 //! ```
@@ -20,6 +21,7 @@ mod load;
 mod pairs;
 mod pixel;
 mod report;
+mod result;
 
 pub use compare::{
     compare_images, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW, DIFF_RED,
@@ -29,8 +31,9 @@ pub use golden::{
     GoldenOutcome, GoldenStatus, UPDATE_ENV,
 };
 pub use load::{decode_png, read_png, DiffError, LoadedPng};
-pub use pairs::{run_diff, DiffJob, DiffMode, DiffSummary, PairOutcome, PairResult};
+pub use pairs::{run_diff, DiffJob, DiffMode};
 pub use pixel::{brightness_delta, color_delta, faded_grey, MAX_YIQ_DELTA};
+pub use result::{DiffSummary, PairOutcome, PairResult};
 
 /// One line of text for a pair: `FAIL name: 12 pixels differ (0.010 %), …`.
 #[must_use]

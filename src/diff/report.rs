@@ -11,7 +11,7 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use super::compare::Tolerance;
-use super::pairs::{DiffSummary, PairOutcome, PairResult};
+use super::result::{DiffSummary, PairOutcome, PairResult};
 
 /// The PNG bytes shown for one pair (each one present when it exists).
 #[derive(Debug, Default)]

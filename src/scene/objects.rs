@@ -13,7 +13,10 @@ use crate::anim::{Hierarchy, HierarchyError};
 
 impl Loader<'_> {
     /// Objects in file order, and their parent links.
-    pub(super) fn objects(&self, raws: Vec<Spanned<raw::Object>>) -> Result<(Vec<Object>, Hierarchy)> {
+    pub(super) fn objects(
+        &self,
+        raws: Vec<Spanned<raw::Object>>,
+    ) -> Result<(Vec<Object>, Hierarchy)> {
         let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
         for o in &raws {
             let Some(name) = &o.get_ref().name else {
