@@ -37,9 +37,11 @@ mod color;
 mod diag;
 mod diff;
 pub mod limits;
+pub mod mesh;
 mod output;
 mod plot;
 mod raster;
+mod render;
 mod scene;
 mod spline;
 
@@ -57,11 +59,16 @@ pub use spline::{
 // Channels and parent chains → poses.
 pub use anim::{Animation, Hierarchy, HierarchyError, Rbt};
 
-// Triangles → pixels, and `flipbook render`'s jobs.
+// Triangles → pixels.
 pub use raster::{
-    blinn_phong, check_size, rasterize, visibility, world_at_centres, DrawList, FrameRange,
-    FrameSet, JobReport, Material, Mesh, RenderError, RenderJob, RenderOptions, Renderer,
-    SamplePattern, Shading, Shard, Triangle, Vertex, Viewport, BACKGROUND, SUB_BITS, TILE,
+    blinn_phong, rasterize, DrawList, Material, SamplePattern, Shading, Surface, Triangle, Vertex,
+    Viewport, BACKGROUND, SUB_BITS, TILE,
+};
+
+// Scenes → frames on disk: `flipbook render`'s jobs.
+pub use render::{
+    parse_frame_list, FrameError, FrameRange, FrameSet, JobReport, RenderError, RenderJob,
+    RenderOptions, Renderer, Shard,
 };
 
 // Curves → plots.

@@ -36,7 +36,6 @@ pub enum LoadError {
     Invalid(#[from] SourceError),
 }
 
-pub(super) const SHAPES: &str = "cube, sphere, plane, cylinder, cone, torus, axes";
 const FORMAT_HELP: &str = "the scene format is described in README.md, section \"Scene format\"";
 
 impl Scene {

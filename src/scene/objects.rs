@@ -148,6 +148,7 @@ impl Loader<'_> {
         Ok(Object {
             name,
             mesh,
+            mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
             color,
             scale,
             unlit: o.unlit.unwrap_or(false),
