@@ -52,8 +52,8 @@ fn write_poses(
     format: Format,
     out: &mut impl Write,
 ) -> io::Result<()> {
-    let csv_names: Vec<String> = scene.objects.iter().map(|o| csv_field(&o.name)).collect();
-    let json_names: Vec<String> = scene.objects.iter().map(|o| json_string(&o.name)).collect();
+    let csv_names: Vec<String> = scene.objects().iter().map(|o| csv_field(&o.name)).collect();
+    let json_names: Vec<String> = scene.objects().iter().map(|o| json_string(&o.name)).collect();
     let (names, camera) = match format {
         Format::Csv => {
             writeln!(out, "frame,time,object,tx,ty,tz,qw,qx,qy,qz")?;
@@ -64,7 +64,7 @@ fn write_poses(
             (&json_names, json_string("camera"))
         }
     };
-    let mut poses: Vec<Rbt> = Vec::with_capacity(scene.objects.len());
+    let mut poses: Vec<Rbt> = Vec::with_capacity(scene.objects().len());
     let mut first = true;
     for k in 0..scene.frame_count() {
         let t = scene.frame_time(k);

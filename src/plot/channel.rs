@@ -138,7 +138,7 @@ impl std::fmt::Display for ChannelSpec {
 #[must_use]
 pub fn available_channels(scene: &Scene) -> Vec<String> {
     let names = scene
-        .objects
+        .objects()
         .iter()
         .map(|o| o.name.as_str())
         .chain(std::iter::once("camera"));
@@ -149,7 +149,7 @@ pub fn available_channels(scene: &Scene) -> Vec<String> {
 
 fn find<'a>(scene: &'a Scene, name: &str) -> Option<&'a Animation> {
     scene
-        .objects
+        .objects()
         .iter()
         .find(|o| o.name == name)
         .map(|o| &o.animation)

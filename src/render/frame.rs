@@ -72,9 +72,9 @@ impl Renderer {
             });
         }
         let mut cache: Vec<(MeshSpec, Arc<Mesh>)> = Vec::new();
-        let mut objects = Vec::with_capacity(scene.objects.len());
+        let mut objects = Vec::with_capacity(scene.objects().len());
         let mut materials = Vec::new();
-        for o in &scene.objects {
+        for o in scene.objects() {
             let mesh = match cache.iter().find(|(s, _)| *s == o.mesh) {
                 Some((_, m)) => m.clone(),
                 None => {
@@ -237,8 +237,8 @@ impl Renderer {
     /// The world positions each object's origin passes through over the scene's time range,
     /// for the objects that ask for it (or all, with `all`).
     fn motion_paths(&self, all: bool) -> Vec<MotionPath> {
-        let wanted: Vec<usize> = (0..self.scene.objects.len())
-            .filter(|&i| all || self.scene.objects[i].motion_path)
+        let wanted: Vec<usize> = (0..self.scene.objects().len())
+            .filter(|&i| all || self.scene.objects()[i].motion_path)
             .collect();
         if wanted.is_empty() {
             return Vec::new();
@@ -263,7 +263,7 @@ impl Renderer {
             .filter(|(points, _)| points.iter().any(|p| p.distance(points[0]) > 1e-9))
             .map(|(points, &o)| {
                 // The object's colour, halfway to white, so the path stands out from it.
-                let c = (self.scene.objects[o].color + Vec3::ONE) * 0.5 * 255.0;
+                let c = (self.scene.objects()[o].color + Vec3::ONE) * 0.5 * 255.0;
                 MotionPath {
                     points,
                     color: [c.x.round() as u8, c.y.round() as u8, c.z.round() as u8],

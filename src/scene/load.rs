@@ -112,14 +112,14 @@ impl Loader<'_> {
             .filter_map(Animation::time_range)
             .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)));
         let render = self.render(file.render, key_range)?;
-        Ok(Scene {
-            path: self.file.to_path_buf(),
+        Ok(Scene::new(
+            self.file.to_path_buf(),
             render,
             camera,
             objects,
             lights,
             hierarchy,
-        })
+        ))
     }
 
     pub(super) fn finite(&self, v: &Spanned<f64>, what: &str) -> Result<f64> {

@@ -72,8 +72,8 @@ fn the_spec_example_loads() {
         (640, 360, 24.0)
     );
     assert_eq!(s.frame_count(), 97);
-    assert_eq!(s.objects[1].parent, Some(0));
-    let arm = &s.objects[1].animation;
+    assert_eq!(s.objects()[1].parent, Some(0));
+    let arm = &s.objects()[1].animation;
     assert_eq!(arm.translation.keys().len(), 2);
     assert_eq!(arm.rotation.keys().len(), 2);
     let seg = arm.translation.segments()[0].bezier;
@@ -82,7 +82,7 @@ fn the_spec_example_loads() {
     let r = arm.rotation.eval(1.5).unwrap();
     let want = DQuat::from_rotation_y(std::f64::consts::FRAC_PI_2);
     assert!(r.abs_diff_eq(want, 1e-15), "{r}");
-    let c = (s.objects[1].color * 255.0).round();
+    let c = (s.objects()[1].color * 255.0).round();
     assert_eq!(c, Vec3::new(224.0, 122.0, 95.0));
 }
 
@@ -96,7 +96,7 @@ fn defaults() {
     assert_eq!((r.background * 255.0).round(), Vec3::new(29.0, 31.0, 39.0));
     assert_eq!(s.camera.fov_degrees, 45.0);
     assert_eq!((s.camera.near, s.camera.far), (0.1, 100.0));
-    let o = &s.objects[0];
+    let o = &s.objects()[0];
     assert_eq!(o.mesh, MeshSpec::Builtin(BuiltinMesh::Cube));
     assert_eq!((o.color * 255.0).round(), Vec3::splat(204.0));
     assert_eq!(
@@ -167,7 +167,7 @@ fn located_refusals() {
 fn quaternion_components_default_to_zero_and_are_normalised() {
     let s = parse("[[object]]\nname = \"a\"\nkeys = [{ t = 0, rotation = { w = 0, y = 2 } }]\n")
         .unwrap();
-    let r = s.objects[0].animation.rotation.eval(0.0).unwrap();
+    let r = s.objects()[0].animation.rotation.eval(0.0).unwrap();
     assert_eq!(r, DQuat::from_xyzw(0.0, 1.0, 0.0, 0.0));
 }
 
@@ -189,7 +189,7 @@ fn euler_angles_are_extrinsic_in_the_named_order() {
         * DQuat::from_rotation_z(z.to_radians());
     assert!(q.abs_diff_eq(want, 1e-15), "{q} vs {want}");
     let s = parse("[[object]]\nname = \"a\"\nkeys = [{ t = 0, rotation = { euler = [90, 0, 0], order = \"yzx\" } }]\n").unwrap();
-    let r = s.objects[0].animation.rotation.eval(0.0).unwrap();
+    let r = s.objects()[0].animation.rotation.eval(0.0).unwrap();
     assert!(
         r.abs_diff_eq(DQuat::from_rotation_x(std::f64::consts::FRAC_PI_2), 1e-15),
         "{r}"

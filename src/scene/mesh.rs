@@ -152,7 +152,7 @@ mod tests {
 
     fn mesh_of(value: &str) -> Result<MeshSpec, SourceError> {
         let src = format!("[[object]]\nname = \"a\"\nmesh = {value}\n");
-        Scene::parse(&src, Path::new("test.toml")).map(|s| s.objects[0].mesh.clone())
+        Scene::parse(&src, Path::new("test.toml")).map(|s| s.objects()[0].mesh.clone())
     }
 
     #[test]

@@ -11,6 +11,14 @@ pub use crate::mesh::BuiltinMesh;
 pub type Color = Vec3;
 
 /// A loaded, validated scene.
+///
+/// The objects and their parent links are fixed at load, so the order in which poses are
+/// resolved always matches them: they can be read, not changed.
+///
+/// ```compile_fail
+/// let mut s = flipbook::Scene::parse("", std::path::Path::new("s.toml")).unwrap();
+/// s.objects.clear(); // private: the hierarchy would go stale
+/// ```
 #[derive(Debug, Clone)]
 pub struct Scene {
     /// The scene file (mesh paths are relative to its directory).
@@ -19,12 +27,13 @@ pub struct Scene {
     pub render: RenderSettings,
     /// `[camera]`: projection and the eye's animation.
     pub camera: Camera,
-    /// In file order. Parents come from `Object::parent`.
-    pub objects: Vec<Object>,
+    /// In file order; read with [`Scene::objects`]. Private, like `hierarchy`, so that the
+    /// two cannot disagree.
+    objects: Vec<Object>,
     /// Directional lights; the default is one white light along `normalize(−0.5, −1, −0.3)`.
     pub lights: Vec<Light>,
     /// The parent links of `objects`, checked acyclic by the loader.
-    pub(crate) hierarchy: Hierarchy,
+    hierarchy: Hierarchy,
 }
 
 /// `[render]`.
@@ -108,6 +117,38 @@ pub struct Light {
 }
 
 impl Scene {
+    /// The model from validated parts; `hierarchy` holds `objects`' parent links.
+    pub(crate) fn new(
+        path: PathBuf,
+        render: RenderSettings,
+        camera: Camera,
+        objects: Vec<Object>,
+        lights: Vec<Light>,
+        hierarchy: Hierarchy,
+    ) -> Scene {
+        debug_assert_eq!(objects.len(), hierarchy.len());
+        Scene {
+            path,
+            render,
+            camera,
+            objects,
+            lights,
+            hierarchy,
+        }
+    }
+
+    /// The objects, in file order (the order of [`Scene::world_poses`]).
+    #[must_use]
+    pub fn objects(&self) -> &[Object] {
+        &self.objects
+    }
+
+    /// The parent links of the objects.
+    #[must_use]
+    pub fn hierarchy(&self) -> &Hierarchy {
+        &self.hierarchy
+    }
+
     /// `N = floor((end − start)·fps + 1e-9) + 1`.
     #[must_use]
     pub fn frame_count(&self) -> u64 {

@@ -56,7 +56,7 @@ fn every_example_scene_gives_one_row_per_frame_per_object_then_the_camera() {
         let o = run(flipbook(&repo("")).arg("poses").arg(&path));
         assert_status(&o, 0);
         let rows = parse_csv(&stdout(&o));
-        let per_frame = scene.objects.len() + 1;
+        let per_frame = scene.objects().len() + 1;
         assert_eq!(
             rows.len() as u64,
             scene.frame_count() * per_frame as u64,
@@ -71,8 +71,8 @@ fn every_example_scene_gives_one_row_per_frame_per_object_then_the_camera() {
             if j == 0 {
                 scene.world_poses(row.time, &mut world);
             }
-            let (want_name, want) = if j < scene.objects.len() {
-                (scene.objects[j].name.as_str(), world[j])
+            let (want_name, want) = if j < scene.objects().len() {
+                (scene.objects()[j].name.as_str(), world[j])
             } else {
                 ("camera", scene.camera_pose(row.time))
             };
@@ -113,7 +113,7 @@ fn example_cameras_frame_the_action_and_the_motion_is_smooth() {
             scene.world_poses(t, &mut world);
             let cam = scene.camera_pose(t);
             let shown: Vec<bool> = scene
-                .objects
+                .objects()
                 .iter()
                 .zip(&world)
                 .map(|(o, p)| {
@@ -330,7 +330,7 @@ fn obj_meshes_resolve_against_the_scene_directory() {
         "[[object]]\nname = \"a\"\nmesh = \"../models/tri.obj\"\n[[object]]\nname = \"b\"\nmesh = { obj = \"../models/tri.obj\" }\n",
     );
     let scene = Scene::load(&path).unwrap();
-    for o in &scene.objects {
+    for o in scene.objects() {
         match &o.mesh {
             flipbook::MeshSpec::Obj(p) => assert!(p.is_file(), "{}", p.display()),
             m => panic!("{m:?}"),
