@@ -53,7 +53,11 @@ fn write_poses(
     out: &mut impl Write,
 ) -> io::Result<()> {
     let csv_names: Vec<String> = scene.objects().iter().map(|o| csv_field(&o.name)).collect();
-    let json_names: Vec<String> = scene.objects().iter().map(|o| json_string(&o.name)).collect();
+    let json_names: Vec<String> = scene
+        .objects()
+        .iter()
+        .map(|o| json_string(&o.name))
+        .collect();
     let (names, camera) = match format {
         Format::Csv => {
             writeln!(out, "frame,time,object,tx,ty,tz,qw,qx,qy,qz")?;

@@ -281,7 +281,7 @@ fn bezier_uses_explicit_controls() {
     ));
 }
 
-/// The peers' workload S1 (`shared/peers/WORKLOADS.md`): uniform Catmull-Rom through
+/// The peers' workload S1 (see `benches/README.md`): uniform Catmull-Rom through
 /// `P_k = (k, 2 sin 0.9k, 3 cos 0.6k)`; our non-uniform formula reduces to it, so the
 /// checksums of the `splines` crate come out.
 #[test]
