@@ -80,7 +80,7 @@ pub enum RenderError {
         path: PathBuf,
         /// The cause.
         #[source]
-        source: image::ImageError,
+        source: crate::diff::DiffError,
     },
     /// The worker threads cannot be started.
     #[error("cannot start worker threads")]

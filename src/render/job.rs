@@ -95,17 +95,25 @@ impl RenderJob {
             let img = if self.resume && path.is_file() {
                 skipped.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 if want_preview || want_sheet {
-                    let d = image::open(&path)
+                    // The one PNG decoder of the crate; frames flipbook wrote are RGB.
+                    let d = crate::diff::read_png(&path)
                         .map_err(|source| RenderError::Resume {
                             path: path.clone(),
                             source,
                         })?
-                        .to_rgb8();
-                    Some(Image {
-                        width: d.width(),
-                        height: d.height(),
-                        format: PixelFormat::Rgb8,
-                        pixels: d.into_raw(),
+                        .image;
+                    Some(match d.format {
+                        PixelFormat::Rgb8 => d,
+                        PixelFormat::Rgba8 => Image {
+                            width: d.width,
+                            height: d.height,
+                            format: PixelFormat::Rgb8,
+                            pixels: d
+                                .pixels
+                                .chunks_exact(4)
+                                .flat_map(|p| [p[0], p[1], p[2]])
+                                .collect(),
+                        },
                     })
                 } else {
                     None

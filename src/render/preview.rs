@@ -86,25 +86,32 @@ pub(super) fn write_gif(
     fps: f64,
     step: u64,
 ) -> std::io::Result<()> {
-    use image::codecs::gif::{GifEncoder, Repeat};
     let delay_ms = ((step as f64 * 1000.0 / fps).round() as u32).max(20);
+    let side = |v: u32| u16::try_from(v).map_err(|_| std::io::Error::other("thumbnail size"));
+    let (w0, h0) = frames.first().map_or((1, 1), |f| (f.width, f.height));
     write_atomic(path, |w| {
-        let mut enc = GifEncoder::new_with_speed(w, 10);
-        enc.set_repeat(Repeat::Infinite)
+        let mut enc =
+            gif::Encoder::new(w, side(w0)?, side(h0)?, &[]).map_err(std::io::Error::other)?;
+        enc.set_repeat(gif::Repeat::Infinite)
             .map_err(std::io::Error::other)?;
         for f in frames {
-            let rgba = image::RgbImage::from_raw(f.width, f.height, f.pixels.clone())
-                .map(|i| image::DynamicImage::ImageRgb8(i).to_rgba8())
-                .ok_or_else(|| std::io::Error::other("thumbnail size"))?;
-            let frame = image::Frame::from_parts(
-                rgba,
-                0,
-                0,
-                image::Delay::from_numer_denom_ms(delay_ms, 1),
-            );
-            enc.encode_frame(frame).map_err(std::io::Error::other)?;
+            if f.pixels.len() != f.width as usize * f.height as usize * 3 {
+                return Err(std::io::Error::other("thumbnail size"));
+            }
+            let mut rgba: Vec<u8> = f
+                .pixels
+                .chunks_exact(3)
+                .flat_map(|p| [p[0], p[1], p[2], 255])
+                .collect();
+            // NeuQuant at speed 10 to a 256-colour palette per frame; the delay is in
+            // hundredths of a second.
+            let mut frame =
+                gif::Frame::from_rgba_speed(side(f.width)?, side(f.height)?, &mut rgba, 10);
+            frame.delay = u16::try_from(delay_ms / 10).unwrap_or(u16::MAX);
+            frame.dispose = gif::DisposalMethod::Background;
+            enc.write_frame(&frame).map_err(std::io::Error::other)?;
         }
-        Ok(())
+        enc.into_inner().map(|_| ()).map_err(std::io::Error::other)
     })
 }
 
