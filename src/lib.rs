@@ -29,7 +29,11 @@
 //! Source of the interpolation method: S. Gortler, *Foundations of 3D Computer Graphics*
 //! (MIT Press, 2012), chapter 9.
 
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
 mod anim;
+mod color;
 mod diag;
 mod diff;
 pub mod limits;
@@ -41,13 +45,54 @@ mod render;
 mod scene;
 mod spline;
 
-pub use anim::*;
-pub use diag::*;
-pub use diff::*;
-pub use mesh::*;
-pub use output::*;
-pub use plot::*;
-pub use raster::*;
-pub use render::*;
-pub use scene::*;
-pub use spline::*;
+// Scene files → the validated model.
+pub use scene::{
+    arcball_drag, arcball_key, arcball_point, BuiltinMesh, Camera, Color, Light, LoadError,
+    MeshSpec, Object, RenderSettings, Scene,
+};
+
+// Keys → values at time t.
+pub use spline::{
+    bernstein, de_casteljau, de_casteljau_levels, qpow, short, slerp, BezierPatch, Channel,
+    ChannelError, CubicBezier, DeCasteljau, Ends, Interpolation, Key, PatchSample, PreparedBezier,
+    QuatArc, Segment, SplineValue, MAX_PATCH_DEGREE,
+};
+
+// Channels and parent chains → poses.
+pub use anim::{Animation, Hierarchy, HierarchyError, Rbt};
+
+// Triangles → pixels.
+pub use raster::{
+    blinn_phong, rasterize, rasterize_with_depth, DrawList, Material, SamplePattern, Shading,
+    Surface, Triangle, Vertex, Viewport, BACKGROUND, SUB_BITS, TILE,
+};
+
+// Scenes → frames on disk: `flipbook render`'s jobs.
+pub use render::{
+    parse_frame_list, FrameError, FrameRange, FrameSet, JobReport, RenderError, RenderJob,
+    RenderOptions, Renderer, Shard,
+};
+
+// Curves → plots.
+pub use plot::{
+    available_channels, format_tick, nice_step, subscript, tick_values, ChannelComponent,
+    ChannelSpec, Construction, Curve, Insets, LegendPos, Marker, MarkerKind, Plot, PlotError,
+    Rgba8, Series, Spines, TextMetrics, View, TAB10,
+};
+
+// Images → PNG files.
+pub use output::{
+    encode_png, frame_file_name, write_atomic, write_png_atomic, Image, PixelFormat, PngLevel,
+};
+
+// Golden-image comparison.
+pub use diff::{
+    artifact_path, assert_golden, brightness_delta, color_delta, compare_images, decode_png,
+    faded_grey, pair_line, read_png, run_diff, summary_line, update_requested, write_golden_report,
+    DiffError, DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng,
+    PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW,
+    DIFF_RED, MAX_YIQ_DELTA, UPDATE_ENV,
+};
+
+// Errors located in a source file.
+pub use diag::{line_col, SourceError};

@@ -69,9 +69,9 @@ impl Renderer {
             });
         }
         let mut cache: Vec<(MeshSpec, Arc<Mesh>)> = Vec::new();
-        let mut objects = Vec::with_capacity(scene.objects.len());
+        let mut objects = Vec::with_capacity(scene.objects().len());
         let mut materials = Vec::new();
-        for o in &scene.objects {
+        for o in scene.objects() {
             let mesh = match cache.iter().find(|(s, _)| *s == o.mesh) {
                 Some((_, m)) => m.clone(),
                 None => {

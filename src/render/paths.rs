@@ -19,8 +19,8 @@ pub(super) fn motion_paths(
     all: bool,
     handles: impl Fn(usize) -> bool,
 ) -> Vec<PathDrawing> {
-    let wanted: Vec<usize> = (0..scene.objects.len())
-        .filter(|&i| all || scene.objects[i].motion_path)
+    let wanted: Vec<usize> = (0..scene.objects().len())
+        .filter(|&i| all || scene.objects()[i].motion_path)
         .collect();
     if wanted.is_empty() {
         return Vec::new();
@@ -49,7 +49,7 @@ pub(super) fn motion_paths(
         } else {
             Vec::new()
         };
-        let obj = &scene.objects[o];
+        let obj = &scene.objects()[o];
         let anim = &obj.animation;
         let mut times: Vec<f64> = anim
             .translation

@@ -1,6 +1,6 @@
 //! Scene files: TOML → a validated [`Scene`].
 //!
-//! OWNER: issue 2 (loader). The model in `model.rs` is what the renderer and the plots read.
+//! The model in `model.rs` is what the renderer and the plots read.
 
 mod arcball;
 mod keys;
@@ -9,6 +9,7 @@ mod load;
 mod load_tests;
 mod mesh;
 mod model;
+mod objects;
 mod raw;
 
 #[cfg(test)]
@@ -16,4 +17,4 @@ mod fuzz;
 
 pub use arcball::{arcball_drag, arcball_key, arcball_point};
 pub use load::LoadError;
-pub use model::*;
+pub use model::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};

@@ -18,12 +18,10 @@
 //! controls, so preparing them as axis and angle ([`QuatArc`]) leaves one `sin_cos` and one
 //! product each: 196 ns per rotation, 212 ns per pose, the same formula to rounding. Vectors
 //! keep exactly the same arithmetic (14.5 ns per S1 translation).
-//!
-//! OWNER: issue 2 (spline core). Public names listed here are used by `anim`, `plot` and
-//! `raster`; extend them freely, rename only with a grep.
 
 mod bezier;
 mod channel;
+mod mode;
 mod patch;
 mod quat;
 mod value;
@@ -32,7 +30,8 @@ mod value;
 mod properties;
 
 pub use bezier::{de_casteljau, de_casteljau_levels, CubicBezier, DeCasteljau, PreparedBezier};
-pub use channel::{Channel, ChannelError, Ends, Interpolation, Key, Segment};
+pub use channel::{Channel, ChannelError, Key, Segment};
+pub use mode::{Ends, Interpolation};
 pub use patch::{bernstein, BezierPatch, PatchSample, MAX_PATCH_DEGREE};
 pub use quat::{qpow, short, slerp};
 pub use value::{QuatArc, SplineValue};
