@@ -8,7 +8,7 @@ use glam::{DMat4, DVec3, DVec4, Vec3};
 use super::RenderError;
 use crate::anim::Rbt;
 use crate::limits::check_size;
-use crate::mesh::Mesh;
+use crate::mesh::{patch_mesh, Mesh};
 use crate::output::Image;
 use crate::raster::overlay::{draw_path, PathDrawing};
 use crate::raster::{
@@ -77,6 +77,10 @@ impl Renderer {
                 None => {
                     let m = Arc::new(match &o.mesh {
                         MeshSpec::Builtin(b) => Mesh::builtin(*b),
+                        MeshSpec::Patches {
+                            patches,
+                            subdivisions,
+                        } => patch_mesh(patches, *subdivisions),
                         MeshSpec::Obj(path) => Mesh::load_obj(path).map_err(|source| {
                             let (line, column) = o.mesh_at.unwrap_or((1, 1));
                             RenderError::Mesh {
@@ -129,7 +133,9 @@ impl Renderer {
             lights,
             paths: Vec::new(),
         };
-        r.paths = super::paths::motion_paths(&r.scene, opts.motion_paths, |_| false);
+        r.paths = super::paths::motion_paths(&r.scene, opts.motion_paths, |i| {
+            scene.objects()[i].motion_handles
+        });
         Ok(r)
     }
 
@@ -151,12 +157,13 @@ impl Renderer {
         self.scene.render.fps
     }
 
-    /// The OpenGL-style perspective matrix: vertical field of view, aspect `width/height`.
+    /// The OpenGL-style perspective matrix at time `t`: the camera's vertical field of view
+    /// at `t` (`fov` keys, or `fov_degrees`), aspect `width/height`.
     #[must_use]
-    pub fn projection(&self) -> DMat4 {
+    pub fn projection(&self, t: f64) -> DMat4 {
         let aspect = f64::from(self.viewport.width) / f64::from(self.viewport.height);
         DMat4::perspective_rh_gl(
-            self.scene.camera.fov_degrees.to_radians(),
+            self.scene.camera.fov_at(t).to_radians(),
             aspect,
             self.viewport.near,
             self.viewport.far,
@@ -166,7 +173,7 @@ impl Renderer {
     /// Projection × view at time `t` (view = inverse of the eye's world RBT) and the eye.
     fn camera_at(&self, t: f64) -> (DMat4, DVec3) {
         let eye = self.scene.camera_pose(t);
-        (self.projection() * eye.inverse().to_mat4(), eye.t)
+        (self.projection(t) * eye.inverse().to_mat4(), eye.t)
     }
 
     /// The frame's draw list: every object's vertices in clip space (pre-transformed once

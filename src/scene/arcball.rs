@@ -16,6 +16,58 @@
 //! of drag keys composes like an interactive arcball session.
 
 use glam::{DQuat, DVec2, DVec3};
+use toml::Spanned;
+
+use super::keys::KeyContext;
+use super::load::{Loader, Result};
+use super::raw;
+
+impl Loader<'_> {
+    /// An arcball key's value at time `t`, after the channel's previous rotation key `prev`.
+    pub(super) fn arcball(
+        &self,
+        a: &Spanned<raw::Arcball>,
+        ctx: &KeyContext,
+        t: f64,
+        prev: DQuat,
+        owner: &str,
+    ) -> Result<DQuat> {
+        let Some(frame) = &ctx.arcball else {
+            return Err(self.err(
+                a.span(),
+                format!("{owner} cannot use an arcball drag"),
+                "arcball drags turn objects in the camera's frame: use another rotation form for the camera",
+            ));
+        };
+        let point = |v: &Spanned<Vec<f64>>, what: &str| -> Result<DVec2> {
+            match v.get_ref()[..] {
+                [x, y] if x.is_finite() && y.is_finite() && x.abs() <= 1e9 && y.abs() <= 1e9 => {
+                    Ok(DVec2::new(x, y))
+                }
+                _ => Err(self.err(
+                    v.span(),
+                    format!("{what} must be [x, y], two finite pixel coordinates"),
+                    "pixels of the render size: x to the right, y down, from the top-left corner",
+                )),
+            }
+        };
+        let a = a.get_ref();
+        let (w, h) = frame.size;
+        let from = point(&a.from, "from")?;
+        let to = point(&a.to, "to")?;
+        let center = match &a.center {
+            Some(c) => point(c, "center")?,
+            None => DVec2::new(w / 2.0, h / 2.0),
+        };
+        let radius = match &a.radius {
+            Some(r) => self.number(r, "radius", |x| x > 0.0 && x <= 1e9, "above 0 (pixels)")?,
+            None => 0.45 * w.min(h),
+        };
+        let drag = arcball_drag(from, to, center, radius);
+        let eye = frame.eye.pose_at(t).r;
+        Ok(arcball_key(drag, eye, (frame.parent)(t), prev))
+    }
+}
 
 /// A pixel position on the arcball's sphere, as a unit vector in eye coordinates (x right,
 /// y up, z toward the viewer). `radius` must be above 0. A point outside the circle is

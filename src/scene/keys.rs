@@ -13,14 +13,35 @@ use crate::diag::SourceError;
 use crate::limits::MAX_TIME;
 use crate::spline::{Channel, ChannelError, Ends, Interpolation, Key};
 
+/// What the keys of one owner (an object or the camera) may use.
+pub(super) struct KeyContext<'c> {
+    /// The camera's keys: `fov` allowed, arcball drags refused.
+    pub camera: bool,
+    /// For objects: the frame arcball drags are expressed in.
+    pub arcball: Option<ArcballFrame<'c>>,
+}
+
+/// What an arcball key needs: the render size in pixels, the camera's animation (its world
+/// rotation at the key's time) and the parent's world rotation at a time.
+pub(super) struct ArcballFrame<'c> {
+    /// `[render]` width and height.
+    pub size: (f64, f64),
+    /// The camera (the eye's world pose).
+    pub eye: &'c Animation,
+    /// `R_parent(t)`; the identity without a parent.
+    pub parent: &'c dyn Fn(f64) -> DQuat,
+}
+
 impl Loader<'_> {
-    /// Both channels of an object or the camera from its keys.
+    /// Both channels of an object or the camera from its keys. `ctx` says what the keys may
+    /// use: `fov` (the camera) and arcball drags (objects, with the frame they need).
     pub(super) fn animation(
         &self,
         owner: &str,
         interpolation: Option<Spanned<Interpolation>>,
         ends: Option<Spanned<Ends>>,
         keys: &[Spanned<raw::Key>],
+        ctx: &KeyContext,
     ) -> Result<Animation> {
         let mode = interpolation
             .as_ref()
@@ -40,11 +61,22 @@ impl Loader<'_> {
                 |x| x.abs() <= MAX_TIME,
                 "at most 1e9 seconds in size",
             )?;
-            if k.translation.is_none() && k.rotation.is_none() {
+            if let (Some(f), false) = (&k.fov, ctx.camera) {
+                return Err(self.err(
+                    f.span(),
+                    format!("{owner}: `fov` is a camera key"),
+                    "only [camera] keys set the field of view: remove `fov`",
+                ));
+            }
+            if k.translation.is_none() && k.rotation.is_none() && k.fov.is_none() {
                 return Err(self.err(
                     key.span(),
                     format!("{owner}: keys[{i}] sets neither translation nor rotation"),
-                    "a key sets translation = [x, y, z], rotation = { … }, or both",
+                    if ctx.camera {
+                        "a camera key sets translation = [x, y, z], rotation = { … }, fov = degrees, or several"
+                    } else {
+                        "a key sets translation = [x, y, z], rotation = { … }, or both"
+                    },
                 ));
             }
             for (which, c) in [("in", &k.inn), ("out", &k.out)] {
@@ -100,9 +132,16 @@ impl Loader<'_> {
                         .map(|r| self.rotation(r, position, owner, i))
                         .transpose()
                 };
+                let value = match &r.get_ref().0.arcball {
+                    Some(a) => {
+                        let prev = rk.last().map_or(DQuat::IDENTITY, |k| k.value);
+                        self.arcball(a, ctx, t, prev, owner)?
+                    }
+                    None => self.rotation(r, position, owner, i)?,
+                };
                 rk.push(Key {
                     t,
-                    value: self.rotation(r, position, owner, i)?,
+                    value,
                     inn: ctl(k.inn.as_ref().map(Spanned::get_ref))?,
                     out: ctl(k.out.as_ref().map(Spanned::get_ref))?,
                 });
@@ -135,6 +174,45 @@ impl Loader<'_> {
         Ok(Animation {
             translation,
             rotation,
+        })
+    }
+
+    /// The camera's `fov` channel (degrees, each key above 0 and below 180), interpolated in
+    /// the camera's mode and ends like its other channels; `None` without `fov` keys.
+    pub(super) fn fov_channel(
+        &self,
+        interpolation: Option<&Spanned<Interpolation>>,
+        ends: Option<&Spanned<Ends>>,
+        keys: &[Spanned<raw::Key>],
+    ) -> Result<Option<Channel<f64>>> {
+        let mode = interpolation.map_or_else(Interpolation::default, |v| *v.get_ref());
+        let end_rule = ends.map_or_else(Ends::default, |v| *v.get_ref());
+        let mut fk: Vec<Key<f64>> = Vec::new();
+        let mut src: Vec<(usize, Range<usize>)> = Vec::new();
+        for (i, key) in keys.iter().enumerate() {
+            let k = key.get_ref();
+            if let Some(f) = &k.fov {
+                let deg = self.number(
+                    f,
+                    "fov",
+                    |x| x > 0.0 && x < 180.0,
+                    "above 0 and below 180 (degrees)",
+                )?;
+                fk.push(Key {
+                    t: *k.t.get_ref(),
+                    value: deg,
+                    inn: None,
+                    out: None,
+                });
+                src.push((i, f.span()));
+            }
+        }
+        if fk.is_empty() {
+            return Ok(None);
+        }
+        let ends_span = ends.map(|e| e.span());
+        Channel::new(fk, mode, end_rule).map(Some).map_err(|e| {
+            self.channel_error(e, "the camera", "fov", keys, &src, ends_span, mode.name())
         })
     }
 
@@ -208,7 +286,14 @@ impl Loader<'_> {
         key: usize,
     ) -> Result<DQuat> {
         let f = &r.get_ref().0;
-        const FORMS: &str = "a rotation is { w, x, y, z }, { axis = [x, y, z], degrees }, { look_at = [x, y, z], up = [x, y, z] } or { euler = [x, y, z], order = \"xyz\" }";
+        const FORMS: &str = "a rotation is { w, x, y, z }, { axis = [x, y, z], degrees }, { look_at = [x, y, z], up = [x, y, z] }, { euler = [x, y, z], order = \"xyz\" } or, as an object key's value, { arcball = { from = [x, y], to = [x, y] } }";
+        if let Some(a) = &f.arcball {
+            return Err(self.err(
+                a.span(),
+                "an arcball drag is allowed only as the rotation of an object's key",
+                "the camera's keys and in/out controls take the other rotation forms",
+            ));
+        }
         let quat = f.w.is_some() || f.x.is_some() || f.y.is_some() || f.z.is_some();
         let axis = f.axis.is_some() || f.degrees.is_some();
         let look = f.look_at.is_some() || f.up.is_some();

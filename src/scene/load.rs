@@ -11,6 +11,7 @@ use std::path::Path;
 use glam::{DVec3, Vec3};
 use toml::Spanned;
 
+use super::keys::KeyContext;
 use super::raw;
 use super::{Camera, Color, Light, RenderSettings, Scene};
 use crate::anim::Animation;
@@ -93,7 +94,8 @@ impl Loader<'_> {
 
     fn scene(&self, file: raw::File) -> Result<Scene> {
         let camera = self.camera(file.camera)?;
-        let (objects, hierarchy) = self.objects(file.object)?;
+        let size = self.render_size(file.render.as_ref())?;
+        let (objects, hierarchy) = self.objects(file.object, &camera.animation, size)?;
         let lights = if file.light.is_empty() {
             vec![Light {
                 direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
@@ -110,6 +112,10 @@ impl Loader<'_> {
             .map(|o| &o.animation)
             .chain(std::iter::once(&camera.animation))
             .filter_map(Animation::time_range)
+            .chain(camera.fov.as_ref().and_then(|f| {
+                let k = f.keys();
+                Some((k.first()?.t, k.last()?.t))
+            }))
             .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)));
         let render = self.render(file.render, key_range)?;
         Ok(Scene::new(
@@ -229,6 +235,20 @@ impl Loader<'_> {
         }
     }
 
+    /// `[render]` width and height as the arcball sees them (checked fully in `render`; a
+    /// bad value here gives the same error).
+    fn render_size(&self, r: Option<&Spanned<raw::Render>>) -> Result<(f64, f64)> {
+        let r = r.map(Spanned::get_ref);
+        let side = |v: Option<&Spanned<i64>>, what: &str, default: i64| {
+            v.map_or(Ok(default), |v| {
+                self.int_in(v, what, 1, i64::from(MAX_SIDE))
+            })
+        };
+        let w = side(r.and_then(|r| r.width.as_ref()), "width", 640)?;
+        let h = side(r.and_then(|r| r.height.as_ref()), "height", 360)?;
+        Ok((w as f64, h as f64))
+    }
+
     fn render(
         &self,
         r: Option<Spanned<raw::Render>>,
@@ -341,7 +361,17 @@ impl Loader<'_> {
                 fov_degrees: 45.0,
                 near: 0.1,
                 far: 100.0,
-                animation: self.animation("the camera", None, None, &[])?,
+                animation: self.animation(
+                    "the camera",
+                    None,
+                    None,
+                    &[],
+                    &KeyContext {
+                        camera: true,
+                        arcball: None,
+                    },
+                )?,
+                fov: None,
             });
         };
         let c = c.into_inner();
@@ -370,12 +400,23 @@ impl Loader<'_> {
                 ));
             }
         };
-        let animation = self.animation("the camera", c.interpolation, c.ends, &c.keys)?;
+        let fov = self.fov_channel(c.interpolation.as_ref(), c.ends.as_ref(), &c.keys)?;
+        let animation = self.animation(
+            "the camera",
+            c.interpolation,
+            c.ends,
+            &c.keys,
+            &KeyContext {
+                camera: true,
+                arcball: None,
+            },
+        )?;
         Ok(Camera {
             fov_degrees,
             near,
             far,
             animation,
+            fov,
         })
     }
 

@@ -53,6 +53,29 @@ impl Loader<'_> {
     }
 
     fn mesh_table(&self, t: &raw::MeshTable, span: Range<usize>) -> Result<MeshSpec> {
+        if let Some(p) = &t.patches {
+            let other = t.shape.as_ref().or(t.obj.as_ref());
+            if let Some(o) = other {
+                return Err(self.err(
+                    o.span(),
+                    "a mesh table has one of `shape`, `obj` or `patches`",
+                    "remove all but one of them",
+                ));
+            }
+            return self.patch_mesh(t, p);
+        }
+        for (name, v) in [
+            ("subdivisions", t.subdivisions.as_ref().map(|v| v.span())),
+            ("degree", t.degree.as_ref().map(|v| v.span())),
+        ] {
+            if let Some(s) = v {
+                return Err(self.err(
+                    s,
+                    format!("`{name}` applies only to patch meshes"),
+                    "add patches = \"file.bpt\" (or inline patches), or remove it",
+                ));
+            }
+        }
         let params: [(&str, Option<Range<usize>>); 4] = [
             ("segments", t.segments.as_ref().map(|v| v.span())),
             ("rings", t.rings.as_ref().map(|v| v.span())),
@@ -135,8 +158,8 @@ impl Loader<'_> {
             }
             (None, None) => Err(self.err(
                 span,
-                "a mesh table needs `shape` or `obj`",
-                "write e.g. { shape = \"sphere\", segments = 32, rings = 16 } or { obj = \"model.obj\" }",
+                "a mesh table needs `shape`, `obj` or `patches`",
+                "write e.g. { shape = \"sphere\", segments = 32, rings = 16 }, { obj = \"model.obj\" } or { patches = \"teapot.bpt\" }",
             )),
         }
     }

@@ -10,6 +10,7 @@ mod load_tests;
 mod mesh;
 mod model;
 mod objects;
+mod patches;
 mod raw;
 
 #[cfg(test)]

@@ -6,6 +6,7 @@ use glam::{DVec3, Vec3};
 
 use crate::anim::{Animation, Hierarchy, Rbt};
 pub use crate::mesh::BuiltinMesh;
+use crate::spline::{BezierPatch, Channel};
 
 /// A colour with components in `[0, 1]` (8-bit sRGB values divided by 255; no gamma).
 pub type Color = Vec3;
@@ -68,6 +69,27 @@ pub struct Camera {
     pub far: f64,
     /// The eye's animated pose (world frame).
     pub animation: Animation,
+    /// The field of view keyed by `fov` in camera keys (degrees), a scalar channel in the
+    /// camera's interpolation and ends; `None` without `fov` keys (then `fov_degrees` holds).
+    pub fov: Option<Channel<f64>>,
+}
+
+/// The interpolated field of view is kept inside `[MIN_FOV, MAX_FOV]` degrees: a
+/// Catmull-Rom zoom may overshoot its keys, and a projection needs `0 < fov < 180`.
+pub const MIN_FOV: f64 = 0.01;
+/// See [`MIN_FOV`].
+pub const MAX_FOV: f64 = 179.99;
+
+impl Camera {
+    /// The vertical field of view in degrees at time `t`: the `fov` channel's value, clamped
+    /// to `[MIN_FOV, MAX_FOV]`, or `fov_degrees` without `fov` keys.
+    #[must_use]
+    pub fn fov_at(&self, t: f64) -> f64 {
+        self.fov
+            .as_ref()
+            .and_then(|c| c.eval(t))
+            .map_or(self.fov_degrees, |f| f.clamp(MIN_FOV, MAX_FOV))
+    }
 }
 
 /// `[[object]]`.
@@ -94,6 +116,9 @@ pub struct Object {
     pub shininess: f32,
     /// Draw the path that the object's origin traces ("motion paths" in the README).
     pub motion_path: bool,
+    /// With the path, draw each translation segment's Bezier controls `d_i`, `e_i` joined
+    /// to their keys (`motion_path = "keys"`).
+    pub motion_handles: bool,
     /// The local (parent-relative) animated pose.
     pub animation: Animation,
 }
@@ -105,6 +130,14 @@ pub enum MeshSpec {
     Builtin(BuiltinMesh),
     /// A Wavefront OBJ file, already resolved against the scene's directory.
     Obj(PathBuf),
+    /// Bezier patches (read from a `.bpt` file or given inline), tessellated to
+    /// `subdivisions` steps along each side of each patch.
+    Patches {
+        /// The patches, already parsed and checked.
+        patches: Vec<BezierPatch>,
+        /// Steps a patch side, 1 to 256.
+        subdivisions: u32,
+    },
 }
 
 /// `[[light]]`: a directional light.

@@ -9,13 +9,21 @@ use toml::Spanned;
 use super::load::{Loader, Result};
 use super::raw;
 use super::{BuiltinMesh, MeshSpec, Object};
-use crate::anim::{Hierarchy, HierarchyError};
+use glam::DQuat;
+
+use super::keys::{ArcballFrame, KeyContext};
+use crate::anim::{Animation, Hierarchy, HierarchyError};
 
 impl Loader<'_> {
     /// Objects in file order, and their parent links.
+    ///
+    /// Objects are built parents first, so that an arcball key can use its parent's world
+    /// rotation at the key's time (`eye` is the camera's animation, `size` the render size).
     pub(super) fn objects(
         &self,
         raws: Vec<Spanned<raw::Object>>,
+        eye: &Animation,
+        size: (f64, f64),
     ) -> Result<(Vec<Object>, Hierarchy)> {
         let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
         for o in &raws {
@@ -70,11 +78,51 @@ impl Loader<'_> {
             parents.push(p);
         }
         let hierarchy = self.hierarchy(&raws, &parents, &names)?;
-        let mut objects = Vec::with_capacity(raws.len());
-        for (o, parent) in raws.into_iter().zip(parents) {
-            objects.push(self.object(o.into_inner(), parent)?);
+        let n = raws.len();
+        let mut raws: Vec<Option<raw::Object>> =
+            raws.into_iter().map(|o| Some(o.into_inner())).collect();
+        let mut built: Vec<Option<Object>> = (0..n).map(|_| None).collect();
+        for i in 0..n {
+            // The chain of i's ancestors not built yet, built from the top down.
+            let mut chain = Vec::new();
+            let mut j = Some(i);
+            while let Some(k) = j {
+                if built[k].is_some() {
+                    break;
+                }
+                chain.push(k);
+                j = parents[k];
+            }
+            for &k in chain.iter().rev() {
+                let Some(raw) = raws[k].take() else { continue };
+                let object = {
+                    let (built, parents) = (&built, &parents);
+                    // R_parent(t): the parent's world rotation, composed up its chain.
+                    let parent = move |t: f64| {
+                        let mut r = DQuat::IDENTITY;
+                        let mut p = parents[k];
+                        while let Some(q) = p {
+                            if let Some(o) = &built[q] {
+                                r = o.animation.pose_at(t).r * r;
+                            }
+                            p = parents[q];
+                        }
+                        r
+                    };
+                    let ctx = KeyContext {
+                        camera: false,
+                        arcball: Some(ArcballFrame {
+                            size,
+                            eye,
+                            parent: &parent,
+                        }),
+                    };
+                    self.object(raw, parents[k], &ctx)?
+                };
+                built[k] = Some(object);
+            }
         }
-        Ok((objects, hierarchy))
+        Ok((built.into_iter().flatten().collect(), hierarchy))
     }
 
     /// The parent links as a [`Hierarchy`]; a loop is refused at the `parent =` that closes it.
@@ -103,7 +151,7 @@ impl Loader<'_> {
         })
     }
 
-    fn object(&self, o: raw::Object, parent: Option<usize>) -> Result<Object> {
+    fn object(&self, o: raw::Object, parent: Option<usize>, ctx: &KeyContext) -> Result<Object> {
         let name = o.name.map(Spanned::into_inner).unwrap_or_default();
         let mesh = match &o.mesh {
             Some(m) => self.mesh(m)?,
@@ -144,7 +192,19 @@ impl Loader<'_> {
             o.interpolation,
             o.ends,
             &o.keys,
+            ctx,
         )?;
+        let (motion_path, motion_handles) =
+            match o.motion_path.as_ref().map(|m| (m.get_ref(), m.span())) {
+                None => (false, false),
+                Some((raw::MotionPath::Show(b), _)) => (*b, false),
+                Some((raw::MotionPath::Named(s), _)) if s == "keys" => (true, true),
+                Some((raw::MotionPath::Named(s), span)) => return Err(self.err(
+                    span,
+                    format!("motion_path = \"{s}\" is not an option"),
+                    "motion_path is true, false, or \"keys\" (the path with its Bezier controls)",
+                )),
+            };
         Ok(Object {
             name,
             mesh,
@@ -155,7 +215,8 @@ impl Loader<'_> {
             parent,
             ks: ks as f32,
             shininess: shininess as f32,
-            motion_path: o.motion_path.unwrap_or(false),
+            motion_path,
+            motion_handles,
             animation,
         })
     }

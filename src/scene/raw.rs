@@ -69,7 +69,37 @@ pub struct Object {
     pub keys: Vec<Spanned<Key>>,
     pub ks: Option<Spanned<f64>>,
     pub shininess: Option<Spanned<f64>>,
-    pub motion_path: Option<bool>,
+    pub motion_path: Option<Spanned<MotionPath>>,
+}
+
+/// `motion_path = true | false | "keys"`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum MotionPath {
+    /// `true` or `false`.
+    Show(bool),
+    /// A string: valid only if it is `"keys"` (checked in `objects.rs`).
+    Named(String),
+}
+
+impl<'de> Deserialize<'de> for MotionPath {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(MotionPathVisitor)
+    }
+}
+
+struct MotionPathVisitor;
+
+impl<'de> Visitor<'de> for MotionPathVisitor {
+    type Value = MotionPath;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(r#"true, false or "keys""#)
+    }
+    fn visit_bool<E: de::Error>(self, v: bool) -> Result<MotionPath, E> {
+        Ok(MotionPath::Show(v))
+    }
+    fn visit_str<E: de::Error>(self, s: &str) -> Result<MotionPath, E> {
+        Ok(MotionPath::Named(s.to_string()))
+    }
 }
 
 /// `[[light]]`.
@@ -88,6 +118,8 @@ pub struct Key {
     pub t: Spanned<f64>,
     pub translation: Option<Spanned<V3>>,
     pub rotation: Option<Spanned<Rotation>>,
+    /// Camera keys only: the vertical field of view in degrees.
+    pub fov: Option<Spanned<f64>>,
     #[serde(rename = "in")]
     pub inn: Option<Spanned<Controls>>,
     pub out: Option<Spanned<Controls>>,
@@ -187,6 +219,45 @@ pub struct MeshTable {
     pub rings: Option<Spanned<i64>>,
     pub major: Option<Spanned<f64>>,
     pub minor: Option<Spanned<f64>>,
+    pub patches: Option<Spanned<Patches>>,
+    pub subdivisions: Option<Spanned<i64>>,
+    pub degree: Option<Spanned<Vec<i64>>>,
+}
+
+/// `patches = "file.bpt"` or `patches = [[[x, y, z], …], …]` (inline control points).
+#[derive(Debug)]
+pub enum Patches {
+    /// A `.bpt` file, relative to the scene file.
+    File(String),
+    /// One list of points per patch.
+    Inline(Vec<Spanned<Vec<Spanned<V3>>>>),
+}
+
+impl<'de> Deserialize<'de> for Patches {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(PatchesVisitor)
+    }
+}
+
+struct PatchesVisitor;
+
+impl<'de> Visitor<'de> for PatchesVisitor {
+    type Value = Patches;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(
+            r#"a .bpt file name, or a list of patches, each a list of control points [x, y, z]"#,
+        )
+    }
+    fn visit_str<E: de::Error>(self, s: &str) -> Result<Patches, E> {
+        Ok(Patches::File(s.to_string()))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Patches, A::Error> {
+        let mut out = Vec::new();
+        while let Some(p) = seq.next_element::<Spanned<Vec<Spanned<V3>>>>()? {
+            out.push(p);
+        }
+        Ok(Patches::Inline(out))
+    }
 }
 
 impl<'de> Deserialize<'de> for Mesh {
@@ -201,7 +272,7 @@ impl<'de> Visitor<'de> for MeshVisitor {
     type Value = Mesh;
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str(
-            r#"a mesh: "cube", "sphere", "plane", "cylinder", "cone", "torus", "axes", a path ending in ".obj", or a table such as { shape = "sphere", segments = 32, rings = 16 }"#,
+            r#"a mesh: "cube", "sphere", "plane", "cylinder", "cone", "torus", "axes", a path ending in ".obj", or a table such as { shape = "sphere", segments = 32, rings = 16 } or { patches = "teapot.bpt", subdivisions = 12 }"#,
         )
     }
     fn visit_str<E: de::Error>(self, s: &str) -> Result<Mesh, E> {
@@ -226,6 +297,17 @@ pub struct RotationFields {
     pub up: Option<Spanned<V3>>,
     pub euler: Option<Spanned<V3>>,
     pub order: Option<Spanned<String>>,
+    pub arcball: Option<Spanned<Arcball>>,
+}
+
+/// `arcball = { from = [x, y], to = [x, y], center = [x, y], radius = r }`, in pixels.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Arcball {
+    pub from: Spanned<Vec<f64>>,
+    pub to: Spanned<Vec<f64>>,
+    pub center: Option<Spanned<Vec<f64>>>,
+    pub radius: Option<Spanned<f64>>,
 }
 
 /// `rotation = { … }`.
@@ -244,7 +326,7 @@ impl<'de> Visitor<'de> for RotationVisitor {
     type Value = Rotation;
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str(
-            "a rotation table: { w, x, y, z }, { axis = [x, y, z], degrees }, { look_at = [x, y, z], up = [x, y, z] } or { euler = [x, y, z], order = \"xyz\" }",
+            "a rotation table: { w, x, y, z }, { axis = [x, y, z], degrees }, { look_at = [x, y, z], up = [x, y, z] }, { euler = [x, y, z], order = \"xyz\" } or { arcball = { from = [x, y], to = [x, y] } }",
         )
     }
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Rotation, A::Error> {

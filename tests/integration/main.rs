@@ -9,3 +9,4 @@ mod plot;
 mod poses;
 mod raycast;
 mod render;
+mod surfaces;
