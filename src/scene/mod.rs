@@ -12,6 +12,8 @@ mod model;
 mod objects;
 mod patches;
 mod raw;
+#[cfg(test)]
+mod surface_tests;
 
 #[cfg(test)]
 mod fuzz;
