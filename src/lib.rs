@@ -6,13 +6,18 @@
 //! ```text
 //! scene/  TOML → validated `Scene` (file, line and column in every error)
 //! spline/ keys → value at time t (one generic de Casteljau / Catmull-Rom for
-//!         numbers, vectors and quaternions)
-//! anim    RBTs, channels, parent chains → world pose of every object at time t
+//!         numbers, vectors and quaternions; `Interpolation` and `Ends` defined once)
+//! anim    RBTs, channels, parent chains (`Hierarchy`) → world pose of every object at t
+//! mesh/   built-in meshes and OBJ files → triangles
 //! raster/ triangles → pixels (our own half-space rasterizer)
+//! render/ scene → frames on disk: frame ranges, shards, threads, preview, contact sheet
 //! plot/   curves → tiny-skia
 //! output/ PNG encoding, frame names, atomic writes
-//! diff/   golden-image comparison
+//! diff/   golden-image comparison (and the crate's one PNG decoder, `read_png`)
 //! ```
+//!
+//! Beside the flow: `limits` (every limit refused up front), the colour grammar of scene
+//! and plot files, and `SourceError` (file:line:column errors).
 //!
 //! # Conventions
 //!
