@@ -4,6 +4,49 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+/// The validation context of every text loader (scenes and plot files): the file as the user
+/// named it and its whole text, so that each refusal names `file:line:column`, shows the line
+/// with a caret, and says what to do. Loaders add their own checks as `impl Context` blocks
+/// beside the data they validate.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Context<'a> {
+    /// The file, as the user named it (relative paths inside it are anchored here).
+    pub(crate) file: &'a Path,
+    /// Its whole text.
+    pub(crate) src: &'a str,
+}
+
+impl Context<'_> {
+    /// An error at byte range `span` of the text.
+    pub(crate) fn at(&self, span: std::ops::Range<usize>, msg: impl Into<String>) -> SourceError {
+        SourceError::at(self.file, self.src, span, msg)
+    }
+
+    /// An error at `span` with its "what to do" line.
+    pub(crate) fn err(
+        &self,
+        span: std::ops::Range<usize>,
+        msg: impl Into<String>,
+        help: impl Into<String>,
+    ) -> SourceError {
+        self.at(span, msg).with_help(help)
+    }
+
+    /// The number, when it is finite (NaN and ±∞ are refused at their place).
+    pub(crate) fn finite(&self, v: &toml::Spanned<f64>, what: &str) -> Result<f64, SourceError> {
+        let x = *v.get_ref();
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.err(
+                v.span(),
+                format!("{what} must be a finite number, not {x}"),
+                "write a finite number (nan and inf are not allowed here)",
+            ))
+        }
+    }
+}
+
 /// An error located in a text file (a scene or a plot file).
 ///
 /// Displayed as

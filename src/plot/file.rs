@@ -31,7 +31,6 @@
 
 mod series;
 
-use std::ops::Range;
 use std::path::Path;
 
 use glam::DVec3;
@@ -150,28 +149,10 @@ struct RawSeries {
     construction_segment: Option<Spanned<i64>>,
 }
 
-/// Validation context: the file name and text for error locations.
-struct Ctx<'a> {
-    path: &'a Path,
-    src: &'a str,
-}
+/// The plot loader's checks are `impl` blocks on the crate's one validation context.
+type Ctx<'a> = crate::diag::Context<'a>;
 
 impl Ctx<'_> {
-    fn err(&self, span: Range<usize>, msg: impl Into<String>) -> SourceError {
-        SourceError::at(self.path, self.src, span, msg)
-    }
-
-    fn finite(&self, v: &Spanned<f64>, what: &str) -> Result<f64, SourceError> {
-        let x = *v.get_ref();
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(self
-                .err(v.span(), format!("{what} must be a finite number, not {x}"))
-                .with_help("write an ordinary number such as 1.5"))
-        }
-    }
-
     /// A finite number in `[lo, hi]`.
     fn number_in(
         &self,
@@ -185,7 +166,7 @@ impl Ctx<'_> {
         let x = self.finite(v, what)?;
         if x < lo || x > hi {
             return Err(self
-                .err(v.span(), format!("{what} = {x} is out of range"))
+                .at(v.span(), format!("{what} = {x} is out of range"))
                 .with_help(format!("use a value from {lo} to {hi}")));
         }
         Ok(x)
@@ -201,7 +182,7 @@ impl Ctx<'_> {
         let help = format!("write {axis}_range = [low, high] with low < high, or leave it out for an automatic range");
         if r.len() != 2 {
             return Err(self
-                .err(
+                .at(
                     v.span(),
                     format!("{axis}_range needs two numbers, found {}", r.len()),
                 )
@@ -210,12 +191,12 @@ impl Ctx<'_> {
         let (a, b) = (r[0], r[1]);
         if !(a.is_finite() && b.is_finite()) {
             return Err(self
-                .err(v.span(), format!("{axis}_range [{a}, {b}] is not finite"))
+                .at(v.span(), format!("{axis}_range [{a}, {b}] is not finite"))
                 .with_help(help));
         }
         if a >= b {
             return Err(self
-                .err(
+                .at(
                     v.span(),
                     format!("{axis}_range [{a}, {b}] is empty or inverted"),
                 )
@@ -223,7 +204,7 @@ impl Ctx<'_> {
         }
         if !(b - a).is_finite() || b - a < 1e-300 {
             return Err(self
-                .err(
+                .at(
                     v.span(),
                     format!("{axis}_range [{a}, {b}] is too narrow or too wide"),
                 )
@@ -232,11 +213,11 @@ impl Ctx<'_> {
         Ok(Some((a, b)))
     }
 
-    fn color(&self, v: &Spanned<toml::Value>) -> Result<Rgba8, SourceError> {
+    fn plot_color(&self, v: &Spanned<toml::Value>) -> Result<Rgba8, SourceError> {
         ColorLiteral::parse(v.get_ref())
             .map(|(c, _)| c.to_rgba8())
             .map_err(|_| {
-                self.err(v.span(), format!("`{}` is not a colour", v.get_ref()))
+                self.at(v.span(), format!("`{}` is not a colour", v.get_ref()))
                     .with_help(
                         "write \"#rgb\", \"#rrggbb\", \"#rrggbbaa\", or [r, g, b] / [r, g, b, a] with components from 0 to 1",
                     )
@@ -267,10 +248,10 @@ impl Plot {
 
     /// Validates plot-file text; `path` names the file in errors.
     pub fn parse(src: &str, path: &Path) -> Result<Plot, SourceError> {
-        let cx = Ctx { path, src };
+        let cx = Ctx { file: path, src };
         let raw: RawPlot = toml::from_str(src).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
-            cx.err(span, e.message().trim().to_string()).with_help(
+            cx.at(span, e.message().trim().to_string()).with_help(
                 "see the README's \"Plot format\" for the sections [figure], [axes], [[series]]",
             )
         })?;
@@ -285,7 +266,7 @@ impl Plot {
                     let x = *v.get_ref();
                     if !(1..=i64::from(MAX_SIDE)).contains(&x) {
                         return Err(cx
-                            .err(
+                            .at(
                                 v.span(),
                                 format!("{what} = {x} px is not a usable figure size"),
                             )
@@ -299,14 +280,14 @@ impl Plot {
                 let (w, h) = plot.pixel_size();
                 if w > MAX_SIDE || h > MAX_SIDE {
                     return Err(cx
-                        .err(s.span(), format!("the image would be {w} × {h} px"))
+                        .at(s.span(), format!("the image would be {w} × {h} px"))
                         .with_help(format!(
                             "keep width·scale and height·scale at most {MAX_SIDE}"
                         )));
                 }
             }
             if let Some(bg) = &f.background {
-                plot.background = cx.color(bg)?;
+                plot.background = cx.plot_color(bg)?;
             }
             plot.title = f.title.clone().unwrap_or_default();
             plot.font_size = cx.number_in(&f.font_size, 14.0, 4.0, 200.0, "font_size")?;
@@ -336,7 +317,7 @@ impl Plot {
                     || i.top + i.bottom >= f64::from(plot.height)
                 {
                     return Err(cx
-                        .err(ins.span(), "the insets leave no room for the plot area")
+                        .at(ins.span(), "the insets leave no room for the plot area")
                         .with_help("use non-negative pixel insets smaller than the figure"));
                 }
                 plot.insets = Some(i);
@@ -406,7 +387,7 @@ fn step(cx: &Ctx, v: &Option<Spanned<f64>>, what: &str) -> Result<Option<f64>, S
     let x = cx.finite(v, what)?;
     if x <= 0.0 {
         return Err(cx
-            .err(v.span(), format!("{what} = {x} must be positive"))
+            .at(v.span(), format!("{what} = {x} must be positive"))
             .with_help("a tick step such as 1 or 0.5"));
     }
     Ok(Some(x))

@@ -5,7 +5,6 @@
 //! refusal points at the offending value and says what is allowed. Objects and their
 //! parents are checked in `objects.rs`, meshes in `mesh.rs`, keys and rotations in `keys.rs`.
 
-use std::ops::Range;
 use std::path::Path;
 
 use glam::{DVec3, Vec3};
@@ -56,24 +55,12 @@ impl Scene {
     }
 }
 
-/// Validation context: the file name and text for error locations.
-pub(super) struct Loader<'a> {
-    pub(super) file: &'a Path,
-    pub(super) src: &'a str,
-}
+/// The scene loader's checks are `impl` blocks on the crate's one validation context.
+pub(super) type Loader<'a> = crate::diag::Context<'a>;
 
 pub(super) type Result<T, E = SourceError> = std::result::Result<T, E>;
 
 impl Loader<'_> {
-    pub(super) fn err(
-        &self,
-        span: Range<usize>,
-        msg: impl Into<String>,
-        help: impl Into<String>,
-    ) -> SourceError {
-        SourceError::at(self.file, self.src, span, msg).with_help(help)
-    }
-
     fn toml_error(&self, e: &toml::de::Error) -> SourceError {
         let msg = e.message().trim().to_string();
         let help = if msg.starts_with("unknown field") || msg.starts_with("unknown variant") {
@@ -120,19 +107,6 @@ impl Loader<'_> {
             lights,
             hierarchy,
         ))
-    }
-
-    pub(super) fn finite(&self, v: &Spanned<f64>, what: &str) -> Result<f64> {
-        let x = *v.get_ref();
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(self.err(
-                v.span(),
-                format!("{what} must be a finite number, not {x}"),
-                "write a finite number (nan and inf are not allowed here)",
-            ))
-        }
     }
 
     pub(super) fn vec3(&self, v: &Spanned<raw::V3>, what: &str) -> Result<DVec3> {

@@ -26,7 +26,7 @@ pub(super) fn build_series(
     }
     if r.scene.is_some() || r.channel.is_some() {
         return Err(cx
-            .err(
+            .at(
                 s.span(),
                 "`scene` and `channel` apply only to kind = \"channel\"",
             )
@@ -34,7 +34,7 @@ pub(super) fn build_series(
     }
     let Some(points) = &r.points else {
         return Err(cx
-            .err(s.span(), "this series has no `points`")
+            .at(s.span(), "this series has no `points`")
             .with_help("add points = [[x, y], …] (or [x, y, z])"));
     };
     let pspan = points.span();
@@ -45,14 +45,14 @@ pub(super) fn build_series(
         let n = coords.len();
         if n != 2 && n != 3 {
             return Err(cx
-                .err(p.span(), format!("point {i} has {n} coordinates"))
+                .at(p.span(), format!("point {i} has {n} coordinates"))
                 .with_help("write [x, y] or [x, y, z]"));
         }
         match *dims {
             None => *dims = Some(n),
             Some(d) if d != n => {
                 return Err(cx
-                    .err(
+                    .at(
                         p.span(),
                         format!("point {i} is {n}D but the plot's first point is {d}D"),
                     )
@@ -66,21 +66,21 @@ pub(super) fn build_series(
         }
         if v.iter().any(|x| x.abs() > 1e150) {
             return Err(cx
-                .err(p.span(), format!("point {i} is too far out"))
+                .at(p.span(), format!("point {i} is too far out"))
                 .with_help("keep coordinates below 1e150 in magnitude"));
         }
         pts.push(DVec3::from_array(v));
     }
     if pts.len() > 1_000_000 {
         return Err(cx
-            .err(pspan, "more than a million points")
+            .at(pspan, "more than a million points")
             .with_help("thin the data"));
     }
     let n = pts.len();
     let ends = r.ends.unwrap_or_default();
     if r.kind != Kind::CatmullRom && (r.ends.is_some() || r.times.is_some()) {
         return Err(cx
-            .err(
+            .at(
                 s.span(),
                 "`ends` and `times` apply only to kind = \"catmull-rom\"",
             )
@@ -88,7 +88,7 @@ pub(super) fn build_series(
     }
     let default_color = TAB10[index % TAB10.len()];
     let color = match &r.color {
-        Some(c) => cx.color(c)?,
+        Some(c) => cx.plot_color(c)?,
         None => default_color,
     };
 
@@ -98,7 +98,7 @@ pub(super) fn build_series(
             if n < 4 || (n - 1) % 3 != 0 {
                 let lo = if n < 4 { 4 } else { 3 * ((n - 1) / 3) + 1 };
                 return Err(cx
-                    .err(pspan, format!("a Bezier chain needs 3k + 1 control points (c0, d0, e0, c1, …), found {n}"))
+                    .at(pspan, format!("a Bezier chain needs 3k + 1 control points (c0, d0, e0, c1, …), found {n}"))
                     .with_help(format!("use {lo} or {} points", lo + 3)));
             }
             (
@@ -114,18 +114,18 @@ pub(super) fn build_series(
             };
             if n < need {
                 return Err(cx
-                    .err(pspan, format!("a Catmull-Rom curve with {} ends needs at least {need} points, found {n}", ends.name()))
+                    .at(pspan, format!("a Catmull-Rom curve with {} ends needs at least {need} points, found {n}", ends.name()))
                     .with_help("add points, or choose other ends"));
             }
             let times = r.times.unwrap_or_default().of(&pts);
             let segs = geometry::catmull_rom(&pts, &times, ends).map_err(|e| match e {
                 ChannelError::NotIncreasing { key, .. } => cx
-                    .err(points.get_ref()[key].span(), format!("point {key} coincides with point {}: its chord-length parameter does not increase", key - 1))
+                    .at(points.get_ref()[key].span(), format!("point {key} coincides with point {}: its chord-length parameter does not increase", key - 1))
                     .with_help("remove the repeated point, or use times = \"uniform\""),
                 ChannelError::CyclicNotClosed => cx
-                    .err(points.get_ref()[n - 1].span(), "cyclic ends: the last point must equal the first, to close the loop")
+                    .at(points.get_ref()[n - 1].span(), "cyclic ends: the last point must equal the first, to close the loop")
                     .with_help("repeat the first point at the end"),
-                other => cx.err(pspan, other.to_string()),
+                other => cx.at(pspan, other.to_string()),
             })?;
             let key_idx = if ends == Ends::Phantom {
                 (1..n - 1).collect()
@@ -137,7 +137,7 @@ pub(super) fn build_series(
         Kind::Polyline | Kind::Channel => {
             if n < 2 {
                 return Err(cx
-                    .err(
+                    .at(
                         pspan,
                         format!("a polyline needs at least 2 points, found {n}"),
                     )
@@ -152,7 +152,7 @@ pub(super) fn build_series(
             let x = *v.get_ref();
             if !(2..=1_000_000).contains(&x) {
                 return Err(cx
-                    .err(v.span(), format!("samples = {x} is out of range"))
+                    .at(v.span(), format!("samples = {x} is out of range"))
                     .with_help("use 2 to 1000000 samples, or leave it out to draw exact cubics"));
             }
             Some(x as usize)
@@ -248,7 +248,7 @@ pub(super) fn build_series(
     if r.tangents.unwrap_or(false) {
         let Some(sg) = &segs else {
             return Err(cx
-                .err(
+                .at(
                     s.span(),
                     "tangents need a curve (kind = \"bezier\" or \"catmull-rom\")",
                 )
@@ -265,7 +265,7 @@ pub(super) fn build_series(
         }
     } else if let Some(v) = &r.tangent_scale {
         return Err(cx
-            .err(v.span(), "tangent_scale without tangents = true")
+            .at(v.span(), "tangent_scale without tangents = true")
             .with_help("add tangents = true"));
     }
 
@@ -273,7 +273,7 @@ pub(super) fn build_series(
         let uu = cx.finite(u, "construction")?;
         if !(0.0..=1.0).contains(&uu) {
             return Err(cx
-                .err(
+                .at(
                     u.span(),
                     format!("construction = {uu}: the parameter u must be in [0, 1]"),
                 )
@@ -281,7 +281,7 @@ pub(super) fn build_series(
         }
         let Some(p) = &projected else {
             return Err(cx
-                .err(u.span(), "a de Casteljau construction needs a curve (kind = \"bezier\" or \"catmull-rom\")")
+                .at(u.span(), "a de Casteljau construction needs a curve (kind = \"bezier\" or \"catmull-rom\")")
                 .with_help("remove `construction`"));
         };
         let seg = match &r.construction_segment {
@@ -290,7 +290,7 @@ pub(super) fn build_series(
                 let x = *v.get_ref();
                 if x < 0 || x as usize >= p.len() {
                     return Err(cx
-                        .err(
+                        .at(
                             v.span(),
                             format!(
                                 "construction_segment = {x}, but the curve has {} segments",
@@ -311,7 +311,7 @@ pub(super) fn build_series(
         });
     } else if let Some(v) = &r.construction_segment {
         return Err(cx
-            .err(v.span(), "construction_segment without construction = u")
+            .at(v.span(), "construction_segment without construction = u")
             .with_help("add construction = 0.5"));
     }
     Ok(series)
@@ -326,10 +326,10 @@ fn style(cx: &Ctx, r: &RawSeries, series: &mut Series) -> Result<(), SourceError
     series.marker_radius = cx.number_in(&r.marker_radius, 4.0, 0.0, 100.0, "marker_radius")?;
     series.polygon_width = cx.number_in(&r.polygon_width, 1.0, 0.0, 100.0, "polygon_width")?;
     if let Some(c) = &r.marker_color {
-        series.marker_color = cx.color(c)?;
+        series.marker_color = cx.plot_color(c)?;
     }
     if let Some(c) = &r.polygon_color {
-        series.polygon_color = cx.color(c)?;
+        series.polygon_color = cx.plot_color(c)?;
     }
     Ok(())
 }
@@ -340,7 +340,7 @@ fn channel_series(cx: &Ctx, s: &Spanned<RawSeries>, index: usize) -> Result<Seri
     let r = s.get_ref();
     let (Some(scene_rel), Some(chan)) = (&r.scene, &r.channel) else {
         return Err(cx
-            .err(s.span(), "kind = \"channel\" needs `scene` and `channel`")
+            .at(s.span(), "kind = \"channel\" needs `scene` and `channel`")
             .with_help("add scene = \"../robot-arm.toml\" and channel = \"arm.translation.x\""));
     };
     let unsupported = [
@@ -354,7 +354,7 @@ fn channel_series(cx: &Ctx, s: &Spanned<RawSeries>, index: usize) -> Result<Seri
     ];
     if let Some((name, _)) = unsupported.iter().find(|(_, set)| *set) {
         return Err(cx
-            .err(
+            .at(
                 s.span(),
                 format!("`{name}` does not apply to kind = \"channel\""),
             )
@@ -362,25 +362,25 @@ fn channel_series(cx: &Ctx, s: &Spanned<RawSeries>, index: usize) -> Result<Seri
                 "remove `{name}`: the scene's keys and interpolation define the curve"
             )));
     }
-    let dir = cx.path.parent().unwrap_or(Path::new(""));
+    let dir = cx.file.parent().unwrap_or(Path::new(""));
     let scene_path = dir.join(scene_rel.get_ref());
     let scene = crate::scene::Scene::load(&scene_path).map_err(|e| match e {
         crate::scene::LoadError::Invalid(se) => se,
         crate::scene::LoadError::Io { source, .. } => cx
-            .err(
+            .at(
                 scene_rel.span(),
                 format!("cannot read the scene {}: {source}", scene_path.display()),
             )
             .with_help("the path is relative to the plot file"),
     })?;
     let spec = crate::plot::ChannelSpec::parse(chan.get_ref())
-        .map_err(|e| cx.err(chan.span(), e.to_string()))?;
+        .map_err(|e| cx.at(chan.span(), e.to_string()))?;
     let color = match &r.color {
-        Some(c) => cx.color(c)?,
+        Some(c) => cx.plot_color(c)?,
         None => TAB10[index % TAB10.len()],
     };
     let mut series = crate::plot::channel::series_for(&scene, &spec, color).ok_or_else(|| {
-        cx.err(
+        cx.at(
             chan.span(),
             format!(
                 "the scene {} has no object `{}`",
