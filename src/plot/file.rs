@@ -369,7 +369,7 @@ impl Plot {
             .find_map(|(n, sp)| sp.map(|sp| (n, sp)))
             {
                 return Err(cx
-                    .err(span, format!("`{name}` applies only to kind = \"patch\""))
+                    .at(span, format!("`{name}` applies only to kind = \"patch\""))
                     .with_help(format!("remove `{name}`, or use kind = \"patch\"")));
             }
             let series = series::build_series(&cx, s, k, view, &mut dims)?;

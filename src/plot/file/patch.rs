@@ -91,16 +91,16 @@ fn patches(cx: &Ctx, s: &Spanned<RawSeries>) -> Result<Vec<BezierPatch>, SourceE
         (Some(f), None) => {
             if r.degree.is_some() {
                 return Err(cx
-                    .err(
+                    .at(
                         f.span(),
                         "`degree` applies to inline `points`, not to a .bpt file",
                     )
                     .with_help("a .bpt file gives each patch's degrees itself: remove `degree`"));
             }
-            let dir = cx.path.parent().unwrap_or(Path::new(""));
+            let dir = cx.file.parent().unwrap_or(Path::new(""));
             let path = dir.join(f.get_ref());
             let src = std::fs::read_to_string(&path).map_err(|e| {
-                cx.err(f.span(), format!("cannot read {}: {e}", path.display()))
+                cx.at(f.span(), format!("cannot read {}: {e}", path.display()))
                     .with_help("the path is relative to the plot file")
             })?;
             crate::mesh::parse_bpt(&src, &path)
@@ -117,7 +117,7 @@ fn patches(cx: &Ctx, s: &Spanned<RawSeries>) -> Result<Vec<BezierPatch>, SourceE
                     }
                     _ => {
                         return Err(cx
-                            .err(d.span(), "degree must be [m, n], each from 1 to 16")
+                            .at(d.span(), "degree must be [m, n], each from 1 to 16")
                             .with_help("a bicubic patch is degree = [3, 3] (the default)"))
                     }
                 },
@@ -126,7 +126,7 @@ fn patches(cx: &Ctx, s: &Spanned<RawSeries>) -> Result<Vec<BezierPatch>, SourceE
             let got = points.get_ref().len();
             if got != want {
                 return Err(cx
-                    .err(
+                    .at(
                         points.span(),
                         format!("a {m}×{n} patch needs {want} control points, found {got}"),
                     )
@@ -141,7 +141,7 @@ fn patches(cx: &Ctx, s: &Spanned<RawSeries>) -> Result<Vec<BezierPatch>, SourceE
                 let c = p.get_ref();
                 if c.len() != 3 {
                     return Err(cx
-                        .err(p.span(), format!("point {i} has {} coordinates", c.len()))
+                        .at(p.span(), format!("point {i} has {} coordinates", c.len()))
                         .with_help("patch control points are 3D: [x, y, z]"));
                 }
                 let mut v = [0.0; 3];
@@ -149,7 +149,7 @@ fn patches(cx: &Ctx, s: &Spanned<RawSeries>) -> Result<Vec<BezierPatch>, SourceE
                     v[k] = cx.finite(x, &format!("coordinate {k} of point {i}"))?;
                     if v[k].abs() > 1e12 {
                         return Err(cx
-                            .err(x.span(), format!("point {i} is too far out"))
+                            .at(x.span(), format!("point {i} is too far out"))
                             .with_help("keep coordinates at most 1e12 in size"));
                     }
                 }
@@ -160,13 +160,13 @@ fn patches(cx: &Ctx, s: &Spanned<RawSeries>) -> Result<Vec<BezierPatch>, SourceE
             ])
         }
         (Some(f), Some(_)) => Err(cx
-            .err(
+            .at(
                 f.span(),
                 "a patch series has either `patches` or `points`, not both",
             )
             .with_help("remove one of them")),
         (None, None) => Err(cx
-            .err(
+            .at(
                 s.span(),
                 "a patch series needs `points` (one patch) or `patches = \"file.bpt\"`",
             )
@@ -194,7 +194,7 @@ pub(super) fn patch_series(
     ];
     if let Some((name, _)) = unsupported.iter().find(|(_, set)| *set) {
         return Err(cx
-            .err(
+            .at(
                 s.span(),
                 format!("`{name}` does not apply to kind = \"patch\""),
             )
@@ -203,7 +203,7 @@ pub(super) fn patch_series(
     if let Some(d) = *dims {
         if d != 3 {
             return Err(cx
-                .err(
+                .at(
                     s.span(),
                     format!("a patch is 3D but the plot's first point is {d}D"),
                 )
@@ -218,7 +218,7 @@ pub(super) fn patch_series(
             let x = *v.get_ref();
             if !(1..=MAX_ISO).contains(&x) {
                 return Err(cx
-                    .err(v.span(), format!("iso = {x} is out of range"))
+                    .at(v.span(), format!("iso = {x} is out of range"))
                     .with_help("use 1 to 256 iso-curves in each direction"));
             }
             x as usize
@@ -230,14 +230,14 @@ pub(super) fn patch_series(
             let x = *v.get_ref();
             if !(2..=4096).contains(&x) {
                 return Err(cx
-                    .err(v.span(), format!("samples = {x} is out of range"))
+                    .at(v.span(), format!("samples = {x} is out of range"))
                     .with_help("use 2 to 4096 samples per iso-curve"));
             }
             x as usize
         }
     };
     let color = match &r.color {
-        Some(c) => cx.color(c)?,
+        Some(c) => cx.plot_color(c)?,
         None => TAB10[index % TAB10.len()],
     };
     let isos: Vec<_> = list
