@@ -206,7 +206,8 @@ impl<'de> Visitor<'de> for ScaleVisitor {
 #[derive(Debug)]
 pub enum Mesh {
     Name(String),
-    Table(MeshTable),
+    /// Boxed: a table is much larger than a name.
+    Table(Box<MeshTable>),
 }
 
 /// `mesh = { shape = "sphere", segments = 32, rings = 16 }` or `mesh = { obj = "a.obj" }`.
@@ -279,7 +280,7 @@ impl<'de> Visitor<'de> for MeshVisitor {
         Ok(Mesh::Name(s.to_string()))
     }
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<Mesh, A::Error> {
-        MeshTable::deserialize(MapAccessDeserializer::new(map)).map(Mesh::Table)
+        MeshTable::deserialize(MapAccessDeserializer::new(map)).map(|t| Mesh::Table(Box::new(t)))
     }
 }
 
