@@ -224,29 +224,23 @@ fn preview_gif_and_contact_sheet_are_written() {
 #[test]
 fn motion_path_is_drawn_when_asked() {
     let t = tmp();
-    // The cube moves 0.6 along x; its path is drawn in (#ff8000 + white)/2 = #ffc080.
-    let with = SCENE.replace("unlit = true", "unlit = true\nmotion_path = true");
-    let scene = write(
-        t.path(),
-        "s.toml",
-        &SCENE.replace("antialias = 4", "antialias = 1"),
-    );
-    let scene_mp = write(
-        t.path(),
-        "m.toml",
-        &with.replace("antialias = 4", "antialias = 1"),
-    );
+    // The box, shrunk to 0.2, moves 0.6 along x: its path leaves the box, so (depth-tested)
+    // it shows beside it, about 0.6 / (2 · 3 · tan 22.5°) · 36 ≈ 9 px long.
+    let small = SCENE
+        .replace("mesh = \"cube\"", "mesh = \"cube\"\nscale = 0.2")
+        .replace("antialias = 4", "antialias = 1");
+    let with = small.replace("unlit = true", "unlit = true\nmotion_path = true");
+    let scene = write(t.path(), "s.toml", &small);
+    let scene_mp = write(t.path(), "m.toml", &with);
     render(t.path(), &scene, "a", &["--frames", "0"]);
     render(t.path(), &scene_mp, "b", &["--frames", "0"]);
     render(t.path(), &scene, "c", &["--frames", "0", "--motion-paths"]);
-    let count = |d: &str| {
-        let f = png(&t.path().join(d).join("frame_0000.png"));
-        f.2.chunks(3).filter(|p| *p == [0xff, 0xc0, 0x80]).count()
-    };
-    assert_eq!(count("a"), 0);
-    // A 2 px line about 0.6 / (2 · 3 · tan 22.5°) · 36 ≈ 9 px long.
-    assert!(count("b") >= 12, "{}", count("b"));
-    assert_eq!(count("b"), count("c"));
+    let img = |d: &str| png(&t.path().join(d).join("frame_0000.png")).2;
+    let (a, b, c) = (img("a"), img("b"), img("c"));
+    let changed = a.chunks(3).zip(b.chunks(3)).filter(|(x, y)| x != y).count();
+    assert!(changed >= 12, "the path changed {changed} pixels");
+    // `--motion-paths` draws the same path as `motion_path = true` (the ball does not move).
+    assert_eq!(b, c);
 }
 
 #[test]
