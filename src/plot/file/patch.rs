@@ -315,4 +315,33 @@ mod tests {
         // The net: 2 rows of 2 lines and 3 columns of 1 line.
         assert_eq!(net(&p, View::Xy).len(), 7);
     }
+
+    #[test]
+    fn bad_patch_series_are_refused_at_their_value() {
+        let plot = |series: &str| {
+            let src =
+                format!("[axes]\nview = \"isometric\"\n[[series]]\nkind = \"patch\"\n{series}\n");
+            crate::plot::Plot::parse(&src, Path::new("p.toml"))
+        };
+        let pts = |n: usize| {
+            let v: Vec<String> = (0..n).map(|k| format!("[{k}, 0, 1]")).collect();
+            format!("points = [{}]", v.join(", "))
+        };
+        let ok = plot(&pts(16)).unwrap();
+        assert_eq!(ok.series.len(), 2, "the net and the iso-curves");
+        let e = plot(&pts(15)).unwrap_err();
+        assert_eq!(e.line, 5, "{e}");
+        assert!(
+            e.message.contains("needs 16 control points, found 15"),
+            "{e}"
+        );
+        let e = plot(&format!("{}\ndegree = [2, 1]", pts(16))).unwrap_err();
+        assert!(e.message.contains("needs 6"), "{e}");
+        let e = plot(&format!("{}\niso = 0", pts(16))).unwrap_err();
+        assert_eq!(e.line, 6, "{e}");
+        let e = plot("patches = \"missing.bpt\"").unwrap_err();
+        assert!(e.message.contains("cannot read"), "{e}");
+        let e = plot(&format!("{}\ntangents = true", pts(16))).unwrap_err();
+        assert!(e.message.contains("does not apply"), "{e}");
+    }
 }
