@@ -12,6 +12,8 @@
 //! plot/   curves → tiny-skia
 //! output/ PNG encoding, frame names, atomic writes
 //! diff/   golden-image comparison
+//! farm/   frame lists and shards: which frames this process renders
+//! encode/ frames → one file: APNG, GIF, or mp4/webm through ffmpeg
 //! ```
 //!
 //! # Conventions
@@ -32,6 +34,8 @@
 mod anim;
 mod diag;
 mod diff;
+mod encode;
+mod farm;
 mod output;
 mod plot;
 mod raster;
@@ -41,6 +45,8 @@ mod spline;
 pub use anim::*;
 pub use diag::*;
 pub use diff::*;
+pub use encode::*;
+pub use farm::*;
 pub use output::*;
 pub use plot::*;
 pub use raster::*;
