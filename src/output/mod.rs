@@ -5,7 +5,11 @@
 
 use std::fs;
 use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+mod temp;
+
+pub use temp::{remove_stale_temps, temp_owner, temp_path};
 
 /// The largest image side flipbook makes or reads, in pixels: larger sizes are refused up
 /// front rather than allocated.
@@ -81,6 +85,34 @@ impl Image {
             format: PixelFormat::Rgb8,
             pixels,
         }
+    }
+
+    /// The pixels as RGB (alpha dropped).
+    #[must_use]
+    pub fn to_rgb8_pixels(&self) -> Vec<u8> {
+        match self.format {
+            PixelFormat::Rgb8 => self.pixels.clone(),
+            PixelFormat::Rgba8 => self
+                .pixels
+                .chunks_exact(4)
+                .flat_map(|p| [p[0], p[1], p[2]])
+                .collect(),
+        }
+    }
+
+    /// Writes the image as a PNG, atomically, and with `fsync` durably (see
+    /// [`write_atomic_with`]).
+    pub fn write_png_with(&self, path: &Path, level: PngLevel, fsync: bool) -> io::Result<()> {
+        write_atomic_with(path, fsync, |w| {
+            encode_png(
+                w,
+                &self.pixels,
+                self.width,
+                self.height,
+                self.format,
+                level,
+            )
+        })
     }
 
     /// The image as PNG bytes in memory (for reports, benchmarks and tests).
@@ -168,14 +200,33 @@ pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut BufWriter<fs::File>) -> io::Result<()>,
 ) -> io::Result<()> {
-    let tmp = temp_name(path);
+    write_atomic_with(path, false, fill)
+}
+
+/// [`write_atomic`], and with `fsync` the file's data is flushed to the disk before the
+/// rename and the directory entry after it, so the file survives a power loss once this
+/// returns.
+pub fn write_atomic_with(
+    path: &Path,
+    fsync: bool,
+    fill: impl FnOnce(&mut BufWriter<fs::File>) -> io::Result<()>,
+) -> io::Result<()> {
+    let tmp = temp_path(path);
     let result = (|| {
         let file = fs::File::create(&tmp)?;
         let mut w = BufWriter::with_capacity(1 << 16, file);
         fill(&mut w)?;
         w.flush()?;
-        drop(w);
-        fs::rename(&tmp, path)
+        let file = w.into_inner().map_err(io::IntoInnerError::into_error)?;
+        if fsync {
+            file.sync_all()?;
+        }
+        drop(file);
+        fs::rename(&tmp, path)?;
+        if fsync {
+            sync_dir(path)?;
+        }
+        Ok(())
     })();
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
@@ -183,14 +234,24 @@ pub fn write_atomic(
     result
 }
 
-/// `dir/.name.tmp-<pid>`: hidden, in the same directory (so the rename is atomic), unique
-/// per process.
-fn temp_name(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+/// Flushes the directory holding `path` (its new entry) to the disk. A no-op where
+/// directories cannot be opened as files.
+pub fn sync_dir(path: &Path) -> io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    match fs::File::open(dir) {
+        Ok(d) => d.sync_all().or_else(|e| {
+            // Some file systems refuse fsync on a directory: nothing more can be done.
+            if e.kind() == io::ErrorKind::InvalidInput {
+                Ok(())
+            } else {
+                Err(e)
+            }
+        }),
+        Err(_) => Ok(()),
+    }
 }
 
 /// The file name of frame `k`: `frame_0000.png`, … (zero-padded to at least four digits).
