@@ -2,6 +2,7 @@
 
 mod check;
 mod diff;
+mod encode;
 mod plot;
 mod poses;
 mod render;
@@ -30,6 +31,9 @@ enum Command {
     Render(render::Args),
     /// Plot curves (a plot file) or a scene's animation channels to a PNG.
     Plot(plot::Args),
+    /// Turn a directory of frames into one .mp4, .webm, .gif or animated .png (or join
+    /// videos with --concat).
+    Encode(encode::Args),
     /// Compare two PNG files or two directories of frames; exit 1 when they differ.
     Diff(diff::Args),
     /// Render a scene or plot and compare it with golden images; exit 1 when they differ.
@@ -42,6 +46,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Poses(a) => poses::run(a),
         Command::Render(a) => render::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Encode(a) => encode::run(a),
         Command::Diff(a) => diff::run(a),
         Command::Check(a) => check::run(a),
     }

@@ -49,12 +49,21 @@ fn codec_args(format: VideoFormat, crf: Option<u8>, width: u32, height: u32) -> 
             }
             a.extend(s(&["-c:v", "libx264", "-preset", "medium", "-crf"]));
             a.push(crf.unwrap_or(23).to_string());
-            a.extend(s(&["-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"]));
+            a.extend(s(&[
+                "-pix_fmt",
+                "yuv420p",
+                "-movflags",
+                "+faststart",
+                "-f",
+                "mp4",
+            ]));
         }
         _ => {
             a.extend(s(&["-c:v", "libvpx-vp9", "-crf"]));
             a.push(crf.unwrap_or(31).to_string());
-            a.extend(s(&["-b:v", "0", "-row-mt", "1", "-pix_fmt", "yuv420p", "-f", "webm"]));
+            a.extend(s(&[
+                "-b:v", "0", "-row-mt", "1", "-pix_fmt", "yuv420p", "-f", "webm",
+            ]));
         }
     }
     a
@@ -145,7 +154,12 @@ impl Ffmpeg {
         Self::run(cmd, out, tmp, ext(format))
     }
 
-    fn run(mut cmd: Command, out: &Path, tmp: PathBuf, ext: &'static str) -> Result<Ffmpeg, EncodeError> {
+    fn run(
+        mut cmd: Command,
+        out: &Path,
+        tmp: PathBuf,
+        ext: &'static str,
+    ) -> Result<Ffmpeg, EncodeError> {
         let mut child = spawn(&mut cmd, out, ext)?;
         let stdin = child.stdin.take();
         let stderr = child.stderr.take().map(collect);
@@ -268,7 +282,14 @@ pub fn concat_videos(inputs: &[PathBuf], out: &Path, fsync: bool) -> Result<(), 
     let tmp = crate::temp_path(out);
     let mut cmd = Command::new("ffmpeg");
     cmd.args(["-hide_banner", "-loglevel", "error", "-y"])
-        .args(["-f", "concat", "-safe", "0", "-protocol_whitelist", "file,pipe"])
+        .args([
+            "-f",
+            "concat",
+            "-safe",
+            "0",
+            "-protocol_whitelist",
+            "file,pipe",
+        ])
         .args(["-i", "pipe:0", "-c", "copy"]);
     if format == VideoFormat::Mp4 {
         cmd.args(["-movflags", "+faststart", "-f", "mp4"]);

@@ -6,8 +6,8 @@
 
 mod apng;
 mod ffmpeg;
-mod quantize;
 mod pattern;
+mod quantize;
 mod timing;
 mod writer;
 

@@ -28,7 +28,13 @@ impl Default for NamePattern {
 
 impl std::fmt::Display for NamePattern {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}{}{}", self.prefix, "#".repeat(self.digits), self.suffix)
+        write!(
+            f,
+            "{}{}{}",
+            self.prefix,
+            "#".repeat(self.digits),
+            self.suffix
+        )
     }
 }
 
@@ -51,7 +57,9 @@ impl std::str::FromStr for NamePattern {
             return Err(bad("frames are PNG files: end the name in .png"));
         }
         if digits > 20 {
-            return Err(bad("more than 20 `#`: a frame number has at most 20 digits"));
+            return Err(bad(
+                "more than 20 `#`: a frame number has at most 20 digits",
+            ));
         }
         Ok(NamePattern {
             prefix: prefix.into(),
@@ -65,13 +73,20 @@ impl NamePattern {
     /// The file name of frame `k`.
     #[must_use]
     pub fn name(&self, k: u64) -> String {
-        format!("{}{k:0width$}{}", self.prefix, self.suffix, width = self.digits)
+        format!(
+            "{}{k:0width$}{}",
+            self.prefix,
+            self.suffix,
+            width = self.digits
+        )
     }
 
     /// The frame number of `name`, when `name` is exactly `self.name(k)`.
     #[must_use]
     pub fn frame_of(&self, name: &str) -> Option<u64> {
-        let num = name.strip_prefix(&self.prefix)?.strip_suffix(&self.suffix)?;
+        let num = name
+            .strip_prefix(&self.prefix)?
+            .strip_suffix(&self.suffix)?;
         if num.is_empty() || !num.bytes().all(|b| b.is_ascii_digit()) {
             return None;
         }
@@ -166,7 +181,13 @@ mod tests {
         assert_eq!(p.frame_of("shot_007.png"), Some(7));
         assert_eq!(p.frame_of("shot_12345.png"), Some(12345));
         // Not what name(k) writes: wrong padding, other prefix, a sign.
-        for n in ["shot_07.png", "shot_0007.png", "take_007.png", "shot_+07.png", "shot_.png"] {
+        for n in [
+            "shot_07.png",
+            "shot_0007.png",
+            "take_007.png",
+            "shot_+07.png",
+            "shot_.png",
+        ] {
             assert_eq!(p.frame_of(n), None, "{n}");
         }
         let d = NamePattern::default();

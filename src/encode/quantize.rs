@@ -147,7 +147,10 @@ mod tests {
     use super::*;
 
     fn l1(a: &[u8], b: &[u8]) -> u32 {
-        a.iter().zip(b).map(|(x, y)| u32::from(x.abs_diff(*y))).sum()
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| u32::from(x.abs_diff(*y)))
+            .sum()
     }
 
     #[test]

@@ -154,8 +154,16 @@ impl VideoWriter {
     #[must_use]
     pub fn prepare(&self, img: &Image) -> Prepared {
         let rgb = img.to_rgb8_pixels();
-        let data = if self.format == VideoFormat::Gif && img.width == self.width && img.height == self.height {
-            Data::Gif(gifq::prepare(&rgb, img.width, img.height, self.settings.dither))
+        let data = if self.format == VideoFormat::Gif
+            && img.width == self.width
+            && img.height == self.height
+        {
+            Data::Gif(gifq::prepare(
+                &rgb,
+                img.width,
+                img.height,
+                self.settings.dither,
+            ))
         } else {
             Data::Rgb(rgb)
         };

@@ -41,7 +41,9 @@ pub enum FrameListError {
         frame: u64,
         total: u64,
     },
-    #[error("--frames `{list}` names {count} frames: more than {MAX_LIST_FRAMES}; pick a shorter range")]
+    #[error(
+        "--frames `{list}` names {count} frames: more than {MAX_LIST_FRAMES}; pick a shorter range"
+    )]
     TooMany { list: String, count: u64 },
     #[error("--frames `{list}` with --clamp keeps no frame: the scene has {total} frames (0 to {last})", last = total.saturating_sub(1))]
     NothingLeft { list: String, total: u64 },

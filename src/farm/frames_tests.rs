@@ -70,7 +70,10 @@ fn malformed_lists_name_the_bad_token() {
         frames("1-5:0", 30),
         Err(FrameListError::ZeroStep { .. })
     ));
-    assert!(matches!(frames(" , ", 30), Err(FrameListError::Nothing { .. })));
+    assert!(matches!(
+        frames(" , ", 30),
+        Err(FrameListError::Nothing { .. })
+    ));
 }
 
 #[test]
@@ -78,7 +81,10 @@ fn past_the_end_is_an_error_unless_clamped() {
     let l: FrameList = "0-9,25-40x5".parse().unwrap();
     match l.resolve(30, false) {
         Err(FrameListError::PastEnd {
-            token, frame, total, ..
+            token,
+            frame,
+            total,
+            ..
         }) => assert_eq!((token.as_str(), frame, total), ("25-40x5", 40, 30)),
         other => panic!("{other:?}"),
     }

@@ -42,7 +42,9 @@ pub enum ShardError {
         var: &'static str,
         missing: &'static str,
     },
-    #[error("--shard auto ({system}): index {index} is out of range for {count} shards ({detail})")]
+    #[error(
+        "--shard auto ({system}): index {index} is out of range for {count} shards ({detail})"
+    )]
     EnvOutOfRange {
         system: &'static str,
         index: i128,

@@ -80,7 +80,11 @@ fn auto_reads_each_job_system() {
         ),
         // Unrelated and empty variables are ignored.
         (
-            &[("CI_NODE_INDEX", ""), ("CIRCLE_NODE_INDEX", "1"), ("CIRCLE_NODE_TOTAL", "2")],
+            &[
+                ("CI_NODE_INDEX", ""),
+                ("CIRCLE_NODE_INDEX", "1"),
+                ("CIRCLE_NODE_TOTAL", "2"),
+            ],
             None,
             part(2, 2),
         ),
@@ -106,7 +110,10 @@ fn auto_refuses_what_it_cannot_read() {
     let cases: &[(&[(&str, &str)], Option<u64>)] = &[
         (&[("CI_NODE_INDEX", "0"), ("CI_NODE_TOTAL", "3")], None), // GitLab counts from 1
         (&[("CI_NODE_INDEX", "4"), ("CI_NODE_TOTAL", "3")], None),
-        (&[("CIRCLE_NODE_INDEX", "2"), ("CIRCLE_NODE_TOTAL", "2")], None),
+        (
+            &[("CIRCLE_NODE_INDEX", "2"), ("CIRCLE_NODE_TOTAL", "2")],
+            None,
+        ),
         (
             &[
                 ("SLURM_ARRAY_TASK_ID", "4"),
@@ -167,13 +174,19 @@ fn explicit_shards_parse_and_conflicting_forms_are_refused() {
         Err(ShardError::OutOfRange { .. })
     ));
     for bad in ["1/0", "a/b", "3", ""] {
-        assert!(matches!(bad.parse::<ShardArg>(), Err(ShardError::Syntax(_))), "{bad}");
+        assert!(
+            matches!(bad.parse::<ShardArg>(), Err(ShardError::Syntax(_))),
+            "{bad}"
+        );
     }
     let env = |_: &str| None;
     assert_eq!(
         resolve_shard(Some(ShardArg::Part(part(1, 2))), Some(2), &env),
         Err(ShardError::CountWithoutAuto)
     );
-    assert_eq!(resolve_shard(None, Some(2), &env), Err(ShardError::CountWithoutAuto));
+    assert_eq!(
+        resolve_shard(None, Some(2), &env),
+        Err(ShardError::CountWithoutAuto)
+    );
     assert_eq!(resolve_shard(None, None, &env), Ok(None));
 }

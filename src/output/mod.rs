@@ -104,14 +104,7 @@ impl Image {
     /// [`write_atomic_with`]).
     pub fn write_png_with(&self, path: &Path, level: PngLevel, fsync: bool) -> io::Result<()> {
         write_atomic_with(path, fsync, |w| {
-            encode_png(
-                w,
-                &self.pixels,
-                self.width,
-                self.height,
-                self.format,
-                level,
-            )
+            encode_png(w, &self.pixels, self.width, self.height, self.format, level)
         })
     }
 

@@ -103,7 +103,10 @@ mod tests {
         let p = temp_path(Path::new("/x/frame_0001.png"));
         let name = p.file_name().unwrap().to_str().unwrap();
         let (target, (h, pid)) = temp_owner(name).unwrap();
-        assert_eq!((target, h, pid), ("frame_0001.png", host(), std::process::id()));
+        assert_eq!(
+            (target, h, pid),
+            ("frame_0001.png", host(), std::process::id())
+        );
         assert_eq!(p.parent(), Some(Path::new("/x")));
         assert_eq!(
             temp_owner(".a.tmp-b.tmp-my-host-12"),

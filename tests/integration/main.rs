@@ -4,6 +4,7 @@
 mod util;
 
 mod diff;
+mod encode;
 mod golden;
 mod plot;
 mod poses;
