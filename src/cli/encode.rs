@@ -192,6 +192,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         .into());
     }
     let mut writer = VideoWriter::create(&args.output, settings, w, h, frames.len() as u64)?;
+    let preparer = writer.preparer();
     let bar = progress_bar(frames.len() as u64, args.quiet, "frames");
     // Frames are decoded and prepared in parallel a window at a time, then pushed in order:
     // memory holds one window.
@@ -199,7 +200,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     for (c, chunk) in frames.chunks(window).enumerate() {
         let prepared: Vec<_> = chunk
             .par_iter()
-            .map(|f| decode(&f.path).map(|img| writer.prepare(&img)))
+            .map(|f| decode(&f.path).map(|img| preparer.prepare(&img)))
             .collect::<Result<_, _>>()?;
         for (i, p) in prepared.into_iter().enumerate() {
             let at = c * window + i;

@@ -6,6 +6,7 @@
 
 mod apng;
 mod ffmpeg;
+mod ordered;
 mod pattern;
 mod quantize;
 mod timing;
@@ -13,10 +14,11 @@ mod writer;
 
 use std::path::PathBuf;
 
-pub use ffmpeg::concat_videos;
+pub use ffmpeg::{check_video_size, concat_videos};
+pub use ordered::run_in_order;
 pub use pattern::{scan_frames, FrameFile, NamePattern};
 pub use timing::{rational, spread_delays};
-pub use writer::{Prepared, VideoWriter};
+pub use writer::{Prepared, Preparer, VideoWriter};
 
 /// The container an output path asks for (by its extension).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -21,6 +21,35 @@ enum Data {
     Gif(::gif::Frame<'static>),
 }
 
+/// Makes frames ready for a [`VideoWriter`] (GIF: palette and LZW), from many threads at
+/// once.
+#[derive(Debug, Clone, Copy)]
+pub struct Preparer {
+    format: VideoFormat,
+    width: u32,
+    height: u32,
+    dither: bool,
+}
+
+impl Preparer {
+    /// The frame, ready to push.
+    #[must_use]
+    pub fn prepare(&self, img: &Image) -> Prepared {
+        let rgb = img.to_rgb8_pixels();
+        let fits = img.width == self.width && img.height == self.height;
+        let data = if self.format == VideoFormat::Gif && fits {
+            Data::Gif(gifq::prepare(&rgb, img.width, img.height, self.dither))
+        } else {
+            Data::Rgb(rgb)
+        };
+        Prepared {
+            width: img.width,
+            height: img.height,
+            data,
+        }
+    }
+}
+
 enum Sink {
     Apng(png::Writer<BufWriter<File>>),
     Gif(::gif::Encoder<BufWriter<File>>),
@@ -150,27 +179,14 @@ impl VideoWriter {
         self.format
     }
 
-    /// Makes a frame ready to push; safe to call from many threads at once.
+    /// What prepares frames for this writer, on any thread.
     #[must_use]
-    pub fn prepare(&self, img: &Image) -> Prepared {
-        let rgb = img.to_rgb8_pixels();
-        let data = if self.format == VideoFormat::Gif
-            && img.width == self.width
-            && img.height == self.height
-        {
-            Data::Gif(gifq::prepare(
-                &rgb,
-                img.width,
-                img.height,
-                self.settings.dither,
-            ))
-        } else {
-            Data::Rgb(rgb)
-        };
-        Prepared {
-            width: img.width,
-            height: img.height,
-            data,
+    pub fn preparer(&self) -> Preparer {
+        Preparer {
+            format: self.format,
+            width: self.width,
+            height: self.height,
+            dither: self.settings.dither,
         }
     }
 

@@ -8,7 +8,9 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::renderer::{RenderError, Renderer};
-use crate::output::{frame_file_name, write_atomic, Image, PixelFormat, PngLevel};
+use crate::encode::{run_in_order, NamePattern, Prepared, VideoSettings, VideoWriter};
+
+use crate::output::{remove_stale_temps, write_atomic, Image, PixelFormat, PngLevel};
 
 /// Most frames one job renders (a limit against typos such as `fps = 24000000`).
 pub const MAX_FRAMES: u64 = 10_000_000;
@@ -61,107 +63,52 @@ impl std::str::FromStr for FrameRange {
     }
 }
 
-/// One of `count` interleaved parts of the frames: `--shard I/N`, `I` from 1 to `N`.
-/// Shard `I` takes frames `A + (I−1)`, `A + (I−1) + N`, … of the range `A..B`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
-    /// 1-based.
-    pub index: u64,
-    pub count: u64,
-}
-
-impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || {
-            format!("`{s}` is not a shard: use I/N with 1 ≤ I ≤ N, e.g. 2/4 for the second of four")
-        };
-        let (i, n) = s.split_once('/').ok_or_else(bad)?;
-        let index: u64 = i.trim().parse().map_err(|_| bad())?;
-        let count: u64 = n.trim().parse().map_err(|_| bad())?;
-        if index == 0 || count == 0 || index > count {
-            return Err(bad());
-        }
-        Ok(Shard { index, count })
-    }
-}
-
-/// The frames a job renders, already checked against the scene.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct FrameSet {
-    pub first: u64,
-    pub step: u64,
-    pub count: u64,
-}
-
-impl FrameSet {
-    /// Frames of `range` (default: all) in shard `shard` (default: all) of a scene with
-    /// `total` frames.
-    pub fn new(
-        range: Option<FrameRange>,
-        shard: Option<Shard>,
-        total: u64,
-    ) -> Result<FrameSet, RenderError> {
-        let r = range.unwrap_or(FrameRange {
-            start: 0,
-            end: None,
-        });
-        let end = r.end.unwrap_or(total);
-        if r.start >= total || end > total {
-            return Err(RenderError::Setting(format!(
-                "--frames {}..{end}: the scene has {total} frames (0..{total})",
-                r.start
-            )));
-        }
-        let sh = shard.unwrap_or(Shard { index: 1, count: 1 });
-        let first = r.start + (sh.index - 1);
-        let count = if first >= end {
-            0
-        } else {
-            (end - first).div_ceil(sh.count)
-        };
-        if count > MAX_FRAMES {
-            return Err(RenderError::Setting(format!(
-                "{count} frames to render: more than {MAX_FRAMES}; pick a range with --frames \
-                 or lower the scene's fps"
-            )));
-        }
-        Ok(FrameSet {
-            first,
-            step: sh.count,
-            count,
-        })
-    }
-
-    /// The `j`-th frame of the set.
-    #[must_use]
-    pub fn frame(&self, j: u64) -> u64 {
-        self.first + j * self.step
-    }
-}
-
 /// Everything `flipbook render` does after the scene is loaded.
 #[derive(Debug, Clone)]
 pub struct RenderJob {
-    pub out_dir: PathBuf,
-    pub frames: FrameSet,
+    /// Where the PNG frames go; `None` with a video: frames are only encoded.
+    pub out_dir: Option<PathBuf>,
+    /// The frames, sorted, each once.
+    pub frames: Vec<u64>,
+    /// Frame file names.
+    pub name: NamePattern,
     /// Worker threads; `None` = one per core.
     pub threads: Option<usize>,
     /// Skip frames whose file exists (files are written atomically, so they are complete).
     pub resume: bool,
     pub png: PngLevel,
+    /// Make every file durable (fsync) before it is renamed into place.
+    pub fsync: bool,
+    /// Encode the frames, in order, into this file while rendering.
+    pub video: Option<(PathBuf, VideoSettings)>,
     /// An animated GIF of the frames, downscaled.
     pub preview: Option<PathBuf>,
     /// One PNG with a grid of downscaled frames.
     pub contact_sheet: Option<PathBuf>,
 }
 
+/// What happened to one frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrameOutcome {
+    pub frame: u64,
+    /// The PNG file (none when only a video is written).
+    pub path: Option<PathBuf>,
+    /// False when `--resume` found the file complete.
+    pub rendered: bool,
+    /// Seconds spent on the frame (render, PNG, video preparation).
+    pub seconds: f64,
+}
+
 /// What a job did.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct JobReport {
     pub rendered: u64,
     pub skipped: u64,
     pub seconds: f64,
+    /// Every frame, in frame order.
+    pub frames: Vec<FrameOutcome>,
+    /// Temporary files of killed runs that were removed.
+    pub stale_removed: Vec<PathBuf>,
 }
 
 /// Longest side of a preview GIF frame and most frames in it.
@@ -214,8 +161,10 @@ fn downscale(img: &Image, side: u32) -> Image {
 
 impl RenderJob {
     /// Renders the job's frames into `out_dir` (created if missing), each frame rendered,
-    /// encoded and written inside the parallel loop, so memory stays at one frame a thread.
-    /// `progress` is called after every frame (rendered or skipped).
+    /// encoded and written inside the parallel loop, so memory stays at one frame a thread
+    /// (with a video, a reorder window of a few frames a thread). Temporary files of the job's
+    /// naming pattern left by a killed run on this host are removed first. `progress` is
+    /// called after every frame (rendered or skipped).
     pub fn run(
         &self,
         renderer: &Renderer,
@@ -226,45 +175,73 @@ impl RenderJob {
             let path = path.to_path_buf();
             move |source| RenderError::Io { path, source }
         };
-        std::fs::create_dir_all(&self.out_dir).map_err(|e| {
-            RenderError::Setting(format!(
-                "{}: cannot create the output directory: {e}",
-                self.out_dir.display()
-            ))
-        })?;
-        // Probe once, so an unwritable directory is one clear error before any rendering.
-        let probe = self.out_dir.join(".flipbook-write-test");
-        write_atomic(&probe, |_| Ok(())).map_err(|e| {
-            RenderError::Setting(format!(
-                "{}: cannot write into the output directory: {e}",
-                self.out_dir.display()
-            ))
-        })?;
-        let _ = std::fs::remove_file(&probe);
+        let mut stale_removed = Vec::new();
+        // The video first: a missing ffmpeg is an error before any frame is rendered.
+        let mut video = match &self.video {
+            Some((path, settings)) => {
+                let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+                let file = path.file_name().map(|n| n.to_string_lossy().into_owned());
+                stale_removed.extend(
+                    remove_stale_temps(dir.unwrap_or(Path::new(".")), &|t| {
+                        Some(t) == file.as_deref()
+                    })
+                    .map_err(io(path))?,
+                );
+                let (w, h) = renderer.size();
+                let n = self.frames.len() as u64;
+                Some(VideoWriter::create(path, *settings, w, h, n)?)
+            }
+            None => None,
+        };
+        if let Some(dir) = &self.out_dir {
+            std::fs::create_dir_all(dir).map_err(|e| {
+                RenderError::Setting(format!(
+                    "{}: cannot create the output directory: {e}",
+                    dir.display()
+                ))
+            })?;
+            // Probe once, so an unwritable directory is one clear error before any rendering.
+            let probe = dir.join(".flipbook-write-test");
+            write_atomic(&probe, |_| Ok(())).map_err(|e| {
+                RenderError::Setting(format!(
+                    "{}: cannot write into the output directory: {e}",
+                    dir.display()
+                ))
+            })?;
+            let _ = std::fs::remove_file(&probe);
+            let name = &self.name;
+            stale_removed
+                .extend(remove_stale_temps(dir, &|t| name.frame_of(t).is_some()).map_err(io(dir))?);
+        }
 
+        let count = self.frames.len() as u64;
         let preview_picks: Vec<u64> = if self.preview.is_some() {
-            picks(self.frames.count, PREVIEW_MAX_FRAMES)
+            picks(count, PREVIEW_MAX_FRAMES)
         } else {
             Vec::new()
         };
         let sheet_picks: Vec<u64> = if self.contact_sheet.is_some() {
-            picks(self.frames.count, SHEET_MAX_FRAMES)
+            picks(count, SHEET_MAX_FRAMES)
         } else {
             Vec::new()
         };
         let thumbs: Mutex<BTreeMap<(bool, u64), Image>> = Mutex::new(BTreeMap::new());
-        let skipped = std::sync::atomic::AtomicU64::new(0);
+        let preparer = video.as_ref().map(VideoWriter::preparer);
 
-        let work = |j: u64| -> Result<(), RenderError> {
-            let k = self.frames.frame(j);
-            let path = self.out_dir.join(frame_file_name(k));
+        // One frame: render (or read back, with --resume), write, thumbnails, and the video
+        // frame prepared.
+        let work = |j: u64| -> Result<(FrameOutcome, Option<Prepared>), RenderError> {
+            let t0 = Instant::now();
+            let k = self.frames[j as usize];
+            let path = self.out_dir.as_ref().map(|d| d.join(self.name.name(k)));
             let want_preview = preview_picks.binary_search(&j).is_ok();
             let want_sheet = sheet_picks.binary_search(&j).is_ok();
-            let img = if self.resume && path.is_file() {
-                skipped.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                if want_preview || want_sheet {
-                    let d = image::open(&path)
-                        .map_err(|e| io(&path)(std::io::Error::other(e)))?
+            let need = want_preview || want_sheet || preparer.is_some();
+            let existing = path.as_ref().filter(|p| self.resume && p.is_file());
+            let img = if let Some(p) = existing {
+                if need {
+                    let d = image::open(p)
+                        .map_err(|e| io(p)(std::io::Error::other(e)))?
                         .to_rgb8();
                     Some(Image {
                         width: d.width(),
@@ -277,9 +254,12 @@ impl RenderJob {
                 }
             } else {
                 let img = renderer.render_frame(k);
-                img.write_png(&path, self.png).map_err(io(&path))?;
+                if let Some(p) = &path {
+                    img.write_png_with(p, self.png, self.fsync).map_err(io(p))?;
+                }
                 Some(img)
             };
+            let mut prepared = None;
             if let Some(img) = img {
                 if want_preview {
                     let t = downscale(&img, PREVIEW_SIDE);
@@ -289,9 +269,19 @@ impl RenderJob {
                     let t = downscale(&img, SHEET_SIDE);
                     thumbs.lock().unwrap().insert((false, j), t);
                 }
+                if let Some(v) = &preparer {
+                    prepared = Some(v.prepare(&img));
+                }
             }
             progress();
-            Ok(())
+            let rendered = existing.is_none();
+            let outcome = FrameOutcome {
+                frame: k,
+                path,
+                rendered,
+                seconds: t0.elapsed().as_secs_f64(),
+            };
+            Ok((outcome, prepared))
         };
         let mut pool = rayon::ThreadPoolBuilder::new();
         if let Some(t) = self.threads {
@@ -300,16 +290,53 @@ impl RenderJob {
         let pool = pool
             .build()
             .map_err(|e| RenderError::Setting(format!("cannot start worker threads: {e}")))?;
-        pool.install(|| (0..self.frames.count).into_par_iter().try_for_each(work))?;
+        let outcomes: Vec<FrameOutcome> = if video.is_some() {
+            // Frames taken in order by one worker a thread, each frame's tiles on the pool,
+            // encoded in order as soon as each is ready.
+            let threads = pool.current_num_threads();
+            let mut outcomes = Vec::with_capacity(self.frames.len());
+            let produce = |j: usize| pool.install(|| work(j as u64));
+            let mut consume = |j: usize, (o, p): (FrameOutcome, Option<Prepared>)| {
+                let slots = self.frames.get(j + 1).map_or(1, |n| n - self.frames[j]);
+                outcomes.push(o);
+                match (video.as_mut(), p) {
+                    (Some(v), Some(p)) => v.push(p, slots).map_err(RenderError::from),
+                    _ => Ok(()),
+                }
+            };
+            run_in_order(
+                self.frames.len(),
+                threads,
+                2 * threads + 2,
+                &produce,
+                &mut consume,
+            )?;
+            outcomes
+        } else {
+            pool.install(|| {
+                (0..count)
+                    .into_par_iter()
+                    .map(|j| work(j).map(|(o, _)| o))
+                    .collect::<Result<_, _>>()
+            })?
+        };
+        if let Some(v) = video.take() {
+            v.finish()?;
+        }
 
         let thumbs = thumbs.into_inner().unwrap();
+        let step = if count > 1 {
+            (self.frames[count as usize - 1] - self.frames[0]) / (count - 1)
+        } else {
+            1
+        };
         if let Some(path) = &self.preview {
             let frames: Vec<&Image> = thumbs
                 .iter()
                 .filter(|((p, _), _)| *p)
                 .map(|(_, i)| i)
                 .collect();
-            let step = self.frames.count.div_ceil(frames.len().max(1) as u64) * self.frames.step;
+            let step = count.div_ceil(frames.len().max(1) as u64) * step.max(1);
             write_gif(path, &frames, renderer.fps(), step).map_err(io(path))?;
         }
         if let Some(path) = &self.contact_sheet {
@@ -319,13 +346,17 @@ impl RenderJob {
                 .map(|(_, i)| i)
                 .collect();
             let sheet = contact_sheet(&frames);
-            sheet.write_png(path, self.png).map_err(io(path))?;
+            sheet
+                .write_png_with(path, self.png, self.fsync)
+                .map_err(io(path))?;
         }
-        let skipped = skipped.into_inner();
+        let rendered = outcomes.iter().filter(|o| o.rendered).count() as u64;
         Ok(JobReport {
-            rendered: self.frames.count - skipped,
-            skipped,
+            rendered,
+            skipped: count - rendered,
             seconds: started.elapsed().as_secs_f64(),
+            frames: outcomes,
+            stale_removed,
         })
     }
 }
@@ -426,38 +457,6 @@ mod tests {
         for bad in ["5..5", "5..2", "a..b", "", "1..=x", "-1..3"] {
             assert!(r(bad).is_err(), "{bad}");
         }
-    }
-
-    #[test]
-    fn shards_partition_the_range_exactly() {
-        for total in [1u64, 7, 24, 25] {
-            for n in 1..=5u64 {
-                let mut seen = vec![0u32; total as usize];
-                for i in 1..=n {
-                    let s = FrameSet::new(None, Some(Shard { index: i, count: n }), total).unwrap();
-                    for j in 0..s.count {
-                        seen[s.frame(j) as usize] += 1;
-                    }
-                }
-                assert!(
-                    seen.iter().all(|&c| c == 1),
-                    "total {total}, {n} shards: {seen:?}"
-                );
-            }
-        }
-        assert!("0/3".parse::<Shard>().is_err());
-        assert!("4/3".parse::<Shard>().is_err());
-        assert_eq!("2/3".parse::<Shard>(), Ok(Shard { index: 2, count: 3 }));
-        // A range past the scene's end is refused, not clamped.
-        assert!(FrameSet::new(
-            Some(FrameRange {
-                start: 0,
-                end: Some(30)
-            }),
-            None,
-            24
-        )
-        .is_err());
     }
 
     #[test]

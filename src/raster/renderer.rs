@@ -22,6 +22,9 @@ pub enum RenderError {
     /// A setting or argument is out of range.
     #[error("{0}")]
     Setting(String),
+    /// Encoding the video failed.
+    #[error(transparent)]
+    Encode(#[from] crate::encode::EncodeError),
     /// Writing frames failed.
     #[error("{}: {source}", path.display())]
     Io {
