@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use flipbook::{
-    frame_file_name, update_requested, write_golden_report, DiffError, FrameRange, GoldenCheck,
-    GoldenOutcome, GoldenStatus, Plot, RenderOptions, Renderer, Scene, Tolerance,
+    update_requested, write_golden_report, DiffError, FrameList, GoldenCheck, GoldenOutcome,
+    GoldenStatus, NamePattern, Plot, RenderOptions, Renderer, Scene, Tolerance,
 };
 use rayon::prelude::*;
 
@@ -31,11 +31,14 @@ pub struct Args {
     /// Same as FLIPBOOK_UPDATE=1.
     #[arg(long)]
     update: bool,
-    /// Frames to check (scenes): a comma-separated list of frames and ranges, e.g.
-    /// 0,12,20..24 or 0..=6. Default: the frames that have a golden in DIR, or every frame
+    /// Frames to check (scenes): a frame list as for render, e.g. 0,12,20..24, 0..=6 or
+    /// 1-3,5. Default: the frames that have a golden in DIR, or every frame
     /// when DIR has none.
     #[arg(long, value_name = "LIST")]
     frames: Option<String>,
+    /// Golden file names of a scene: `#` for the digits, zero-padded to the count of `#`.
+    #[arg(long, value_name = "PATTERN", default_value = "frame_####.png")]
+    name: NamePattern,
     /// Render size (scenes), overriding [render], e.g. 160x90. Must match the goldens.
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     size: Option<(u32, u32)>,
@@ -62,50 +65,33 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
-/// `0,12,20..24` → the frames, sorted, without repeats, all below `total`.
+/// `0,12,20..24` or `1-3,5` → the frames, sorted, without repeats, all below `total`
+/// (the frame lists of `flipbook render`).
 fn parse_frames(list: &str, total: u64) -> Result<Vec<u64>, String> {
-    let mut frames = Vec::new();
-    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let r: FrameRange = item.parse()?;
-        let end = r.end.unwrap_or(total);
-        if r.start >= total || end > total {
-            return Err(format!(
-                "--frames {item}: the scene has {total} frames (0..{total})"
-            ));
-        }
-        if end - r.start > 100_000 {
-            return Err(format!(
-                "--frames {item}: {} frames; check at most 100000 at a time",
-                end - r.start
-            ));
-        }
-        frames.extend(r.start..end);
-    }
-    if frames.is_empty() {
+    let parsed: FrameList = list
+        .parse()
+        .map_err(|e: flipbook::FrameListError| e.to_string())?;
+    let frames = parsed.resolve(total, false).map_err(|e| e.to_string())?;
+    if frames.len() > 100_000 {
         return Err(format!(
-            "--frames `{list}` names no frame: use e.g. 0,12,23 or 0..24"
+            "--frames {list}: {} frames; check at most 100000 at a time",
+            frames.len()
         ));
     }
-    frames.sort_unstable();
-    frames.dedup();
     Ok(frames)
 }
 
-/// Frames `k` with a golden `DIR/frame_kkkk.png` (k < total).
-fn golden_frames(dir: &Path, total: u64) -> Vec<u64> {
+/// Frames `k` with a golden `DIR/<name(k)>` (k < total).
+fn golden_frames(dir: &Path, name: &NamePattern, total: u64) -> Vec<u64> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Vec::new();
     };
     let mut frames: Vec<u64> = entries
         .filter_map(|e| e.ok())
         .filter_map(|e| {
-            let name = e.file_name().into_string().ok()?;
-            let k: u64 = name
-                .strip_prefix("frame_")?
-                .strip_suffix(".png")?
-                .parse()
-                .ok()?;
-            (k < total && frame_file_name(k) == name).then_some(k)
+            let file = e.file_name().into_string().ok()?;
+            let k = name.frame_of(&file)?;
+            (k < total).then_some(k)
         })
         .collect();
     frames.sort_unstable();
@@ -177,7 +163,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         let frames = match &args.frames {
             Some(list) => parse_frames(list, total)?,
             None => {
-                let found = golden_frames(&args.golden, total);
+                let found = golden_frames(&args.golden, &args.name, total);
                 if found.is_empty() {
                     parse_frames("0..", total)?
                 } else {
@@ -220,7 +206,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
                 let outcomes: Vec<Result<GoldenOutcome, DiffError>> = chunk
                     .par_iter()
                     .map(|&k| {
-                        let golden = args.golden.join(frame_file_name(k));
+                        let golden = args.golden.join(args.name.name(k));
                         check.check(&renderer.render_frame(k), &golden)
                     })
                     .collect();
@@ -280,7 +266,8 @@ mod tests {
             .contains("names no frame"));
         assert!(parse_frames("x", 24)
             .unwrap_err()
-            .contains("not a frame range"));
+            .contains("`x` is not a frame or range"));
+        assert_eq!(parse_frames("1-3,5", 24).unwrap(), vec![1, 2, 3, 5]);
     }
 
     #[test]
@@ -296,7 +283,10 @@ mod tests {
         }
         std::fs::write(dir.path().join("frame_0002.diff.png"), b"").unwrap();
         // frame_0099 is past the last frame; frame_2.png is not a frame file name.
-        assert_eq!(golden_frames(dir.path(), 50), vec![2, 10]);
-        assert!(golden_frames(&dir.path().join("none"), 50).is_empty());
+        let name = NamePattern::default();
+        assert_eq!(golden_frames(dir.path(), &name, 50), vec![2, 10]);
+        assert!(golden_frames(&dir.path().join("none"), &name, 50).is_empty());
+        let short: NamePattern = "frame_#.png".parse().unwrap();
+        assert_eq!(golden_frames(dir.path(), &short, 50), vec![2]);
     }
 }
