@@ -5,6 +5,7 @@ mod util;
 
 mod diff;
 mod encode;
+mod farm;
 mod farm_examples;
 mod golden;
 mod plot;
