@@ -207,8 +207,8 @@ mod tests {
         let mut n = 0;
         for (i, &ix) in q.indices.iter().enumerate() {
             if i % w < 32 && i / w > 4 {
-                for c in 0..3 {
-                    sum[c] += u64::from(q.palette[ix as usize * 3 + c]);
+                for (c, s) in sum.iter_mut().enumerate() {
+                    *s += u64::from(q.palette[ix as usize * 3 + c]);
                 }
                 n += 1;
             }

@@ -11,6 +11,9 @@ fn auto(vars: &[(&str, &str)], count: Option<u64>) -> Result<ShardPart, ShardErr
     resolve_shard(Some(ShardArg::Auto), count, &env).map(|r| r.unwrap().part)
 }
 
+/// Variables as (name, value).
+type Vars = &'static [(&'static str, &'static str)];
+
 fn part(index: u64, count: u64) -> ShardPart {
     ShardPart { index, count }
 }
@@ -18,7 +21,7 @@ fn part(index: u64, count: u64) -> ShardPart {
 #[test]
 fn auto_reads_each_job_system() {
     // (variables, --shard-count, shard I/N)
-    let table: &[(&[(&str, &str)], Option<u64>, ShardPart)] = &[
+    let table: &[(Vars, Option<u64>, ShardPart)] = &[
         (
             &[
                 ("SLURM_ARRAY_TASK_ID", "0"),
@@ -107,7 +110,7 @@ fn auto_refuses_what_it_cannot_read() {
     ] {
         assert!(no.to_string().contains(name), "{name}");
     }
-    let cases: &[(&[(&str, &str)], Option<u64>)] = &[
+    let cases: &[(Vars, Option<u64>)] = &[
         (&[("CI_NODE_INDEX", "0"), ("CI_NODE_TOTAL", "3")], None), // GitLab counts from 1
         (&[("CI_NODE_INDEX", "4"), ("CI_NODE_TOTAL", "3")], None),
         (
