@@ -374,7 +374,7 @@ fn check_refuses_bad_input_with_exit_2() {
                 "--frames".as_ref(),
                 "a-b".as_ref(),
             ],
-            "not a frame range",
+            "is not a frame or range",
         ),
         (
             vec![
