@@ -9,59 +9,10 @@ use rayon::prelude::*;
 
 use super::renderer::{RenderError, Renderer};
 use crate::encode::{run_in_order, NamePattern, Prepared, VideoSettings, VideoWriter};
-
 use crate::output::{remove_stale_temps, write_atomic, Image, PixelFormat, PngLevel};
 
 /// Most frames one job renders (a limit against typos such as `fps = 24000000`).
 pub const MAX_FRAMES: u64 = 10_000_000;
-
-/// A frame range as written on the command line: `A..B` (B excluded), `A..=B` (B included),
-/// `A..` (to the last frame), `..B`, `..=B`, or a single frame `A`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct FrameRange {
-    pub start: u64,
-    /// Exclusive end; `None` = the scene's frame count.
-    pub end: Option<u64>,
-}
-
-impl std::str::FromStr for FrameRange {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let bad = || {
-            format!(
-                "`{s}` is not a frame range: use A..B (B excluded), A..=B (B included), \
-                 A.. or a single frame number, e.g. 0..24"
-            )
-        };
-        let num = |t: &str| t.trim().parse::<u64>().map_err(|_| bad());
-        let s = s.trim();
-        let r = if let Some((a, b)) = s.split_once("..") {
-            let start = if a.is_empty() { 0 } else { num(a)? };
-            let end = if let Some(b) = b.strip_prefix('=') {
-                Some(num(b)?.checked_add(1).ok_or_else(bad)?)
-            } else if b.is_empty() {
-                None
-            } else {
-                Some(num(b)?)
-            };
-            FrameRange { start, end }
-        } else {
-            let a = num(s)?;
-            FrameRange {
-                start: a,
-                end: Some(a.checked_add(1).ok_or_else(bad)?),
-            }
-        };
-        if let Some(e) = r.end {
-            if e <= r.start {
-                return Err(format!(
-                    "`{s}` is an empty frame range: the end must come after the start"
-                ));
-            }
-        }
-        Ok(r)
-    }
-}
 
 /// Everything `flipbook render` does after the scene is loaded.
 #[derive(Debug, Clone)]
@@ -415,49 +366,6 @@ fn contact_sheet(frames: &[&Image]) -> Image {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn frame_ranges_parse_like_rust_ranges() {
-        let r = |s: &str| s.parse::<FrameRange>();
-        assert_eq!(
-            r("2..5"),
-            Ok(FrameRange {
-                start: 2,
-                end: Some(5)
-            })
-        );
-        assert_eq!(
-            r("2..=5"),
-            Ok(FrameRange {
-                start: 2,
-                end: Some(6)
-            })
-        );
-        assert_eq!(
-            r("7"),
-            Ok(FrameRange {
-                start: 7,
-                end: Some(8)
-            })
-        );
-        assert_eq!(
-            r("3.."),
-            Ok(FrameRange {
-                start: 3,
-                end: None
-            })
-        );
-        assert_eq!(
-            r("..4"),
-            Ok(FrameRange {
-                start: 0,
-                end: Some(4)
-            })
-        );
-        for bad in ["5..5", "5..2", "a..b", "", "1..=x", "-1..3"] {
-            assert!(r(bad).is_err(), "{bad}");
-        }
-    }
 
     #[test]
     fn picks_are_evenly_spaced_and_include_both_ends() {

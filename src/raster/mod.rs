@@ -20,7 +20,7 @@ mod renderer;
 #[cfg(test)]
 mod tests;
 
-pub use job::{FrameOutcome, FrameRange, JobReport, RenderJob, MAX_FRAMES};
+pub use job::{FrameOutcome, JobReport, RenderJob, MAX_FRAMES};
 pub use mesh::Mesh;
 pub use pipeline::{
     blinn_phong, rasterize, visibility, world_at_centres, DrawList, Material, SamplePattern,
