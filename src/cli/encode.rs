@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use flipbook::{
-    concat_videos, scan_frames, EncodeError, Image, NamePattern, PixelFormat, VideoFormat,
-    VideoSettings, VideoWriter,
+    concat_videos, run_in_order, scan_frames, EncodeError, Image, NamePattern, PixelFormat,
+    VideoFormat, VideoSettings, VideoWriter,
 };
 use rayon::prelude::*;
 
@@ -194,23 +194,24 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     let mut writer = VideoWriter::create(&args.output, settings, w, h, frames.len() as u64)?;
     let preparer = writer.preparer();
     let bar = progress_bar(frames.len() as u64, args.quiet, "frames");
-    // Frames are decoded and prepared in parallel a window at a time, then pushed in order:
-    // memory holds one window.
-    let window = 2 * rayon::current_num_threads().max(2);
-    for (c, chunk) in frames.chunks(window).enumerate() {
-        let prepared: Vec<_> = chunk
-            .par_iter()
-            .map(|f| decode(&f.path).map(|img| preparer.prepare(&img)))
-            .collect::<Result<_, _>>()?;
-        for (i, p) in prepared.into_iter().enumerate() {
-            let at = c * window + i;
-            let slots = frames.get(at + 1).map_or(1, |n| n.frame - frames[at].frame);
+    // Frames are decoded and prepared on every core, taken in order, and pushed in order as
+    // soon as each is ready, while the next ones decode: memory holds one reorder window.
+    let threads = rayon::current_num_threads().max(2);
+    let produce = |i: usize| decode(&frames[i].path).map(|img| preparer.prepare(&img));
+    run_in_order(
+        frames.len(),
+        threads,
+        2 * threads + 2,
+        &produce,
+        &mut |i, p| {
+            let slots = frames.get(i + 1).map_or(1, |n| n.frame - frames[i].frame);
             writer.push(p, slots)?;
             if let Some(b) = &bar {
                 b.inc(1);
             }
-        }
-    }
+            Ok(())
+        },
+    )?;
     let (n, seconds) = writer.finish()?;
     if let Some(b) = &bar {
         b.finish_and_clear();
