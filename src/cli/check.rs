@@ -4,6 +4,8 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use flipbook::limits::parse_size;
+use flipbook::limits::MAX_CHECK_FRAMES;
 use flipbook::{
     update_requested, write_golden_report, DiffError, FrameList, GoldenCheck, GoldenOutcome,
     GoldenStatus, NamePattern, Plot, RenderOptions, Renderer, Scene, Tolerance,
@@ -56,27 +58,16 @@ pub struct Args {
     quiet: bool,
 }
 
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("`{s}` is not a size: use WIDTHxHEIGHT, e.g. 160x90");
-    let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
-    let w: u32 = w.trim().parse().map_err(|_| bad())?;
-    let h: u32 = h.trim().parse().map_err(|_| bad())?;
-    flipbook::check_size(w, h).map_err(|e| e.to_string())?;
-    Ok((w, h))
-}
-
-/// `0,12,20..24` or `1-3,5` → the frames, sorted, without repeats, all below `total`
-/// (the frame lists of `flipbook render`).
-fn parse_frames(list: &str, total: u64) -> Result<Vec<u64>, String> {
-    let parsed: FrameList = list
-        .parse()
-        .map_err(|e: flipbook::FrameListError| e.to_string())?;
-    let frames = parsed.resolve(total, false).map_err(|e| e.to_string())?;
-    if frames.len() > 100_000 {
+/// `0,12,20..24` or `1-3,5` → the frames, sorted, without repeats, all below `total` (the
+/// frame lists of `flipbook render`), at most [`MAX_CHECK_FRAMES`].
+fn parse_frames(list: &str, total: u64) -> Result<Vec<u64>, super::Error> {
+    let frames = list.parse::<FrameList>()?.resolve(total, false)?;
+    if frames.len() as u64 > MAX_CHECK_FRAMES {
         return Err(format!(
-            "--frames {list}: {} frames; check at most 100000 at a time",
+            "--frames {list}: {} frames; check at most {MAX_CHECK_FRAMES} at a time",
             frames.len()
-        ));
+        )
+        .into());
     }
     Ok(frames)
 }
@@ -100,18 +91,14 @@ fn golden_frames(dir: &Path, name: &NamePattern, total: u64) -> Vec<u64> {
 
 /// True when the TOML file is a plot file ([figure] or [[series]] at the top level).
 fn is_plot(path: &Path) -> Result<bool, super::Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => format!(
-            "`{}` does not exist: give a scene or plot file",
-            path.display()
-        ),
-        _ => format!("cannot read `{}`: {e}", path.display()),
+    let text = std::fs::read_to_string(path).map_err(|source| match source.kind() {
+        std::io::ErrorKind::NotFound => super::IoError::Missing(path.to_path_buf()),
+        _ => super::IoError::Read {
+            path: path.to_path_buf(),
+            source,
+        },
     })?;
-    Ok(match text.parse::<toml::Table>() {
-        Ok(t) => t.contains_key("figure") || t.contains_key("series"),
-        // Broken TOML: let the loader that fits report it with its location.
-        Err(_) => text.contains("[figure]") || text.contains("[[series]]"),
-    })
+    Ok(Plot::is_plot_text(&text))
 }
 
 /// What is checked: the images, one at a time, with their golden paths.
@@ -253,22 +240,6 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn frame_lists_merge_sort_and_stay_in_range() {
-        assert_eq!(parse_frames("12,0,3..5", 24).unwrap(), vec![0, 3, 4, 12]);
-        assert_eq!(parse_frames("20..", 24).unwrap(), vec![20, 21, 22, 23]);
-        assert_eq!(parse_frames("1..=2, 2", 24).unwrap(), vec![1, 2]);
-        assert!(parse_frames("24", 24).unwrap_err().contains("24 frames"));
-        assert!(parse_frames("3..30", 24).is_err());
-        assert!(parse_frames(",", 24)
-            .unwrap_err()
-            .contains("names no frame"));
-        assert!(parse_frames("x", 24)
-            .unwrap_err()
-            .contains("`x` is not a frame or range"));
-        assert_eq!(parse_frames("1-3,5", 24).unwrap(), vec![1, 2, 3, 5]);
-    }
 
     #[test]
     fn goldens_on_disk_pick_the_default_frames() {

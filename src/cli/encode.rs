@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use flipbook::{
-    concat_videos, run_in_order, scan_frames, EncodeError, Image, NamePattern, PixelFormat,
+    concat_videos, frame_size, run_in_order, scan_frames, EncodeError, Image, NamePattern,
     VideoFormat, VideoSettings, VideoWriter,
 };
 use rayon::prelude::*;
@@ -119,18 +119,12 @@ fn human_size(path: &Path) -> String {
 }
 
 fn decode(path: &Path) -> Result<Image, EncodeError> {
-    let img = image::open(path)
+    flipbook::read_png(path)
+        .map(|p| p.image)
         .map_err(|source| EncodeError::Decode {
             path: path.to_path_buf(),
             source,
-        })?
-        .to_rgb8();
-    Ok(Image {
-        width: img.width(),
-        height: img.height(),
-        format: PixelFormat::Rgb8,
-        pixels: img.into_raw(),
-    })
+        })
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
@@ -172,12 +166,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     // Every frame's size, from its header, before anything is encoded.
     let sizes: Vec<(u32, u32)> = frames
         .par_iter()
-        .map(|f| {
-            image::image_dimensions(&f.path).map_err(|source| EncodeError::Decode {
-                path: f.path.clone(),
-                source,
-            })
-        })
+        .map(|f| frame_size(&f.path))
         .collect::<Result<_, _>>()?;
     let (w, h) = sizes[0];
     if let Some(i) = sizes.iter().position(|&s| s != (w, h)) {

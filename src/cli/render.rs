@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use flipbook::limits::parse_size;
 use flipbook::{
     check_video_size, resolve_shard, write_atomic, FrameList, JobReport, NamePattern, PngLevel,
     RenderJob, RenderOptions, Renderer, ResolvedShard, Scene, ShardArg, ShardLayout, VideoFormat,
@@ -92,15 +93,6 @@ pub struct Args {
     /// No progress bar and no summary line.
     #[arg(short, long)]
     pub quiet: bool,
-}
-
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("`{s}` is not a size: use WIDTHxHEIGHT, e.g. 640x360");
-    let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
-    let w: u32 = w.trim().parse().map_err(|_| bad())?;
-    let h: u32 = h.trim().parse().map_err(|_| bad())?;
-    flipbook::check_size(w, h).map_err(|e| e.to_string())?;
-    Ok((w, h))
 }
 
 /// The frames of this run: the list, then the shard's part of it.

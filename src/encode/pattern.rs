@@ -105,7 +105,9 @@ impl NamePattern {
 /// One frame file found in a directory.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct FrameFile {
+    /// Its frame number.
     pub frame: u64,
+    /// Its path.
     pub path: PathBuf,
 }
 
@@ -167,6 +169,21 @@ pub fn scan_frames(
         }
     }
     Ok(frames)
+}
+
+/// The size of the PNG at `path`, from its header alone.
+pub fn frame_size(path: &Path) -> Result<(u32, u32), EncodeError> {
+    let file = std::fs::File::open(path).map_err(|source| EncodeError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let r = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .map_err(|source| EncodeError::Header {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    Ok((r.info().width, r.info().height))
 }
 
 #[cfg(test)]

@@ -14,8 +14,10 @@
 //!
 //! Rotations: the components `.w .x .y .z` are those of the unit quaternions the channel
 //! holds (keys as loaded, normalised; the controls `d_i, e_i` are quaternions too, and their
-//! components are plotted). `q` and `−q` are one rotation and no sign is changed for the
-//! plot. `.angle` is the rotation angle in degrees of the key, of the control rotation, and of
+//! components are plotted). `q` and `−q` are one rotation: the curve carries one sign from
+//! segment to segment (see [`crate::Channel::new`]), and every key and control is drawn with
+//! the sign that puts it beside the curve (`±c` with `c · c(t) ≥ 0`), so a key written as
+//! `−q` sits on its curve. `.angle` is the rotation angle in degrees of the key, of the control rotation, and of
 //! the sampled value, signed about the channel's reference axis (see [`angle_degrees`]). Step channels are drawn as
 //! steps, with no controls; linear ones without controls (their controls lie on the line).
 
@@ -31,14 +33,21 @@ use crate::spline::{Channel, Ends, Interpolation, SplineValue};
 /// One component of an object's (or the camera's) translation or rotation channel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ChannelComponent {
+    /// `.translation.x`
     TranslationX,
+    /// `.translation.y`
     TranslationY,
+    /// `.translation.z`
     TranslationZ,
     /// Rotation angle in degrees.
     RotationAngle,
+    /// `.rotation.w`: the quaternion's scalar part.
     RotationW,
+    /// `.rotation.x`
     RotationX,
+    /// `.rotation.y`
     RotationY,
+    /// `.rotation.z`
     RotationZ,
 }
 
@@ -73,7 +82,9 @@ impl ChannelComponent {
 /// `OBJECT.translation.x` etc.; `camera` names the camera.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ChannelSpec {
+    /// The object's name (`camera` for the camera).
     pub object: String,
+    /// Which component of its channels.
     pub component: ChannelComponent,
 }
 
@@ -127,7 +138,7 @@ impl std::fmt::Display for ChannelSpec {
 #[must_use]
 pub fn available_channels(scene: &Scene) -> Vec<String> {
     let names = scene
-        .objects
+        .objects()
         .iter()
         .map(|o| o.name.as_str())
         .chain(std::iter::once("camera"));
@@ -138,7 +149,7 @@ pub fn available_channels(scene: &Scene) -> Vec<String> {
 
 fn find<'a>(scene: &'a Scene, name: &str) -> Option<&'a Animation> {
     scene
-        .objects
+        .objects()
         .iter()
         .find(|o| o.name == name)
         .map(|o| &o.animation)
@@ -180,13 +191,21 @@ fn reference_axis(ch: &Channel<DQuat>) -> DVec3 {
 const SAMPLES_PER_SEGMENT: usize = 64;
 
 /// Keys, controls and a dense curve of one scalar view of a channel.
+///
+/// `align(v, r)` returns the representative of value `v` that lies beside the curve's value
+/// `r` (for quaternions `±v`, whichever has `v·r ≥ 0`; the identity for vectors): keys and
+/// controls are drawn with it, so that a key written as `−q` sits on the curve, which carries
+/// one sign from segment to segment.
 fn channel_series<T: SplineValue>(
     ch: &Channel<T>,
     comp: impl Fn(T) -> f64,
+    align: impl Fn(T, T) -> T,
     identity: T,
     fallback_span: (f64, f64),
 ) -> (Curve, Vec<DVec2>, Vec<Marker>) {
     let keys = ch.keys();
+    // The curve's own representative of `v` at time `t`.
+    let on_curve = |v: T, t: f64| ch.eval(t).map_or(v, |r| align(v, r));
     if keys.is_empty() {
         let v = comp(identity);
         let curve = Curve::Polyline(vec![
@@ -196,10 +215,7 @@ fn channel_series<T: SplineValue>(
         return (curve, Vec::new(), Vec::new());
     }
     let (t0, tn) = (keys[0].t, keys[keys.len() - 1].t);
-    let cubic = matches!(
-        ch.interpolation(),
-        Interpolation::CatmullRom | Interpolation::Bezier
-    );
+    let cubic = ch.interpolation().is_cubic();
     let phantom = ch.ends() == Ends::Phantom && cubic;
     let mut markers = Vec::new();
     let mut polygon = Vec::new();
@@ -211,7 +227,7 @@ fn channel_series<T: SplineValue>(
             MarkerKind::Key
         };
         markers.push(Marker {
-            at: DVec2::new(k.t, comp(k.value)),
+            at: DVec2::new(k.t, comp(on_curve(k.value, k.t))),
             kind,
             label: String::new(),
         });
@@ -221,11 +237,12 @@ fn channel_series<T: SplineValue>(
         for (i, seg) in ch.segments().iter().enumerate() {
             let h = seg.t1 - seg.t0;
             let b = seg.bezier;
+            // d lies beside c0 and e beside c1: each takes the curve's sign at its key.
             let pts = [
-                DVec2::new(seg.t0, comp(b.c0)),
-                DVec2::new(seg.t0 + h / 3.0, comp(b.d)),
-                DVec2::new(seg.t0 + 2.0 * h / 3.0, comp(b.e)),
-                DVec2::new(seg.t1, comp(b.c1)),
+                DVec2::new(seg.t0, comp(on_curve(b.c0, seg.t0))),
+                DVec2::new(seg.t0 + h / 3.0, comp(on_curve(b.d, seg.t0))),
+                DVec2::new(seg.t0 + 2.0 * h / 3.0, comp(on_curve(b.e, seg.t1))),
+                DVec2::new(seg.t1, comp(on_curve(b.c1, seg.t1))),
             ];
             if i == 0 {
                 polygon.push(pts[0]);
@@ -243,14 +260,14 @@ fn channel_series<T: SplineValue>(
     // The curve.
     let mut pts = Vec::new();
     if keys.len() == 1 {
-        let v = comp(keys[0].value);
+        let v = comp(on_curve(keys[0].value, t0));
         pts.push(DVec2::new(fallback_span.0.min(t0), v));
         pts.push(DVec2::new(fallback_span.1.max(t0), v));
     } else if ch.interpolation() == Interpolation::Step {
         for (i, k) in keys.iter().enumerate() {
-            let v = comp(k.value);
+            let v = comp(on_curve(k.value, k.t));
             if i > 0 {
-                let prev = comp(keys[i - 1].value);
+                let prev = comp(on_curve(keys[i - 1].value, keys[i - 1].t));
                 pts.push(DVec2::new(k.t, prev));
             }
             pts.push(DVec2::new(k.t, v));
@@ -272,6 +289,16 @@ fn channel_series<T: SplineValue>(
     (Curve::Polyline(pts), polygon, markers)
 }
 
+/// `±q`, whichever lies on the hemisphere of `r` (`q·r ≥ 0`).
+#[must_use]
+fn hemisphere(q: DQuat, r: DQuat) -> DQuat {
+    if q.dot(r) < 0.0 {
+        -q
+    } else {
+        q
+    }
+}
+
 /// The series of one channel spec in `scene`, in colour `color`; `None` when the scene has
 /// no such object.
 pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8) -> Option<Series> {
@@ -280,18 +307,25 @@ pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8)
     use ChannelComponent as C;
     let tr = &anim.translation;
     let rot = &anim.rotation;
+    let same = |v: DVec3, _: DVec3| v;
     let (curve, polygon, markers) = match spec.component {
-        C::TranslationX => channel_series(tr, |v: DVec3| v.x, DVec3::ZERO, span),
-        C::TranslationY => channel_series(tr, |v: DVec3| v.y, DVec3::ZERO, span),
-        C::TranslationZ => channel_series(tr, |v: DVec3| v.z, DVec3::ZERO, span),
+        C::TranslationX => channel_series(tr, |v: DVec3| v.x, same, DVec3::ZERO, span),
+        C::TranslationY => channel_series(tr, |v: DVec3| v.y, same, DVec3::ZERO, span),
+        C::TranslationZ => channel_series(tr, |v: DVec3| v.z, same, DVec3::ZERO, span),
         C::RotationAngle => {
             let a = reference_axis(rot);
-            channel_series(rot, |q| angle_degrees(q, a), DQuat::IDENTITY, span)
+            channel_series(
+                rot,
+                |q| angle_degrees(q, a),
+                hemisphere,
+                DQuat::IDENTITY,
+                span,
+            )
         }
-        C::RotationW => channel_series(rot, |q: DQuat| q.w, DQuat::IDENTITY, span),
-        C::RotationX => channel_series(rot, |q: DQuat| q.x, DQuat::IDENTITY, span),
-        C::RotationY => channel_series(rot, |q: DQuat| q.y, DQuat::IDENTITY, span),
-        C::RotationZ => channel_series(rot, |q: DQuat| q.z, DQuat::IDENTITY, span),
+        C::RotationW => channel_series(rot, |q: DQuat| q.w, hemisphere, DQuat::IDENTITY, span),
+        C::RotationX => channel_series(rot, |q: DQuat| q.x, hemisphere, DQuat::IDENTITY, span),
+        C::RotationY => channel_series(rot, |q: DQuat| q.y, hemisphere, DQuat::IDENTITY, span),
+        C::RotationZ => channel_series(rot, |q: DQuat| q.z, hemisphere, DQuat::IDENTITY, span),
     };
     let mut s = Series::new(curve, color);
     s.label = spec.to_string();
@@ -347,85 +381,5 @@ pub(crate) fn lighten(c: super::Rgba8, k: f64) -> super::Rgba8 {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn specs_parse_and_name_their_parts() {
-        let s = ChannelSpec::parse("arm.translation.x").unwrap();
-        assert_eq!(s.object, "arm");
-        assert_eq!(s.component, ChannelComponent::TranslationX);
-        let s = ChannelSpec::parse("robot.arm.rotation.angle").unwrap();
-        assert_eq!(s.object, "robot.arm");
-        assert_eq!(s.component, ChannelComponent::RotationAngle);
-        assert_eq!(s.to_string(), "robot.arm.rotation.angle");
-        assert!(ChannelSpec::parse("arm.translation.q").is_err());
-        assert!(ChannelSpec::parse("arm.x").is_err());
-        assert!(ChannelSpec::parse(".rotation.w").is_err());
-        let l = ChannelSpec::parse_list(&["a.translation.x,a.translation.y", "camera.rotation.w"])
-            .unwrap();
-        assert_eq!(l.len(), 3);
-        assert_eq!(l[2].object, "camera");
-    }
-
-    #[test]
-    fn angle_is_the_signed_rotation_angle_about_the_reference_axis() {
-        let y = DVec3::Y;
-        let q = DQuat::from_axis_angle(y, 90f64.to_radians());
-        assert!((angle_degrees(q, y) - 90.0).abs() < 1e-9);
-        // q and −q are one rotation: one angle.
-        assert!((angle_degrees(-q, y) - 90.0).abs() < 1e-9);
-        assert!(angle_degrees(DQuat::IDENTITY, y).abs() < 1e-12);
-        // About −y, or by a negative angle about y: negative.
-        let r = DQuat::from_axis_angle(y, -30f64.to_radians());
-        assert!((angle_degrees(r, y) + 30.0).abs() < 1e-9);
-        assert!((angle_degrees(-r, y) + 30.0).abs() < 1e-9);
-        // Any rotation: the magnitude is its angle.
-        let q = DQuat::from_axis_angle(DVec3::new(1.0, 2.0, 2.0).normalize(), 2.5);
-        assert!((angle_degrees(q, y).abs() - 2.5f64.to_degrees()).abs() < 1e-9);
-    }
-
-    #[test]
-    fn angle_plot_of_a_one_axis_rotation_is_signed_and_passes_through_its_keys() {
-        let key = |t: f64, deg: f64| crate::spline::Key {
-            t,
-            value: DQuat::from_axis_angle(DVec3::Z, deg.to_radians()),
-            inn: None,
-            out: None,
-        };
-        let ch = Channel::new(
-            vec![key(0.0, 25.0), key(1.0, -10.0), key(2.0, 30.0)],
-            Interpolation::CatmullRom,
-            Ends::Reflect,
-        )
-        .unwrap();
-        let a = reference_axis(&ch);
-        assert!((a - DVec3::Z).length() < 1e-12, "{a}");
-        let (curve, polygon, markers) =
-            channel_series(&ch, |q| angle_degrees(q, a), DQuat::IDENTITY, (0.0, 2.0));
-        let keys: Vec<DVec2> = markers
-            .iter()
-            .filter(|m| m.kind == MarkerKind::Key)
-            .map(|m| m.at)
-            .collect();
-        for (k, (t, deg)) in keys.iter().zip([(0.0, 25.0), (1.0, -10.0), (2.0, 30.0)]) {
-            assert!((k.x - t).abs() < 1e-12 && (k.y - deg).abs() < 1e-9, "{k}");
-        }
-        // Controls at t_i + h/3 and t_i + 2h/3; polygon c0 d0 e0 c1 d1 e1 c2.
-        assert_eq!(polygon.len(), 7);
-        assert!(
-            (polygon[1].x - 1.0 / 3.0).abs() < 1e-12 && (polygon[2].x - 2.0 / 3.0).abs() < 1e-12
-        );
-        // The sampled curve goes through every key and has no jumps.
-        let Curve::Polyline(pts) = curve else {
-            panic!("polyline")
-        };
-        for (t, deg) in [(0.0, 25.0), (1.0, -10.0), (2.0, 30.0)] {
-            let p = pts.iter().find(|p| (p.x - t).abs() < 1e-12).unwrap();
-            assert!((p.y - deg).abs() < 1e-6, "{p}");
-        }
-        for w in pts.windows(2) {
-            assert!((w[1].y - w[0].y).abs() < 3.0, "jump {} → {}", w[0], w[1]);
-        }
-    }
-}
+#[path = "channel_tests.rs"]
+mod tests;

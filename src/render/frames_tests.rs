@@ -4,7 +4,7 @@ use proptest::prelude::*;
 
 use super::*;
 
-fn frames(list: &str, total: u64) -> Result<Vec<u64>, FrameListError> {
+fn frames(list: &str, total: u64) -> Result<Vec<u64>, FrameError> {
     list.parse::<FrameList>()?.resolve(total, false)
 }
 
@@ -50,7 +50,7 @@ fn malformed_lists_name_the_bad_token() {
         let err = frames(list, 30).unwrap_err();
         assert_eq!(
             err,
-            FrameListError::Token {
+            FrameError::Token {
                 list: list.into(),
                 token: token.into()
             },
@@ -58,29 +58,20 @@ fn malformed_lists_name_the_bad_token() {
         );
         assert!(err.to_string().contains(&format!("`{token}`")));
     }
-    assert!(matches!(
-        frames("5-2", 30),
-        Err(FrameListError::Empty { .. })
-    ));
-    assert!(matches!(
-        frames("5..5", 30),
-        Err(FrameListError::Empty { .. })
-    ));
+    assert!(matches!(frames("5-2", 30), Err(FrameError::Empty { .. })));
+    assert!(matches!(frames("5..5", 30), Err(FrameError::Empty { .. })));
     assert!(matches!(
         frames("1-5:0", 30),
-        Err(FrameListError::ZeroStep { .. })
+        Err(FrameError::ZeroStep { .. })
     ));
-    assert!(matches!(
-        frames(" , ", 30),
-        Err(FrameListError::Nothing { .. })
-    ));
+    assert!(matches!(frames(" , ", 30), Err(FrameError::Nothing { .. })));
 }
 
 #[test]
 fn past_the_end_is_an_error_unless_clamped() {
     let l: FrameList = "0-9,25-40x5".parse().unwrap();
     match l.resolve(30, false) {
-        Err(FrameListError::PastEnd {
+        Err(FrameError::PastEnd {
             token,
             frame,
             total,
@@ -96,11 +87,11 @@ fn past_the_end_is_an_error_unless_clamped() {
     let l: FrameList = "40-50".parse().unwrap();
     assert!(matches!(
         l.resolve(30, true),
-        Err(FrameListError::NothingLeft { .. })
+        Err(FrameError::NothingLeft { .. })
     ));
     assert!(matches!(
         frames("0-99999999999", 100_000_000_000),
-        Err(FrameListError::TooMany { .. })
+        Err(FrameError::TooMany { .. })
     ));
 }
 

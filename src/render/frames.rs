@@ -20,42 +20,82 @@
 
 use std::fmt;
 
-/// Most frames one list names (a limit against typos such as `0-99999999999`).
-pub const MAX_LIST_FRAMES: u64 = 10_000_000;
+use crate::limits::MAX_FRAMES as MAX_LIST_FRAMES;
 
 /// A bad frame list or shard.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-pub enum FrameListError {
+pub enum FrameError {
+    /// An item that is no frame or range.
     #[error("--frames `{list}`: `{token}` is not a frame or range: use N, A-B (both included), A-B:STEP, A-BxSTEP, A..B (B excluded) or A..=B, separated by commas, e.g. 1-3,5,7-20:2")]
-    Token { list: String, token: String },
+    Token {
+        /// The whole list.
+        list: String,
+        /// The item.
+        token: String,
+    },
+    /// A range whose end comes before its start.
     #[error("--frames `{list}`: `{token}` is empty: the end comes before the start")]
-    Empty { list: String, token: String },
+    Empty {
+        /// The whole list.
+        list: String,
+        /// The item.
+        token: String,
+    },
+    /// A step of 0.
     #[error("--frames `{list}`: `{token}` has step 0: a step is 1 or more")]
-    ZeroStep { list: String, token: String },
+    ZeroStep {
+        /// The whole list.
+        list: String,
+        /// The item.
+        token: String,
+    },
+    /// A list of nothing but commas and spaces.
     #[error("--frames `{list}` names no frame: give at least one frame or range, e.g. 0-23")]
-    Nothing { list: String },
+    Nothing {
+        /// The whole list.
+        list: String,
+    },
+    /// An item reaching past the scene's last frame (without clamping).
     #[error("--frames `{list}`: `{token}` reaches frame {frame}, but the scene has {total} frames (0 to {last}); shorten the range or pass --clamp to drop the frames past the end", last = total.saturating_sub(1))]
     PastEnd {
+        /// The whole list.
         list: String,
+        /// The item.
         token: String,
+        /// The farthest frame it names.
         frame: u64,
+        /// Frames in the scene.
         total: u64,
     },
+    /// More frames than [`crate::limits::MAX_FRAMES`].
     #[error(
         "--frames `{list}` names {count} frames: more than {MAX_LIST_FRAMES}; pick a shorter range"
     )]
-    TooMany { list: String, count: u64 },
+    TooMany {
+        /// The whole list.
+        list: String,
+        /// Frames named (at least).
+        count: u64,
+    },
+    /// A clamped list with no frame left.
     #[error("--frames `{list}` with --clamp keeps no frame: the scene has {total} frames (0 to {last})", last = total.saturating_sub(1))]
-    NothingLeft { list: String, total: u64 },
+    NothingLeft {
+        /// The whole list.
+        list: String,
+        /// Frames in the scene.
+        total: u64,
+    },
 }
 
 /// One item of a list: `start, start + step, …` up to `end` (inclusive), where `None` means
 /// the scene's last frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FrameItem {
+    /// The first frame.
     pub start: u64,
     /// Inclusive end; `None` = to the last frame.
     pub end: Option<u64>,
+    /// Distance between two frames of the item (1 = every frame).
     pub step: u64,
 }
 
@@ -73,8 +113,8 @@ impl fmt::Display for FrameList {
 }
 
 impl std::str::FromStr for FrameList {
-    type Err = FrameListError;
-    fn from_str(s: &str) -> Result<Self, FrameListError> {
+    type Err = FrameError;
+    fn from_str(s: &str) -> Result<Self, FrameError> {
         let list = s.trim().to_string();
         let mut items = Vec::new();
         for token in list.split(',').map(str::trim) {
@@ -85,7 +125,7 @@ impl std::str::FromStr for FrameList {
             items.push((token.to_string(), item));
         }
         if items.is_empty() {
-            return Err(FrameListError::Nothing { list });
+            return Err(FrameError::Nothing { list });
         }
         Ok(FrameList { text: list, items })
     }
@@ -98,12 +138,12 @@ enum ItemError {
 }
 
 impl ItemError {
-    fn into_error(self, list: &str, token: &str) -> FrameListError {
+    fn into_error(self, list: &str, token: &str) -> FrameError {
         let (list, token) = (list.to_string(), token.to_string());
         match self {
-            ItemError::Token => FrameListError::Token { list, token },
-            ItemError::Empty => FrameListError::Empty { list, token },
-            ItemError::ZeroStep => FrameListError::ZeroStep { list, token },
+            ItemError::Token => FrameError::Token { list, token },
+            ItemError::Empty => FrameError::Empty { list, token },
+            ItemError::ZeroStep => FrameError::ZeroStep { list, token },
         }
     }
 }
@@ -159,7 +199,7 @@ fn parse_item(token: &str) -> Result<FrameItem, ItemError> {
 }
 
 impl FrameList {
-    /// Every frame of a scene with `total` frames.
+    /// Every frame of the scene (`0..`).
     #[must_use]
     pub fn all() -> FrameList {
         FrameList {
@@ -182,14 +222,14 @@ impl FrameList {
     }
 
     /// The frames of the list in a scene of `total` frames: sorted, each once.
-    pub fn resolve(&self, total: u64, clamp: bool) -> Result<Vec<u64>, FrameListError> {
+    pub fn resolve(&self, total: u64, clamp: bool) -> Result<Vec<u64>, FrameError> {
         let list = || self.text.clone();
         let last = total.checked_sub(1);
         let mut count = 0u64;
         let mut runs = Vec::with_capacity(self.items.len());
         for (token, item) in &self.items {
             let Some(l) = last else {
-                return Err(FrameListError::NothingLeft {
+                return Err(FrameError::NothingLeft {
                     list: list(),
                     total,
                 });
@@ -197,7 +237,7 @@ impl FrameList {
             let wanted = item.end.unwrap_or(l);
             let end = if item.start > l || wanted > l {
                 if !clamp {
-                    return Err(FrameListError::PastEnd {
+                    return Err(FrameError::PastEnd {
                         list: list(),
                         token: token.clone(),
                         frame: wanted.max(item.start),
@@ -214,7 +254,7 @@ impl FrameList {
             let n = (end - item.start) / item.step + 1;
             count = count.saturating_add(n);
             if count > MAX_LIST_FRAMES {
-                return Err(FrameListError::TooMany {
+                return Err(FrameError::TooMany {
                     list: list(),
                     count,
                 });
@@ -228,7 +268,7 @@ impl FrameList {
         frames.sort_unstable();
         frames.dedup();
         if frames.is_empty() {
-            return Err(FrameListError::NothingLeft {
+            return Err(FrameError::NothingLeft {
                 list: list(),
                 total,
             });
@@ -240,7 +280,9 @@ impl FrameList {
 /// Part `index` (1-based) of `count` of a job: `--shard I/N`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ShardPart {
+    /// 1-based.
     pub index: u64,
+    /// How many parts.
     pub count: u64,
 }
 

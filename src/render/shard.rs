@@ -22,43 +22,71 @@ Kubernetes (JOB_COMPLETION_INDEX with --shard-count N)";
 /// A bad `--shard`.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum ShardError {
+    /// Not `I/N` nor `auto`.
     #[error("--shard `{0}`: use I/N with 1 ≤ I ≤ N (e.g. 2/4 for the second of four) or auto")]
     Syntax(String),
+    /// `I` outside `1..=N`.
     #[error("--shard {index}/{count}: the index is out of range; it goes from 1 to {count}")]
-    OutOfRange { index: u64, count: u64 },
+    OutOfRange {
+        /// The index given.
+        index: u64,
+        /// The count given.
+        count: u64,
+    },
+    /// `auto` outside any known job.
     #[error("--shard auto: none of the job environments is set; it reads {SHARD_SYSTEMS}. Outside such a job, give --shard I/N")]
     NoEnvironment,
+    /// `auto` with the variables of several systems set (their names).
     #[error("--shard auto: {0} are all set; give --shard I/N to say which to follow")]
     Ambiguous(String),
+    /// A variable that is not a whole number.
     #[error("--shard auto ({system}): {var} is {value:?}, not a whole number ≥ 0")]
     BadVar {
+        /// The system.
         system: &'static str,
+        /// The variable.
         var: &'static str,
+        /// Its value.
         value: String,
     },
+    /// An index variable without its count.
     #[error("--shard auto ({system}): {var} is set but {missing} is not")]
     Missing {
+        /// The system.
         system: &'static str,
+        /// The variable that is set.
         var: &'static str,
+        /// The one that is not.
         missing: &'static str,
     },
+    /// An index from the environment outside `0..count`.
     #[error(
         "--shard auto ({system}): index {index} is out of range for {count} shards ({detail})"
     )]
     EnvOutOfRange {
+        /// The system.
         system: &'static str,
+        /// The 0-based index computed (−1 when a Slurm ID is off the array's step).
         index: i128,
+        /// The count.
         count: u64,
+        /// The variables it came from.
         detail: String,
     },
+    /// Kubernetes without `--shard-count`.
     #[error("--shard auto (Kubernetes): JOB_COMPLETION_INDEX is set; give the Job's completions as --shard-count N")]
     NeedCount,
+    /// `--shard-count` different from the system's count.
     #[error("--shard-count {given} conflicts with {system}'s count {found}: leave --shard-count out or make them agree")]
     CountConflict {
+        /// The system.
         system: &'static str,
+        /// `--shard-count`.
         given: u64,
+        /// The system's count.
         found: u64,
     },
+    /// `--shard-count` without `--shard auto`.
     #[error("--shard-count goes with --shard auto only; with --shard I/N the count is N")]
     CountWithoutAuto,
 }
@@ -66,7 +94,9 @@ pub enum ShardError {
 /// `--shard` as written: `auto` or `I/N`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ShardArg {
+    /// `auto`: from the job's environment.
     Auto,
+    /// `I/N`.
     Part(ShardPart),
 }
 
@@ -94,6 +124,7 @@ impl std::str::FromStr for ShardArg {
 /// Where a shard came from, for the summary and `--json`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ResolvedShard {
+    /// The part.
     pub part: ShardPart,
     /// `"command line"`, `"Slurm"`, `"GitLab"`, …
     pub source: &'static str,
