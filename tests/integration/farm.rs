@@ -455,3 +455,25 @@ fn a_sigkilled_render_then_a_normal_run_leaves_no_stray_files_and_the_same_bytes
     assert_status(&o, 0);
     assert_eq!(names(d.path()), vec!["out", "ref", "slow.toml", "v.apng"]);
 }
+
+#[test]
+fn video_without_ffmpeg_is_refused_before_any_frame() {
+    let d = shot();
+    let empty = d.path().join("empty");
+    fs::create_dir(&empty).unwrap();
+    let o = run(flipbook(d.path()).env("PATH", &empty).args([
+        "render",
+        "shot.toml",
+        "-o",
+        "out",
+        "--video",
+        "v.webm",
+    ]));
+    assert_status(&o, 2);
+    let e = stderr(&o);
+    assert!(
+        e.contains("ffmpeg is not on PATH") && e.contains("apt-get install ffmpeg"),
+        "{e}"
+    );
+    assert_eq!(names(d.path()), vec!["empty", "shot.toml"]);
+}
