@@ -131,6 +131,19 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     let started = std::time::Instant::now();
     let format = VideoFormat::from_path(&args.output)?;
     check_output_file("-o", &args.output)?;
+    // A killed encode of the same output left its temporary file: remove it (only that).
+    let out_dir = args.output.parent().filter(|d| !d.as_os_str().is_empty());
+    let out_name = args
+        .output
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned());
+    flipbook::remove_stale_temps(out_dir.unwrap_or(Path::new(".")), &|t| {
+        Some(t) == out_name.as_deref()
+    })
+    .map_err(|source| EncodeError::Io {
+        path: args.output.clone(),
+        source,
+    })?;
     if args.concat {
         concat_videos(&args.inputs, &args.output, args.fsync)?;
         if !args.quiet {

@@ -428,3 +428,24 @@ fn mp4_and_webm_have_the_frames_size_rate_and_duration() {
     assert!(stderr(&o).contains("every input has the output's format"));
     assert!(!d.path().join("k.mp4").exists());
 }
+
+#[test]
+fn a_killed_encodes_temporary_file_is_removed_by_the_next() {
+    let d = tmp();
+    frames(&d.path().join("f"), &[0, 1], 20, 16, &std_name);
+    // A finished process's pid stands for the killed encode.
+    let mut child = Command::new("true").spawn().unwrap();
+    let dead = child.id();
+    child.wait().unwrap();
+    let h = crate::farm::host();
+    let stale = format!(".a.gif.tmp-{h}-{dead}");
+    let other = format!(".b.gif.tmp-{h}-{dead}");
+    write(d.path(), &stale, "half a gif");
+    write(d.path(), &other, "another output's");
+    let o = run(flipbook(d.path()).args(["encode", "f", "-o", "a.gif"]));
+    assert_status(&o, 0);
+    assert_eq!(
+        names(d.path()),
+        vec![other, "a.gif".to_string(), "f".to_string()]
+    );
+}

@@ -329,7 +329,7 @@ fn json_reports_every_frame_written_or_skipped() {
 }
 
 /// The host part of our temporary names (as the library builds it).
-fn host() -> String {
+pub fn host() -> String {
     let raw = fs::read_to_string("/proc/sys/kernel/hostname").unwrap_or_default();
     let h: String = raw
         .trim()
