@@ -4,6 +4,9 @@
 mod util;
 
 mod diff;
+mod encode;
+mod farm;
+mod farm_examples;
 mod golden;
 mod plot;
 mod poses;
