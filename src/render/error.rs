@@ -82,6 +82,9 @@ pub enum RenderError {
         #[source]
         source: crate::diff::DiffError,
     },
+    /// Encoding the video (`--video`) failed.
+    #[error(transparent)]
+    Encode(#[from] crate::encode::EncodeError),
     /// The worker threads cannot be started.
     #[error("cannot start worker threads")]
     Threads(#[source] rayon::ThreadPoolBuildError),
