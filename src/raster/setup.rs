@@ -159,3 +159,93 @@ impl Setup {
         }
     }
 }
+
+/// Lanes of [`Corners::surfaces`]: a run of pixels of one triangle interpolated side by side.
+pub(super) const RUN: usize = 8;
+
+/// The shading inputs of one triangle, fetched once for a run of pixels that it covers: its
+/// material and its vertices' world positions and normals (in [`Setup::v`] order).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Corners {
+    id: u32,
+    material: super::shade::Material,
+    world: [glam::Vec3; 3],
+    normal: [glam::Vec3; 3],
+}
+
+impl Corners {
+    /// No triangle loaded yet.
+    pub(super) fn new() -> Corners {
+        Corners {
+            id: u32::MAX,
+            material: super::shade::Material {
+                color: glam::Vec3::ZERO,
+                ks: 0.0,
+                shininess: 1.0,
+                unlit: false,
+            },
+            world: [glam::Vec3::ZERO; 3],
+            normal: [glam::Vec3::ZERO; 3],
+        }
+    }
+
+    /// Loads triangle `id` (setup `s`) unless it is the one already loaded.
+    #[inline]
+    pub(super) fn load(&mut self, id: u32, s: &Setup, draw: &DrawList) {
+        if self.id != id {
+            self.id = id;
+            self.material = draw.materials[s.material as usize];
+            let vs = s.v.map(|k| &draw.vertices[k as usize]);
+            self.world = vs.map(|v| v.world);
+            self.normal = vs.map(|v| v.normal);
+        }
+    }
+
+    /// Calls `each(j, surface)` for `j < count ≤ RUN` with the surface of the loaded
+    /// triangle `s` at the pixel centre `(px + j + ½, py + ½)`: the same IEEE operations, in
+    /// the same order, as [`Setup::surface`] per pixel (so the same bits), computed lane by
+    /// lane in arrays the compiler vectorises.
+    #[inline(always)]
+    pub(super) fn surfaces(
+        &self,
+        s: &Setup,
+        px: i32,
+        py: i32,
+        count: usize,
+        mut each: impl FnMut(usize, &Surface),
+    ) {
+        type L = [f32; RUN];
+        let y = py as f32 + 0.5;
+        let dy = y - s.origin[1];
+        let mut mu: [L; 3] = [[0.0; RUN]; 3];
+        for j in 0..RUN {
+            let dx = (px + j as i32) as f32 + 0.5 - s.origin[0];
+            let l1 = s.l1[0] * dx + s.l1[1] * dy;
+            let l2 = s.l2[0] * dx + s.l2[1] * dy;
+            let l0 = 1.0 - l1 - l2;
+            let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
+            let inv = 1.0 / (q[0] + q[1] + q[2]);
+            for k in 0..3 {
+                mu[k][j] = q[k] * inv;
+            }
+        }
+        let mut p: [L; 3] = [[0.0; RUN]; 3];
+        let mut n: [L; 3] = [[0.0; RUN]; 3];
+        for c in 0..3 {
+            let (w, nv) = (self.world.map(|v| v[c]), self.normal.map(|v| v[c]));
+            for j in 0..RUN {
+                p[c][j] = w[0] * mu[0][j] + w[1] * mu[1][j] + w[2] * mu[2][j];
+                let nn = nv[0] * mu[0][j] + nv[1] * mu[1][j] + nv[2] * mu[2][j];
+                n[c][j] = if s.flip { -nn } else { nn };
+            }
+        }
+        for j in 0..count.min(RUN) {
+            let surface = Surface {
+                position: glam::Vec3::new(p[0][j], p[1][j], p[2][j]),
+                normal: glam::Vec3::new(n[0][j], n[1][j], n[2][j]),
+                material: self.material,
+            };
+            each(j, &surface);
+        }
+    }
+}

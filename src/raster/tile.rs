@@ -56,9 +56,13 @@ fn raster_tile<const S: usize>(
     }
     let step_x = ea.map(|a| a * ONE);
     let step_y = eb.map(|b| b * ONE);
-    let z_at = |px: i32, py: i32| {
-        s.iw[0] + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1])
-    };
+    // z(px, py) = iw₀ + ∂z/∂x·(px − x₀) + ∂z/∂y·(py − y₀), summed in that order: the
+    // column terms once per triangle and tile, the row term once per row.
+    let mut zcol = [0f32; TILE];
+    for px in x0..x1 {
+        zcol[(px - x0) as usize] = s.iw[0] + s.dz[0] * (px as f32 - s.origin[0]);
+    }
+    let z_row = |py: i32| s.dz[1] * (py as f32 - s.origin[1]);
     // Blocks of BLOCK × BLOCK pixels on the tile's grid: a block whose box is outside an
     // edge is skipped, one inside all three needs depth tests only. (An edge function is
     // linear, so its extremes over a box are at the corners; samples lie inside the box.)
@@ -75,51 +79,117 @@ fn raster_tile<const S: usize>(
             let wy = i64::from(cy1 - cy0) << SUB_BITS;
             let mut outside = false;
             let mut full = true;
+            // Edges that some sample of the block may fail, and whether each of their
+            // functions stays within i32 over the block's box.
+            let mut active = [false; 3];
+            let mut fits = true;
             for i in 0..3 {
                 let (ax, by_) = (ea[i] * wx, eb[i] * wy);
                 let emax = e00[i] + ax.max(0) + by_.max(0);
                 let emin = e00[i] + ax.min(0) + by_.min(0);
                 outside |= emax < 0;
                 full &= emin >= 0;
+                active[i] = emin < 0;
+                fits &= emin >= 0 || (emin >= i64::from(i32::MIN) && emax <= i64::from(i32::MAX));
             }
             if outside {
                 continue;
             }
-            let mut erow = e00;
-            for py in cy0..cy1 {
-                let base_row = (py - tile[1]) as usize * TILE;
-                let mut e = erow;
-                for px in cx0..cx1 {
-                    let base = (base_row + (px - tile[0]) as usize) * S;
-                    let z = z_at(px, py);
-                    let dst = &mut depth[base..base + S];
-                    let idst = &mut ids[base..base + S];
-                    if full {
-                        for k in 0..S {
-                            let d = z + sz[k];
-                            if d > dst[k] {
-                                dst[k] = d;
-                                idst[k] = id;
-                            }
-                        }
-                    } else {
-                        for k in 0..S {
-                            let inside =
-                                ((e[0] + so[0][k]) | (e[1] + so[1][k]) | (e[2] + so[2][k])) >= 0;
-                            let d = z + sz[k];
-                            if inside && d > dst[k] {
-                                dst[k] = d;
-                                idst[k] = id;
-                            }
-                        }
-                    }
-                    for i in 0..3 {
-                        e[i] += step_x[i];
-                    }
+            let mut block = Block {
+                x: [cx0, cx1],
+                y: [cy0, cy1],
+                x0,
+                tile,
+                zcol: &zcol,
+                z_row: &z_row,
+                sz: &sz,
+                id,
+                depth: &mut *depth,
+                ids: &mut *ids,
+            };
+            if full {
+                block.fill(|_, _| [u32::MAX; S]);
+            } else if fits {
+                // Every edge function the block tests lies in i32 at every pixel corner and
+                // sample of its box, so 32-bit wrapping arithmetic gives the exact values
+                // (steps and offsets may wrap; the sums they lead to do not). Edges the
+                // whole box is inside of are left out (zero: always inside).
+                let on = |i: usize, v: i64| if active[i] { v as i32 } else { 0 };
+                let e0: [i32; 3] = std::array::from_fn(|i| on(i, e00[i]));
+                let sx: [i32; 3] = std::array::from_fn(|i| on(i, step_x[i]));
+                let sy: [i32; 3] = std::array::from_fn(|i| on(i, step_y[i]));
+                let so32: [[i32; S]; 3] =
+                    std::array::from_fn(|i| std::array::from_fn(|k| on(i, so[i][k])));
+                block.fill(|dx, dy| {
+                    let e: [i32; 3] = std::array::from_fn(|i| {
+                        e0[i]
+                            .wrapping_add(sx[i].wrapping_mul(dx))
+                            .wrapping_add(sy[i].wrapping_mul(dy))
+                    });
+                    // All ones where the sum's sign bit is clear: inside all three edges.
+                    std::array::from_fn(|k| {
+                        !((e[0].wrapping_add(so32[0][k])
+                            | e[1].wrapping_add(so32[1][k])
+                            | e[2].wrapping_add(so32[2][k]))
+                            >> 31) as u32
+                    })
+                });
+            } else {
+                block.fill(|dx, dy| {
+                    let (dx, dy) = (i64::from(dx), i64::from(dy));
+                    let e: [i64; 3] =
+                        std::array::from_fn(|i| e00[i] + step_x[i] * dx + step_y[i] * dy);
+                    std::array::from_fn(|k| {
+                        !(((e[0] + so[0][k]) | (e[1] + so[1][k]) | (e[2] + so[2][k])) >> 63) as u32
+                    })
+                });
+            }
+        }
+    }
+}
+
+/// One block of one triangle's pass over a tile: pixels `x[0]..x[1]` × `y[0]..y[1]`.
+struct Block<'a, const S: usize, Z: Fn(i32) -> f32> {
+    x: [i32; 2],
+    y: [i32; 2],
+    /// The triangle's first column in the tile, which `zcol` starts at.
+    x0: i32,
+    tile: [i32; 4],
+    zcol: &'a [f32; TILE],
+    z_row: &'a Z,
+    sz: &'a [f32; S],
+    id: u32,
+    depth: &'a mut [f32],
+    ids: &'a mut [u32],
+}
+
+impl<const S: usize, Z: Fn(i32) -> f32> Block<'_, S, Z> {
+    /// Depth-tests the samples that `inside(dx, dy)` (pixel offsets from the block's
+    /// corner) marks as covered (all ones), keeping the nearer (larger `1/w`; ties keep the
+    /// earlier triangle). Bit-mask selects on whole pixels, so that the sample loop is a
+    /// few SIMD instructions.
+    #[inline(always)]
+    fn fill(&mut self, mut inside: impl FnMut(i32, i32) -> [u32; S]) {
+        for py in self.y[0]..self.y[1] {
+            let base_row = (py - self.tile[1]) as usize * TILE;
+            let zr = (self.z_row)(py);
+            for px in self.x[0]..self.x[1] {
+                let cover = inside(px - self.x[0], py - self.y[0]);
+                let base = (base_row + (px - self.tile[0]) as usize) * S;
+                let z = self.zcol[(px - self.x0) as usize] + zr;
+                let dst: &mut [f32; S] = (&mut self.depth[base..base + S]).try_into().unwrap();
+                let idst: &mut [u32; S] = (&mut self.ids[base..base + S]).try_into().unwrap();
+                let (od, oi) = (*dst, *idst);
+                let mut nd = [0f32; S];
+                let mut ni = [0u32; S];
+                for k in 0..S {
+                    let d = z + self.sz[k];
+                    let win = cover[k] & u32::from(d > od[k]).wrapping_neg();
+                    nd[k] = f32::from_bits((d.to_bits() & win) | (od[k].to_bits() & !win));
+                    ni[k] = (self.id & win) | (oi[k] & !win);
                 }
-                for i in 0..3 {
-                    erow[i] += step_y[i];
-                }
+                *dst = nd;
+                *idst = ni;
             }
         }
     }
@@ -188,6 +258,7 @@ pub(super) fn tile_rect(tx: usize, ty: usize, vp: &Viewport) -> [i32; 4] {
 }
 
 /// Clears a tile's visibility buffer and rasterizes its triangles, in draw-list order.
+#[inline(never)]
 pub(super) fn draw_tile<const S: usize>(
     setups: &[Setup],
     bin: &[u32],
