@@ -2,20 +2,18 @@
 //!
 //! Two steps: serde reads the text into the spanned mirror types of `raw.rs` (syntax, types,
 //! unknown fields), then [`Loader`] checks every value and builds the model, so that every
-//! refusal points at the offending value and says what is allowed. Meshes are checked in
-//! `mesh.rs`, keys and rotations in `keys.rs`.
-//!
-//! OWNER: issue 2.
+//! refusal points at the offending value and says what is allowed. Objects and their
+//! parents are checked in `objects.rs`, meshes in `mesh.rs`, keys and rotations in `keys.rs`.
 
-use std::ops::Range;
 use std::path::Path;
 
 use glam::{DVec3, Vec3};
 use toml::Spanned;
 
 use super::raw;
-use super::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};
+use super::{Camera, Color, Light, RenderSettings, Scene};
 use crate::anim::Animation;
+use crate::color::{ColorLiteral, ColorProblem};
 use crate::diag::SourceError;
 use crate::limits::{
     MAX_COORDINATE, MAX_FPS, MAX_FRAMES, MAX_PIXELS, MAX_SAMPLES, MAX_SIDE, MAX_TIME,
@@ -25,9 +23,11 @@ use crate::limits::{
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     /// The file could not be read.
-    #[error("{path}: cannot read the scene file: {source}")]
+    #[error("{path}: cannot read the scene file")]
     Io {
+        /// The scene file.
         path: std::path::PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// The file was read but is not a valid scene.
@@ -55,24 +55,12 @@ impl Scene {
     }
 }
 
-/// Validation context: the file name and text for error locations.
-pub(super) struct Loader<'a> {
-    pub(super) file: &'a Path,
-    pub(super) src: &'a str,
-}
+/// The scene loader's checks are `impl` blocks on the crate's one validation context.
+pub(super) type Loader<'a> = crate::diag::Context<'a>;
 
 pub(super) type Result<T, E = SourceError> = std::result::Result<T, E>;
 
 impl Loader<'_> {
-    pub(super) fn err(
-        &self,
-        span: Range<usize>,
-        msg: impl Into<String>,
-        help: impl Into<String>,
-    ) -> SourceError {
-        SourceError::at(self.file, self.src, span, msg).with_help(help)
-    }
-
     fn toml_error(&self, e: &toml::de::Error) -> SourceError {
         let msg = e.message().trim().to_string();
         let help = if msg.starts_with("unknown field") || msg.starts_with("unknown variant") {
@@ -92,7 +80,7 @@ impl Loader<'_> {
 
     fn scene(&self, file: raw::File) -> Result<Scene> {
         let camera = self.camera(file.camera)?;
-        let (objects, order) = self.objects(file.object)?;
+        let (objects, hierarchy) = self.objects(file.object)?;
         let lights = if file.light.is_empty() {
             vec![Light {
                 direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
@@ -111,27 +99,14 @@ impl Loader<'_> {
             .filter_map(Animation::time_range)
             .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)));
         let render = self.render(file.render, key_range)?;
-        Ok(Scene {
-            path: self.file.to_path_buf(),
+        Ok(Scene::new(
+            self.file.to_path_buf(),
             render,
             camera,
             objects,
             lights,
-            order,
-        })
-    }
-
-    pub(super) fn finite(&self, v: &Spanned<f64>, what: &str) -> Result<f64> {
-        let x = *v.get_ref();
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(self.err(
-                v.span(),
-                format!("{what} must be a finite number, not {x}"),
-                "write a finite number (nan and inf are not allowed here)",
-            ))
-        }
+            hierarchy,
+        ))
     }
 
     pub(super) fn vec3(&self, v: &Spanned<raw::V3>, what: &str) -> Result<DVec3> {
@@ -167,23 +142,31 @@ impl Loader<'_> {
         }
     }
 
-    fn color(&self, c: &Spanned<raw::Color>, what: &str) -> Result<Color> {
-        match *c.get_ref() {
-            raw::Color::Hex([r, g, b]) => Ok(Vec3::new(r as f32, g as f32, b as f32) / 255.0),
-            raw::Color::Rgb(v) => {
-                if v.iter().all(|x| (0.0..=1.0).contains(x)) {
-                    Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
-                } else {
-                    Err(self.err(
-                        c.span(),
-                        format!(
-                            "{what} [{}, {}, {}] has a component outside [0, 1]",
-                            v[0], v[1], v[2]
-                        ),
-                        r##"write [r, g, b] with each component in [0, 1], or "#rrggbb""##,
-                    ))
-                }
+    /// A scene colour: the shared grammar (`crate::color`) without alpha.
+    pub(super) fn color(&self, c: &Spanned<toml::Value>, what: &str) -> Result<Color> {
+        let v = c.get_ref();
+        match ColorLiteral::parse(v) {
+            Ok((_, true)) => Err(self.err(
+                c.span(),
+                format!("{what} {v} has an alpha component, and scene colours are opaque"),
+                r##"drop the alpha: write "#rrggbb", "#rgb" or [r, g, b]"##,
+            )),
+            Ok((ColorLiteral::Hex([r, g, b, _]), false)) => {
+                Ok(Vec3::new(r as f32, g as f32, b as f32) / 255.0)
             }
+            Ok((ColorLiteral::Components(v), false)) => {
+                Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
+            }
+            Err(ColorProblem::OutOfRange) => Err(self.err(
+                c.span(),
+                format!("{what} {v} has a component outside [0, 1]"),
+                r##"write [r, g, b] with each component in [0, 1], or "#rrggbb""##,
+            )),
+            Err(ColorProblem::NotAColour) => Err(self.err(
+                c.span(),
+                format!("{what} {v} is not a colour"),
+                r##"write "#rrggbb" or "#rgb" (hex digits), or [r, g, b] with components in [0, 1]"##,
+            )),
         }
     }
 
@@ -392,178 +375,6 @@ impl Loader<'_> {
         Ok(Light {
             direction: direction.as_vec3(),
             color: color * intensity as f32,
-        })
-    }
-
-    /// Objects in file order, and an order in which every parent comes before its children.
-    fn objects(&self, raws: Vec<Spanned<raw::Object>>) -> Result<(Vec<Object>, Vec<usize>)> {
-        let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
-        for o in &raws {
-            let Some(name) = &o.get_ref().name else {
-                return Err(self.err(
-                    o.span(),
-                    "an [[object]] needs a name",
-                    "add name = \"…\", unique in the scene",
-                ));
-            };
-            let n = name.get_ref();
-            if n.is_empty() || n == "camera" {
-                return Err(self.err(
-                    name.span(),
-                    format!("`{n}` cannot be an object name"),
-                    "names must be non-empty, and `camera` is reserved for the camera",
-                ));
-            }
-            if let Some((_, first)) = names.iter().find(|(m, _)| m == n) {
-                let (line, _) = crate::diag::line_col(self.src, first.start);
-                return Err(self.err(
-                    name.span(),
-                    format!("duplicate object name `{n}` (first used on line {line})"),
-                    "object names must be unique: rename one of them",
-                ));
-            }
-            names.push((n.clone(), name.span()));
-        }
-        let mut parents = Vec::with_capacity(raws.len());
-        for o in &raws {
-            let p = match &o.get_ref().parent {
-                None => None,
-                Some(p) => match names.iter().position(|(n, _)| n == p.get_ref()) {
-                    Some(i) => Some(i),
-                    None => {
-                        let known: Vec<&str> = names.iter().map(|(n, _)| n.as_str()).collect();
-                        return Err(self.err(
-                            p.span(),
-                            format!("no object is named `{}`", p.get_ref()),
-                            format!(
-                                "parent must be the name of another object: {}",
-                                if known.is_empty() {
-                                    "this scene has none".to_string()
-                                } else {
-                                    known.join(", ")
-                                }
-                            ),
-                        ));
-                    }
-                },
-            };
-            parents.push(p);
-        }
-        let order = self.parent_order(&raws, &parents, &names)?;
-        let mut objects = Vec::with_capacity(raws.len());
-        for (o, parent) in raws.into_iter().zip(parents) {
-            objects.push(self.object(o.into_inner(), parent)?);
-        }
-        Ok((objects, order))
-    }
-
-    /// Parents before children, refusing loops (each chain is walked once).
-    fn parent_order(
-        &self,
-        raws: &[Spanned<raw::Object>],
-        parents: &[Option<usize>],
-        names: &[(String, Range<usize>)],
-    ) -> Result<Vec<usize>> {
-        // 0 = not visited, 1 = on the current chain, 2 = placed.
-        let mut state = vec![0u8; parents.len()];
-        let mut order = Vec::with_capacity(parents.len());
-        let mut chain: Vec<usize> = Vec::new();
-        for i in 0..parents.len() {
-            let mut j = i;
-            chain.clear();
-            loop {
-                match state[j] {
-                    2 => break,
-                    1 => {
-                        let start = chain.iter().position(|&k| k == j).unwrap_or(0);
-                        let mut path: Vec<&str> = chain[start..]
-                            .iter()
-                            .map(|&k| names[k].0.as_str())
-                            .collect();
-                        path.push(names[j].0.as_str());
-                        let span = raws[j]
-                            .get_ref()
-                            .parent
-                            .as_ref()
-                            .map_or(names[j].1.clone(), |p| p.span());
-                        return Err(self.err(
-                            span,
-                            format!("parents form a loop: {}", path.join(" → ")),
-                            "parent chains must end at an object without a parent",
-                        ));
-                    }
-                    _ => {
-                        state[j] = 1;
-                        chain.push(j);
-                        match parents[j] {
-                            Some(p) => j = p,
-                            None => break,
-                        }
-                    }
-                }
-            }
-            for &k in chain.iter().rev() {
-                state[k] = 2;
-                order.push(k);
-            }
-        }
-        Ok(order)
-    }
-
-    fn object(&self, o: raw::Object, parent: Option<usize>) -> Result<Object> {
-        let name = o.name.map(Spanned::into_inner).unwrap_or_default();
-        let mesh = match &o.mesh {
-            Some(m) => self.mesh(m)?,
-            None => MeshSpec::Builtin(BuiltinMesh::Cube),
-        };
-        let color = match &o.color {
-            Some(c) => self.color(c, "color")?,
-            None => Vec3::splat(0xcc as f32 / 255.0),
-        };
-        let scale = match &o.scale {
-            Some(s) => {
-                let v = s.get_ref().0;
-                if v.iter().all(|x| x.is_finite() && *x != 0.0) {
-                    DVec3::from_array(v)
-                } else {
-                    return Err(self.err(
-                        s.span(),
-                        format!(
-                            "scale [{}, {}, {}] must be finite and non-zero",
-                            v[0], v[1], v[2]
-                        ),
-                        "write a non-zero number, or [x, y, z] with non-zero finite components",
-                    ));
-                }
-            }
-            None => DVec3::ONE,
-        };
-        let ks = match &o.ks {
-            Some(v) => self.number(v, "ks", |x| x >= 0.0, "0 or more")?,
-            None => 0.5,
-        };
-        let shininess = match &o.shininess {
-            Some(v) => self.number(v, "shininess", |x| x > 0.0, "above 0")?,
-            None => 32.0,
-        };
-        let animation = self.animation(
-            &format!("object `{name}`"),
-            o.interpolation,
-            o.ends,
-            &o.keys,
-        )?;
-        Ok(Object {
-            name,
-            mesh,
-            mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
-            color,
-            scale,
-            unlit: o.unlit.unwrap_or(false),
-            parent,
-            ks: ks as f32,
-            shininess: shininess as f32,
-            motion_path: o.motion_path.unwrap_or(false),
-            animation,
         })
     }
 }

@@ -1,6 +1,6 @@
 //! Scene files: TOML → a validated [`Scene`].
 //!
-//! OWNER: issue 2 (loader). The model in `model.rs` is what the renderer and the plots read.
+//! The model in `model.rs` is what the renderer and the plots read.
 
 mod keys;
 mod load;
@@ -8,10 +8,11 @@ mod load;
 mod load_tests;
 mod mesh;
 mod model;
+mod objects;
 mod raw;
 
 #[cfg(test)]
 mod fuzz;
 
 pub use load::LoadError;
-pub use model::*;
+pub use model::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};
