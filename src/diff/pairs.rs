@@ -4,6 +4,7 @@
 //! Pairs are handled one after another (each one in parallel inside), and the report is
 //! streamed, so memory does not grow with the number of frames.
 
+use rayon::prelude::*;
 use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -183,61 +184,89 @@ fn drive(
             let mut names: Vec<&String> = a.iter().chain(b.iter()).collect();
             names.sort();
             names.dedup();
-            for name in names {
-                let (in_a, in_b) = (a.binary_search(name).is_ok(), b.binary_search(name).is_ok());
-                let pe = job.expected.join(name);
-                let pa = job.actual.join(name);
-                let (result, files) = if in_a && in_b {
-                    let out = job.out.as_ref().map(|o| o.join(name));
-                    diff_pair(
-                        name.clone(),
-                        &pe,
-                        &pa,
-                        &job.tolerance,
-                        want_image,
-                        out.as_deref(),
-                    )?
-                } else {
-                    let (path, outcome) = if in_a {
-                        (&pe, PairOutcome::Missing)
-                    } else {
-                        (&pa, PairOutcome::Extra)
-                    };
-                    // Read it anyway: a corrupt lone file is still an error, and the
-                    // report shows it.
-                    let png = report.is_some().then(|| read_png(path)).transpose()?;
-                    let result = PairResult {
-                        name: name.clone(),
-                        expected: in_a.then(|| pe.clone()),
-                        actual: in_b.then(|| pa.clone()),
-                        outcome,
-                        passed: false,
-                        allowed: 0,
-                        diff_image: None,
-                    };
-                    let bytes = png.map(|p| p.bytes);
-                    let files = if in_a {
-                        report::Files {
-                            expected: bytes,
-                            ..Default::default()
-                        }
-                    } else {
-                        report::Files {
-                            actual: bytes,
-                            ..Default::default()
-                        }
-                    };
-                    (result, files)
-                };
-                summary.add(&result);
-                on_pair(&result);
-                if let (Some(w), false) = (report.as_deref_mut(), result.passed) {
-                    report::pair_section(w, &result, &files).map_err(report_err)?;
+            // Pairs are read and compared in parallel, a chunk of names at a time (so that
+            // only a chunk's files are held for the report), and reported in name order.
+            // An error stops the run at the first failing name; pairs after it in the same
+            // chunk may already have written their diff images.
+            let with_report = report.is_some();
+            let chunk = 2 * rayon::current_num_threads().max(1);
+            for names in names.chunks(chunk) {
+                let done: Vec<_> = names
+                    .par_iter()
+                    .map(|name| dir_pair(job, name, &a, &b, want_image, with_report))
+                    .collect();
+                for pair in done {
+                    let (result, files) = pair?;
+                    summary.add(&result);
+                    on_pair(&result);
+                    if let (Some(w), false) = (report.as_deref_mut(), result.passed) {
+                        report::pair_section(w, &result, &files).map_err(report_err)?;
+                    }
                 }
             }
         }
     }
     Ok(())
+}
+
+/// One name of a directory pair: compared when both sides have it, else missing or extra.
+fn dir_pair(
+    job: &DiffJob,
+    name: &str,
+    a: &[String],
+    b: &[String],
+    want_image: bool,
+    with_report: bool,
+) -> Result<(PairResult, report::Files), DiffError> {
+    let name = name.to_string();
+    let (in_a, in_b) = (
+        a.binary_search(&name).is_ok(),
+        b.binary_search(&name).is_ok(),
+    );
+    let pe = job.expected.join(&name);
+    let pa = job.actual.join(&name);
+    let pair = if in_a && in_b {
+        let out = job.out.as_ref().map(|o| o.join(&name));
+        diff_pair(
+            name.clone(),
+            &pe,
+            &pa,
+            &job.tolerance,
+            want_image,
+            out.as_deref(),
+        )?
+    } else {
+        let (path, outcome) = if in_a {
+            (&pe, PairOutcome::Missing)
+        } else {
+            (&pa, PairOutcome::Extra)
+        };
+        // Read it anyway: a corrupt lone file is still an error, and the report shows it.
+        let png = with_report.then(|| read_png(path)).transpose()?;
+        let result = PairResult {
+            name: name.clone(),
+            expected: in_a.then(|| pe.clone()),
+            actual: in_b.then(|| pa.clone()),
+            outcome,
+            passed: false,
+            allowed: 0,
+            diff_image: None,
+        };
+        let bytes = png.map(|p| p.bytes);
+        let files = if in_a {
+            report::Files {
+                expected: bytes,
+                ..Default::default()
+            }
+        } else {
+            report::Files {
+                actual: bytes,
+                ..Default::default()
+            }
+        };
+        (result, files)
+    };
+    Ok(pair)
 }
 
 /// Reads, compares and (when asked and the pair has a pixel over the threshold) writes the

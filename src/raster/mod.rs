@@ -21,6 +21,8 @@
 #![allow(clippy::needless_range_loop)]
 
 mod clip;
+#[cfg(test)]
+mod coverage_tests;
 mod dispatch;
 mod draw;
 pub(crate) mod overlay;

@@ -17,7 +17,9 @@ use super::tile::{BACKGROUND, TILE};
 /// as the saturating conversion did.
 #[inline]
 fn to8(c: f32) -> u8 {
-    const MAGIC: f32 = 8_388_608.0; // 2^23
+    // 2^23. Not `clamp` below: that keeps NaN, which the rounding must not see.
+    const MAGIC: f32 = 8_388_608.0;
+    #[allow(clippy::manual_clamp)]
     let x = c.max(0.0).min(1.0) * 255.0 + 0.5;
     let t = x + MAGIC;
     let r = t.to_bits() & 0x1ff;
