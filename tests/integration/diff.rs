@@ -161,6 +161,14 @@ fn directories_report_missing_extra_and_size_mismatch() {
     ] {
         assert!(s.contains(line), "no `{line}` in\n{s}");
     }
+    // Pairs are compared in parallel but reported in name order.
+    let at: Vec<usize> = (0..5)
+        .map(|k| s.find(&format!("frame_000{k}.png")).unwrap())
+        .collect();
+    assert!(
+        at.windows(2).all(|w| w[0] < w[1]),
+        "not in name order:\n{s}"
+    );
     assert!(!s.contains("notes.txt") && !s.contains(".diff.png"), "{s}");
     // One diff image, for the one pair with a pixel over the threshold.
     let mut made: Vec<_> = std::fs::read_dir(t.path().join("diffs"))
