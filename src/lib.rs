@@ -55,13 +55,15 @@ mod spline;
 
 // Scene files → the validated model.
 pub use scene::{
-    BuiltinMesh, Camera, Color, Light, LoadError, MeshSpec, Object, RenderSettings, Scene,
+    arcball_drag, arcball_key, arcball_point, BuiltinMesh, Camera, Color, Light, LoadError,
+    MeshSpec, Object, RenderSettings, Scene,
 };
 
 // Keys → values at time t.
 pub use spline::{
-    qpow, short, slerp, Channel, ChannelError, CubicBezier, DeCasteljau, Ends, Interpolation, Key,
-    PreparedBezier, QuatArc, Segment, SplineValue,
+    bernstein, de_casteljau, de_casteljau_levels, qpow, short, slerp, BezierPatch, Channel,
+    ChannelError, CubicBezier, DeCasteljau, Ends, Interpolation, Key, PatchSample, PreparedBezier,
+    QuatArc, Segment, SplineValue, MAX_PATCH_DEGREE,
 };
 
 // Channels and parent chains → poses.
@@ -69,8 +71,8 @@ pub use anim::{Animation, Hierarchy, HierarchyError, Rbt};
 
 // Triangles → pixels.
 pub use raster::{
-    blinn_phong, rasterize, DrawList, Material, SamplePattern, Shading, Surface, Triangle, Vertex,
-    Viewport, BACKGROUND, SUB_BITS, TILE,
+    blinn_phong, rasterize, rasterize_with_depth, DrawList, Material, SamplePattern, Shading,
+    Surface, Triangle, Vertex, Viewport, BACKGROUND, SUB_BITS, TILE,
 };
 
 // Scenes → frames on disk: `flipbook render`'s jobs.

@@ -5,6 +5,7 @@
 //! ```text
 //! frame.rs    Scene → per frame: poses → clip-space draw list → raster → motion paths
 //! frames.rs   frame lists (1-10, 1-3,5, 1-20:2, 1-20x2, A..B) and shards of them
+//! paths.rs    motion paths in world space: the curve, frame dots, keys, Bezier handles
 //! shard.rs    --shard I/N and --shard auto (Slurm, GitLab, CircleCI, Buildkite, Kubernetes)
 //! job.rs      threads, resume, atomic writes, stale temporary files, the frame loop, the
 //!             in-order video encode
@@ -16,6 +17,7 @@ mod error;
 mod frame;
 mod frames;
 mod job;
+mod paths;
 mod preview;
 mod shard;
 

@@ -2,6 +2,7 @@
 //!
 //! The model in `model.rs` is what the renderer and the plots read.
 
+mod arcball;
 mod keys;
 mod load;
 #[cfg(test)]
@@ -9,10 +10,14 @@ mod load_tests;
 mod mesh;
 mod model;
 mod objects;
+mod patches;
 mod raw;
+#[cfg(test)]
+mod surface_tests;
 
 #[cfg(test)]
 mod fuzz;
 
+pub use arcball::{arcball_drag, arcball_key, arcball_point};
 pub use load::LoadError;
 pub use model::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};

@@ -22,14 +22,16 @@
 mod bezier;
 mod channel;
 mod mode;
+mod patch;
 mod quat;
 mod value;
 
 #[cfg(test)]
 mod properties;
 
-pub use bezier::{CubicBezier, DeCasteljau, PreparedBezier};
+pub use bezier::{de_casteljau, de_casteljau_levels, CubicBezier, DeCasteljau, PreparedBezier};
 pub use channel::{Channel, ChannelError, Key, Segment};
 pub use mode::{Ends, Interpolation};
+pub use patch::{bernstein, BezierPatch, PatchSample, MAX_PATCH_DEGREE};
 pub use quat::{qpow, short, slerp};
 pub use value::{QuatArc, SplineValue};
