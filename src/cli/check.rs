@@ -138,7 +138,9 @@ enum Subject {
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
-    let tolerance: Tolerance = args.tolerance.tolerance()?;
+    let tolerance: Tolerance = args
+        .tolerance
+        .tolerance(Tolerance::for_renders().max_delta)?;
     if args.golden.exists() && !args.golden.is_dir() {
         return Err(format!(
             "--golden `{}` is a file: give the directory that holds the golden PNGs",

@@ -47,6 +47,12 @@ pub struct ToleranceArgs {
     /// differences; by default they are detected and ignored.
     #[arg(long, visible_alias = "include-aa")]
     count_aa: bool,
+    /// A tolerance in levels: a pixel also differs when any channel differs by more than N
+    /// (0–255), whatever its YIQ distance; the antialiasing test then excuses only edge
+    /// pixels. `off` turns it off. Default: off for `diff`, 1 for `check` (flipbook's
+    /// renders are deterministic).
+    #[arg(long, value_name = "N|off", value_parser = parse_levels)]
+    max_delta: Option<Levels>,
     /// Let up to N pixels differ per image.
     #[arg(long, value_name = "N")]
     max_diff_pixels: Option<u64>,
@@ -56,14 +62,35 @@ pub struct ToleranceArgs {
     max_diff_ratio: Option<f64>,
 }
 
+/// `--max-delta N` or `--max-delta off`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Levels {
+    Off,
+    Max(u8),
+}
+
+fn parse_levels(s: &str) -> Result<Levels, String> {
+    if s.eq_ignore_ascii_case("off") {
+        return Ok(Levels::Off);
+    }
+    s.parse::<u8>()
+        .map(Levels::Max)
+        .map_err(|_| format!("`{s}`: give a number of levels from 0 to 255, or off"))
+}
+
 impl ToleranceArgs {
-    /// The checked tolerance.
-    pub fn tolerance(&self) -> Result<Tolerance, super::Error> {
+    /// The checked tolerance; `default_delta` applies when `--max-delta` is not given.
+    pub fn tolerance(&self, default_delta: Option<u8>) -> Result<Tolerance, super::Error> {
         let t = Tolerance {
             threshold: self.threshold,
             count_aa: self.count_aa,
             max_diff_pixels: self.max_diff_pixels,
             max_diff_ratio: self.max_diff_ratio,
+            max_delta: match self.max_delta {
+                None => default_delta,
+                Some(Levels::Off) => None,
+                Some(Levels::Max(n)) => Some(n),
+            },
         };
         t.validate()?;
         Ok(t)
@@ -74,7 +101,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     let job = DiffJob {
         expected: args.expected,
         actual: args.actual,
-        tolerance: args.tolerance.tolerance()?,
+        tolerance: args.tolerance.tolerance(None)?,
         out: args.out,
         report: args.report,
     };

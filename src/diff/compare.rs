@@ -20,7 +20,9 @@ use std::borrow::Cow;
 
 use rayon::prelude::*;
 
-use super::pixel::{antialiased, color_delta, faded_grey, View, MAX_YIQ_DELTA};
+use super::pixel::{
+    antialiased, channel_gap, color_delta, faded_grey, is_edge, View, MAX_YIQ_DELTA,
+};
 use crate::{Image, PixelFormat};
 
 /// Rows per rayon task.
@@ -50,6 +52,10 @@ pub struct Tolerance {
     pub max_diff_pixels: Option<u64>,
     /// At most this fraction (`[0, 1]`) of the pixels may differ.
     pub max_diff_ratio: Option<f64>,
+    /// A tolerance in levels: a pixel also differs when any channel (R, G, B or alpha,
+    /// 0–255) differs by more than `N`, whatever its YIQ distance. With it set, the
+    /// antialiasing test is kept only for *edge* pixels (see [`Tolerance::for_renders`]).
+    pub max_delta: Option<u8>,
 }
 
 impl Default for Tolerance {
@@ -59,11 +65,30 @@ impl Default for Tolerance {
             count_aa: false,
             max_diff_pixels: None,
             max_diff_ratio: None,
+            max_delta: None,
         }
     }
 }
 
 impl Tolerance {
+    /// The tolerance for images flipbook rendered itself (its own goldens, and
+    /// `flipbook check`): pixelmatch's threshold 0.1 **and** `max_delta = 1`, no pixel
+    /// allowed to differ.
+    ///
+    /// Renders are deterministic; a last-bit difference of floating point on another CPU
+    /// moves a value by at most one level, so any channel moving by 2 or more is a real
+    /// change (a shading term, a light, a colour). The antialiasing exemption then applies
+    /// only to edge pixels: pixels with an 8-neighbour, in either image, more than
+    /// [`EDGE_CONTRAST`] away in YIQ distance. A uniform shading change on a smooth
+    /// surface is never "antialiasing".
+    #[must_use]
+    pub fn for_renders() -> Self {
+        Tolerance {
+            max_delta: Some(1),
+            ..Tolerance::default()
+        }
+    }
+
     /// How many of `total` pixels may differ: the smaller of the two limits (0 without any).
     #[must_use]
     pub fn allowed_pixels(&self, total: u64) -> u64 {
@@ -114,6 +139,8 @@ pub struct PixelDiff {
     /// The largest distance of any pixel, `√(|ΔE²| / 35215)` in `[0, 1]` (same scale as the
     /// threshold; 0 when the images are identical).
     pub max_distance: f64,
+    /// The largest difference of any channel of any pixel, in levels (0–255).
+    pub max_channel_delta: u8,
 }
 
 impl PixelDiff {
@@ -153,6 +180,7 @@ struct Counts {
     different: u64,
     antialiased: u64,
     max_delta: f64,
+    max_levels: u8,
 }
 
 impl Counts {
@@ -161,8 +189,18 @@ impl Counts {
             different: self.different + o.different,
             antialiased: self.antialiased + o.antialiased,
             max_delta: self.max_delta.max(o.max_delta),
+            max_levels: self.max_levels.max(o.max_levels),
         }
     }
+}
+
+/// The per-pixel rule derived from a [`Tolerance`].
+#[derive(Debug, Clone, Copy)]
+struct Rule {
+    /// Squared YIQ bound, `35215·threshold²`.
+    max_yiq: f64,
+    count_aa: bool,
+    max_levels: Option<u8>,
 }
 
 /// Compares `actual` with `expected` pixel by pixel (pixelmatch's algorithm, see
@@ -184,7 +222,11 @@ pub fn compare_images(
         });
     }
     let (w, h) = (expected.width as usize, expected.height as usize);
-    let max_delta = MAX_YIQ_DELTA * opts.threshold * opts.threshold;
+    let rule = Rule {
+        max_yiq: MAX_YIQ_DELTA * opts.threshold * opts.threshold,
+        count_aa: opts.count_aa,
+        max_levels: opts.max_delta,
+    };
     let mut out = diff_image.then(|| vec![0u8; w * h * 3]);
 
     let counts = if expected.format == actual.format {
@@ -194,8 +236,7 @@ pub fn compare_images(
                 &actual.pixels,
                 w,
                 h,
-                max_delta,
-                opts.count_aa,
+                rule,
                 out.as_deref_mut(),
             ),
             PixelFormat::Rgba8 => run::<4>(
@@ -203,15 +244,14 @@ pub fn compare_images(
                 &actual.pixels,
                 w,
                 h,
-                max_delta,
-                opts.count_aa,
+                rule,
                 out.as_deref_mut(),
             ),
         }
     } else {
         let a = to_rgba(expected);
         let b = to_rgba(actual);
-        run::<4>(&a, &b, w, h, max_delta, opts.count_aa, out.as_deref_mut())
+        run::<4>(&a, &b, w, h, rule, out.as_deref_mut())
     };
 
     let diff = PixelDiff {
@@ -220,6 +260,7 @@ pub fn compare_images(
         different: counts.different,
         antialiased: counts.antialiased,
         max_distance: (counts.max_delta / MAX_YIQ_DELTA).sqrt().min(1.0),
+        max_channel_delta: counts.max_levels,
     };
     let image = out.map(|pixels| Image {
         width: expected.width,
@@ -248,8 +289,7 @@ fn run<const B: usize>(
     b: &[u8],
     w: usize,
     h: usize,
-    max_delta: f64,
-    count_aa: bool,
+    rule: Rule,
     out: Option<&mut [u8]>,
 ) -> Counts {
     let va = View::<B> {
@@ -273,7 +313,7 @@ fn run<const B: usize>(
             let row_out = out
                 .as_deref_mut()
                 .map(|o| &mut o[(y - y0) * w * 3..(y - y0 + 1) * w * 3]);
-            total = total.merge(row::<B>(&va, &vb, y, max_delta, count_aa, row_out));
+            total = total.merge(row::<B>(&va, &vb, y, rule, row_out));
         }
         total
     };
@@ -296,8 +336,7 @@ fn row<const B: usize>(
     a: &View<'_, B>,
     b: &View<'_, B>,
     y: usize,
-    max_delta: f64,
-    count_aa: bool,
+    rule: Rule,
     out: Option<&mut [u8]>,
 ) -> Counts {
     let w = a.width;
@@ -316,12 +355,18 @@ fn row<const B: usize>(
         let x = byte / B;
         from = (x + 1) * B;
         let i = y * w + x;
-        let delta = color_delta(a.rgba(i), b.rgba(i)).abs();
+        let (pa, pb) = (a.rgba(i), b.rgba(i));
+        let delta = color_delta(pa, pb).abs();
+        let levels = channel_gap(pa, pb);
         c.max_delta = c.max_delta.max(delta);
-        if delta <= max_delta {
+        c.max_levels = c.max_levels.max(levels);
+        let over_levels = rule.max_levels.is_some_and(|n| levels > n);
+        if delta <= rule.max_yiq && !over_levels {
             continue;
         }
-        let colour = if !count_aa && (antialiased(a, b, x, y) || antialiased(b, a, x, y)) {
+        // With a level tolerance, only edge pixels may be excused as antialiasing.
+        let may_be_aa = !rule.count_aa && (rule.max_levels.is_none() || is_edge(a, b, x, y));
+        let colour = if may_be_aa && (antialiased(a, b, x, y) || antialiased(b, a, x, y)) {
             c.antialiased += 1;
             AA_YELLOW
         } else {
@@ -487,6 +532,69 @@ mod tests {
     }
 
     #[test]
+    fn max_delta_counts_changes_the_yiq_threshold_lets_through() {
+        // A uniform +2 levels on a smooth gradient: YIQ distance ≈ 0.0076, far under 0.1.
+        let a = rgb(30, 20, gradient);
+        let b = rgb(30, 20, |x, y| gradient(x, y).map(|v| v + 2));
+        let at = |max_delta| {
+            let tol = Tolerance {
+                max_delta,
+                ..Tolerance::default()
+            };
+            compare_images(&a, &b, &tol, false).unwrap().0
+        };
+        let loose = at(None);
+        assert_eq!((loose.different, loose.antialiased), (0, 0));
+        assert_eq!(loose.max_channel_delta, 2);
+        assert_eq!(at(Some(1)).different, 600, "every pixel moved by 2 > 1");
+        assert_eq!(at(Some(2)).different, 0, "2 is within 2");
+        assert_eq!(Tolerance::for_renders().max_delta, Some(1));
+        // One channel suffices, and the YIQ test still applies on its own.
+        let c = rgb(30, 20, |x, y| {
+            let [r, g, b] = gradient(x, y);
+            if (x, y) == (5, 5) {
+                [r, g, b + 9]
+            } else {
+                [r, g, b]
+            }
+        });
+        let d = compare_images(&a, &c, &Tolerance::for_renders(), false)
+            .unwrap()
+            .0;
+        assert_eq!((d.different, d.max_channel_delta), (1, 9));
+    }
+
+    #[test]
+    fn with_max_delta_antialiasing_is_excused_only_on_edges() {
+        // The sub-pixel edge shift stays antialiasing (black and white either side)...
+        let (a, b) = (edge(5.3), edge(5.7));
+        let (d, _) = diff(&a, &b, &Tolerance::for_renders());
+        assert_eq!((d.different, d.antialiased), (0, 6), "{d:?}");
+        // ...but a small-contrast ramp whose middle moves is a real change at max-delta 1,
+        // while pixelmatch's detector alone calls it antialiasing.
+        let ramp = |mid: u8| {
+            rgb(12, 6, move |x, _| match x {
+                0..=4 => [100; 3],
+                5 => [mid; 3],
+                _ => [110; 3],
+            })
+        };
+        let (a, b) = (ramp(103), ramp(107));
+        let plain = Tolerance {
+            threshold: 0.0,
+            ..Tolerance::default()
+        };
+        let (d, _) = diff(&a, &b, &plain);
+        assert_eq!((d.different, d.antialiased), (0, 6), "{d:?}");
+        let strict = Tolerance {
+            threshold: 0.0,
+            ..Tolerance::for_renders()
+        };
+        let (d, _) = diff(&a, &b, &strict);
+        assert_eq!((d.different, d.antialiased), (6, 0), "{d:?}");
+    }
+
+    #[test]
     fn limits_take_the_stricter_and_default_to_zero() {
         // 10×10 image, 10 isolated strongly changed pixels on a flat background.
         let a = rgb(10, 10, |_, _| [128; 3]);
@@ -573,8 +681,14 @@ mod tests {
         for y in 0..h {
             for x in 0..w {
                 let i = y * w + x;
-                if color_delta(va.rgba(i), vb.rgba(i)).abs() > max {
-                    if !tol.count_aa && (antialiased(&va, &vb, x, y) || antialiased(&vb, &va, x, y))
+                let (pa, pb) = (va.rgba(i), vb.rgba(i));
+                let levels = (0..4).map(|k| pa[k].abs_diff(pb[k])).max().unwrap();
+                let over_levels = tol.max_delta.is_some_and(|n| levels > n);
+                if color_delta(pa, pb).abs() > max || over_levels {
+                    let edge = tol.max_delta.is_none() || is_edge(&va, &vb, x, y);
+                    if !tol.count_aa
+                        && edge
+                        && (antialiased(&va, &vb, x, y) || antialiased(&vb, &va, x, y))
                     {
                         aa += 1;
                     } else {
@@ -592,13 +706,19 @@ mod tests {
         (1u32..24, 1u32..40).prop_flat_map(|(w, h)| {
             let n = (w * h) as usize;
             (
-                proptest::collection::vec(0u8..4, n),
-                proptest::collection::vec(0u8..4, n),
+                proptest::collection::vec(0u8..5, n),
+                proptest::collection::vec(0u8..5, n),
                 proptest::collection::vec(proptest::bool::weighted(0.2), n),
             )
                 .prop_map(move |(ca, cb, change)| {
                     let pal = |c: u8| -> [u8; 3] {
-                        [[0, 0, 0], [255, 255, 255], [128, 128, 128], [200, 40, 40]][c as usize]
+                        [
+                            [0, 0, 0],
+                            [255, 255, 255],
+                            [128, 128, 128],
+                            [200, 40, 40],
+                            [130, 127, 129],
+                        ][c as usize]
                     };
                     let a = rgb(w, h, |x, y| pal(ca[(y * w + x) as usize]));
                     let b = rgb(w, h, |x, y| {
@@ -618,8 +738,12 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(200))]
 
         #[test]
-        fn banded_parallel_compare_equals_the_plain_loop((a, b) in arb_pair(), count_aa: bool) {
-            let tol = Tolerance { count_aa, ..Tolerance::default() };
+        fn banded_parallel_compare_equals_the_plain_loop(
+            (a, b) in arb_pair(),
+            count_aa: bool,
+            max_delta in proptest::option::of(0u8..130),
+        ) {
+            let tol = Tolerance { count_aa, max_delta, ..Tolerance::default() };
             let (d, img) = compare_images(&a, &b, &tol, true).unwrap();
             prop_assert_eq!((d.different, d.antialiased), reference(&a, &b, &tol));
             // Without the diff image: same counts.

@@ -187,6 +187,42 @@ pub(crate) fn has_many_siblings<const B: usize>(img: &View<'_, B>, x1: usize, y1
     false
 }
 
+/// The YIQ distance (`√(|ΔE²| / 35215)`, the threshold's scale) above which a neighbour
+/// makes a pixel an *edge pixel*: 0.1, pixelmatch's default threshold.
+pub const EDGE_CONTRAST: f64 = 0.1;
+
+/// The largest difference of any channel, alpha included: `max |p1ᵢ − p2ᵢ|` in levels.
+#[must_use]
+#[inline(always)]
+pub fn channel_gap(p1: [u8; 4], p2: [u8; 4]) -> u8 {
+    (0..4).map(|k| p1[k].abs_diff(p2[k])).max().unwrap_or(0)
+}
+
+/// Whether `(x, y)` is an edge pixel: in `a` or in `b`, one of its 8 neighbours lies more
+/// than [`EDGE_CONTRAST`] away from it (`|ΔE²| > 35215·0.1²`). On a smooth shaded surface
+/// neighbours differ by a few levels, far below that; across a silhouette they do not.
+pub(crate) fn is_edge<const B: usize>(
+    a: &View<'_, B>,
+    b: &View<'_, B>,
+    x: usize,
+    y: usize,
+) -> bool {
+    let bound = MAX_YIQ_DELTA * EDGE_CONTRAST * EDGE_CONTRAST;
+    let (w, h) = (a.width, a.height);
+    let i = y * w + x;
+    for img in [a, b] {
+        let centre = img.rgba(i);
+        for ny in y.saturating_sub(1)..=(y + 1).min(h - 1) {
+            for nx in x.saturating_sub(1)..=(x + 1).min(w - 1) {
+                if (nx, ny) != (x, y) && color_delta(centre, img.rgba(ny * w + nx)).abs() > bound {
+                    return true;
+                }
+            }
+        }
+    }
+    false
+}
+
 /// Grey level of an unchanged pixel in the diff image: the expected pixel's luma faded
 /// towards white, `⌊255 + (Y − 255)·0.1·a/255⌋` (pixelmatch's `drawGrayPixel` with alpha 0.1,
 /// truncated as its byte buffer truncates, so the two diff images agree byte for byte).
@@ -260,6 +296,34 @@ mod tests {
         let d = brightness_delta([100, 50, 20, 255], [90, 60, 25, 255]);
         let expect = 10.0 * YR - 10.0 * YG - 5.0 * YB;
         assert!((d - expect).abs() < 1e-12, "{d} vs {expect}");
+    }
+
+    #[test]
+    fn channel_gap_is_the_largest_channel_difference() {
+        assert_eq!(channel_gap([10, 20, 30, 255], [10, 20, 30, 255]), 0);
+        assert_eq!(channel_gap([10, 20, 30, 255], [12, 17, 30, 255]), 3);
+        assert_eq!(
+            channel_gap([0, 0, 0, 255], [0, 0, 0, 0]),
+            255,
+            "alpha counts"
+        );
+    }
+
+    #[test]
+    fn edge_pixels_have_a_contrasting_neighbour() {
+        // A smooth ramp of 3 levels a pixel, and a hard black/white step at x = 4.
+        let ramp: Vec<u8> = (0..8 * 3)
+            .flat_map(|i| [(100 + 3 * (i % 8)) as u8; 3])
+            .collect();
+        let step: Vec<u8> = (0..8 * 3)
+            .flat_map(|i| [if i % 8 < 4 { 0 } else { 255 }; 3])
+            .collect();
+        let (r, s) = (view(&ramp, 8, 3), view(&step, 8, 3));
+        assert!(!is_edge(&r, &r, 2, 1), "a gentle gradient is no edge");
+        assert!(is_edge(&s, &s, 3, 1) && is_edge(&s, &s, 4, 0));
+        assert!(!is_edge(&s, &s, 1, 1), "two pixels from the step");
+        // Either image makes it an edge.
+        assert!(is_edge(&r, &s, 4, 1) && is_edge(&s, &r, 4, 1));
     }
 
     #[test]

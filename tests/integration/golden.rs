@@ -107,7 +107,7 @@ fn assert_all_pass(what: &str, outcomes: Vec<GoldenOutcome>) {
         outcomes.len() as u64,
         &failed,
         &summary,
-        &Tolerance::default(),
+        &Tolerance::for_renders(),
     ) {
         Ok(()) => format!("report: {}", report.display()),
         Err(e) => format!("(no report: {e})"),
@@ -122,7 +122,7 @@ fn assert_all_pass(what: &str, outcomes: Vec<GoldenOutcome>) {
 
 #[test]
 fn every_example_scene_matches_its_golden_frames() {
-    let check = GoldenCheck::new(Tolerance::default());
+    let check = GoldenCheck::new(Tolerance::for_renders());
     let scenes = examples().0;
     assert!(scenes.len() >= 3, "example scenes: {scenes:?}");
     let jobs: Vec<(String, Renderer)> = scenes
@@ -151,7 +151,7 @@ fn every_example_scene_matches_its_golden_frames() {
 
 #[test]
 fn every_example_plot_matches_its_golden() {
-    let check = GoldenCheck::new(Tolerance::default());
+    let check = GoldenCheck::new(Tolerance::for_renders());
     let plots = examples().1;
     assert!(!plots.is_empty());
     let outcomes: Vec<GoldenOutcome> = plots
