@@ -7,6 +7,7 @@
 //! compare  two Images → PixelDiff (+ diff image), Tolerance
 //! pairs    two files or two directories → per-pair results, diff PNGs, report
 //! report   the self-contained HTML report
+//! flip     NVIDIA's FLIP metric (LDR): error map, mean, weighted median, percentiles
 //! golden   golden checks for tests and `flipbook check` (bless with FLIPBOOK_UPDATE=1)
 //! ```
 //!
@@ -15,6 +16,7 @@
 //! *matches* when the number of differing pixels is within the [`Tolerance`]'s limits.
 
 mod compare;
+mod flip;
 mod golden;
 mod load;
 mod pairs;
@@ -22,13 +24,16 @@ mod pixel;
 mod report;
 
 pub use compare::{compare_images, PixelDiff, SizeMismatch, Tolerance, AA_YELLOW, DIFF_RED};
+pub use flip::{flip_ldr, FlipMap, FlipStats, DEFAULT_PPD, MAGMA, MAX_PPD, TILE};
 pub use golden::{
     artifact_path, assert_golden, update_requested, write_golden_report, GoldenCheck,
     GoldenOutcome, GoldenStatus, UPDATE_ENV,
 };
 pub use load::{decode_png, read_png, DiffError, LoadedPng, MAX_DIFF_PIXELS};
 pub use pairs::{run_diff, DiffJob, DiffMode, DiffSummary, PairOutcome, PairResult};
-pub use pixel::{brightness_delta, color_delta, faded_grey, MAX_YIQ_DELTA};
+pub use pixel::{
+    brightness_delta, channel_gap, color_delta, faded_grey, EDGE_CONTRAST, MAX_YIQ_DELTA,
+};
 
 /// One line of text for a pair: `FAIL name: 12 pixels differ (0.010 %), …`.
 #[must_use]
