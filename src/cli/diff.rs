@@ -4,7 +4,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use flipbook::{pair_line, run_diff, summary_line, DiffJob, Tolerance};
+use flipbook::{
+    pair_line, run_diff, run_flip, summary_line, DiffJob, FlipJob, FlipLimits, Tolerance,
+    DEFAULT_PPD,
+};
 
 /// Arguments of `flipbook diff`.
 #[derive(Debug, clap::Args)]
@@ -29,6 +32,48 @@ pub struct Args {
     /// Print only the failing pairs and the total.
     #[arg(short, long)]
     quiet: bool,
+    #[command(flatten)]
+    flip: FlipArgs,
+}
+
+/// Which comparison runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Metric {
+    /// pixelmatch's YIQ distance with antialiasing detection (and --max-delta).
+    Pixelmatch,
+    /// NVIDIA's FLIP (LDR): a perceptual error in [0, 1] per pixel.
+    Flip,
+}
+
+/// The FLIP flags of `diff`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FlipArgs {
+    /// The metrics to run, comma-separated: pixelmatch, flip, or both (a pair passes when
+    /// every metric passes).
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "pixelmatch")]
+    metric: Vec<Metric>,
+    /// FLIP's viewing condition in pixels per degree (default: a 0.7 m wide 3840-pixel
+    /// monitor seen from 0.7 m, 67.02).
+    #[arg(long, value_name = "PPD", default_value_t = DEFAULT_PPD)]
+    ppd: f64,
+    /// Fail a pair whose mean FLIP error is above X (in [0, 1]).
+    #[arg(long, value_name = "X")]
+    max_flip_mean: Option<f64>,
+    /// Fail a pair whose P-th percentile FLIP error is above X, e.g. 99=0.5 (repeatable).
+    #[arg(long, value_name = "P=X", value_parser = parse_percentile)]
+    max_flip_percentile: Vec<(f64, f64)>,
+    /// Write the FLIP error map(s) in the magma colour map: a PNG file (two files) or a
+    /// directory (two directories). With --metric flip alone, -o does the same.
+    #[arg(long, value_name = "PATH")]
+    flip_map: Option<PathBuf>,
+}
+
+fn parse_percentile(s: &str) -> Result<(f64, f64), String> {
+    let bad = || format!("`{s}`: give PERCENTILE=LIMIT, e.g. 99=0.5");
+    let (p, x) = s.split_once('=').ok_or_else(bad)?;
+    let p: f64 = p.trim().trim_start_matches('p').parse().map_err(|_| bad())?;
+    let x: f64 = x.trim().parse().map_err(|_| bad())?;
+    Ok((p, x))
 }
 
 /// The tolerance flags shared by `diff` and `check`.
@@ -98,22 +143,69 @@ impl ToleranceArgs {
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
-    let job = DiffJob {
-        expected: args.expected,
-        actual: args.actual,
-        tolerance: args.tolerance.tolerance(None)?,
-        out: args.out,
-        report: args.report,
+    let metrics = &args.flip.metric;
+    let pixelmatch = metrics.contains(&Metric::Pixelmatch);
+    let flip = metrics.contains(&Metric::Flip);
+    let flip_map = match (&args.flip.flip_map, pixelmatch) {
+        (Some(m), _) => Some(m.clone()),
+        (None, false) => args.out.clone(),
+        (None, true) => None,
     };
+    let job = DiffJob {
+        expected: args.expected.clone(),
+        actual: args.actual.clone(),
+        tolerance: args.tolerance.tolerance(None)?,
+        out: if pixelmatch { args.out.clone() } else { None },
+        report: if pixelmatch { args.report.clone() } else { None },
+    };
+    let limits = FlipLimits {
+        max_mean: args.flip.max_flip_mean,
+        max_percentiles: args.flip.max_flip_percentile.clone(),
+    };
+    // Everything is checked before any comparison runs.
+    let mode = DiffJob {
+        out: flip_map.clone().or(job.out.clone()),
+        ..job.clone()
+    }
+    .validate()?;
+    limits.validate()?;
     let mut stdout = std::io::stdout().lock();
-    let summary = run_diff(&job, |pair| {
-        if !(args.quiet && pair.passed) {
-            // A closed pipe must not stop the comparison: the exit status still counts.
-            let _ = writeln!(stdout, "{}", pair_line(pair));
-        }
-    })?;
-    let _ = writeln!(stdout, "{}", summary_line(&summary));
-    Ok(if summary.passed() {
+    let mut passed = true;
+    if pixelmatch {
+        let summary = run_diff(&job, |pair| {
+            if !(args.quiet && pair.passed) {
+                // A closed pipe must not stop the comparison: the exit status still counts.
+                let _ = writeln!(stdout, "{}", pair_line(pair));
+            }
+        })?;
+        let _ = writeln!(stdout, "{}", summary_line(&summary));
+        passed &= summary.passed();
+    }
+    if flip {
+        let fj = FlipJob {
+            expected: args.expected.clone(),
+            actual: args.actual.clone(),
+            ppd: args.flip.ppd,
+            limits,
+            map_out: flip_map,
+        };
+        let pairs = run_flip(&fj, mode, |p| {
+            if !(args.quiet && p.passed) {
+                let tag = if p.passed { "ok  " } else { "FAIL" };
+                let _ = writeln!(stdout, "{tag} {}: {}", p.name, p.describe());
+            }
+        })?;
+        let failed = pairs.iter().filter(|p| !p.passed).count();
+        let _ = writeln!(
+            stdout,
+            "FLIP total: {} pair{}, {} pass, {failed} fail",
+            pairs.len(),
+            if pairs.len() == 1 { "" } else { "s" },
+            pairs.len() - failed
+        );
+        passed &= failed == 0;
+    }
+    Ok(if passed {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

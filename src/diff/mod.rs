@@ -24,7 +24,10 @@ mod pixel;
 mod report;
 
 pub use compare::{compare_images, PixelDiff, SizeMismatch, Tolerance, AA_YELLOW, DIFF_RED};
-pub use flip::{flip_ldr, FlipMap, FlipStats, DEFAULT_PPD, MAGMA, MAX_PPD, TILE};
+pub use flip::{
+    flip_ldr, run_flip, FlipJob, FlipLimits, FlipMap, FlipPair, FlipStats, DEFAULT_PPD, MAGMA,
+    MAX_PPD,
+};
 pub use golden::{
     artifact_path, assert_golden, update_requested, write_golden_report, GoldenCheck,
     GoldenOutcome, GoldenStatus, UPDATE_ENV,

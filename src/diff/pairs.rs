@@ -387,7 +387,7 @@ fn create_parent(path: &Path) -> Result<(), DiffError> {
 /// The `*.png` file names directly in `dir` (not hidden, case-insensitive extension),
 /// sorted; the failure artifacts `*.actual.png` and `*.diff.png` that golden checks leave
 /// beside a golden are not frames and are skipped.
-fn list_pngs(dir: &Path) -> Result<Vec<String>, DiffError> {
+pub(crate) fn list_pngs(dir: &Path) -> Result<Vec<String>, DiffError> {
     let err = |source| DiffError::Read {
         path: dir.to_path_buf(),
         source,

@@ -28,12 +28,14 @@
 //! the map does not depend on the thread count.
 
 mod color;
+mod job;
 mod kernel;
 mod magma;
 mod stats;
 
 use rayon::prelude::*;
 
+pub use job::{run_flip, FlipJob, FlipLimits, FlipPair};
 pub use kernel::MAX_PPD;
 pub use magma::MAGMA;
 pub use stats::FlipStats;
