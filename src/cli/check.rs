@@ -5,12 +5,13 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use flipbook::{
-    frame_file_name, update_requested, write_golden_report, DiffError, FrameRange, GoldenCheck,
-    GoldenOutcome, GoldenStatus, Plot, RenderOptions, Renderer, Scene, Tolerance,
+    frame_file_name, update_requested, write_golden_report, Case, DiffError, FrameRange,
+    GoldenCheck, GoldenOutcome, GoldenStatus, Plot, RenderOptions, Renderer, Scene, Suite,
+    Tolerance,
 };
 use rayon::prelude::*;
 
-use super::diff::ToleranceArgs;
+use super::diff::{CiArgs, ToleranceArgs};
 
 /// Arguments of `flipbook check`.
 #[derive(Debug, clap::Args)]
@@ -51,6 +52,8 @@ pub struct Args {
     /// Print only the failures and the total.
     #[arg(short, long)]
     quiet: bool,
+    #[command(flatten)]
+    ci: CiArgs,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -148,6 +151,8 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         )
         .into());
     }
+    args.ci.validate()?;
+    let started = std::time::Instant::now();
     let check = GoldenCheck {
         tolerance,
         update: args.update || update_requested(),
@@ -195,9 +200,15 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
 
     let mut stdout = std::io::stdout().lock();
     let mut failed: Vec<GoldenOutcome> = Vec::new();
+    let mut cases: Vec<Case> = Vec::new();
     let (mut checked, mut updated) = (0u64, 0u64);
     let mut record = |outcome: GoldenOutcome| {
         checked += 1;
+        let mut case = Case::from(&outcome);
+        if let (Some(r), false) = (&args.report, outcome.passed()) {
+            case.files.push(("report".to_string(), r.clone()));
+        }
+        cases.push(case);
         let tag = match outcome.status {
             GoldenStatus::Matched => "ok  ",
             GoldenStatus::Updated => "NEW ",
@@ -259,6 +270,12 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         )?;
     }
     let _ = writeln!(stdout, "{summary}");
+    let suite = Suite {
+        name: format!("flipbook check {}", args.subject.display()),
+        cases,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    args.ci.emit(&suite, &mut stdout)?;
     Ok(if failed.is_empty() {
         ExitCode::SUCCESS
     } else {

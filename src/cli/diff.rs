@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use flipbook::{
-    pair_line, run_diff, run_flip, summary_line, DiffJob, FlipJob, FlipLimits, Tolerance,
-    DEFAULT_PPD,
+    merge_flip, pair_line, run_diff, run_flip, summary_line, Case, DiffJob, FlipJob, FlipLimits,
+    Suite, Tolerance, DEFAULT_PPD,
 };
 
 /// Arguments of `flipbook diff`.
@@ -34,6 +34,51 @@ pub struct Args {
     quiet: bool,
     #[command(flatten)]
     flip: FlipArgs,
+    #[command(flatten)]
+    ci: CiArgs,
+}
+
+/// The CI reporter flags shared by `diff` and `check`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CiArgs {
+    /// Write JUnit XML: one testcase per pair, a failure carrying the counts, the largest
+    /// distance and the paths of the diff image and the report.
+    #[arg(long, value_name = "FILE.xml")]
+    junit: Option<PathBuf>,
+    /// Write every pair with its metrics as JSON.
+    #[arg(long, value_name = "FILE.json")]
+    json: Option<PathBuf>,
+}
+
+impl CiArgs {
+    /// Checks the output paths before any work.
+    pub fn validate(&self) -> Result<(), super::Error> {
+        if let Some(p) = &self.junit {
+            flipbook::check_writable(p, "--junit")?;
+        }
+        if let Some(p) = &self.json {
+            flipbook::check_writable(p, "--json")?;
+        }
+        Ok(())
+    }
+
+    /// Writes the files asked for and, under GitHub Actions, prints the annotations and
+    /// appends the job summary.
+    pub fn emit(&self, suite: &Suite, out: &mut dyn Write) -> Result<(), super::Error> {
+        if let Some(p) = &self.junit {
+            flipbook::write_junit(p, suite)?;
+        }
+        if let Some(p) = &self.json {
+            flipbook::write_json(p, suite)?;
+        }
+        if flipbook::github_actions() {
+            for line in flipbook::annotations(suite) {
+                let _ = writeln!(out, "{line}");
+            }
+            flipbook::write_step_summary(suite)?;
+        }
+        Ok(())
+    }
 }
 
 /// Which comparison runs.
@@ -71,7 +116,11 @@ pub struct FlipArgs {
 fn parse_percentile(s: &str) -> Result<(f64, f64), String> {
     let bad = || format!("`{s}`: give PERCENTILE=LIMIT, e.g. 99=0.5");
     let (p, x) = s.split_once('=').ok_or_else(bad)?;
-    let p: f64 = p.trim().trim_start_matches('p').parse().map_err(|_| bad())?;
+    let p: f64 = p
+        .trim()
+        .trim_start_matches('p')
+        .parse()
+        .map_err(|_| bad())?;
     let x: f64 = x.trim().parse().map_err(|_| bad())?;
     Ok((p, x))
 }
@@ -156,7 +205,11 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         actual: args.actual.clone(),
         tolerance: args.tolerance.tolerance(None)?,
         out: if pixelmatch { args.out.clone() } else { None },
-        report: if pixelmatch { args.report.clone() } else { None },
+        report: if pixelmatch {
+            args.report.clone()
+        } else {
+            None
+        },
     };
     let limits = FlipLimits {
         max_mean: args.flip.max_flip_mean,
@@ -169,10 +222,18 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     }
     .validate()?;
     limits.validate()?;
+    args.ci.validate()?;
+    let started = std::time::Instant::now();
     let mut stdout = std::io::stdout().lock();
     let mut passed = true;
+    let mut cases: Vec<Case> = Vec::new();
     if pixelmatch {
         let summary = run_diff(&job, |pair| {
+            let mut case = Case::from(pair);
+            if let (Some(r), false) = (&job.report, pair.passed) {
+                case.files.push(("report".to_string(), r.clone()));
+            }
+            cases.push(case);
             if !(args.quiet && pair.passed) {
                 // A closed pipe must not stop the comparison: the exit status still counts.
                 let _ = writeln!(stdout, "{}", pair_line(pair));
@@ -195,6 +256,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
                 let _ = writeln!(stdout, "{tag} {}: {}", p.name, p.describe());
             }
         })?;
+        merge_flip(&mut cases, &pairs);
         let failed = pairs.iter().filter(|p| !p.passed).count();
         let _ = writeln!(
             stdout,
@@ -205,6 +267,12 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         );
         passed &= failed == 0;
     }
+    let suite = Suite {
+        name: "flipbook diff".to_string(),
+        cases,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    args.ci.emit(&suite, &mut stdout)?;
     Ok(if passed {
         ExitCode::SUCCESS
     } else {

@@ -94,11 +94,12 @@ impl GoldenOutcome {
         let g = self.golden.display();
         let counts = |d: &PixelDiff| {
             let mut s = format!(
-                "{} pixels differ ({:.3} %, {} allowed), largest distance {:.3}",
+                "{} pixels differ ({:.3} %, {} allowed), largest distance {:.3}, largest channel difference {}",
                 d.different,
                 100.0 * d.ratio(),
                 self.allowed,
-                d.max_distance
+                d.max_distance,
+                d.max_channel_delta
             );
             if d.antialiased > 0 {
                 s.push_str(&format!(", {} antialiased ignored", d.antialiased));

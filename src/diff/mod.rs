@@ -8,6 +8,7 @@
 //! pairs    two files or two directories → per-pair results, diff PNGs, report
 //! report   the self-contained HTML report
 //! flip     NVIDIA's FLIP metric (LDR): error map, mean, weighted median, percentiles
+//! ci       JUnit XML, JSON, GitHub Actions annotations and job summary
 //! golden   golden checks for tests and `flipbook check` (bless with FLIPBOOK_UPDATE=1)
 //! ```
 //!
@@ -15,6 +16,7 @@
 //! and it is not classed as antialiasing (unless antialiasing is counted). A pair
 //! *matches* when the number of differing pixels is within the [`Tolerance`]'s limits.
 
+mod ci;
 mod compare;
 mod flip;
 mod golden;
@@ -23,6 +25,10 @@ mod pairs;
 mod pixel;
 mod report;
 
+pub use ci::{
+    annotations, check_writable, github_actions, junit_xml, merge_flip, step_summary, to_json,
+    write_json, write_junit, write_step_summary, Case, Suite, SUMMARY_ENV,
+};
 pub use compare::{compare_images, PixelDiff, SizeMismatch, Tolerance, AA_YELLOW, DIFF_RED};
 pub use flip::{
     flip_ldr, run_flip, FlipJob, FlipLimits, FlipMap, FlipPair, FlipStats, DEFAULT_PPD, MAGMA,

@@ -188,7 +188,10 @@ pub(crate) fn describe(pair: &PairResult) -> String {
             if d.antialiased > 0 {
                 s.push_str(&format!(", {} antialiased ignored", d.antialiased));
             }
-            s.push_str(&format!(", largest distance {:.3}", d.max_distance));
+            s.push_str(&format!(
+                ", largest distance {:.3}, largest channel difference {}",
+                d.max_distance, d.max_channel_delta
+            ));
             if pair.allowed > 0 {
                 s.push_str(&format!(", {} allowed", pair.allowed));
             }

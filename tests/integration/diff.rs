@@ -8,11 +8,17 @@ use flipbook::{read_png, write_png_atomic, PixelFormat, PngLevel};
 use crate::util::{assert_status, flipbook, run, stderr, stdout, tmp, write};
 
 /// A smooth 32×20 gradient (no two neighbours equal), with `changes` applied.
-fn png(dir: &Path, name: &str, changes: &[((u32, u32), [u8; 3])]) -> PathBuf {
+pub fn png(dir: &Path, name: &str, changes: &[((u32, u32), [u8; 3])]) -> PathBuf {
     png_sized(dir, name, 32, 20, changes)
 }
 
-fn png_sized(dir: &Path, name: &str, w: u32, h: u32, changes: &[((u32, u32), [u8; 3])]) -> PathBuf {
+pub fn png_sized(
+    dir: &Path,
+    name: &str,
+    w: u32,
+    h: u32,
+    changes: &[((u32, u32), [u8; 3])],
+) -> PathBuf {
     let mut px = Vec::new();
     for y in 0..h {
         for x in 0..w {

@@ -3,6 +3,7 @@
 
 mod util;
 
+mod ci;
 mod diff;
 mod golden;
 mod mutation;

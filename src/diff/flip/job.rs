@@ -213,19 +213,19 @@ fn flip_pair(
                         source,
                     })?;
                 }
-                let bytes = map
-                    .magma()
-                    .to_png(PngLevel::Fast)
-                    .map_err(|source| DiffError::Write {
+                let bytes =
+                    map.magma()
+                        .to_png(PngLevel::Fast)
+                        .map_err(|source| DiffError::Write {
+                            path: out.to_path_buf(),
+                            source,
+                        })?;
+                write_atomic(out, |w| std::io::Write::write_all(w, &bytes)).map_err(|source| {
+                    DiffError::Write {
                         path: out.to_path_buf(),
                         source,
-                    })?;
-                write_atomic(out, |w| std::io::Write::write_all(w, &bytes)).map_err(
-                    |source| DiffError::Write {
-                        path: out.to_path_buf(),
-                        source,
-                    },
-                )?;
+                    }
+                })?;
                 pair.map_file = Some(out.to_path_buf());
             }
             let stats = map.stats();

@@ -193,7 +193,10 @@ fn differing_table(a: &[u8], b: &[u8], w: usize, h: usize) -> Sat {
     let w1 = w + 1;
     let mut t = vec![0u32; w1 * (h + 1)];
     for y in 0..h {
-        let (ra, rb) = (&a[y * w * 3..(y + 1) * w * 3], &b[y * w * 3..(y + 1) * w * 3]);
+        let (ra, rb) = (
+            &a[y * w * 3..(y + 1) * w * 3],
+            &b[y * w * 3..(y + 1) * w * 3],
+        );
         let mut run = 0u32;
         for x in 0..w {
             run += u32::from(ra[x * 3..x * 3 + 3] != rb[x * 3..x * 3 + 3]);
@@ -341,7 +344,10 @@ impl Ctx<'_> {
         let px = vertical(&hp, &k.gauss, rf);
         let py = vertical(&hg, &k.point, rf);
         let hyp = |a: &[f32], b: &[f32]| -> Vec<f32> {
-            a.iter().zip(b).map(|(a, b)| (a * a + b * b).sqrt()).collect()
+            a.iter()
+                .zip(b)
+                .map(|(a, b)| (a * a + b * b).sqrt())
+                .collect()
         };
         Filtered {
             ycc: [y, cx, cz],

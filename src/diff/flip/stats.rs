@@ -77,8 +77,18 @@ mod tests {
         // numpy.percentile([0, 0, 0.1, 0.2, 0.4], [0, 50, 62.5, 90, 100]) =
         // [0, 0.1, 0.15, 0.32, 0.4]: rank p/100·4.
         let s = FlipStats::of(&[0.2, 0.0, 0.4, 0.0, 0.1]);
-        for (p, want) in [(0.0, 0.0), (50.0, 0.1), (62.5, 0.15), (90.0, 0.32), (100.0, 0.4)] {
-            assert!((s.percentile(p) - want).abs() < 1e-6, "p{p}: {}", s.percentile(p));
+        for (p, want) in [
+            (0.0, 0.0),
+            (50.0, 0.1),
+            (62.5, 0.15),
+            (90.0, 0.32),
+            (100.0, 0.4),
+        ] {
+            assert!(
+                (s.percentile(p) - want).abs() < 1e-6,
+                "p{p}: {}",
+                s.percentile(p)
+            );
         }
         assert!((s.mean - 0.7 / 5.0).abs() < 1e-7);
         assert_eq!((s.nonzero, s.pixels), (3, 5));

@@ -86,7 +86,12 @@ fn flat_colour_pairs_equal_the_hand_computed_colour_error() {
 fn grey_pair_matches_flip_evaluator() {
     // flip-evaluator 1.7, 256×256 grey 128 vs 140 at 67.02 ppd: every pixel 0.169141844
     // (its printed mean 0.169030 is a float32 running sum, 6.6e-4 low).
-    let map = flip_ldr(&flat(256, 256, [128; 3]), &flat(256, 256, [140; 3]), DEFAULT_PPD).unwrap();
+    let map = flip_ldr(
+        &flat(256, 256, [128; 3]),
+        &flat(256, 256, [140; 3]),
+        DEFAULT_PPD,
+    )
+    .unwrap();
     let s = map.stats();
     assert!((s.mean - 0.169_141_844).abs() < 1e-5, "{}", s.mean);
     assert!((s.percentile(99.0) - 0.169_141_844).abs() < 1e-5);
@@ -96,11 +101,7 @@ fn grey_pair_matches_flip_evaluator() {
 fn scene(shift: f64, blob: bool) -> Image {
     Image::from_fn_rgb(150, 100, |x, y| {
         let (fx, fy) = (x as f64 + 0.5, y as f64 + 0.5);
-        let mut c = [
-            40.0 + fx,
-            60.0 + fy,
-            120.0 + 0.5 * (150.0 - fx),
-        ];
+        let mut c = [40.0 + fx, 60.0 + fy, 120.0 + 0.5 * (150.0 - fx)];
         let d = ((fx - 60.0 - shift).powi(2) + (fy - 50.0).powi(2)).sqrt();
         let a = (25.5 - d).clamp(0.0, 1.0);
         for (k, v) in [220.0, 80.0, 60.0].into_iter().enumerate() {
@@ -141,7 +142,10 @@ fn skipping_clean_tiles_changes_nothing_and_errors_stay_within_reach() {
             assert_eq!(e, 0.0, "({x}, {y})");
         }
     }
-    assert!(fast.errors.iter().any(|&e| e > 0.5), "the inverted blob is a large error");
+    assert!(
+        fast.errors.iter().any(|&e| e > 0.5),
+        "the inverted blob is a large error"
+    );
 }
 
 #[test]
