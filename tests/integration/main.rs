@@ -5,6 +5,7 @@ mod util;
 
 mod ci;
 mod diff;
+mod flip;
 mod golden;
 mod mutation;
 mod plot;
