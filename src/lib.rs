@@ -40,6 +40,7 @@ mod spline;
 
 pub use anim::*;
 pub use diag::*;
+pub use diff::review;
 pub use diff::*;
 pub use output::*;
 pub use plot::*;

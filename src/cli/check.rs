@@ -23,8 +23,8 @@ pub struct Args {
     /// A scene file, or a plot file (a TOML file with [figure] or [[series]] is a plot).
     subject: PathBuf,
     /// The golden directory: frame_0000.png, frame_0001.png, … for a scene; NAME.png for the
-    /// plot file NAME.toml. On failure NAME.actual.png and NAME.diff.png are written beside
-    /// each golden.
+    /// plot file NAME.toml. On failure NAME.new.png (the render, for `flipbook review`)
+    /// and NAME.diff.png are written beside each golden, or into --out.
     #[arg(long, value_name = "DIR")]
     golden: PathBuf,
     /// Rewrite the goldens that are missing or differ with the rendered images. The run
@@ -52,6 +52,10 @@ pub struct Args {
     /// Print only the failures and the total.
     #[arg(short, long)]
     quiet: bool,
+    /// Write the failure artifacts (NAME.new.png, NAME.diff.png) into DIR instead of beside
+    /// the goldens, e.g. to upload as a CI artifact for `flipbook review --from DIR`.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
     #[command(flatten)]
     ci: CiArgs,
 }
@@ -156,7 +160,16 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     let check = GoldenCheck {
         tolerance,
         update: args.update || update_requested(),
+        out_dir: args.out.clone(),
     };
+    if let Some(out) = &args.out {
+        std::fs::create_dir_all(out).map_err(|e| {
+            format!(
+                "--out `{}`: cannot create the directory: {e}",
+                out.display()
+            )
+        })?;
+    }
     let subject = if is_plot(&args.subject)? {
         if args.frames.is_some() || args.size.is_some() || args.antialias.is_some() {
             return Err(format!(

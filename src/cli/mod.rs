@@ -5,6 +5,7 @@ mod diff;
 mod plot;
 mod poses;
 mod render;
+mod review;
 
 use std::process::ExitCode;
 
@@ -34,6 +35,8 @@ enum Command {
     Diff(diff::Args),
     /// Render a scene or plot and compare it with golden images; exit 1 when they differ.
     Check(check::Args),
+    /// Accept or reject the pending golden changes (NAME.new.png) a failing check left.
+    Review(review::Args),
 }
 
 /// Runs the parsed command.
@@ -44,6 +47,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Plot(a) => plot::run(a),
         Command::Diff(a) => diff::run(a),
         Command::Check(a) => check::run(a),
+        Command::Review(a) => review::run(a),
     }
 }
 

@@ -2,7 +2,8 @@
 //! PNG under a [`Tolerance`], leave what a person needs beside the reference when it fails,
 //! and rewrite the reference on request — the bless workflow of insta and Playwright.
 //!
-//! - On failure, `NAME.actual.png` (what was produced) and `NAME.diff.png` (red: differing
+//! - On failure, `NAME.new.png` (what was produced: the proposed new golden, which
+//!   `flipbook review` accepts or rejects) and `NAME.diff.png` (red: differing
 //!   pixels, yellow: antialiasing-only, over the faded golden) are written **beside the
 //!   golden** `NAME.png`, so they sit next to what they explain; `golden/.gitignore` keeps
 //!   them out of commits. A later passing check removes them again.
@@ -38,6 +39,9 @@ pub struct GoldenCheck {
     pub tolerance: Tolerance,
     /// Rewrite goldens that fail (the run still fails).
     pub update: bool,
+    /// Where failure artifacts go: `DIR/NAME.new.png` and `DIR/NAME.diff.png` (the golden's
+    /// file name). None: beside the golden.
+    pub out_dir: Option<PathBuf>,
 }
 
 impl GoldenCheck {
@@ -47,6 +51,17 @@ impl GoldenCheck {
         GoldenCheck {
             tolerance,
             update: update_requested(),
+            out_dir: None,
+        }
+    }
+
+    /// The artifact `NAME.<suffix>.png` of `golden`: in `out_dir`, or beside the golden.
+    #[must_use]
+    pub fn artifact(&self, golden: &Path, suffix: &str) -> PathBuf {
+        let beside = artifact_path(golden, suffix);
+        match (&self.out_dir, beside.file_name()) {
+            (Some(dir), Some(name)) => dir.join(name),
+            _ => beside,
         }
     }
 }
@@ -75,7 +90,7 @@ pub struct GoldenOutcome {
     pub diff: Option<PixelDiff>,
     /// Pixels allowed to differ.
     pub allowed: u64,
-    /// `NAME.actual.png`, written on failure.
+    /// `NAME.new.png`, written on failure.
     pub actual_file: Option<PathBuf>,
     /// `NAME.diff.png`, written on failure when some pixel is over the threshold.
     pub diff_file: Option<PathBuf>,
@@ -152,8 +167,8 @@ impl GoldenCheck {
     /// Compares `actual` with the golden PNG at `golden` (see the module docs for what is
     /// written where). Errors: an unreadable golden (when not updating), unwritable files.
     pub fn check(&self, actual: &Image, golden: &Path) -> Result<GoldenOutcome, DiffError> {
-        let actual_path = artifact_path(golden, "actual");
-        let diff_path = artifact_path(golden, "diff");
+        let actual_path = self.artifact(golden, "new");
+        let diff_path = self.artifact(golden, "diff");
         let mut outcome = GoldenOutcome {
             golden: golden.to_path_buf(),
             status: GoldenStatus::Missing,
@@ -234,7 +249,7 @@ fn remove_stale(paths: &[&Path]) {
 }
 
 /// Asserts that `actual` matches the golden PNG at `golden` within `tolerance`, for cargo
-/// tests. On failure writes `NAME.actual.png` and `NAME.diff.png` beside the golden and
+/// tests. On failure writes `NAME.new.png` and `NAME.diff.png` beside the golden and
 /// panics with the counts and the paths; with `FLIPBOOK_UPDATE=1` rewrites the golden and
 /// still panics, so the new image is looked at before it is trusted.
 ///
@@ -347,6 +362,7 @@ mod tests {
         GoldenCheck {
             tolerance: Tolerance::default(),
             update,
+            out_dir: None,
         }
     }
 
@@ -366,16 +382,13 @@ mod tests {
         assert!(!g.exists());
         assert_eq!(
             o.actual_file.as_deref(),
-            Some(&*dir.path().join("sub/a.actual.png"))
+            Some(&*dir.path().join("sub/a.new.png"))
         );
         let o = check(true).check(&a, &g).unwrap();
         assert_eq!(o.status, GoldenStatus::Updated);
         assert!(!o.passed(), "an updated golden fails its run");
         assert_eq!(read_png(&g).unwrap().image, a);
-        assert!(
-            !artifact_path(&g, "actual").exists(),
-            "stale artifact removed"
-        );
+        assert!(!artifact_path(&g, "new").exists(), "stale artifact removed");
         // The next run passes, and updating a matching golden leaves its bytes alone.
         let before = fs::read(&g).unwrap();
         assert!(check(false).check(&a, &g).unwrap().passed());
@@ -417,10 +430,11 @@ mod tests {
                 ..Tolerance::default()
             },
             update: false,
+            out_dir: None,
         };
         assert!(lenient.check(&changed, &g).unwrap().passed());
         assert!(!artifact_path(&g, "diff").exists());
-        assert!(!artifact_path(&g, "actual").exists());
+        assert!(!artifact_path(&g, "new").exists());
     }
 
     #[test]

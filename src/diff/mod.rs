@@ -9,6 +9,7 @@
 //! report   the self-contained HTML report
 //! flip     NVIDIA's FLIP metric (LDR): error map, mean, weighted median, percentiles
 //! ci       JUnit XML, JSON, GitHub Actions annotations and job summary
+//! review   pending NAME.new.png: accept, reject, prune
 //! golden   golden checks for tests and `flipbook check` (bless with FLIPBOOK_UPDATE=1)
 //! ```
 //!
@@ -24,6 +25,7 @@ mod load;
 mod pairs;
 mod pixel;
 mod report;
+pub mod review;
 
 pub use ci::{
     annotations, check_writable, github_actions, junit_xml, merge_flip, step_summary, to_json,

@@ -385,7 +385,7 @@ fn create_parent(path: &Path) -> Result<(), DiffError> {
 }
 
 /// The `*.png` file names directly in `dir` (not hidden, case-insensitive extension),
-/// sorted; the failure artifacts `*.actual.png` and `*.diff.png` that golden checks leave
+/// sorted; the failure artifacts `*.new.png` and `*.diff.png` that golden checks leave
 /// beside a golden are not frames and are skipped.
 pub(crate) fn list_pngs(dir: &Path) -> Result<Vec<String>, DiffError> {
     let err = |source| DiffError::Read {
@@ -399,7 +399,7 @@ pub(crate) fn list_pngs(dir: &Path) -> Result<Vec<String>, DiffError> {
         let lower = name.to_ascii_lowercase();
         if name.starts_with('.')
             || !lower.ends_with(".png")
-            || lower.ends_with(".actual.png")
+            || lower.ends_with(".new.png")
             || lower.ends_with(".diff.png")
         {
             continue;

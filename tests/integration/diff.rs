@@ -139,7 +139,7 @@ fn frame_dirs(t: &Path) {
     write(t, "actual/notes.txt", "not an image");
     // Artifacts of a failed golden check are not frames.
     png(t, "expected/frame_0000.diff.png", &[]);
-    png(t, "expected/frame_0000.actual.png", &[]);
+    png(t, "expected/frame_0000.new.png", &[]);
 }
 
 #[test]

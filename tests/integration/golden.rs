@@ -182,7 +182,7 @@ fn every_golden_belongs_to_an_example() {
     }
     for e in std::fs::read_dir(repo("golden/plots")).unwrap() {
         let name = e.unwrap().file_name().into_string().unwrap();
-        if name.ends_with(".actual.png") || name.ends_with(".diff.png") {
+        if name.ends_with(".new.png") || name.ends_with(".diff.png") {
             continue;
         }
         assert!(
@@ -199,7 +199,7 @@ fn scene_copy(t: &Path, name: &str) -> (PathBuf, PathBuf) {
     for e in std::fs::read_dir(repo("golden/scenes").join(name)).unwrap() {
         let p = e.unwrap().path();
         let n = p.file_name().unwrap().to_string_lossy().into_owned();
-        if n.starts_with("frame_") && !n.contains(".actual") && !n.contains(".diff") {
+        if n.starts_with("frame_") && !n.contains(".new") && !n.contains(".diff") {
             std::fs::copy(&p, gold.join(&n)).unwrap();
         }
     }
@@ -236,7 +236,7 @@ fn check_passes_on_the_goldens_and_fails_on_a_changed_scene() {
     assert!(out.contains("FAIL"), "{out}");
     let diff = gold.join("frame_0000.diff.png");
     assert!(diff.exists(), "no diff image; stdout:\n{out}");
-    assert!(gold.join("frame_0000.actual.png").exists());
+    assert!(gold.join("frame_0000.new.png").exists());
     let d = flipbook::read_png(&diff).unwrap().image;
     let reds = d.pixels.chunks(3).filter(|p| *p == [255, 0, 0]).count();
     assert!(reds > 20, "the recoloured bone shows in red: {reds} pixels");

@@ -12,3 +12,4 @@ mod plot;
 mod poses;
 mod raycast;
 mod render;
+mod review;

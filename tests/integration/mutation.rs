@@ -28,6 +28,7 @@ fn failing_frames(name: &str, tolerance: Tolerance, mutate: &dyn Fn(&mut Scene))
     let check = GoldenCheck {
         tolerance,
         update: false,
+        out_dir: None,
     };
     let frames = golden_frames(renderer.frame_count());
     let mut failed = 0;
