@@ -25,6 +25,8 @@ pub enum DiffError {
     },
     #[error("`{}` is not a PNG file ({found}); flipbook compares PNG images", .path.display())]
     NotPng { path: PathBuf, found: String },
+    #[error("`{}` is a Git LFS pointer: run `git lfs pull` to fetch the image it stands for", .path.display())]
+    LfsPointer { path: PathBuf },
     #[error("`{}` is a corrupt or truncated PNG: {reason}", .path.display())]
     BadPng { path: PathBuf, reason: String },
     #[error("`{}` is {width}×{height} pixels, more than the {MAX_DIFF_PIXELS} pixels flipbook compares", .path.display())]
@@ -69,8 +71,20 @@ pub fn read_png(path: &Path) -> Result<LoadedPng, DiffError> {
     Ok(LoadedPng { image, bytes })
 }
 
+/// A Git LFS pointer file (what a checkout without `git lfs pull` holds in place of the
+/// image): small text starting with the spec line `version https://git-lfs…`.
+#[must_use]
+pub fn is_lfs_pointer(bytes: &[u8]) -> bool {
+    bytes.len() < 1024 && bytes.starts_with(b"version https://git-lfs.")
+}
+
 /// Decodes PNG `bytes` (read from `path`, which names the file in errors).
 pub fn decode_png(path: &Path, bytes: &[u8]) -> Result<Image, DiffError> {
+    if is_lfs_pointer(bytes) {
+        return Err(DiffError::LfsPointer {
+            path: path.to_path_buf(),
+        });
+    }
     if bytes.len() < PNG_SIGNATURE.len() || bytes[..8] != PNG_SIGNATURE {
         let found = if bytes.is_empty() {
             "the file is empty".to_string()
@@ -224,6 +238,14 @@ mod tests {
         assert!(e.contains("empty"), "{e}");
         let e = decode_png(p, b"hello world\n").unwrap_err().to_string();
         assert!(e.contains("text `hello wo`"), "{e}");
+        let pointer = b"version https://git-lfs.github.com/spec/v1\noid sha256:4d7a214614ab2935c943f9e0ff69d22eadbb8f32b1258daaa5e2ca24d17e2393\nsize 12345\n";
+        let e = decode_png(p, pointer).unwrap_err();
+        assert!(matches!(e, DiffError::LfsPointer { .. }));
+        let e = e.to_string();
+        assert!(
+            e.contains("dir/f.png") && e.contains("is a Git LFS pointer: run `git lfs pull`"),
+            "{e}"
+        );
     }
 
     #[test]

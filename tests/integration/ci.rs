@@ -234,3 +234,23 @@ fn unknown_metric_and_bad_limits_exit_2() {
         assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn a_git_lfs_pointer_golden_says_run_git_lfs_pull() {
+    let t = tmp();
+    png(t.path(), "b.png", &[]);
+    std::fs::write(
+        t.path().join("a.png"),
+        "version https://git-lfs.github.com/spec/v1\noid sha256:4d7a214614ab2935c943f9e0ff69d22eadbb8f32b1258daaa5e2ca24d17e2393\nsize 1234\n",
+    )
+    .unwrap();
+    for metric in ["pixelmatch", "flip"] {
+        let o = run(flipbook(t.path()).args(["diff", "a.png", "b.png", "--metric", metric]));
+        assert_status(&o, 2);
+        assert!(
+            stderr(&o).contains("`a.png` is a Git LFS pointer: run `git lfs pull`"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}
