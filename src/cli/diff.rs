@@ -147,6 +147,10 @@ pub struct ToleranceArgs {
     /// renders are deterministic).
     #[arg(long, value_name = "N|off", value_parser = parse_levels)]
     max_delta: Option<Levels>,
+    /// What translucent pixels are blended on before comparing: pixelmatch 7's
+    /// checkerboard (a transparent image differs from an opaque white one), or white.
+    #[arg(long, value_enum, default_value = "checkerboard")]
+    blend: BlendArg,
     /// Let up to N pixels differ per image.
     #[arg(long, value_name = "N")]
     max_diff_pixels: Option<u64>,
@@ -154,6 +158,13 @@ pub struct ToleranceArgs {
     /// --max-diff-pixels too, the stricter limit applies.
     #[arg(long, value_name = "R", allow_negative_numbers = true)]
     max_diff_ratio: Option<f64>,
+}
+
+/// `--blend`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BlendArg {
+    Checkerboard,
+    White,
 }
 
 /// `--max-delta N` or `--max-delta off`.
@@ -184,6 +195,10 @@ impl ToleranceArgs {
                 None => default_delta,
                 Some(Levels::Off) => None,
                 Some(Levels::Max(n)) => Some(n),
+            },
+            blend: match self.blend {
+                BlendArg::Checkerboard => flipbook::Blend::Checkerboard,
+                BlendArg::White => flipbook::Blend::White,
             },
         };
         t.validate()?;

@@ -21,7 +21,7 @@ use std::borrow::Cow;
 use rayon::prelude::*;
 
 use super::pixel::{
-    antialiased, channel_gap, color_delta, faded_grey, is_edge, View, MAX_YIQ_DELTA,
+    antialiased, channel_gap, color_delta_on, faded_grey, is_edge, Blend, View, MAX_YIQ_DELTA,
 };
 use crate::{Image, PixelFormat};
 
@@ -56,6 +56,9 @@ pub struct Tolerance {
     /// 0–255) differs by more than `N`, whatever its YIQ distance. With it set, the
     /// antialiasing test is kept only for *edge* pixels (see [`Tolerance::for_renders`]).
     pub max_delta: Option<u8>,
+    /// What translucent pixels are blended on before the YIQ comparison (pixelmatch 7's
+    /// checkerboard by default).
+    pub blend: Blend,
 }
 
 impl Default for Tolerance {
@@ -66,6 +69,7 @@ impl Default for Tolerance {
             max_diff_pixels: None,
             max_diff_ratio: None,
             max_delta: None,
+            blend: Blend::Checkerboard,
         }
     }
 }
@@ -201,6 +205,7 @@ struct Rule {
     max_yiq: f64,
     count_aa: bool,
     max_levels: Option<u8>,
+    blend: Blend,
 }
 
 /// Compares `actual` with `expected` pixel by pixel (pixelmatch's algorithm, see
@@ -226,6 +231,7 @@ pub fn compare_images(
         max_yiq: MAX_YIQ_DELTA * opts.threshold * opts.threshold,
         count_aa: opts.count_aa,
         max_levels: opts.max_delta,
+        blend: opts.blend,
     };
     let mut out = diff_image.then(|| vec![0u8; w * h * 3]);
 
@@ -296,11 +302,13 @@ fn run<const B: usize>(
         px: a,
         width: w,
         height: h,
+        blend: rule.blend,
     };
     let vb = View::<B> {
         px: b,
         width: w,
         height: h,
+        blend: rule.blend,
     };
     if w == 0 || h == 0 {
         return Counts::default();
@@ -356,7 +364,7 @@ fn row<const B: usize>(
         from = (x + 1) * B;
         let i = y * w + x;
         let (pa, pb) = (a.rgba(i), b.rgba(i));
-        let delta = color_delta(pa, pb).abs();
+        let delta = color_delta_on(pa, pb, rule.blend.background(i)).abs();
         let levels = channel_gap(pa, pb);
         c.max_delta = c.max_delta.max(delta);
         c.max_levels = c.max_levels.max(levels);
@@ -670,11 +678,13 @@ mod tests {
             px: &a.pixels,
             width: w,
             height: h,
+            blend: tol.blend,
         };
         let vb = View::<3> {
             px: &b.pixels,
             width: w,
             height: h,
+            blend: tol.blend,
         };
         let max = MAX_YIQ_DELTA * tol.threshold * tol.threshold;
         let (mut diff, mut aa) = (0, 0);
@@ -684,7 +694,7 @@ mod tests {
                 let (pa, pb) = (va.rgba(i), vb.rgba(i));
                 let levels = (0..4).map(|k| pa[k].abs_diff(pb[k])).max().unwrap();
                 let over_levels = tol.max_delta.is_some_and(|n| levels > n);
-                if color_delta(pa, pb).abs() > max || over_levels {
+                if color_delta_on(pa, pb, tol.blend.background(i)).abs() > max || over_levels {
                     let edge = tol.max_delta.is_none() || is_edge(&va, &vb, x, y);
                     if !tol.count_aa
                         && edge

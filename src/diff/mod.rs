@@ -43,7 +43,8 @@ pub use golden::{
 pub use load::{decode_png, read_png, DiffError, LoadedPng, MAX_DIFF_PIXELS};
 pub use pairs::{run_diff, DiffJob, DiffMode, DiffSummary, PairOutcome, PairResult};
 pub use pixel::{
-    brightness_delta, channel_gap, color_delta, faded_grey, EDGE_CONTRAST, MAX_YIQ_DELTA,
+    brightness_delta, brightness_delta_on, channel_gap, color_delta, color_delta_on, faded_grey,
+    Blend, EDGE_CONTRAST, MAX_YIQ_DELTA,
 };
 
 /// One line of text for a pair: `FAIL name: 12 pixels differ (0.010 %), …`.

@@ -17,12 +17,47 @@ const YR: f64 = 0.298_895_31;
 const YG: f64 = 0.586_622_47;
 const YB: f64 = 0.114_482_23;
 
-/// A borrowed `width × height` image with `B` bytes a pixel, rows top to bottom.
+/// What translucent pixels are blended against before they are compared.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Blend {
+    /// pixelmatch 7's default (`checkerboard: true`): pixel `i` (row-major index) lies on
+    /// `(48, 48 + 159·(⌊4i/φ⌋ mod 2), 48 + 159·(⌊4i/φ²⌋ mod 2))`, φ the golden ratio (its
+    /// red term `48 + 159·(4i mod 2)` is always 48). A transparent image then differs from
+    /// an opaque white one.
+    #[default]
+    Checkerboard,
+    /// White (pixelmatch's `checkerboard: false`): transparent equals opaque white.
+    White,
+}
+
+impl Blend {
+    /// The background behind pixel index `i`.
+    #[must_use]
+    #[inline(always)]
+    pub fn background(self, i: usize) -> [f64; 3] {
+        match self {
+            Blend::White => [255.0; 3],
+            Blend::Checkerboard => {
+                let k = (4 * i) as f64;
+                let bit = |d: f64| (((k / d) as i64) % 2) as f64;
+                [
+                    48.0,
+                    48.0 + 159.0 * bit(1.618_033_988_749_895),
+                    48.0 + 159.0 * bit(2.618_033_988_749_895),
+                ]
+            }
+        }
+    }
+}
+
+/// A borrowed `width × height` image with `B` bytes a pixel, rows top to bottom, and the
+/// background its translucent pixels are compared on.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct View<'a, const B: usize> {
     pub px: &'a [u8],
     pub width: usize,
     pub height: usize,
+    pub blend: Blend,
 }
 
 impl<'a, const B: usize> View<'a, B> {
@@ -50,19 +85,19 @@ impl<'a, const B: usize> View<'a, B> {
     }
 }
 
-/// Colour differences blended with white for translucent pixels:
-/// `d = (c₁·a₁ − c₂·a₂ − 255·(a₁ − a₂)) / 255`, which equals the difference of
-/// `255 + (c − 255)·a/255` for each pixel (pixelmatch with `checkerboard: false`).
+/// Colour differences blended with the background `bg` for translucent pixels:
+/// `d = (c₁·a₁ − c₂·a₂ − bg·(a₁ − a₂)) / 255`, which equals the difference of
+/// `bg + (c − bg)·a/255` for each pixel (pixelmatch's blend).
 #[inline(always)]
-fn channel_deltas(p1: [u8; 4], p2: [u8; 4]) -> (f64, f64, f64) {
+fn channel_deltas(p1: [u8; 4], p2: [u8; 4], bg: [f64; 3]) -> (f64, f64, f64) {
     let (r1, g1, b1, a1) = (p1[0] as f64, p1[1] as f64, p1[2] as f64, p1[3] as f64);
     let (r2, g2, b2, a2) = (p2[0] as f64, p2[1] as f64, p2[2] as f64, p2[3] as f64);
     if p1[3] < 255 || p2[3] < 255 {
         let da = a1 - a2;
         (
-            (r1 * a1 - r2 * a2 - 255.0 * da) / 255.0,
-            (g1 * a1 - g2 * a2 - 255.0 * da) / 255.0,
-            (b1 * a1 - b2 * a2 - 255.0 * da) / 255.0,
+            (r1 * a1 - r2 * a2 - bg[0] * da) / 255.0,
+            (g1 * a1 - g2 * a2 - bg[1] * da) / 255.0,
+            (b1 * a1 - b2 * a2 - bg[2] * da) / 255.0,
         )
     } else {
         (r1 - r2, g1 - g2, b1 - b2)
@@ -79,14 +114,22 @@ fn channel_deltas(p1: [u8; 4], p2: [u8; 4]) -> (f64, f64, f64) {
 /// `Q = 0.21147017 R − 0.52261711 G + 0.31114694 B` (R, G, B in 0–255).
 ///
 /// The result lies in `[0, 35215]`; like pixelmatch it is returned *negative* when the second
-/// pixel is darker (`ΔY > 0`), so callers compare `|delta|`.
+/// pixel is darker (`ΔY > 0`), so callers compare `|delta|`. Translucent pixels are
+/// blended with white here; [`color_delta_on`] takes the background.
 #[must_use]
 #[inline]
 pub fn color_delta(p1: [u8; 4], p2: [u8; 4]) -> f64 {
+    color_delta_on(p1, p2, [255.0; 3])
+}
+
+/// [`color_delta`] with translucent pixels blended on `bg`.
+#[must_use]
+#[inline]
+pub fn color_delta_on(p1: [u8; 4], p2: [u8; 4], bg: [f64; 3]) -> f64 {
     if p1 == p2 {
         return 0.0;
     }
-    let (dr, dg, db) = channel_deltas(p1, p2);
+    let (dr, dg, db) = channel_deltas(p1, p2, bg);
     let y = dr * YR + dg * YG + db * YB;
     let i = dr * 0.595_977_99 - dg * 0.274_176_10 - db * 0.321_801_89;
     let q = dr * 0.211_470_17 - dg * 0.522_617_11 + db * 0.311_146_94;
@@ -98,14 +141,22 @@ pub fn color_delta(p1: [u8; 4], p2: [u8; 4]) -> f64 {
     }
 }
 
-/// Brightness difference `Y(p1) − Y(p2)` (pixelmatch's `colorDelta(…, yOnly = true)`).
+/// Brightness difference `Y(p1) − Y(p2)` (pixelmatch's `brightnessDelta`), translucent
+/// pixels on white; [`brightness_delta_on`] takes the background.
 #[must_use]
 #[inline]
 pub fn brightness_delta(p1: [u8; 4], p2: [u8; 4]) -> f64 {
+    brightness_delta_on(p1, p2, [255.0; 3])
+}
+
+/// [`brightness_delta`] with translucent pixels blended on `bg`.
+#[must_use]
+#[inline]
+pub fn brightness_delta_on(p1: [u8; 4], p2: [u8; 4], bg: [f64; 3]) -> f64 {
     if p1 == p2 {
         return 0.0;
     }
-    let (dr, dg, db) = channel_deltas(p1, p2);
+    let (dr, dg, db) = channel_deltas(p1, p2, bg);
     dr * YR + dg * YG + db * YB
 }
 
@@ -128,6 +179,8 @@ pub(crate) fn antialiased<const B: usize>(
     let x2 = (x1 + 1).min(w - 1);
     let y2 = (y1 + 1).min(h - 1);
     let centre = img.rgba(y1 * w + x1);
+    // pixelmatch blends both pixels on the centre pixel's background.
+    let bg = img.blend.background(y1 * w + x1);
     let mut zeroes = u32::from(x1 == x0 || x1 == x2 || y1 == y0 || y1 == y2);
     let (mut min, mut max) = (0.0f64, 0.0f64);
     let (mut min_x, mut min_y, mut max_x, mut max_y) = (0, 0, 0, 0);
@@ -138,7 +191,7 @@ pub(crate) fn antialiased<const B: usize>(
             if x == x1 && y == y1 {
                 continue;
             }
-            let delta = brightness_delta(centre, img.rgba(y * w + x));
+            let delta = brightness_delta_on(centre, img.rgba(y * w + x), bg);
             if delta == 0.0 {
                 zeroes += 1;
                 if zeroes > 2 {
@@ -212,9 +265,12 @@ pub(crate) fn is_edge<const B: usize>(
     let i = y * w + x;
     for img in [a, b] {
         let centre = img.rgba(i);
+        let bg = img.blend.background(i);
         for ny in y.saturating_sub(1)..=(y + 1).min(h - 1) {
             for nx in x.saturating_sub(1)..=(x + 1).min(w - 1) {
-                if (nx, ny) != (x, y) && color_delta(centre, img.rgba(ny * w + nx)).abs() > bound {
+                if (nx, ny) != (x, y)
+                    && color_delta_on(centre, img.rgba(ny * w + nx), bg).abs() > bound
+                {
                     return true;
                 }
             }
@@ -338,7 +394,27 @@ mod tests {
             px,
             width: w,
             height: h,
+            blend: Blend::Checkerboard,
         }
+    }
+
+    #[test]
+    fn checkerboard_background_follows_pixelmatch() {
+        // k = 4i: ⌊k/φ⌋ and ⌊k/φ²⌋ mod 2 pick 48 or 207 for green and blue; red stays 48.
+        let bg = |i| Blend::Checkerboard.background(i);
+        assert_eq!(bg(0), [48.0, 48.0, 48.0]);
+        // i = 1: ⌊4/φ⌋ = 2 (even), ⌊4/φ²⌋ = 1 (odd); i = 3: ⌊12/φ⌋ = 7, ⌊12/φ²⌋ = 4.
+        assert_eq!(bg(1), [48.0, 48.0, 207.0]);
+        assert_eq!(bg(3), [48.0, 207.0, 48.0]);
+        assert_eq!(Blend::White.background(3), [255.0; 3]);
+        // A transparent pixel is the background: unlike on white, it differs from white.
+        let clear = [9, 99, 199, 0];
+        assert_eq!(
+            color_delta_on(clear, WHITE, Blend::White.background(0)),
+            0.0
+        );
+        assert!(color_delta_on(clear, WHITE, bg(0)).abs() > 0.5 * MAX_YIQ_DELTA);
+        assert_eq!(color_delta_on(clear, [48, 48, 48, 255], bg(0)), 0.0);
     }
 
     #[test]

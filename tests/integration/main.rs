@@ -13,3 +13,4 @@ mod poses;
 mod raycast;
 mod render;
 mod review;
+mod translucent;
