@@ -16,10 +16,12 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use super::compare::{compare_images, PixelDiff, SizeMismatch, Tolerance};
+use super::compare::{PixelDiff, SizeMismatch, Tolerance};
+use super::flip::FlipStats;
 use super::load::{read_png, DiffError};
 use super::pairs::encode;
 use super::report;
+use super::settings::{compare_resolved, Compared, GoldenSettings, Resolved};
 use crate::{write_atomic, Image, PngLevel};
 
 /// The environment variable that turns on updating goldens: `FLIPBOOK_UPDATE=1`.
@@ -94,6 +96,8 @@ pub struct GoldenOutcome {
     pub actual_file: Option<PathBuf>,
     /// `NAME.diff.png`, written on failure when some pixel is over the threshold.
     pub diff_file: Option<PathBuf>,
+    /// FLIP statistics and the FLIP limits they break, when `golden.toml` sets FLIP limits.
+    pub flip: Option<(FlipStats, Vec<String>)>,
 }
 
 impl GoldenOutcome {
@@ -118,6 +122,16 @@ impl GoldenOutcome {
             );
             if d.antialiased > 0 {
                 s.push_str(&format!(", {} antialiased ignored", d.antialiased));
+            }
+            if let Some((f, broken)) = &self.flip {
+                s.push_str(&format!(
+                    ", FLIP mean {:.6}, p99 {:.6}",
+                    f.mean,
+                    f.percentile(99.0)
+                ));
+                if !broken.is_empty() {
+                    s.push_str(&format!(" ({})", broken.join(", ")));
+                }
             }
             s
         };
@@ -176,11 +190,17 @@ impl GoldenCheck {
             allowed: 0,
             actual_file: None,
             diff_file: None,
+            flip: None,
         };
         let write_err = |path: &Path| {
             let path = path.to_path_buf();
             move |source| DiffError::Write { path, source }
         };
+        let resolved = match GoldenSettings::discover(golden)? {
+            Some(s) => s.resolve(golden, self.tolerance),
+            None => Resolved::base(self.tolerance),
+        };
+        let tolerance = resolved.tolerance;
         let loaded = match read_png(golden) {
             Ok(g) => Some(g.image),
             Err(DiffError::Missing { .. }) => None,
@@ -189,18 +209,20 @@ impl GoldenCheck {
         };
         let mut diff_image = None;
         if let Some(expected) = &loaded {
-            match compare_images(expected, actual, &self.tolerance, true) {
-                Ok((diff, image)) => {
-                    outcome.allowed = self.tolerance.allowed_pixels(diff.total());
-                    outcome.status = if self.tolerance.accepts(&diff) {
+            match compare_resolved(expected, actual, &resolved)? {
+                Ok(Compared { diff, image, flip }) => {
+                    outcome.allowed = tolerance.allowed_pixels(diff.total());
+                    let flip_ok = flip.as_ref().is_none_or(|(_, broken)| broken.is_empty());
+                    outcome.status = if tolerance.accepts(&diff) && flip_ok {
                         GoldenStatus::Matched
                     } else {
                         GoldenStatus::Differs
                     };
-                    if diff.any_over_threshold() {
+                    if diff.any_over_threshold() || !flip_ok {
                         diff_image = image;
                     }
                     outcome.diff = Some(diff);
+                    outcome.flip = flip;
                 }
                 Err(m) => outcome.status = GoldenStatus::SizeMismatch(m),
             }

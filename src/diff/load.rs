@@ -45,6 +45,9 @@ pub enum DiffError {
     },
     #[error("{0}")]
     Invalid(String),
+    /// A malformed `golden.toml`, located.
+    #[error("{0}")]
+    Settings(Box<crate::SourceError>),
 }
 
 /// A PNG read from disk: the decoded pixels and the file's bytes (embedded as they are in

@@ -10,6 +10,7 @@
 //! flip     NVIDIA's FLIP metric (LDR): error map, mean, weighted median, percentiles
 //! ci       JUnit XML, JSON, GitHub Actions annotations and job summary
 //! review   pending NAME.new.png: accept, reject, prune
+//! settings golden.toml: per-golden tolerances, ignore rectangles and masks
 //! golden   golden checks for tests and `flipbook check` (bless with FLIPBOOK_UPDATE=1)
 //! ```
 //!
@@ -26,6 +27,7 @@ mod pairs;
 mod pixel;
 mod report;
 pub mod review;
+mod settings;
 
 pub use ci::{
     annotations, check_writable, github_actions, junit_xml, merge_flip, step_summary, to_json,
@@ -46,6 +48,7 @@ pub use pixel::{
     brightness_delta, brightness_delta_on, channel_gap, color_delta, color_delta_on, faded_grey,
     Blend, EDGE_CONTRAST, MAX_YIQ_DELTA,
 };
+pub use settings::{hatch, masked, GoldenSettings, Resolved, HATCH, SETTINGS_FILE};
 
 /// One line of text for a pair: `FAIL name: 12 pixels differ (0.010 %), …`.
 #[must_use]

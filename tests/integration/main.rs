@@ -13,4 +13,5 @@ mod poses;
 mod raycast;
 mod render;
 mod review;
+mod settings;
 mod translucent;
