@@ -74,6 +74,7 @@ pub struct GoldenSettings {
 /// What applies to one golden.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Resolved {
+    /// The tolerance after every matching entry.
     pub tolerance: Tolerance,
     /// FLIP limits; None when no entry sets one.
     pub flip: Option<FlipLimits>,
@@ -123,7 +124,7 @@ impl GoldenSettings {
             resolved
                 .tolerance
                 .validate()
-                .map_err(|m| located(at(&entry.raw.pattern), m))?;
+                .map_err(|m| located(at(&entry.raw.pattern), m.to_string()))?;
             if let Some(f) = &resolved.flip {
                 f.validate()
                     .map_err(|m| located(at(&entry.raw.pattern), m))?;

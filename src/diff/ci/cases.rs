@@ -4,8 +4,8 @@ use super::Case;
 use crate::diff::compare::PixelDiff;
 use crate::diff::flip::FlipPair;
 use crate::diff::golden::{GoldenOutcome, GoldenStatus};
-use crate::diff::pairs::{PairOutcome, PairResult};
 use crate::diff::report;
+use crate::diff::result::{PairOutcome, PairResult};
 
 fn pixel_metrics(d: &PixelDiff, allowed: u64) -> Vec<(String, f64)> {
     vec![

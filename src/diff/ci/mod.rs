@@ -26,7 +26,9 @@ pub struct Case {
     pub name: String,
     /// The reference file (the golden), which annotations point at.
     pub expected: Option<PathBuf>,
+    /// The file checked against it.
     pub actual: Option<PathBuf>,
+    /// Within every limit.
     pub passed: bool,
     /// One line: what differs (counts, the largest distance, the broken limits).
     pub message: String,
@@ -41,6 +43,7 @@ pub struct Case {
 pub struct Suite {
     /// `flipbook diff` or `flipbook check SCENE`.
     pub name: String,
+    /// Every pair, in the order compared.
     pub cases: Vec<Case>,
     /// Wall time of the run, seconds.
     pub seconds: f64,
@@ -48,6 +51,7 @@ pub struct Suite {
 
 impl Suite {
     #[must_use]
+    /// How many cases failed.
     pub fn failures(&self) -> usize {
         self.cases.iter().filter(|c| !c.passed).count()
     }

@@ -62,10 +62,13 @@ impl FlipLimits {
 /// What to compare with FLIP.
 #[derive(Debug, Clone)]
 pub struct FlipJob {
+    /// The reference: a PNG file or a directory of PNG frames.
     pub expected: PathBuf,
+    /// The test images: the same kind as `expected`.
     pub actual: PathBuf,
     /// Pixels per degree of visual angle.
     pub ppd: f64,
+    /// Limits on the statistics.
     pub limits: FlipLimits,
     /// The error map(s): a PNG file (two files) or a directory (two directories).
     pub map_out: Option<PathBuf>,
@@ -74,15 +77,21 @@ pub struct FlipJob {
 /// One pair's FLIP result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlipPair {
+    /// The frame's file name, or `EXPECTED vs ACTUAL`.
     pub name: String,
+    /// The reference file, when it exists.
     pub expected: Option<PathBuf>,
+    /// The test file, when it exists.
     pub actual: Option<PathBuf>,
     /// The statistics, when both exist and the sizes match.
     pub stats: Option<FlipStats>,
+    /// The sizes, when they differ.
     pub size_mismatch: Option<SizeMismatch>,
+    /// Within the limits (and both present, same size).
     pub passed: bool,
     /// The limits it broke (or "missing", "extra", "size differs").
     pub broken: Vec<String>,
+    /// Where the magma error map was written.
     pub map_file: Option<PathBuf>,
 }
 

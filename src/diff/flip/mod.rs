@@ -60,8 +60,11 @@ const PT: f32 = 0.95;
 /// The per-pixel FLIP errors of an image pair, row-major.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlipMap {
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// `width × height` errors in `[0, 1]`, row-major.
     pub errors: Vec<f32>,
 }
 
