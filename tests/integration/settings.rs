@@ -81,11 +81,13 @@ fn ignore_rectangles_and_masks_exclude_pixels_and_are_hatched() {
     assert_ne!(px(20, 20), HATCH, "outside the rectangle");
     assert_eq!(px(8, 6), [255, 0, 0], "the rest of the block still differs");
     // A mask covering the other part: together nothing differs.
-    let mask = Image::from_fn_rgb(
-        40,
-        30,
-        |x, _| if x >= 7 && x < 12 { [255; 3] } else { [0; 3] },
-    );
+    let mask = Image::from_fn_rgb(40, 30, |x, _| {
+        if (7..12).contains(&x) {
+            [255; 3]
+        } else {
+            [0; 3]
+        }
+    });
     mask.write_png(&t.path().join("m.png"), PngLevel::Fast)
         .unwrap();
     std::fs::write(
