@@ -1,6 +1,9 @@
-//! The HTML report: one self-contained file (no external files, no scripts) that shows
-//! expected, actual and diff side by side for every failing pair, for a person to open
-//! from a CI artifact.
+//! The HTML report: one self-contained file (no external files, no network) that shows
+//! every failing pair in the standard views: side by side (expected, actual, diff), a
+//! slider between expected and actual, blink (toggle), onion skin (expected over actual
+//! at an opacity), the diff alone, and zoom at whole multiples with nearest-neighbour
+//! pixels. The views are a small inline script (`report_views.js`) over the images the
+//! page already holds; without scripts the side-by-side row still shows.
 //!
 //! Images are embedded as `data:image/png;base64,…` URIs, so the report survives being
 //! downloaded alone (CI systems often upload only the one file). It is streamed: a section
@@ -33,7 +36,19 @@ figure img{width:100%;image-rendering:pixelated;border:1px solid #ccc;background
 repeating-conic-gradient(#eee 0 25%,#fff 0 50%) 0 0/16px 16px}\
 figcaption{font-size:.85em;color:#555;word-break:break-all}\
 .none{color:#999;border:1px dashed #ccc;padding:2em;text-align:center}\
-.fail{color:#b00}.ok{color:#070}code{font-family:ui-monospace,monospace}";
+.fail{color:#b00}.ok{color:#070}code{font-family:ui-monospace,monospace}\
+.views{margin-top:.6em}.tabs button{font:inherit;margin:0 .3em .4em 0;padding:.2em .7em;\
+border:1px solid #bbb;border-radius:4px;background:#f4f4f4;cursor:pointer}\
+.tabs button.on{background:#246;color:#fff;border-color:#246}\
+.stage{position:relative;display:inline-block;max-width:100%;line-height:0}\
+.stage img{display:block;max-width:100%;min-width:320px;image-rendering:pixelated}\
+.stage img.over{position:absolute;left:0;top:0;width:100%;height:100%}\
+.zoomrow{display:flex;gap:1em;overflow:auto;max-height:80vh}.zoomrow figure{flex:none}\
+.zoomrow img{image-rendering:pixelated;image-rendering:crisp-edges;max-width:none;width:auto}\
+.pos,.zoom{display:block;width:320px}.hint{font-size:.85em;color:#555}";
+
+/// The views' script (see the module docs).
+const VIEWS_JS: &str = include_str!("report_views.js");
 
 /// The start of the document, with its `<title>`.
 pub(crate) fn header(w: &mut dyn Write, title: &str) -> io::Result<()> {
@@ -167,7 +182,7 @@ pub(crate) fn footer_with(
     if failed == 0 {
         write!(w, "<p>No failing pairs.</p>")?;
     }
-    writeln!(w, "</div>\n</body></html>")
+    writeln!(w, "</div>\n<script>{VIEWS_JS}</script>\n</body></html>")
 }
 
 fn limits_text(tol: &Tolerance) -> String {

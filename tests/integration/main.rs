@@ -12,6 +12,7 @@ mod plot;
 mod poses;
 mod raycast;
 mod render;
+mod report;
 mod review;
 mod settings;
 mod translucent;
