@@ -210,6 +210,13 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     let metrics = &args.flip.metric;
     let pixelmatch = metrics.contains(&Metric::Pixelmatch);
     let flip = metrics.contains(&Metric::Flip);
+    if !pixelmatch && args.report.is_some() {
+        return Err(
+            "--report shows the pixelmatch comparison: use --metric pixelmatch,flip \
+                    (the FLIP results go to --json, --junit and --flip-map)"
+                .into(),
+        );
+    }
     let flip_map = match (&args.flip.flip_map, pixelmatch) {
         (Some(m), _) => Some(m.clone()),
         (None, false) => args.out.clone(),

@@ -226,6 +226,10 @@ fn unknown_metric_and_bad_limits_exit_2() {
         ),
         (vec!["--metric", "flip", "--ppd", "0"], "--ppd"),
         (vec!["--max-delta", "300"], "0 to 255"),
+        (
+            vec!["--metric", "flip", "--report", "r.html"],
+            "--metric pixelmatch,flip",
+        ),
     ] {
         let o = run(flipbook(t.path())
             .args(["diff", "a.png", "b.png"])
