@@ -186,12 +186,19 @@ pub(crate) fn footer_with(
 }
 
 fn limits_text(tol: &Tolerance) -> String {
-    match (tol.max_diff_pixels, tol.max_diff_ratio) {
-        (None, None) => "no differing pixel allowed".to_string(),
-        (Some(n), None) => format!("at most {n} differing pixels"),
-        (None, Some(r)) => format!("at most {} % differing pixels", r * 100.0),
-        (Some(n), Some(r)) => format!("at most {n} differing pixels and at most {} %", r * 100.0),
-    }
+    let levels = match tol.max_delta {
+        Some(n) => format!("any channel moving by more than {n} levels counts, "),
+        None => String::new(),
+    };
+    levels
+        + &match (tol.max_diff_pixels, tol.max_diff_ratio) {
+            (None, None) => "no differing pixel allowed".to_string(),
+            (Some(n), None) => format!("at most {n} differing pixels"),
+            (None, Some(r)) => format!("at most {} % differing pixels", r * 100.0),
+            (Some(n), Some(r)) => {
+                format!("at most {n} differing pixels and at most {} %", r * 100.0)
+            }
+        }
 }
 
 /// What a pair's result says, in words (the summary line without the verdict).
