@@ -4,8 +4,10 @@
 //!
 //! ```text
 //! frame.rs    Scene → per frame: poses → clip-space draw list → raster → motion paths
-//! frames.rs   frame ranges, frame lists, shards, the checked frame set
-//! job.rs      threads, resume, atomic writes, the frame loop
+//! frames.rs   frame lists (1-10, 1-3,5, 1-20:2, 1-20x2, A..B) and shards of them
+//! shard.rs    --shard I/N and --shard auto (Slurm, GitLab, CircleCI, Buildkite, Kubernetes)
+//! job.rs      threads, resume, atomic writes, stale temporary files, the frame loop, the
+//!             in-order video encode
 //! preview.rs  preview GIF and contact sheet
 //! error.rs    RenderError
 //! ```
@@ -15,8 +17,10 @@ mod frame;
 mod frames;
 mod job;
 mod preview;
+mod shard;
 
 pub use error::RenderError;
 pub use frame::{RenderOptions, Renderer};
-pub use frames::{parse_frame_list, FrameError, FrameRange, FrameSet, Shard};
-pub use job::{JobReport, RenderJob};
+pub use frames::{FrameError, FrameItem, FrameList, ShardLayout, ShardPart};
+pub use job::{FrameOutcome, JobReport, RenderJob};
+pub use shard::{resolve_shard, ResolvedShard, ShardArg, ShardError, SHARD_SYSTEMS};

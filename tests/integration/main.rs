@@ -5,6 +5,9 @@ mod util;
 
 mod ci;
 mod diff;
+mod encode;
+mod farm;
+mod farm_examples;
 mod flip;
 mod golden;
 mod mutation;
