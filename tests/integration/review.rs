@@ -1,7 +1,9 @@
 //! `flipbook review`: accept, reject, accept from an artifact folder, prune, and the
 //! refusals (nothing pending; no flag off a terminal).
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
 
 use crate::golden::SIZE;
 use crate::util::{assert_status, flipbook, repo, run, stderr, stdout, tmp};
@@ -152,4 +154,40 @@ fn prune_lists_then_removes_goldens_without_a_scene() {
     assert_status(&o, 0);
     assert!(!gone.exists());
     assert!(plot.exists() && gold.join("frame_0000.png").exists());
+}
+
+#[test]
+fn on_a_terminal_review_asks_for_each_change() {
+    // A pseudo-terminal from util-linux `script`; skipped when it is not installed.
+    if Command::new("script").arg("--version").output().is_err() {
+        eprintln!("skipped: `script` (util-linux) is not installed, no pseudo-terminal");
+        return;
+    }
+    let t = tmp();
+    let (scene, gold) = setup(t.path());
+    assert_status(&check(t.path(), &scene, &[]), 1);
+    let before = std::fs::read(gold.join("frame_0036.png")).unwrap();
+    let cmd = format!("{} review --golden g", env!("CARGO_BIN_EXE_flipbook"));
+    let mut child = Command::new("script")
+        .args(["-qec", &cmd, "/dev/null"])
+        .current_dir(t.path())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Accept the first change, reject the second.
+    child.stdin.take().unwrap().write_all(b"a\nr\n").unwrap();
+    let o = child.wait_with_output().unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("[a]ccept, [r]eject, [s]kip, [q]uit?"), "{out}");
+    assert!(
+        out.contains("1 accepted, 1 rejected, 0 skipped of 2"),
+        "{out}"
+    );
+    assert!(!gold.join("frame_0000.new.png").exists() && !gold.join("frame_0036.new.png").exists());
+    assert_eq!(
+        std::fs::read(gold.join("frame_0036.png")).unwrap(),
+        before,
+        "rejected"
+    );
 }
