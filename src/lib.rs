@@ -104,11 +104,28 @@ pub use output::{
 
 // Golden-image comparison.
 pub use diff::{
-    artifact_path, assert_golden, brightness_delta, color_delta, compare_images, decode_png,
-    faded_grey, pair_line, read_png, run_diff, summary_line, update_requested, write_golden_report,
-    DiffError, DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng,
-    PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW,
-    DIFF_RED, MAX_YIQ_DELTA, UPDATE_ENV,
+    artifact_path, assert_golden, brightness_delta, brightness_delta_on, channel_gap, color_delta,
+    color_delta_on, compare_images, decode_png, faded_grey, is_lfs_pointer, pair_line, read_png,
+    run_diff, summary_line, update_requested, write_golden_report, Blend, DiffError, DiffJob,
+    DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng, PairOutcome,
+    PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW, DIFF_RED,
+    EDGE_CONTRAST, MAX_YIQ_DELTA, UPDATE_ENV,
+};
+
+// FLIP (NVIDIA's perceptual metric, LDR).
+pub use diff::{
+    flip_ldr, run_flip, FlipJob, FlipLimits, FlipMap, FlipPair, FlipStats, DEFAULT_PPD, MAGMA,
+    MAX_PPD,
+};
+
+// Golden settings (golden.toml) and the review step.
+pub use diff::review;
+pub use diff::{hatch, masked, GoldenSettings, Resolved, HATCH, SETTINGS_FILE};
+
+// CI reporters: JUnit XML, JSON, GitHub Actions.
+pub use diff::{
+    annotations, check_writable, github_actions, junit_xml, merge_flip, step_summary, to_json,
+    write_json, write_junit, write_step_summary, Case, Suite, SUMMARY_ENV,
 };
 
 // Errors located in a source file.

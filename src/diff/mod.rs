@@ -8,6 +8,10 @@
 //! pairs    two files or two directories → per-pair results, diff PNGs, report
 //! result   what a pair and the whole run found
 //! report   the self-contained HTML report
+//! flip     NVIDIA's FLIP metric (LDR): error map, mean, weighted median, percentiles
+//! ci       JUnit XML, JSON, GitHub Actions annotations and job summary
+//! review   pending NAME.new.png: accept, reject, prune
+//! settings golden.toml: per-golden tolerances, ignore rectangles and masks
 //! golden   golden checks for tests and `flipbook check` (bless with FLIPBOOK_UPDATE=1)
 //! ```
 //!
@@ -15,25 +19,41 @@
 //! and it is not classed as antialiasing (unless antialiasing is counted). A pair
 //! *matches* when the number of differing pixels is within the [`Tolerance`]'s limits.
 
+mod ci;
 mod compare;
+mod flip;
 mod golden;
 mod load;
 mod pairs;
 mod pixel;
 mod report;
 mod result;
+pub mod review;
+mod settings;
 
+pub use ci::{
+    annotations, check_writable, github_actions, junit_xml, merge_flip, step_summary, to_json,
+    write_json, write_junit, write_step_summary, Case, Suite, SUMMARY_ENV,
+};
 pub use compare::{
     compare_images, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW, DIFF_RED,
+};
+pub use flip::{
+    flip_ldr, run_flip, FlipJob, FlipLimits, FlipMap, FlipPair, FlipStats, DEFAULT_PPD, MAGMA,
+    MAX_PPD,
 };
 pub use golden::{
     artifact_path, assert_golden, update_requested, write_golden_report, GoldenCheck,
     GoldenOutcome, GoldenStatus, UPDATE_ENV,
 };
-pub use load::{decode_png, read_png, DiffError, LoadedPng};
+pub use load::{decode_png, is_lfs_pointer, read_png, DiffError, LoadedPng};
 pub use pairs::{run_diff, DiffJob, DiffMode};
-pub use pixel::{brightness_delta, color_delta, faded_grey, MAX_YIQ_DELTA};
+pub use pixel::{
+    brightness_delta, brightness_delta_on, channel_gap, color_delta, color_delta_on, faded_grey,
+    Blend, EDGE_CONTRAST, MAX_YIQ_DELTA,
+};
 pub use result::{DiffSummary, PairOutcome, PairResult};
+pub use settings::{hatch, masked, GoldenSettings, Resolved, HATCH, SETTINGS_FILE};
 
 /// One line of text for a pair: `FAIL name: 12 pixels differ (0.010 %), …`.
 #[must_use]

@@ -103,7 +103,7 @@ fn assert_all_pass(what: &str, outcomes: Vec<GoldenOutcome>) {
         outcomes.len() as u64,
         &failed,
         &summary,
-        &Tolerance::default(),
+        &Tolerance::for_renders(),
     ) {
         Ok(()) => format!("report: {}", report.display()),
         Err(e) => format!("(no report: {e})"),
@@ -118,7 +118,7 @@ fn assert_all_pass(what: &str, outcomes: Vec<GoldenOutcome>) {
 
 #[test]
 fn every_example_scene_matches_its_golden_frames() {
-    let check = GoldenCheck::new(Tolerance::default());
+    let check = GoldenCheck::new(Tolerance::for_renders());
     let scenes = examples().0;
     assert!(scenes.len() >= 3, "example scenes: {scenes:?}");
     let jobs: Vec<(String, Renderer)> = scenes
@@ -147,7 +147,7 @@ fn every_example_scene_matches_its_golden_frames() {
 
 #[test]
 fn every_example_plot_matches_its_golden() {
-    let check = GoldenCheck::new(Tolerance::default());
+    let check = GoldenCheck::new(Tolerance::for_renders());
     let plots = examples().1;
     assert!(!plots.is_empty());
     let outcomes: Vec<GoldenOutcome> = plots
@@ -178,7 +178,7 @@ fn every_golden_belongs_to_an_example() {
     }
     for e in std::fs::read_dir(repo("golden/plots")).unwrap() {
         let name = e.unwrap().file_name().into_string().unwrap();
-        if name.ends_with(".actual.png") || name.ends_with(".diff.png") {
+        if name.ends_with(".new.png") || name.ends_with(".diff.png") {
             continue;
         }
         assert!(
@@ -195,7 +195,7 @@ fn scene_copy(t: &Path, name: &str) -> (PathBuf, PathBuf) {
     for e in std::fs::read_dir(repo("golden/scenes").join(name)).unwrap() {
         let p = e.unwrap().path();
         let n = p.file_name().unwrap().to_string_lossy().into_owned();
-        if n.starts_with("frame_") && !n.contains(".actual") && !n.contains(".diff") {
+        if n.starts_with("frame_") && !n.contains(".new") && !n.contains(".diff") {
             std::fs::copy(&p, gold.join(&n)).unwrap();
         }
     }
@@ -232,7 +232,7 @@ fn check_passes_on_the_goldens_and_fails_on_a_changed_scene() {
     assert!(out.contains("FAIL"), "{out}");
     let diff = gold.join("frame_0000.diff.png");
     assert!(diff.exists(), "no diff image; stdout:\n{out}");
-    assert!(gold.join("frame_0000.actual.png").exists());
+    assert!(gold.join("frame_0000.new.png").exists());
     let d = flipbook::read_png(&diff).unwrap().image;
     let reds = d.pixels.chunks(3).filter(|p| *p == [255, 0, 0]).count();
     assert!(reds > 20, "the recoloured bone shows in red: {reds} pixels");

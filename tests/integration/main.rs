@@ -3,13 +3,20 @@
 
 mod util;
 
+mod ci;
 mod diff;
 mod encode;
 mod farm;
 mod farm_examples;
+mod flip;
 mod golden;
+mod mutation;
 mod plot;
 mod poses;
 mod raycast;
 mod render;
+mod report;
+mod review;
+mod settings;
+mod translucent;
 mod surfaces;
