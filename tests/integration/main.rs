@@ -18,5 +18,5 @@ mod render;
 mod report;
 mod review;
 mod settings;
-mod translucent;
 mod surfaces;
+mod translucent;
