@@ -7,6 +7,7 @@
 //! scene/  TOML → validated `Scene` (file, line and column in every error)
 //! spline/ keys → value at time t (one generic de Casteljau / Catmull-Rom for
 //!         numbers, vectors and quaternions)
+//! gltf/   glTF 2.0 files → nodes, animation channels, meshes, cameras
 //! anim    RBTs, channels, parent chains → world pose of every object at time t
 //! raster/ triangles → pixels (our own half-space rasterizer)
 //! plot/   curves → tiny-skia
@@ -32,6 +33,7 @@
 mod anim;
 mod diag;
 mod diff;
+pub mod gltf;
 mod output;
 mod plot;
 mod raster;

@@ -24,6 +24,7 @@
 
 mod bezier;
 mod channel;
+mod hermite;
 mod quat;
 mod value;
 
@@ -32,5 +33,6 @@ mod properties;
 
 pub use bezier::{CubicBezier, DeCasteljau, PreparedBezier};
 pub use channel::{Channel, ChannelError, Ends, Interpolation, Key, Segment};
+pub use hermite::{hermite_keys, HermiteKey};
 pub use quat::{qpow, short, slerp};
 pub use value::{QuatArc, SplineValue};

@@ -107,6 +107,9 @@ macro_rules! linear_value {
 linear_value!(f64, f64::abs);
 linear_value!(DVec2, DVec2::length);
 linear_value!(DVec3, DVec3::length);
+// A quaternion as four numbers: glTF's CUBICSPLINE rotations are per-component Hermite
+// curves, normalised afterwards.
+linear_value!(DVec4, DVec4::length);
 
 impl SplineValue for DQuat {
     type Delta = DQuat;

@@ -1,0 +1,273 @@
+//! glTF animation samplers as spline channels (the glTF specification's Appendix C).
+//!
+//! | glTF | channel |
+//! |---|---|
+//! | `STEP` | [`Interpolation::Step`]: `v_k` on `[t_k, t_{k+1})` |
+//! | `LINEAR` translation, scale | [`Interpolation::Linear`]: `(1−u) v_k + u v_{k+1}` |
+//! | `LINEAR` rotation | linear on unit quaternions: `slerp(q_k, q_{k+1}, u)` the short way, which for unit keys is the specification's `sin(a(1−u))/sin a · q_k + s · sin(a u)/sin a · q_{k+1}` with `a = arccos|d|`, `s = sign d`, `d = q_k·q_{k+1}` |
+//! | `CUBICSPLINE` | [`Interpolation::Bezier`] with `d = v_k + b_k t_d/3`, `e = v_{k+1} − a_{k+1} t_d/3` ([`hermite_keys`]); rotations per component on 4-vectors, then normalised |
+//!
+//! Every channel holds its first value before its first key and its last after its last key.
+//! Rotation keys of `STEP` and `LINEAR` samplers are normalised on load (the specification
+//! requires unit quaternions; some exporters write them a little off).
+
+use glam::{DQuat, DVec3, DVec4};
+
+use super::accessor;
+use super::error::{GltfErrorKind, Result};
+use super::file::Document;
+use crate::spline::{hermite_keys, Channel, Ends, HermiteKey, Interpolation, Key};
+
+/// glTF's three interpolation modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SamplerMode {
+    Step,
+    Linear,
+    CubicSpline,
+}
+
+/// An animated translation or scale.
+pub type VecChannel = Channel<DVec3>;
+
+/// An animated rotation: slerped unit quaternions (`LINEAR`), or 4-vectors (`STEP`, exactly
+/// the keys; `CUBICSPLINE`, per-component Hermite) normalised after evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RotationChannel {
+    Slerp(Channel<DQuat>),
+    Components(Channel<DVec4>),
+}
+
+impl RotationChannel {
+    /// The unit rotation at `t` (a zero 4-vector result gives the identity).
+    #[must_use]
+    pub fn eval(&self, t: f64) -> Option<DQuat> {
+        match self {
+            RotationChannel::Slerp(c) => c.eval(t),
+            RotationChannel::Components(c) => c.eval(t).map(|v| {
+                let n = v.length();
+                if n > 0.0 && n.is_finite() {
+                    DQuat::from_vec4(v / n)
+                } else {
+                    DQuat::IDENTITY
+                }
+            }),
+        }
+    }
+
+    /// `(t_0, t_n)` of the keys.
+    #[must_use]
+    pub fn span(&self) -> Option<(f64, f64)> {
+        match self {
+            RotationChannel::Slerp(c) => c.span(),
+            RotationChannel::Components(c) => c.span(),
+        }
+    }
+}
+
+/// One sampler read from the file: times, mode, and values (`3n` of them for CUBICSPLINE:
+/// in-tangent, value, out-tangent per key).
+pub struct Sampler {
+    pub times: Vec<f64>,
+    pub mode: SamplerMode,
+    pub values: accessor::Decoded,
+}
+
+/// Reads and checks sampler `s` of animation `a` (`width` = 3 or 4 components).
+pub fn read_sampler(doc: &Document, a: usize, s: usize, width: usize) -> Result<Sampler> {
+    let path = format!("animations[{a}].samplers[{s}]");
+    let raw = doc.root.animations[a]
+        .samplers
+        .get(s)
+        .ok_or_else(|| GltfErrorKind::at(&path, "does not exist"))?;
+    let mode = match raw.interpolation.as_deref().unwrap_or("LINEAR") {
+        "STEP" => SamplerMode::Step,
+        "LINEAR" => SamplerMode::Linear,
+        "CUBICSPLINE" => SamplerMode::CubicSpline,
+        other => {
+            return Err(GltfErrorKind::at(
+                &path,
+                format!("interpolation `{other}`: must be STEP, LINEAR or CUBICSPLINE"),
+            ))
+        }
+    };
+    let input = accessor::decode(doc, raw.input)?;
+    if input.width != 1 {
+        return Err(GltfErrorKind::accessor(
+            raw.input,
+            "a sampler input must be SCALAR",
+        ));
+    }
+    let times = input.data;
+    for (k, &t) in times.iter().enumerate() {
+        if !t.is_finite() {
+            return Err(GltfErrorKind::accessor(
+                raw.input,
+                format!("key time {k} is {t}, not a finite number"),
+            ));
+        }
+        if k > 0 && t <= times[k - 1] {
+            return Err(GltfErrorKind::accessor(
+                raw.input,
+                format!(
+                    "key times must strictly increase: time {k} is {t}, after {}",
+                    times[k - 1]
+                ),
+            ));
+        }
+    }
+    let values = accessor::decode(doc, raw.output)?;
+    if values.width != width {
+        return Err(GltfErrorKind::accessor(
+            raw.output,
+            format!(
+                "this output needs {width} components a value, the accessor has {}",
+                values.width
+            ),
+        ));
+    }
+    let per_key = if mode == SamplerMode::CubicSpline {
+        3
+    } else {
+        1
+    };
+    if values.count() != times.len() * per_key {
+        return Err(GltfErrorKind::accessor(
+            raw.output,
+            format!(
+                "{} values for {} key times: {} needs {}{}",
+                values.count(),
+                times.len(),
+                if per_key == 3 {
+                    "CUBICSPLINE"
+                } else {
+                    "STEP and LINEAR"
+                },
+                times.len() * per_key,
+                if per_key == 3 {
+                    " (in-tangent, value, out-tangent per key)"
+                } else {
+                    " (one per key)"
+                }
+            ),
+        ));
+    }
+    if let Some(i) = values.data.iter().position(|v| !v.is_finite()) {
+        return Err(GltfErrorKind::accessor(
+            raw.output,
+            format!(
+                "value {} component {} is not a finite number",
+                i / width,
+                i % width
+            ),
+        ));
+    }
+    Ok(Sampler {
+        times,
+        mode,
+        values,
+    })
+}
+
+fn mode_of(m: SamplerMode) -> Interpolation {
+    match m {
+        SamplerMode::Step => Interpolation::Step,
+        SamplerMode::Linear => Interpolation::Linear,
+        SamplerMode::CubicSpline => Interpolation::Bezier,
+    }
+}
+
+/// The channel of a translation or scale sampler.
+pub fn vec_channel(s: &Sampler) -> VecChannel {
+    let v = |i: usize| DVec3::from_slice(s.values.get(i));
+    let keys = match s.mode {
+        SamplerMode::CubicSpline => hermite_keys(
+            &(0..s.times.len())
+                .map(|k| HermiteKey {
+                    t: s.times[k],
+                    in_tangent: v(3 * k),
+                    value: v(3 * k + 1),
+                    out_tangent: v(3 * k + 2),
+                })
+                .collect::<Vec<_>>(),
+        ),
+        _ => s
+            .times
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| Key {
+                t,
+                value: v(k),
+                inn: None,
+                out: None,
+            })
+            .collect(),
+    };
+    // Times were checked above, so the channel accepts the keys.
+    Channel::new(keys, mode_of(s.mode), Ends::Reflect).unwrap_or_else(|_| empty())
+}
+
+fn empty<T: crate::spline::SplineValue>() -> Channel<T> {
+    Channel::new(Vec::new(), Interpolation::Linear, Ends::Reflect).expect("no keys is valid")
+}
+
+/// The channel of a rotation sampler; `Err(k)` when key `k` is the zero quaternion.
+pub fn rotation_channel(s: &Sampler) -> Result<RotationChannel, usize> {
+    let v = |i: usize| DVec4::from_slice(s.values.get(i));
+    let unit = |k: usize| -> Result<DVec4, usize> {
+        let q = v(k);
+        let n = q.length();
+        if n > 1e-12 {
+            Ok(q / n)
+        } else {
+            Err(k)
+        }
+    };
+    let chan = match s.mode {
+        SamplerMode::CubicSpline => {
+            let keys: Vec<_> = (0..s.times.len())
+                .map(|k| HermiteKey {
+                    t: s.times[k],
+                    in_tangent: v(3 * k),
+                    value: v(3 * k + 1),
+                    out_tangent: v(3 * k + 2),
+                })
+                .collect();
+            RotationChannel::Components(
+                Channel::new(hermite_keys(&keys), Interpolation::Bezier, Ends::Reflect)
+                    .unwrap_or_else(|_| empty()),
+            )
+        }
+        SamplerMode::Step => {
+            let keys = (0..s.times.len())
+                .map(|k| {
+                    Ok(Key {
+                        t: s.times[k],
+                        value: unit(k)?,
+                        inn: None,
+                        out: None,
+                    })
+                })
+                .collect::<Result<Vec<_>, usize>>()?;
+            RotationChannel::Components(
+                Channel::new(keys, Interpolation::Step, Ends::Reflect).unwrap_or_else(|_| empty()),
+            )
+        }
+        SamplerMode::Linear => {
+            let keys = (0..s.times.len())
+                .map(|k| {
+                    Ok(Key {
+                        t: s.times[k],
+                        value: DQuat::from_vec4(unit(k)?),
+                        inn: None,
+                        out: None,
+                    })
+                })
+                .collect::<Result<Vec<_>, usize>>()?;
+            RotationChannel::Slerp(
+                Channel::new(keys, Interpolation::Linear, Ends::Reflect)
+                    .unwrap_or_else(|_| empty()),
+            )
+        }
+    };
+    Ok(chan)
+}

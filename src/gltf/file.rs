@@ -1,0 +1,352 @@
+//! Reading a glTF file: `.gltf` JSON or `.glb` binary, its buffers from the GLB's BIN chunk,
+//! `data:` URIs or files beside it.
+//!
+//! A URI must stay inside the asset's directory: absolute paths, `..` components and any
+//! scheme other than `data:` (`http:`, `https:`, `file:` …) are refused, so that rendering a
+//! file someone else wrote reads nothing outside its folder and nothing from the network.
+
+use std::path::{Component, Path, PathBuf};
+
+use base64::Engine as _;
+
+use super::error::{GltfError, GltfErrorKind, Result};
+use super::raw;
+
+/// The largest buffer, image or file read (1 GiB), refused before anything is allocated.
+pub const MAX_BYTES: u64 = 1 << 30;
+
+const GLB_MAGIC: &[u8; 4] = b"glTF";
+const CHUNK_JSON: u32 = 0x4E4F_534A;
+const CHUNK_BIN: u32 = 0x004E_4942;
+
+/// A parsed glTF file with its buffers loaded.
+#[derive(Debug)]
+pub struct Document {
+    /// The file, as named.
+    pub path: PathBuf,
+    pub root: raw::Root,
+    /// `buffers[i]`'s bytes (exactly `byteLength` of them).
+    pub buffers: Vec<Vec<u8>>,
+}
+
+/// True when `path` names a glTF file by the rule of the README: a `.gltf` or `.glb` name,
+/// or contents that start with the GLB magic, or a JSON object with an `asset` member.
+#[must_use]
+pub fn is_gltf(path: &Path, bytes: &[u8]) -> bool {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if matches!(ext.as_deref(), Some("gltf" | "glb")) {
+        return true;
+    }
+    if bytes.starts_with(GLB_MAGIC) {
+        return true;
+    }
+    let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if text.iter().find(|b| !b.is_ascii_whitespace()) != Some(&b'{') {
+        return false;
+    }
+    #[derive(serde::Deserialize)]
+    struct Probe {
+        asset: Option<serde::de::IgnoredAny>,
+    }
+    matches!(
+        serde_json::from_slice::<Probe>(text),
+        Ok(Probe { asset: Some(_) })
+    )
+}
+
+impl Document {
+    /// Reads and parses `path` with every buffer it refers to.
+    pub fn load(path: &Path) -> Result<Document, GltfError> {
+        let wrap = |kind| GltfError {
+            file: path.to_path_buf(),
+            kind,
+        };
+        let meta = std::fs::metadata(path).map_err(|e| wrap(GltfErrorKind::Io(e)))?;
+        if meta.len() > MAX_BYTES {
+            return Err(wrap(GltfErrorKind::Glb {
+                chunk: "header",
+                offset: 0,
+                message: format!(
+                    "the file has {} bytes, more than the limit of 1 GiB",
+                    meta.len()
+                ),
+            }));
+        }
+        let bytes = std::fs::read(path).map_err(|e| wrap(GltfErrorKind::Io(e)))?;
+        Document::from_bytes(path, &bytes).map_err(wrap)
+    }
+
+    /// Parses a file's bytes; `path` anchors relative URIs.
+    pub fn from_bytes(path: &Path, bytes: &[u8]) -> Result<Document> {
+        if bytes.is_empty() {
+            return Err(GltfErrorKind::Empty);
+        }
+        let (json, bin) = if bytes.starts_with(GLB_MAGIC) {
+            split_glb(bytes)?
+        } else {
+            (bytes, None)
+        };
+        let json = json.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(json);
+        let root: raw::Root = serde_json::from_slice(json).map_err(|e| GltfErrorKind::Json {
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })?;
+        if !root.asset.version.starts_with("2.") {
+            return Err(GltfErrorKind::Version(root.asset.version.clone()));
+        }
+        for ext in &root.extensions_required {
+            if !SUPPORTED_REQUIRED.contains(&ext.as_str()) {
+                return Err(GltfErrorKind::UnsupportedExtension(ext.clone()));
+            }
+        }
+        let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
+        let mut buffers = Vec::with_capacity(root.buffers.len());
+        for (i, b) in root.buffers.iter().enumerate() {
+            let err = |message: String| GltfErrorKind::Buffer { index: i, message };
+            if b.byte_length > MAX_BYTES {
+                return Err(err(format!(
+                    "byteLength {} is more than the limit of 1 GiB",
+                    b.byte_length
+                )));
+            }
+            let data = match &b.uri {
+                Some(uri) => read_uri(&dir, uri)?,
+                None if i == 0 => match bin {
+                    Some(bin) => bin.to_vec(),
+                    None => return Err(err("has no uri and the file has no GLB BIN chunk".into())),
+                },
+                None => return Err(err("has no uri (only buffer 0 of a GLB may omit it)".into())),
+            };
+            if (data.len() as u64) < b.byte_length {
+                return Err(err(format!(
+                    "byteLength is {} but its data has only {} bytes",
+                    b.byte_length,
+                    data.len()
+                )));
+            }
+            let mut data = data;
+            data.truncate(b.byte_length as usize);
+            buffers.push(data);
+        }
+        Ok(Document {
+            path: path.to_path_buf(),
+            root,
+            buffers,
+        })
+    }
+
+    /// The bytes of `uri` (a `data:` URI or a relative path inside the asset's directory),
+    /// for images.
+    pub fn read_uri(&self, uri: &str) -> Result<Vec<u8>> {
+        read_uri(self.path.parent().unwrap_or(Path::new("")), uri)
+    }
+
+    /// The bytes of buffer view `index` (for images stored in a buffer view).
+    pub fn buffer_view_bytes(&self, index: usize) -> Result<&[u8]> {
+        let (buf, start, len, _) = super::accessor::view_range(self, index)?;
+        Ok(&self.buffers[buf][start..start + len])
+    }
+}
+
+/// Required extensions that flipbook reads (the shading ones are read by the shading stage).
+pub const SUPPORTED_REQUIRED: &[&str] = &[
+    "KHR_mesh_quantization",
+    "KHR_materials_unlit",
+    "KHR_texture_transform",
+    "KHR_lights_punctual",
+];
+
+fn u32_at(b: &[u8], off: usize) -> u32 {
+    u32::from_le_bytes([b[off], b[off + 1], b[off + 2], b[off + 3]])
+}
+
+/// The JSON chunk and the BIN chunk (if any) of a GLB.
+fn split_glb(b: &[u8]) -> Result<(&[u8], Option<&[u8]>)> {
+    let glb = |chunk, offset: usize, message: String| GltfErrorKind::Glb {
+        chunk,
+        offset: offset as u64,
+        message,
+    };
+    if b.len() < 12 {
+        return Err(glb(
+            "header",
+            0,
+            format!("the file has {} bytes, a GLB header needs 12", b.len()),
+        ));
+    }
+    let version = u32_at(b, 4);
+    if version != 2 {
+        return Err(glb(
+            "header",
+            4,
+            format!("version {version}: only GLB version 2 is supported"),
+        ));
+    }
+    let length = u32_at(b, 8) as usize;
+    if length > b.len() {
+        return Err(glb(
+            "header",
+            8,
+            format!(
+                "the header says {length} bytes but the file has {}",
+                b.len()
+            ),
+        ));
+    }
+    let mut off = 12;
+    let mut json = None;
+    let mut bin = None;
+    let mut index = 0;
+    while off < length {
+        let name = if index == 0 {
+            "chunk 0 (JSON)"
+        } else {
+            "chunk"
+        };
+        if off + 8 > length {
+            return Err(glb(
+                name,
+                off,
+                "a chunk header needs 8 bytes, the file ends first".into(),
+            ));
+        }
+        let len = u32_at(b, off) as usize;
+        let kind = u32_at(b, off + 4);
+        let data_start = off + 8;
+        if len > length - data_start {
+            return Err(glb(
+                name,
+                off,
+                format!("chunk length {len} runs past the end of the file ({length} bytes)"),
+            ));
+        }
+        let data = &b[data_start..data_start + len];
+        match (index, kind) {
+            (0, CHUNK_JSON) => json = Some(data),
+            (0, _) => {
+                return Err(glb(
+                    name,
+                    off + 4,
+                    format!("type 0x{kind:08x}: the first chunk must be JSON"),
+                ));
+            }
+            (_, CHUNK_BIN) if bin.is_none() && index == 1 => bin = Some(data),
+            (_, CHUNK_BIN) => {
+                return Err(glb(
+                    "BIN chunk",
+                    off + 4,
+                    "only the second chunk may be BIN".into(),
+                ));
+            }
+            // Unknown chunk types are skipped, as the specification says.
+            _ => {}
+        }
+        off = data_start + len;
+        index += 1;
+    }
+    match json {
+        Some(j) => Ok((j, bin)),
+        None => Err(glb(
+            "chunk 0 (JSON)",
+            12,
+            "the GLB has no JSON chunk".into(),
+        )),
+    }
+}
+
+/// Reads a buffer or image URI relative to `dir`.
+fn read_uri(dir: &Path, uri: &str) -> Result<Vec<u8>> {
+    let err = |message: &str| GltfErrorKind::Uri {
+        uri: shorten(uri),
+        message: message.to_string(),
+    };
+    if let Some(rest) = uri.strip_prefix("data:") {
+        let Some((meta, data)) = rest.split_once(',') else {
+            return Err(err("a data: URI needs a comma before its data"));
+        };
+        if meta.ends_with(";base64") {
+            if (data.len() as u64) / 4 * 3 > MAX_BYTES {
+                return Err(err("the data is larger than the limit of 1 GiB"));
+            }
+            return base64::engine::general_purpose::STANDARD
+                .decode(data.trim_end())
+                .map_err(|e| err(&format!("invalid base64 data: {e}")));
+        }
+        return Ok(percent_decode(data).ok_or_else(|| err("invalid percent-encoding"))?);
+    }
+    let decoded = percent_decode(uri).ok_or_else(|| err("invalid percent-encoding"))?;
+    let rel = String::from_utf8(decoded).map_err(|_| err("the decoded path is not UTF-8"))?;
+    if let Some(colon) = rel.find(':') {
+        let scheme = &rel[..colon];
+        if !scheme.is_empty()
+            && scheme
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "+-.".contains(c))
+        {
+            return Err(err(
+                "only data: URIs and relative paths are read (no http, https, file or other schemes); put the file beside the asset",
+            ));
+        }
+    }
+    let rel_path = Path::new(&rel);
+    if rel.starts_with('/') || rel.starts_with('\\') || rel_path.is_absolute() {
+        return Err(err(
+            "absolute paths are refused; use a path relative to the asset's directory",
+        ));
+    }
+    let escapes = rel.split(['/', '\\']).any(|part| part == "..")
+        || rel_path
+            .components()
+            .any(|c| !matches!(c, Component::Normal(_) | Component::CurDir));
+    if escapes {
+        return Err(err(
+            "a path may not leave the asset's directory (`..` is refused)",
+        ));
+    }
+    let path = dir.join(rel_path);
+    let io = |source| GltfErrorKind::ExternalIo {
+        uri: shorten(uri),
+        path: path.clone(),
+        source,
+    };
+    let meta = std::fs::metadata(&path).map_err(io)?;
+    if meta.len() > MAX_BYTES {
+        return Err(err("the file is larger than the limit of 1 GiB"));
+    }
+    std::fs::read(&path).map_err(io)
+}
+
+/// A long URI (a data: URI) cut for messages.
+fn shorten(uri: &str) -> String {
+    if uri.len() <= 60 {
+        uri.to_string()
+    } else {
+        let cut = (0..=50)
+            .rev()
+            .find(|&i| uri.is_char_boundary(i))
+            .unwrap_or(0);
+        format!("{}…", &uri[..cut])
+    }
+}
+
+/// `%XX` decoding; `None` for a malformed escape.
+fn percent_decode(s: &str) -> Option<Vec<u8>> {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        if b[i] == b'%' {
+            let hex = std::str::from_utf8(b.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(b[i]);
+            i += 1;
+        }
+    }
+    Some(out)
+}

@@ -1,0 +1,29 @@
+//! glTF 2.0 files: reading (`.gltf`, `.glb`, buffers), accessors, animations as spline
+//! channels, nodes and world matrices, meshes and cameras.
+//!
+//! ```text
+//! file.rs       bytes → JSON root + buffers (GLB chunks, data: URIs, files beside the asset)
+//! raw.rs        the JSON as serde reads it
+//! accessor.rs   accessor → f64 numbers (component types, normalized, stride, sparse)
+//! animation.rs  samplers → spline channels (STEP, LINEAR, CUBICSPLINE)
+//! mesh.rs       primitives → triangles with their attributes
+//! model.rs      the selected scene: nodes, names, local and world transforms, cameras
+//! ```
+
+mod accessor;
+mod animation;
+mod error;
+mod file;
+mod mesh;
+mod model;
+mod raw;
+
+#[cfg(test)]
+mod tests;
+
+pub use accessor::{decode, Decoded};
+pub use animation::{RotationChannel, SamplerMode, VecChannel};
+pub use error::{GltfError, GltfErrorKind};
+pub use file::{is_gltf, Document, MAX_BYTES};
+pub use mesh::{MeshData, Primitive};
+pub use model::{decompose, Local, Model, Node, Projection, Selection, Trs};

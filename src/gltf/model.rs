@@ -1,0 +1,647 @@
+//! A glTF file as flipbook objects: the selected scene's nodes, their animated local
+//! transforms, world matrices, names, cameras and meshes.
+
+use std::sync::Arc;
+
+use glam::{DMat3, DMat4, DQuat, DVec3};
+
+use super::animation::{read_sampler, rotation_channel, vec_channel, RotationChannel, VecChannel};
+use super::error::{GltfError, GltfErrorKind, Result};
+use super::file::Document;
+use super::mesh::{read_mesh, MeshData};
+
+/// Which animations, scene and camera to use (the command line's `--animation`,
+/// `--gltf-scene`, `--camera`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Selection {
+    /// Names or indices; empty or `all`: every animation.
+    pub animations: Vec<String>,
+    pub scene: Option<String>,
+    pub camera: Option<String>,
+}
+
+/// A node's static local transform.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Local {
+    Matrix(DMat4),
+    Trs { t: DVec3, r: DQuat, s: DVec3 },
+}
+
+/// A glTF camera's projection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Projection {
+    /// `yfov` in radians; `zfar = None` is an infinite far plane.
+    Perspective {
+        yfov: f64,
+        znear: f64,
+        zfar: Option<f64>,
+    },
+    Orthographic {
+        xmag: f64,
+        ymag: f64,
+        znear: f64,
+        zfar: f64,
+    },
+}
+
+/// One node of the file.
+#[derive(Debug, Clone)]
+pub struct Node {
+    /// The object name (README rule: `name`, or `node<i>`; later duplicates get `#<i>`).
+    pub name: String,
+    pub parent: Option<usize>,
+    pub local: Local,
+    pub mesh: Option<usize>,
+    pub camera: Option<usize>,
+    pub translation: Option<VecChannel>,
+    pub rotation: Option<RotationChannel>,
+    pub scale: Option<VecChannel>,
+}
+
+/// The file's selected scene, ready to be posed at any time.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// Every node of the file (names are set for the selected scene's nodes).
+    pub nodes: Vec<Node>,
+    /// The selected scene's nodes in increasing node index: flipbook's objects.
+    pub objects: Vec<usize>,
+    /// The same nodes, every parent before its children.
+    pub order: Vec<usize>,
+    /// The largest sampler input of the selected animations (0 without any).
+    pub end: f64,
+    pub meshes: Vec<Arc<MeshData>>,
+    pub cameras: Vec<Projection>,
+    /// The camera node chosen (`--camera`, else the first node with a camera), if any.
+    pub camera_node: Option<usize>,
+    /// One line per thing ignored (skins, morph targets, point and line primitives).
+    pub warnings: Vec<String>,
+    /// The parsed file, for the shading stage (materials, textures, images).
+    pub document: Arc<Document>,
+}
+
+/// A local transform at one time: translation, rotation, scale, or a matrix.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trs {
+    pub t: DVec3,
+    pub r: DQuat,
+    pub s: DVec3,
+}
+
+impl Trs {
+    #[must_use]
+    pub fn matrix(&self) -> DMat4 {
+        DMat4::from_scale_rotation_translation(self.s, self.r, self.t)
+    }
+}
+
+/// `M = T·R·S` split into translation, rotation and scale: `s_i = |column i|`, with `s_x`
+/// negated when the determinant is negative; the rotation is that of the columns divided by
+/// their scales (exact when `M` has no shear). A zero column keeps the rotation of the
+/// others (the identity when fewer than two remain).
+#[must_use]
+pub fn decompose(m: &DMat4) -> Trs {
+    let t = m.w_axis.truncate();
+    let cols = [
+        m.x_axis.truncate(),
+        m.y_axis.truncate(),
+        m.z_axis.truncate(),
+    ];
+    let mut s = DVec3::new(cols[0].length(), cols[1].length(), cols[2].length());
+    let det = DMat3::from_cols(cols[0], cols[1], cols[2]).determinant();
+    if det < 0.0 {
+        s.x = -s.x;
+    }
+    let tiny = 1e-300;
+    let unit = |c: DVec3, l: f64| if l.abs() > tiny { Some(c / l) } else { None };
+    let (x, y, z) = (unit(cols[0], s.x), unit(cols[1], s.y), unit(cols[2], s.z));
+    let r = match (x, y, z) {
+        (Some(x), Some(y), Some(z)) => DQuat::from_mat3(&DMat3::from_cols(x, y, z)),
+        (None, Some(y), Some(z)) => DQuat::from_mat3(&DMat3::from_cols(y.cross(z), y, z)),
+        (Some(x), None, Some(z)) => DQuat::from_mat3(&DMat3::from_cols(x, z.cross(x), z)),
+        (Some(x), Some(y), None) => DQuat::from_mat3(&DMat3::from_cols(x, y, x.cross(y))),
+        _ => DQuat::IDENTITY,
+    };
+    Trs {
+        t,
+        r: r.normalize(),
+        s,
+    }
+}
+
+impl Model {
+    /// Reads `path` and builds the selected scene.
+    pub fn load(path: &std::path::Path, sel: &Selection) -> Result<Model, GltfError> {
+        let doc = Document::load(path)?;
+        Model::from_document(doc, sel).map_err(|kind| GltfError {
+            file: path.to_path_buf(),
+            kind,
+        })
+    }
+
+    /// Builds the selected scene of a parsed file.
+    pub fn from_document(doc: Document, sel: &Selection) -> Result<Model> {
+        let root = &doc.root;
+        let n = root.nodes.len();
+        let mut warnings = Vec::new();
+        // Parents, checked: every child exists, has one parent, and no node is its own ancestor.
+        let mut parent: Vec<Option<usize>> = vec![None; n];
+        for (i, node) in root.nodes.iter().enumerate() {
+            for (j, &c) in node.children.iter().enumerate() {
+                let at = || format!("nodes[{i}].children[{j}]");
+                if c >= n {
+                    return Err(GltfErrorKind::at(
+                        at(),
+                        format!("node {c} does not exist (the file has {n})"),
+                    ));
+                }
+                if parent[c].is_some() || c == i {
+                    return Err(GltfErrorKind::at(
+                        at(),
+                        format!("node {c} already has a parent: a node has at most one"),
+                    ));
+                }
+                parent[c] = Some(i);
+            }
+        }
+        for start in 0..n {
+            let mut cur = parent[start];
+            let mut steps = 0;
+            while let Some(p) = cur {
+                steps += 1;
+                if p == start || steps > n {
+                    return Err(GltfErrorKind::at(
+                        format!("nodes[{start}]"),
+                        "is its own ancestor: the node hierarchy has a cycle",
+                    ));
+                }
+                cur = parent[p];
+            }
+        }
+        // The scene.
+        let roots: Vec<usize> = if root.scenes.is_empty() {
+            if let Some(s) = &sel.scene {
+                return Err(GltfErrorKind::Selection(format!(
+                    "--gltf-scene {s}: the file has no scenes"
+                )));
+            }
+            (0..n).filter(|&i| parent[i].is_none()).collect()
+        } else {
+            let index = match &sel.scene {
+                None => root.scene.unwrap_or(0),
+                Some(s) => pick(
+                    s,
+                    root.scenes.iter().map(|x| x.name.as_deref()),
+                    "--gltf-scene",
+                    "scene",
+                )?,
+            };
+            let scene = root.scenes.get(index).ok_or_else(|| {
+                GltfErrorKind::at(
+                    "scene",
+                    format!(
+                        "scene {index} does not exist (the file has {})",
+                        root.scenes.len()
+                    ),
+                )
+            })?;
+            for (j, &r) in scene.nodes.iter().enumerate() {
+                if r >= n {
+                    return Err(GltfErrorKind::at(
+                        format!("scenes[{index}].nodes[{j}]"),
+                        format!("node {r} does not exist (the file has {n})"),
+                    ));
+                }
+                if parent[r].is_some() {
+                    return Err(GltfErrorKind::at(
+                        format!("scenes[{index}].nodes[{j}]"),
+                        format!(
+                            "node {r} is a child of another node; a scene lists root nodes only"
+                        ),
+                    ));
+                }
+            }
+            scene.nodes.clone()
+        };
+        let mut in_scene = vec![false; n];
+        let mut order = Vec::new();
+        let mut stack: Vec<usize> = roots.iter().rev().copied().collect();
+        while let Some(i) = stack.pop() {
+            if in_scene[i] {
+                continue;
+            }
+            in_scene[i] = true;
+            order.push(i);
+            stack.extend(root.nodes[i].children.iter().rev());
+        }
+        let objects: Vec<usize> = (0..n).filter(|&i| in_scene[i]).collect();
+
+        // Nodes: static transforms.
+        let mut nodes = Vec::with_capacity(n);
+        for (i, raw) in root.nodes.iter().enumerate() {
+            let at = |p: &str| format!("nodes[{i}].{p}");
+            let finite = |v: &[f64], p: &str| -> Result<()> {
+                if v.iter().all(|x| x.is_finite()) {
+                    Ok(())
+                } else {
+                    Err(GltfErrorKind::at(
+                        at(p),
+                        "has a component that is not a finite number",
+                    ))
+                }
+            };
+            let local = match raw.matrix {
+                Some(m) => {
+                    finite(&m, "matrix")?;
+                    Local::Matrix(DMat4::from_cols_array(&m))
+                }
+                None => {
+                    let t = raw.translation.unwrap_or([0.0; 3]);
+                    let r = raw.rotation.unwrap_or([0.0, 0.0, 0.0, 1.0]);
+                    let s = raw.scale.unwrap_or([1.0; 3]);
+                    finite(&t, "translation")?;
+                    finite(&r, "rotation")?;
+                    finite(&s, "scale")?;
+                    let q = DQuat::from_array(r);
+                    if q.length() < 1e-12 {
+                        return Err(GltfErrorKind::at(
+                            at("rotation"),
+                            "is the zero quaternion; write a unit quaternion [x, y, z, w]",
+                        ));
+                    }
+                    Local::Trs {
+                        t: DVec3::from_array(t),
+                        r: q.normalize(),
+                        s: DVec3::from_array(s),
+                    }
+                }
+            };
+            if let Some(m) = raw.mesh {
+                if m >= root.meshes.len() {
+                    return Err(GltfErrorKind::at(
+                        at("mesh"),
+                        format!(
+                            "mesh {m} does not exist (the file has {})",
+                            root.meshes.len()
+                        ),
+                    ));
+                }
+            }
+            if let Some(c) = raw.camera {
+                if c >= root.cameras.len() {
+                    return Err(GltfErrorKind::at(
+                        at("camera"),
+                        format!(
+                            "camera {c} does not exist (the file has {})",
+                            root.cameras.len()
+                        ),
+                    ));
+                }
+            }
+            nodes.push(Node {
+                name: String::new(),
+                parent: parent[i],
+                local,
+                mesh: raw.mesh,
+                camera: raw.camera,
+                translation: None,
+                rotation: None,
+                scale: None,
+            });
+        }
+        // Names: `name` or `node<i>`; a later duplicate becomes `name#<i>`.
+        let mut seen = std::collections::HashSet::new();
+        for &i in &objects {
+            let base = root.nodes[i]
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("node{i}"));
+            let name = if seen.contains(&base) {
+                format!("{base}#{i}")
+            } else {
+                base
+            };
+            seen.insert(name.clone());
+            nodes[i].name = name;
+        }
+
+        // Animations: the selected ones, later indices winning on the same target.
+        let selected = select_animations(&doc, &sel.animations)?;
+        let mut end: f64 = 0.0;
+        let mut weights = false;
+        let mut other_paths = Vec::new();
+        for &a in &selected {
+            let anim = &root.animations[a];
+            for (c, ch) in anim.channels.iter().enumerate() {
+                let at = format!("animations[{a}].channels[{c}]");
+                let Some(node) = ch.target.node else { continue };
+                if node >= n {
+                    return Err(GltfErrorKind::at(
+                        format!("{at}.target.node"),
+                        format!("node {node} does not exist (the file has {n})"),
+                    ));
+                }
+                if ch.sampler >= anim.samplers.len() {
+                    return Err(GltfErrorKind::at(
+                        format!("{at}.sampler"),
+                        format!(
+                            "sampler {} does not exist (the animation has {})",
+                            ch.sampler,
+                            anim.samplers.len()
+                        ),
+                    ));
+                }
+                let width = match ch.target.path.as_str() {
+                    "translation" | "scale" => 3,
+                    "rotation" => 4,
+                    "weights" => {
+                        weights = true;
+                        continue;
+                    }
+                    other => {
+                        other_paths.push(other.to_string());
+                        continue;
+                    }
+                };
+                let s = read_sampler(&doc, a, ch.sampler, width)?;
+                if let Some(&last) = s.times.last() {
+                    end = end.max(last);
+                }
+                let node = &mut nodes[node];
+                match ch.target.path.as_str() {
+                    "translation" => node.translation = Some(vec_channel(&s)),
+                    "scale" => node.scale = Some(vec_channel(&s)),
+                    _ => {
+                        let r = rotation_channel(&s).map_err(|k| {
+                            GltfErrorKind::accessor(
+                                anim.samplers[ch.sampler].output,
+                                format!("rotation key {k} is the zero quaternion"),
+                            )
+                        })?;
+                        node.rotation = Some(r);
+                    }
+                }
+            }
+        }
+
+        // Meshes and cameras.
+        let mut meshes = Vec::with_capacity(root.meshes.len());
+        let mut skipped_modes = std::collections::BTreeSet::new();
+        let mut morphs = false;
+        for m in 0..root.meshes.len() {
+            let (data, skipped) = read_mesh(&doc, m)?;
+            skipped_modes.extend(skipped);
+            morphs |= root.meshes[m]
+                .primitives
+                .iter()
+                .any(|p| !p.targets.is_empty());
+            meshes.push(Arc::new(data));
+        }
+        let cameras = root
+            .cameras
+            .iter()
+            .enumerate()
+            .map(|(i, c)| camera(i, c))
+            .collect::<Result<Vec<_>>>()?;
+        let camera_node = match &sel.camera {
+            None => objects.iter().copied().find(|&i| nodes[i].camera.is_some()),
+            Some(s) => Some(select_camera(s, &objects, &nodes, cameras.len())?),
+        };
+
+        let skinned = objects
+            .iter()
+            .filter(|&&i| root.nodes[i].skin.is_some())
+            .count();
+        if skinned > 0 || !root.skins.is_empty() {
+            warnings.push(format!(
+                "skins ignored ({} skin(s), {skinned} skinned node(s)): meshes are drawn undeformed",
+                root.skins.len()
+            ));
+        }
+        if morphs || weights {
+            warnings.push("morph targets and `weights` animation channels ignored: meshes are drawn with their base shape".to_string());
+        }
+        if !skipped_modes.is_empty() {
+            let names: Vec<&str> = skipped_modes.iter().copied().collect();
+            warnings.push(format!(
+                "primitives in {} mode skipped: only triangles are drawn",
+                names.join(", ")
+            ));
+        }
+        if !other_paths.is_empty() {
+            other_paths.sort();
+            other_paths.dedup();
+            warnings.push(format!(
+                "animation channels with path {} ignored",
+                other_paths.join(", ")
+            ));
+        }
+        Ok(Model {
+            nodes,
+            objects,
+            order,
+            end,
+            meshes,
+            cameras,
+            camera_node,
+            warnings,
+            document: Arc::new(doc),
+        })
+    }
+
+    /// The local T, R, S of node `i` at time `t` (animated values replacing static ones);
+    /// `None` for a `matrix` node.
+    #[must_use]
+    pub fn local_trs(&self, i: usize, t: f64) -> Option<Trs> {
+        let node = &self.nodes[i];
+        match node.local {
+            Local::Matrix(_) => None,
+            Local::Trs {
+                t: t0,
+                r: r0,
+                s: s0,
+            } => Some(Trs {
+                t: node
+                    .translation
+                    .as_ref()
+                    .and_then(|c| c.eval(t))
+                    .unwrap_or(t0),
+                r: node.rotation.as_ref().and_then(|c| c.eval(t)).unwrap_or(r0),
+                s: node.scale.as_ref().and_then(|c| c.eval(t)).unwrap_or(s0),
+            }),
+        }
+    }
+
+    /// Node `i`'s local matrix at `t`: its `matrix`, or `T·R·S`.
+    #[must_use]
+    pub fn local_matrix(&self, i: usize, t: f64) -> DMat4 {
+        match self.nodes[i].local {
+            Local::Matrix(m) => m,
+            Local::Trs { .. } => self.local_trs(i, t).map_or(DMat4::IDENTITY, |x| x.matrix()),
+        }
+    }
+
+    /// World matrices of every node of the scene at `t` (indexed by node; nodes outside the
+    /// scene are the identity): `world = world(parent) · local`, `root` for the roots.
+    pub fn world_matrices(&self, t: f64, root: &DMat4, out: &mut Vec<DMat4>) {
+        out.clear();
+        out.resize(self.nodes.len(), DMat4::IDENTITY);
+        for &i in &self.order {
+            let local = self.local_matrix(i, t);
+            out[i] = match self.nodes[i].parent {
+                Some(p) => out[p] * local,
+                None => *root * local,
+            };
+        }
+    }
+
+    /// Number of frames at `fps`: `floor(end·fps + 1e-9) + 1`.
+    #[must_use]
+    pub fn frame_count(&self, fps: f64) -> u64 {
+        (self.end * fps + 1e-9).floor() as u64 + 1
+    }
+}
+
+/// Index of `s` among `names` (a name, or an index when it is a number and no name matches).
+fn pick<'a>(
+    s: &str,
+    names: impl Iterator<Item = Option<&'a str>>,
+    option: &str,
+    what: &str,
+) -> Result<usize> {
+    let names: Vec<Option<&str>> = names.collect();
+    if let Some(i) = names.iter().position(|n| *n == Some(s)) {
+        return Ok(i);
+    }
+    if let Ok(i) = s.parse::<usize>() {
+        if i < names.len() {
+            return Ok(i);
+        }
+    }
+    let list: Vec<String> = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| match n {
+            Some(n) => format!("{i} ({n})"),
+            None => i.to_string(),
+        })
+        .collect();
+    Err(GltfErrorKind::Selection(format!(
+        "{option} {s}: the file has no {what} of that name or index; it has: {}",
+        if list.is_empty() {
+            "none".to_string()
+        } else {
+            list.join(", ")
+        }
+    )))
+}
+
+fn select_animations(doc: &Document, wanted: &[String]) -> Result<Vec<usize>> {
+    let anims = &doc.root.animations;
+    if wanted.is_empty() || wanted.iter().any(|w| w == "all") {
+        return Ok((0..anims.len()).collect());
+    }
+    let mut out = Vec::new();
+    for w in wanted {
+        out.push(pick(
+            w,
+            anims.iter().map(|a| a.name.as_deref()),
+            "--animation",
+            "animation",
+        )?);
+    }
+    out.sort_unstable();
+    out.dedup();
+    Ok(out)
+}
+
+fn select_camera(s: &str, objects: &[usize], nodes: &[Node], count: usize) -> Result<usize> {
+    if let Some(&i) = objects
+        .iter()
+        .find(|&&i| nodes[i].name == s && nodes[i].camera.is_some())
+    {
+        return Ok(i);
+    }
+    if let Ok(c) = s.parse::<usize>() {
+        if let Some(&i) = objects.iter().find(|&&i| nodes[i].camera == Some(c)) {
+            return Ok(i);
+        }
+    }
+    let list: Vec<String> = objects
+        .iter()
+        .filter_map(|&i| {
+            nodes[i]
+                .camera
+                .map(|c| format!("{} (camera {c})", nodes[i].name))
+        })
+        .collect();
+    Err(GltfErrorKind::Selection(format!(
+        "--camera {s}: no node of the scene with a camera has that name, and no node uses camera index {s} (the file has {count} cameras); camera nodes: {}",
+        if list.is_empty() { "none".to_string() } else { list.join(", ") }
+    )))
+}
+
+fn camera(i: usize, c: &super::raw::Camera) -> Result<Projection> {
+    let at = |p: &str| format!("cameras[{i}].{p}");
+    match c.kind.as_str() {
+        "perspective" => {
+            let p = c.perspective.as_ref().ok_or_else(|| {
+                GltfErrorKind::at(at("perspective"), "is missing for a perspective camera")
+            })?;
+            if !(p.yfov > 0.0 && p.yfov < std::f64::consts::PI) {
+                return Err(GltfErrorKind::at(
+                    at("perspective.yfov"),
+                    format!("{} must be between 0 and π radians", p.yfov),
+                ));
+            }
+            if !(p.znear > 0.0 && p.znear.is_finite()) {
+                return Err(GltfErrorKind::at(
+                    at("perspective.znear"),
+                    format!("{} must be a positive number", p.znear),
+                ));
+            }
+            if let Some(f) = p.zfar {
+                if !(f > p.znear && f.is_finite()) {
+                    return Err(GltfErrorKind::at(
+                        at("perspective.zfar"),
+                        format!("{f} must be larger than znear ({})", p.znear),
+                    ));
+                }
+            }
+            Ok(Projection::Perspective {
+                yfov: p.yfov,
+                znear: p.znear,
+                zfar: p.zfar,
+            })
+        }
+        "orthographic" => {
+            let o = c.orthographic.as_ref().ok_or_else(|| {
+                GltfErrorKind::at(at("orthographic"), "is missing for an orthographic camera")
+            })?;
+            if !(o.xmag.is_finite() && o.ymag.is_finite() && o.xmag != 0.0 && o.ymag != 0.0) {
+                return Err(GltfErrorKind::at(
+                    at("orthographic"),
+                    "xmag and ymag must be finite and not zero",
+                ));
+            }
+            if !(o.znear >= 0.0 && o.zfar > o.znear && o.zfar.is_finite()) {
+                return Err(GltfErrorKind::at(
+                    at("orthographic"),
+                    format!(
+                        "znear = {} and zfar = {}: need 0 ≤ znear < zfar",
+                        o.znear, o.zfar
+                    ),
+                ));
+            }
+            Ok(Projection::Orthographic {
+                xmag: o.xmag,
+                ymag: o.ymag,
+                znear: o.znear,
+                zfar: o.zfar,
+            })
+        }
+        other => Err(GltfErrorKind::at(
+            at("type"),
+            format!("`{other}`: must be perspective or orthographic"),
+        )),
+    }
+}
