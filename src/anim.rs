@@ -66,12 +66,15 @@ impl Rbt {
     }
 }
 
-/// The two animated channels of an object or the camera. Translation and rotation are
-/// interpolated separately, as in Gortler ch. 9.
+/// The animated channels of an object or the camera. Translation, rotation and scale are
+/// interpolated separately, as in Gortler ch. 9 (scale like translation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Animation {
     pub translation: Channel<DVec3>,
     pub rotation: Channel<DQuat>,
+    /// Keyed scale, multiplied component-wise with the object's static scale; `[1, 1, 1]`
+    /// without keys.
+    pub scale: Channel<DVec3>,
 }
 
 impl Animation {
@@ -85,12 +88,20 @@ impl Animation {
         }
     }
 
-    /// Earliest and latest key time over both channels, if any channel has keys.
+    /// The keyed scale at time `t` (`[1, 1, 1]` without scale keys).
+    #[must_use]
+    #[inline]
+    pub fn scale_at(&self, t: f64) -> DVec3 {
+        self.scale.eval(t).unwrap_or(DVec3::ONE)
+    }
+
+    /// Earliest and latest key time over every channel, if any channel has keys.
     #[must_use]
     pub fn time_range(&self) -> Option<(f64, f64)> {
         let ts = self.translation.keys().iter().map(|k| k.t);
         let rs = self.rotation.keys().iter().map(|k| k.t);
-        ts.chain(rs).fold(None, |acc, t| match acc {
+        let ss = self.scale.keys().iter().map(|k| k.t);
+        ts.chain(rs).chain(ss).fold(None, |acc, t| match acc {
             None => Some((t, t)),
             Some((a, b)) => Some((a.min(t), b.max(t))),
         })

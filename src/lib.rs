@@ -43,6 +43,7 @@ mod spline;
 pub use anim::*;
 pub use diag::*;
 pub use diff::*;
+pub use gltf::Selection;
 pub use output::*;
 pub use plot::*;
 pub use raster::*;

@@ -5,6 +5,7 @@ mod diff;
 mod plot;
 mod poses;
 mod render;
+mod scene_args;
 
 use std::process::ExitCode;
 
@@ -44,6 +45,15 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Plot(a) => plot::run(a),
         Command::Diff(a) => diff::run(a),
         Command::Check(a) => check::run(a),
+    }
+}
+
+/// Prints the things a glTF file has that flipbook ignores, one line each, to stderr.
+pub fn warn(scene: &flipbook::Scene) {
+    for m in &scene.models {
+        for w in &m.model.warnings {
+            eprintln!("warning: {}: {w}", m.model.document.path.display());
+        }
     }
 }
 

@@ -1,4 +1,4 @@
-//! `flipbook poses`. OWNER: issue 2.
+//! `flipbook poses`.
 //!
 //! Streams one row per frame per object (then the camera) to a buffered stdout: memory stays
 //! flat however many frames there are, and `flipbook poses … | head` stops early (a broken
@@ -8,12 +8,14 @@ use std::io::{self, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use flipbook::{Rbt, Scene};
+use flipbook::{PoseRow, PoseSpace, Scene};
+
+use super::scene_args::SceneArgs;
 
 /// Arguments of `flipbook poses`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The scene file (TOML).
+    /// The scene file (TOML, or glTF: `.gltf`, `.glb`).
     scene: PathBuf,
     /// World poses (parent chains applied) or local, parent-relative ones.
     #[arg(long, value_enum, default_value_t = Space::World)]
@@ -21,6 +23,11 @@ pub struct Args {
     /// CSV with a header row, or a JSON array of row objects with the same fields.
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     format: Format,
+    /// Print the 4 × 4 matrix (column-major, `m0 … m15`) instead of T, R, S.
+    #[arg(long)]
+    matrix: bool,
+    #[command(flatten)]
+    select: SceneArgs,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -37,63 +44,70 @@ enum Format {
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     // Load and validate everything before the first byte is written.
-    let scene = Scene::load(&args.scene)?;
+    let scene = Scene::load_with(&args.scene, &args.select.options())?;
+    super::warn(&scene);
     let stdout = io::stdout();
     let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());
-    write_poses(&scene, args.space, args.format, &mut out)?;
+    let space = match args.space {
+        Space::World => PoseSpace::World,
+        Space::Local => PoseSpace::Local,
+    };
+    write_poses(&scene, space, args.format, args.matrix, &mut out)?;
     out.flush()?;
     Ok(ExitCode::SUCCESS)
 }
 
+const TRS: [&str; 10] = ["tx", "ty", "tz", "qw", "qx", "qy", "qz", "sx", "sy", "sz"];
+const MATRIX: [&str; 16] = [
+    "m0", "m1", "m2", "m3", "m4", "m5", "m6", "m7", "m8", "m9", "m10", "m11", "m12", "m13", "m14",
+    "m15",
+];
+
 /// Writes every row; names are quoted (CSV) or escaped (JSON) as needed.
 fn write_poses(
     scene: &Scene,
-    space: Space,
+    space: PoseSpace,
     format: Format,
+    matrix: bool,
     out: &mut impl Write,
 ) -> io::Result<()> {
-    let csv_names: Vec<String> = scene.objects.iter().map(|o| csv_field(&o.name)).collect();
-    let json_names: Vec<String> = scene.objects.iter().map(|o| json_string(&o.name)).collect();
-    let (names, camera) = match format {
-        Format::Csv => {
-            writeln!(out, "frame,time,object,tx,ty,tz,qw,qx,qy,qz")?;
-            (&csv_names, "camera".to_string())
-        }
-        Format::Json => {
-            out.write_all(b"[")?;
-            (&json_names, json_string("camera"))
-        }
-    };
-    let mut poses: Vec<Rbt> = Vec::with_capacity(scene.objects.len());
+    let names: Vec<String> = scene
+        .pose_names()
+        .iter()
+        .map(|n| match format {
+            Format::Csv => csv_field(n),
+            Format::Json => json_string(n),
+        })
+        .collect();
+    let fields: &[&str] = if matrix { &MATRIX } else { &TRS };
+    match format {
+        Format::Csv => writeln!(out, "frame,time,object,{}", fields.join(","))?,
+        Format::Json => out.write_all(b"[")?,
+    }
+    let mut rows: Vec<PoseRow> = Vec::with_capacity(names.len());
+    let mut values: Vec<f32> = Vec::with_capacity(16);
     let mut first = true;
     for k in 0..scene.frame_count() {
         let t = scene.frame_time(k);
-        match space {
-            Space::World => scene.world_poses(t, &mut poses),
-            Space::Local => scene.local_poses(t, &mut poses),
-        }
-        let cam = scene.camera_pose(t);
-        for (name, pose) in names
-            .iter()
-            .map(String::as_str)
-            .zip(&poses)
-            .chain([(camera.as_str(), &cam)])
-        {
-            let v = pose_numbers(pose);
+        scene.pose_rows(t, space, &mut rows);
+        for (name, row) in names.iter().zip(&rows) {
+            numbers(row, matrix, &mut values);
             match format {
-                Format::Csv => writeln!(
-                    out,
-                    "{k},{t},{name},{},{},{},{},{},{},{}",
-                    v[0], v[1], v[2], v[3], v[4], v[5], v[6]
-                )?,
+                Format::Csv => {
+                    write!(out, "{k},{t},{name}")?;
+                    for v in &values {
+                        write!(out, ",{v}")?;
+                    }
+                    writeln!(out)?;
+                }
                 Format::Json => {
                     let sep = if first { "\n" } else { ",\n" };
                     first = false;
-                    write!(
-                        out,
-                        "{sep}{{\"frame\":{k},\"time\":{t},\"object\":{name},\"tx\":{},\"ty\":{},\"tz\":{},\"qw\":{},\"qx\":{},\"qy\":{},\"qz\":{}}}",
-                        v[0], v[1], v[2], v[3], v[4], v[5], v[6]
-                    )?
+                    write!(out, "{sep}{{\"frame\":{k},\"time\":{t},\"object\":{name}")?;
+                    for (f, v) in fields.iter().zip(&values) {
+                        write!(out, ",\"{f}\":{v}")?;
+                    }
+                    out.write_all(b"}")?;
                 }
             }
         }
@@ -104,10 +118,21 @@ fn write_poses(
     Ok(())
 }
 
-/// `tx, ty, tz, qw, qx, qy, qz` as `f32` (printed shortest round-trip by `{}`), with `−0`
+/// `tx … sz` or `m0 … m15` as `f32` (printed shortest round-trip by `{}`), with `−0`
 /// written as `0`.
-fn pose_numbers(p: &Rbt) -> [f32; 7] {
-    [p.t.x, p.t.y, p.t.z, p.r.w, p.r.x, p.r.y, p.r.z].map(|x| x as f32 + 0.0)
+fn numbers(p: &PoseRow, matrix: bool, out: &mut Vec<f32>) {
+    out.clear();
+    if matrix {
+        out.extend(p.matrix.to_cols_array().iter().map(|&x| x as f32 + 0.0));
+    } else {
+        out.extend(
+            [
+                p.t.x, p.t.y, p.t.z, p.r.w, p.r.x, p.r.y, p.r.z, p.s.x, p.s.y, p.s.z,
+            ]
+            .iter()
+            .map(|&x| x as f32 + 0.0),
+        );
+    }
 }
 
 /// RFC 4180: quote a field that holds a comma, a quote or a line break.

@@ -449,9 +449,13 @@ impl Model {
     }
 
     /// The local T, R, S of node `i` at time `t` (animated values replacing static ones);
-    /// `None` for a `matrix` node.
+    /// `None` for a `matrix` node. Channels are sampled at `t` rounded to `f32`, the
+    /// precision of sampler inputs.
     #[must_use]
     pub fn local_trs(&self, i: usize, t: f64) -> Option<Trs> {
+        // Sampler inputs are float32: the clock is read at that precision, so a frame whose
+        // time is a key time (k/24 in float32) shows that key.
+        let t = t as f32 as f64;
         let node = &self.nodes[i];
         match node.local {
             Local::Matrix(_) => None,

@@ -38,6 +38,8 @@ impl Loader<'_> {
         let mut tk_src: Vec<(usize, Range<usize>)> = Vec::new();
         let mut rk: Vec<Key<DQuat>> = Vec::new();
         let mut rk_src: Vec<(usize, Range<usize>)> = Vec::new();
+        let mut sk: Vec<Key<DVec3>> = Vec::new();
+        let mut sk_src: Vec<(usize, Range<usize>)> = Vec::new();
         for (i, key) in keys.iter().enumerate() {
             let k = key.get_ref();
             let t = self.number(
@@ -46,12 +48,23 @@ impl Loader<'_> {
                 |x| x.abs() <= MAX_TIME,
                 "at most 1e9 seconds in size",
             )?;
-            if k.translation.is_none() && k.rotation.is_none() {
+            if k.translation.is_none() && k.rotation.is_none() && k.scale.is_none() {
                 return Err(self.err(
                     key.span(),
-                    format!("{owner}: keys[{i}] sets neither translation nor rotation"),
-                    "a key sets translation = [x, y, z], rotation = { … }, or both",
+                    format!("{owner}: keys[{i}] sets neither translation, rotation nor scale"),
+                    "a key sets translation = [x, y, z], rotation = { … }, scale = [x, y, z] (or a number), or several of them",
                 ));
+            }
+            if let Some(s) = &k.scale {
+                let [x, y, z] = s.get_ref().0;
+                let v = self.vec3(&Spanned::new(s.span(), raw::V3([x, y, z])), "scale")?;
+                sk.push(Key {
+                    t,
+                    value: v,
+                    inn: None,
+                    out: None,
+                });
+                sk_src.push((i, s.span()));
             }
             for (which, c) in [("in", &k.inn), ("out", &k.out)] {
                 if let Some(c) = c {
@@ -138,9 +151,21 @@ impl Loader<'_> {
                 mode_name,
             )
         })?;
+        let scale = Channel::new(sk, mode, end_rule).map_err(|e| {
+            self.channel_error(
+                e,
+                owner,
+                "scale",
+                keys,
+                &sk_src,
+                ends_span.clone(),
+                mode_name,
+            )
+        })?;
         Ok(Animation {
             translation,
             rotation,
+            scale,
         })
     }
 

@@ -14,7 +14,9 @@ use glam::{DVec3, Vec3};
 use toml::Spanned;
 
 use super::raw;
-use super::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};
+use super::{
+    BuiltinMesh, Camera, CameraProjection, Color, Light, MeshSpec, Object, RenderSettings, Scene,
+};
 use crate::anim::Animation;
 use crate::diag::SourceError;
 
@@ -30,6 +32,12 @@ pub enum LoadError {
     /// The file was read but is not a valid scene.
     #[error(transparent)]
     Invalid(#[from] SourceError),
+    /// A glTF file that cannot be used.
+    #[error(transparent)]
+    Gltf(#[from] crate::gltf::GltfError),
+    /// A command-line option does not fit the scene.
+    #[error("{0}")]
+    Option(String),
 }
 
 /// Limits refused up front (README "Scene format").
@@ -48,11 +56,7 @@ const FORMAT_HELP: &str = "the scene format is described in README.md, section \
 impl Scene {
     /// Reads and validates the scene file at `path`.
     pub fn load(path: &Path) -> Result<Scene, LoadError> {
-        let src = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Ok(Scene::parse(&src, path)?)
+        Scene::load_with(path, &super::SceneOptions::default())
     }
 
     /// Validates scene text; `path` names the file in errors and anchors relative mesh paths.
@@ -126,6 +130,7 @@ impl Loader<'_> {
             objects,
             lights,
             order,
+            models: Vec::new(),
         })
     }
 
@@ -341,6 +346,8 @@ impl Loader<'_> {
                 near: 0.1,
                 far: 100.0,
                 animation: self.animation("the camera", None, None, &[])?,
+                projection: CameraProjection::Perspective,
+                node: None,
             });
         };
         let c = c.into_inner();
@@ -370,11 +377,47 @@ impl Loader<'_> {
             }
         };
         let animation = self.animation("the camera", c.interpolation, c.ends, &c.keys)?;
+        let projection = match c.projection.as_ref().map(|p| p.get_ref().as_str()) {
+            None | Some("perspective") => {
+                if let Some(y) = &c.ymag {
+                    return Err(self.err(
+                        y.span(),
+                        "ymag is used only by projection = \"orthographic\"",
+                        "set projection = \"orthographic\", or remove ymag",
+                    ));
+                }
+                CameraProjection::Perspective
+            }
+            Some("orthographic") => {
+                let ymag = match &c.ymag {
+                    Some(v) => self.number(v, "ymag", |x| x > 0.0, "above 0")?,
+                    None => {
+                        let at = c.projection.as_ref().map_or(0..0, |v| v.span());
+                        return Err(self.err(
+                            at,
+                            "an orthographic camera needs ymag",
+                            "add ymag = h, half the height of the view in scene units",
+                        ));
+                    }
+                };
+                CameraProjection::Orthographic { xmag: None, ymag }
+            }
+            Some(other) => {
+                let at = c.projection.as_ref().map_or(0..0, |v| v.span());
+                return Err(self.err(
+                    at,
+                    format!("unknown projection `{other}`"),
+                    "projection is \"perspective\" (the default) or \"orthographic\"",
+                ));
+            }
+        };
         Ok(Camera {
             fov_degrees,
             near,
             far,
             animation,
+            projection,
+            node: None,
         })
     }
 

@@ -24,6 +24,28 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Object indices with every parent before its children (set by the loader).
     pub(crate) order: Vec<usize>,
+    /// glTF scenes placed in this scene: a glTF file itself (no parent), or `model =`.
+    pub models: Vec<ModelInstance>,
+}
+
+/// A glTF file's selected scene inside a flipbook scene.
+#[derive(Debug, Clone)]
+pub struct ModelInstance {
+    pub model: std::sync::Arc<crate::gltf::Model>,
+    /// The TOML object whose world transform (RBT and scale) the file's roots hang from.
+    pub parent: Option<usize>,
+    /// Object names are `prefix` + the node's name (`"truck/"` inside a TOML scene).
+    pub prefix: String,
+}
+
+/// How the camera projects.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum CameraProjection {
+    /// Vertical field of view `fov_degrees`, aspect `width/height`.
+    #[default]
+    Perspective,
+    /// Half-height `ymag` of the view volume; half-width `xmag`, or `ymag · width/height`.
+    Orthographic { xmag: Option<f64>, ymag: f64 },
 }
 
 /// `[render]`.
@@ -47,8 +69,13 @@ pub struct RenderSettings {
 pub struct Camera {
     pub fov_degrees: f64,
     pub near: f64,
+    /// May be infinite (a glTF perspective camera without `zfar`).
     pub far: f64,
     pub animation: Animation,
+    pub projection: CameraProjection,
+    /// A glTF camera node `(models index, node index)`: the eye is that node's world
+    /// transform (its scale dropped) instead of `animation`.
+    pub node: Option<(usize, usize)>,
 }
 
 /// `[[object]]`.
@@ -150,6 +177,44 @@ impl Scene {
     /// The camera's (eye's) world RBT at time `t`.
     #[must_use]
     pub fn camera_pose(&self, t: f64) -> Rbt {
-        self.camera.animation.pose_at(t)
+        match self.camera.node {
+            Some((m, node)) => {
+                let w = self.model_world(m, t, node);
+                let d = crate::gltf::decompose(&w);
+                Rbt::new(d.t, d.r)
+            }
+            None => self.camera.animation.pose_at(t),
+        }
+    }
+
+    /// An object's scale at time `t`: its static scale times its keyed scale.
+    #[must_use]
+    pub fn object_scale(&self, i: usize, t: f64) -> DVec3 {
+        let o = &self.objects[i];
+        o.scale * o.animation.scale_at(t)
+    }
+
+    /// The matrix that glTF model `m`'s roots hang from at `t`: the parent object's world
+    /// RBT times its scale, or the identity.
+    #[must_use]
+    pub fn model_root(&self, m: usize, t: f64) -> glam::DMat4 {
+        match self.models[m].parent {
+            None => glam::DMat4::IDENTITY,
+            Some(p) => {
+                let mut poses = Vec::new();
+                self.world_poses(t, &mut poses);
+                poses[p].to_mat4() * glam::DMat4::from_scale(self.object_scale(p, t))
+            }
+        }
+    }
+
+    /// The world matrix of node `node` of model `m` at `t`.
+    #[must_use]
+    pub fn model_world(&self, m: usize, t: f64, node: usize) -> glam::DMat4 {
+        let mut w = Vec::new();
+        self.models[m]
+            .model
+            .world_matrices(t, &self.model_root(m, t), &mut w);
+        w[node]
     }
 }

@@ -45,6 +45,10 @@ pub struct Camera {
     pub fov_degrees: Option<Spanned<f64>>,
     pub near: Option<Spanned<f64>>,
     pub far: Option<Spanned<f64>>,
+    /// `"perspective"` (default) or `"orthographic"`.
+    pub projection: Option<Spanned<String>>,
+    /// Orthographic: half the view's height in scene units.
+    pub ymag: Option<Spanned<f64>>,
     pub interpolation: Option<Spanned<Interpolation>>,
     pub ends: Option<Spanned<Ends>>,
     #[serde(default)]
@@ -103,6 +107,8 @@ pub struct Key {
     pub t: Spanned<f64>,
     pub translation: Option<Spanned<V3>>,
     pub rotation: Option<Spanned<Rotation>>,
+    /// Keyed scale, `[x, y, z]` or one number; multiplies the static `scale`.
+    pub scale: Option<Spanned<Scale>>,
     #[serde(rename = "in")]
     pub inn: Option<Spanned<Controls>>,
     pub out: Option<Spanned<Controls>>,
