@@ -51,6 +51,8 @@ pub struct Args {
     /// Print only the failures and the total.
     #[arg(short, long)]
     quiet: bool,
+    #[command(flatten)]
+    select: super::scene_args::SceneArgs,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -114,13 +116,17 @@ fn golden_frames(dir: &Path, total: u64) -> Vec<u64> {
 
 /// True when the TOML file is a plot file ([figure] or [[series]] at the top level).
 fn is_plot(path: &Path) -> Result<bool, super::Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| match e.kind() {
+    let bytes = std::fs::read(path).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => format!(
             "`{}` does not exist: give a scene or plot file",
             path.display()
         ),
         _ => format!("cannot read `{}`: {e}", path.display()),
     })?;
+    if flipbook::gltf::is_gltf(path, &bytes) {
+        return Ok(false);
+    }
+    let text = String::from_utf8_lossy(&bytes);
     Ok(match text.parse::<toml::Table>() {
         Ok(t) => t.contains_key("figure") || t.contains_key("series"),
         // Broken TOML: let the loader that fits report it with its location.
@@ -166,7 +172,8 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
             .unwrap_or_else(|| "plot".to_string());
         Subject::Plot(Box::new(plot), args.golden.join(format!("{stem}.png")))
     } else {
-        let scene = Scene::load(&args.subject)?;
+        let scene = Scene::load_with(&args.subject, &args.select.options())?;
+        super::warn(&scene);
         let opts = RenderOptions {
             antialias: args.antialias,
             size: args.size,

@@ -48,6 +48,9 @@ pub struct Args {
     /// for `render`.
     #[arg(long, value_name = "LEVEL", default_value = "fast", value_parser = super::parse_png)]
     png: PngLevel,
+
+    #[command(flatten)]
+    select: super::scene_args::SceneArgs,
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
@@ -66,7 +69,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         (Some(p), _) => (Plot::load(p)?, p.clone()),
         (None, Some(scene_path)) => {
             let specs = ChannelSpec::parse_list(&args.channel)?;
-            let scene = Scene::load(scene_path)?;
+            let scene = Scene::load_with(scene_path, &args.select.options())?;
             (
                 Plot::from_channels(&scene, scene_path, &specs)?,
                 scene_path.clone(),

@@ -12,7 +12,7 @@ use flipbook::{FrameRange, FrameSet, PngLevel, RenderJob, RenderOptions, Rendere
 /// Arguments of `flipbook render`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The scene file (TOML).
+    /// The scene file (TOML, or glTF: `.gltf`, `.glb`).
     pub scene: PathBuf,
     /// Output directory for frame_0000.png, frame_0001.png, … (created if missing).
     #[arg(short, long, value_name = "DIR")]
@@ -53,6 +53,8 @@ pub struct Args {
     /// No progress bar and no summary line.
     #[arg(short, long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub select: super::scene_args::SceneArgs,
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -65,7 +67,8 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
-    let scene = Scene::load(&args.scene)?;
+    let scene = Scene::load_with(&args.scene, &args.select.options())?;
+    super::warn(&scene);
     let opts = RenderOptions {
         antialias: args.antialias,
         size: args.size,

@@ -12,6 +12,7 @@
 //! OpenGL-style clip space; pixel `(px, py)` has its origin top-left and its single sample at
 //! `(px + ½, py + ½)`; colours are used as stored (no gamma); shading is Blinn-Phong.
 
+mod gltf_draw;
 mod job;
 mod mesh;
 mod overlay;

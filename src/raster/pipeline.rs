@@ -61,6 +61,8 @@ pub const BACKGROUND: u32 = u32::MAX;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Vertex {
     /// Clip-space position (OpenGL convention; `w` is the distance in front of the eye).
+    /// With an orthographic [`Viewport`], `(x, y)` is already in NDC, `w = 1` and `z` is the
+    /// distance in front of the eye.
     pub clip: DVec4,
     /// World-space position, for the view vector.
     pub world: Vec3,
@@ -115,7 +117,11 @@ pub struct Viewport {
     pub width: u32,
     pub height: u32,
     pub near: f64,
+    /// May be infinite.
     pub far: f64,
+    /// Orthographic projection: vertices carry their eye distance in `clip.z` (and `w = 1`),
+    /// depth is affine in it and attributes interpolate affinely in screen space.
+    pub orthographic: bool,
     pub pattern: SamplePattern,
 }
 
@@ -227,8 +233,11 @@ struct Setup {
     origin: [f32; 2],
     l1: [f32; 2],
     l2: [f32; 2],
-    /// `1/w` at the vertices and its screen-space gradient.
+    /// `1/w` at the vertices (the perspective-correct weights; 1 when orthographic).
     iw: [f32; 3],
+    /// Depth at the vertices (larger is nearer: `1/w`, or `2 − d/far` when orthographic,
+    /// affine in screen space either way) and its screen-space gradient.
+    z: [f32; 3],
     dz: [f32; 2],
     /// Vertex indices (same order as `x`, `y`), material, and whether the normal flips.
     v: [u32; 3],
@@ -236,11 +245,13 @@ struct Setup {
     flip: bool,
 }
 
-/// The planes a vertex must be inside of, as signed distances (≥ 0 inside).
-fn plane_distances(c: DVec4, near: f64, far: f64) -> [f64; 6] {
+/// The planes a vertex must be inside of, as signed distances (≥ 0 inside). The eye
+/// distance is `w` (perspective) or `z` (orthographic).
+fn plane_distances(c: DVec4, near: f64, far: f64, ortho: bool) -> [f64; 6] {
+    let d = if ortho { c.z } else { c.w };
     [
-        c.w - near,
-        far - c.w,
+        d - near,
+        far - d,
         GUARD * c.w - c.x,
         GUARD * c.w + c.x,
         GUARD * c.w - c.y,
@@ -264,17 +275,17 @@ fn clip_polygon(
     poly: &[u32],
     verts: &mut Vec<Vertex>,
     p: usize,
-    near: f64,
-    far: f64,
+    vp: &Viewport,
     out: &mut Vec<u32>,
 ) {
+    let (near, far, ortho) = (vp.near, vp.far, vp.orthographic);
     out.clear();
     let n = poly.len();
     for i in 0..n {
         let a = poly[i];
         let b = poly[(i + 1) % n];
-        let da = plane_distances(verts[a as usize].clip, near, far)[p];
-        let db = plane_distances(verts[b as usize].clip, near, far)[p];
+        let da = plane_distances(verts[a as usize].clip, near, far, ortho)[p];
+        let db = plane_distances(verts[b as usize].clip, near, far, ortho)[p];
         if da >= 0.0 {
             out.push(a);
         }
@@ -307,7 +318,7 @@ fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewport) -> Vec<S
             continue;
         }
         let flip = det < 0.0;
-        let d = c.map(|v| plane_distances(v, vp.near, vp.far));
+        let d = c.map(|v| plane_distances(v, vp.near, vp.far, vp.orthographic));
         let mut outside_all = false;
         let mut any_outside = [false; 6];
         for p in 0..6 {
@@ -328,7 +339,7 @@ fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewport) -> Vec<S
         poly.extend_from_slice(&tri.v);
         for (p, &out) in any_outside.iter().enumerate() {
             if out && poly.len() >= 3 {
-                clip_polygon(&poly, verts, p, vp.near, vp.far, &mut tmp);
+                clip_polygon(&poly, verts, p, vp, &mut tmp);
                 std::mem::swap(&mut poly, &mut tmp);
             }
         }
@@ -353,6 +364,10 @@ fn snap(v: [u32; 3], verts: &[Vertex], vp: &Viewport, material: u32, flip: bool)
     let mut x = [0i64; 3];
     let mut y = [0i64; 3];
     let mut iw = [0f32; 3];
+    let mut z = [0f32; 3];
+    // Orthographic depth 2 − d/far lies in (1, 2] for d in [0, far); an infinite far
+    // plane (perspective only) never reaches here with ortho.
+    let far = if vp.far.is_finite() { vp.far } else { 1e30 };
     for k in 0..3 {
         let c = verts[v[k] as usize].clip;
         let inv = 1.0 / c.w;
@@ -361,6 +376,11 @@ fn snap(v: [u32; 3], verts: &[Vertex], vp: &Viewport, material: u32, flip: bool)
         x[k] = (px * ONE as f64).round() as i64;
         y[k] = (py * ONE as f64).round() as i64;
         iw[k] = inv as f32;
+        z[k] = if vp.orthographic {
+            (2.0 - c.z / far) as f32
+        } else {
+            inv as f32
+        };
     }
     let mut v = v;
     let mut area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
@@ -370,6 +390,7 @@ fn snap(v: [u32; 3], verts: &[Vertex], vp: &Viewport, material: u32, flip: bool)
         x.swap(1, 2);
         y.swap(1, 2);
         iw.swap(1, 2);
+        z.swap(1, 2);
         v.swap(1, 2);
         area = -area;
     }
@@ -405,7 +426,7 @@ fn snap(v: [u32; 3], verts: &[Vertex], vp: &Viewport, material: u32, flip: bool)
     // both vanish at v0, so relative to v0 they are linear: E(p) = −Δy·(px − x0) + Δx·(py − y0).
     let l1 = [-(fy[0] - fy[2]) / area_f, (fx[0] - fx[2]) / area_f];
     let l2 = [-(fy[1] - fy[0]) / area_f, (fx[1] - fx[0]) / area_f];
-    let (d1, d2) = (f64::from(iw[1] - iw[0]), f64::from(iw[2] - iw[0]));
+    let (d1, d2) = (f64::from(z[1] - z[0]), f64::from(z[2] - z[0]));
     let dz = [l1[0] * d1 + l2[0] * d2, l1[1] * d1 + l2[1] * d2];
     Some(Setup {
         x,
@@ -416,6 +437,7 @@ fn snap(v: [u32; 3], verts: &[Vertex], vp: &Viewport, material: u32, flip: bool)
         l1: l1.map(|v| v as f32),
         l2: l2.map(|v| v as f32),
         iw,
+        z,
         dz: dz.map(|v| v as f32),
         v,
         material,
@@ -467,7 +489,7 @@ fn raster_tile<const S: usize>(
     let step_x = ea.map(|a| a * ONE);
     let step_y = eb.map(|b| b * ONE);
     let z_at = |px: i32, py: i32| {
-        s.iw[0] + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1])
+        s.z[0] + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1])
     };
     // Blocks of BLOCK × BLOCK pixels on the tile's grid: a block whose box is outside an
     // edge is skipped, one inside all three needs depth tests only. (An edge function is

@@ -11,7 +11,7 @@ use super::pipeline::{
 };
 use crate::anim::Rbt;
 use crate::output::Image;
-use crate::scene::{MeshSpec, Scene};
+use crate::scene::{CameraProjection, MeshSpec, Scene};
 
 /// Why a scene cannot be rendered (before any frame is drawn), or a job failed.
 #[derive(Debug, thiserror::Error)]
@@ -66,6 +66,8 @@ pub struct Renderer {
     materials: Vec<Material>,
     lights: Vec<(Vec3, Vec3)>,
     paths: Vec<MotionPath>,
+    /// Per glTF model of the scene, the material index of each mesh's primitives.
+    models: Vec<super::gltf_draw::ModelDraw>,
 }
 
 impl Renderer {
@@ -83,13 +85,19 @@ impl Renderer {
             ))
         })?;
         let cam = &scene.camera;
-        if !(cam.near > 0.0 && cam.far > cam.near && cam.far.is_finite()) {
+        let ortho = matches!(cam.projection, CameraProjection::Orthographic { .. });
+        let near_ok = if ortho {
+            cam.near >= 0.0
+        } else {
+            cam.near > 0.0
+        };
+        if !(near_ok && cam.far > cam.near && (cam.far.is_finite() || !ortho)) {
             return Err(RenderError::Setting(format!(
                 "camera near = {} and far = {}: need 0 < near < far",
                 cam.near, cam.far
             )));
         }
-        if !(cam.fov_degrees > 0.0 && cam.fov_degrees < 180.0) {
+        if !ortho && !(cam.fov_degrees > 0.0 && cam.fov_degrees < 180.0) {
             return Err(RenderError::Setting(format!(
                 "camera fov_degrees = {}: must be between 0 and 180",
                 cam.fov_degrees
@@ -140,13 +148,16 @@ impl Renderer {
                 height,
                 near: cam.near,
                 far: cam.far,
+                orthographic: ortho,
                 pattern,
             },
             objects,
             materials,
             lights,
             paths: Vec::new(),
+            models: Vec::new(),
         };
+        r.models = super::gltf_draw::prepare(scene, &mut r.materials);
         r.paths = r.motion_paths(opts.motion_paths);
         Ok(r)
     }
@@ -169,16 +180,41 @@ impl Renderer {
         self.scene.render.fps
     }
 
-    /// The OpenGL-style perspective matrix: vertical field of view, aspect `width/height`.
+    /// The OpenGL-style perspective matrix: vertical field of view, aspect `width/height`
+    /// (an infinite far plane when `far` is infinite). Orthographic: `(x, y, z) ↦
+    /// (x / xmag, y / ymag, −z, 1)`, with `xmag = ymag · width/height` unless given; the
+    /// eye distance `−z` goes to the clip `z` for the rasterizer's depth.
     #[must_use]
     pub fn projection(&self) -> DMat4 {
         let aspect = f64::from(self.viewport.width) / f64::from(self.viewport.height);
-        DMat4::perspective_rh_gl(
-            self.scene.camera.fov_degrees.to_radians(),
-            aspect,
-            self.viewport.near,
-            self.viewport.far,
-        )
+        match self.scene.camera.projection {
+            CameraProjection::Orthographic { xmag, ymag } => {
+                let xmag = xmag.unwrap_or(ymag * aspect);
+                DMat4::from_cols(
+                    DVec4::new(1.0 / xmag, 0.0, 0.0, 0.0),
+                    DVec4::new(0.0, 1.0 / ymag, 0.0, 0.0),
+                    DVec4::new(0.0, 0.0, -1.0, 0.0),
+                    DVec4::new(0.0, 0.0, 0.0, 1.0),
+                )
+            }
+            CameraProjection::Perspective if !self.viewport.far.is_finite() => {
+                // The limit of `perspective_rh_gl` as far → ∞.
+                let f = 1.0 / (self.scene.camera.fov_degrees.to_radians() / 2.0).tan();
+                let n = self.viewport.near;
+                DMat4::from_cols(
+                    DVec4::new(f / aspect, 0.0, 0.0, 0.0),
+                    DVec4::new(0.0, f, 0.0, 0.0),
+                    DVec4::new(0.0, 0.0, -1.0, -1.0),
+                    DVec4::new(0.0, 0.0, -2.0 * n, 0.0),
+                )
+            }
+            CameraProjection::Perspective => DMat4::perspective_rh_gl(
+                self.scene.camera.fov_degrees.to_radians(),
+                aspect,
+                self.viewport.near,
+                self.viewport.far,
+            ),
+        }
     }
 
     /// Projection × view at time `t` (view = inverse of the eye's world RBT) and the eye.
@@ -189,7 +225,7 @@ impl Renderer {
 
     /// The frame's draw list: every object's vertices in clip space (pre-transformed once
     /// per object), with world positions and normals for shading.
-    fn draw_list(&self, poses: &[Rbt], view_proj: &DMat4) -> DrawList {
+    fn draw_list(&self, t: f64, poses: &[Rbt], view_proj: &DMat4) -> DrawList {
         let vcount: usize = self.objects.iter().map(|o| o.mesh.positions.len()).sum();
         let tcount: usize = self.objects.iter().map(|o| o.mesh.triangles.len()).sum();
         let mut draw = DrawList {
@@ -197,12 +233,13 @@ impl Renderer {
             triangles: Vec::with_capacity(tcount),
             materials: self.materials.clone(),
         };
-        for (o, pose) in self.objects.iter().zip(poses) {
+        for (i, (o, pose)) in self.objects.iter().zip(poses).enumerate() {
             // p ↦ t + r·(s ⊙ p); normals by the inverse transpose: r·(n / s), renormalised.
-            let model = pose.to_mat4() * DMat4::from_scale(o.scale);
+            let scale = o.scale * self.scene.objects[i].animation.scale_at(t);
+            let model = pose.to_mat4() * DMat4::from_scale(scale);
             let clip = *view_proj * model;
             let rot = pose.r.as_quat();
-            let inv_s = (1.0 / o.scale).as_vec3();
+            let inv_s = (1.0 / scale).as_vec3();
             let base = draw.vertices.len() as u32;
             let m = &o.mesh;
             for (p, n) in m.positions.iter().zip(&m.normals) {
@@ -223,6 +260,7 @@ impl Renderer {
                 });
             }
         }
+        super::gltf_draw::append(&self.scene, &self.models, t, view_proj, &mut draw);
         draw
     }
 
@@ -235,7 +273,7 @@ impl Renderer {
             self.scene.world_poses(t, &mut poses);
         }
         let (view_proj, eye) = self.camera_at(t);
-        let mut draw = self.draw_list(&poses, &view_proj);
+        let mut draw = self.draw_list(t, &poses, &view_proj);
         let shading = Shading {
             eye: eye.as_vec3(),
             ambient: self.scene.render.ambient,

@@ -15,6 +15,7 @@ fn viewport(w: u32, h: u32, samples: u32) -> Viewport {
         height: h,
         near: 0.1,
         far: 100.0,
+        orthographic: false,
         pattern: SamplePattern::new(samples).unwrap(),
     }
 }
