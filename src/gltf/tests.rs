@@ -265,7 +265,7 @@ fn step_and_cubicspline_rotations() {
         .chunks(4)
         .map(|c| glam::DVec4::new(c[0].into(), c[1].into(), c[2].into(), c[3].into()))
         .collect();
-    for u in [0.0, 0.2, 0.5, 0.8, 1.0] {
+    for u in [0.0, 0.25, 0.5, 0.75, 1.0] {
         let (u2, u3) = (u * u, u * u * u);
         let td = 2.0;
         let v = f[1] * (2.0 * u3 - 3.0 * u2 + 1.0)

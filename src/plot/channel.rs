@@ -40,6 +40,9 @@ pub enum ChannelComponent {
     RotationX,
     RotationY,
     RotationZ,
+    ScaleX,
+    ScaleY,
+    ScaleZ,
 }
 
 impl ChannelComponent {
@@ -55,10 +58,13 @@ impl ChannelComponent {
             ChannelComponent::RotationX => "rotation.x",
             ChannelComponent::RotationY => "rotation.y",
             ChannelComponent::RotationZ => "rotation.z",
+            ChannelComponent::ScaleX => "scale.x",
+            ChannelComponent::ScaleY => "scale.y",
+            ChannelComponent::ScaleZ => "scale.z",
         }
     }
 
-    const ALL: [ChannelComponent; 8] = [
+    const ALL: [ChannelComponent; 11] = [
         ChannelComponent::TranslationX,
         ChannelComponent::TranslationY,
         ChannelComponent::TranslationZ,
@@ -67,6 +73,9 @@ impl ChannelComponent {
         ChannelComponent::RotationX,
         ChannelComponent::RotationY,
         ChannelComponent::RotationZ,
+        ChannelComponent::ScaleX,
+        ChannelComponent::ScaleY,
+        ChannelComponent::ScaleZ,
     ];
 }
 
@@ -126,13 +135,18 @@ impl std::fmt::Display for ChannelSpec {
 /// Every channel spec a scene offers, objects in file order, then the camera.
 #[must_use]
 pub fn available_channels(scene: &Scene) -> Vec<String> {
-    let names = scene
-        .objects
-        .iter()
-        .map(|o| o.name.as_str())
-        .chain(std::iter::once("camera"));
+    let mut names: Vec<String> = scene.pose_names();
+    // Without a glTF camera node the camera is the TOML one (or the fixed automatic one).
+    if scene.camera.node.is_some() {
+        names.retain(|n| n != "camera");
+    }
     names
-        .map(|n| format!("{n}.translation.{{x,y,z}}  {n}.rotation.{{angle,w,x,y,z}}"))
+        .iter()
+        .map(|n| {
+            format!(
+                "{n}.translation.{{x,y,z}}  {n}.rotation.{{angle,w,x,y,z}}  {n}.scale.{{x,y,z}}"
+            )
+        })
         .collect()
 }
 
@@ -272,15 +286,130 @@ fn channel_series<T: SplineValue>(
     (Curve::Polyline(pts), polygon, markers)
 }
 
+/// A glTF node of the scene named `name` (with its model's prefix): the model and the node.
+fn gltf_node<'a>(scene: &'a Scene, name: &str) -> Option<(&'a crate::gltf::Model, usize)> {
+    scene.models.iter().find_map(|m| {
+        m.model
+            .objects
+            .iter()
+            .find(|&&i| {
+                name.strip_prefix(m.prefix.as_str()) == Some(m.model.nodes[i].name.as_str())
+            })
+            .map(|&i| (&*m.model, i))
+    })
+}
+
+/// A glTF node's channel: its sampler channels, or a flat line at its static value. A
+/// `CUBICSPLINE` rotation is plotted from its 4-vector Bezier controls, each normalised.
+fn gltf_series(
+    model: &crate::gltf::Model,
+    node: usize,
+    comp: ChannelComponent,
+    span: (f64, f64),
+) -> (Curve, Vec<DVec2>, Vec<Marker>) {
+    use crate::gltf::{Local, RotationChannel};
+    use ChannelComponent as C;
+    let n = &model.nodes[node];
+    let rest = match n.local {
+        Local::Trs { t, r, s } => crate::gltf::Trs { t, r, s },
+        Local::Matrix(m) => crate::gltf::decompose(&m),
+    };
+    let empty3 = || {
+        Channel::<DVec3>::new(Vec::new(), Interpolation::Linear, Ends::Reflect).expect("no keys")
+    };
+    let vec = |ch: &Option<Channel<DVec3>>, rest: DVec3, f: fn(DVec3) -> f64| match ch {
+        Some(c) => channel_series(c, f, rest, span),
+        None => channel_series(&empty3(), f, rest, span),
+    };
+    let qcomp = |q: DQuat, a: DVec3| -> f64 {
+        match comp {
+            C::RotationAngle => angle_degrees(q, a),
+            C::RotationW => q.w,
+            C::RotationX => q.x,
+            C::RotationY => q.y,
+            _ => q.z,
+        }
+    };
+    match comp {
+        C::TranslationX => vec(&n.translation, rest.t, |v| v.x),
+        C::TranslationY => vec(&n.translation, rest.t, |v| v.y),
+        C::TranslationZ => vec(&n.translation, rest.t, |v| v.z),
+        C::ScaleX => vec(&n.scale, rest.s, |v| v.x),
+        C::ScaleY => vec(&n.scale, rest.s, |v| v.y),
+        C::ScaleZ => vec(&n.scale, rest.s, |v| v.z),
+        _ => match &n.rotation {
+            Some(RotationChannel::Slerp(ch)) => {
+                let a = reference_axis(ch);
+                channel_series(ch, |q| qcomp(q, a), rest.r, span)
+            }
+            Some(RotationChannel::Components(ch)) => {
+                let unit = |v: glam::DVec4| {
+                    let l = v.length();
+                    if l > 0.0 {
+                        DQuat::from_vec4(v / l)
+                    } else {
+                        DQuat::IDENTITY
+                    }
+                };
+                let keys: Vec<crate::spline::Key<DQuat>> = ch
+                    .keys()
+                    .iter()
+                    .map(|k| crate::spline::Key {
+                        t: k.t,
+                        value: unit(k.value),
+                        inn: None,
+                        out: None,
+                    })
+                    .collect();
+                let axis_of = Channel::new(keys, Interpolation::Linear, Ends::Reflect)
+                    .map_or(DVec3::Z, |c| reference_axis(&c));
+                channel_series(
+                    ch,
+                    |v| qcomp(unit(v), axis_of),
+                    glam::DVec4::from(rest.r),
+                    span,
+                )
+            }
+            None => {
+                let empty = Channel::<DQuat>::new(Vec::new(), Interpolation::Linear, Ends::Reflect)
+                    .expect("no keys");
+                channel_series(&empty, |q| qcomp(q, DVec3::Z), rest.r, span)
+            }
+        },
+    }
+}
+
 /// The series of one channel spec in `scene`, in colour `color`; `None` when the scene has
 /// no such object.
 pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8) -> Option<Series> {
-    let anim = find(scene, &spec.object)?;
     let span = (scene.render.start, scene.render.end);
+    let toml = if spec.object == "camera" && scene.camera.node.is_some() {
+        None
+    } else {
+        find(scene, &spec.object)
+    };
+    let Some(anim) = toml else {
+        let target = match (spec.object.as_str(), scene.camera.node) {
+            ("camera", Some((m, node))) => Some((&*scene.models[m].model, node)),
+            _ => gltf_node(scene, &spec.object),
+        };
+        let (model, node) = target?;
+        let (curve, polygon, markers) = gltf_series(model, node, spec.component, span);
+        let mut s = Series::new(curve, color);
+        s.label = spec.to_string();
+        s.polygon = polygon;
+        s.polygon_color = lighten(color, 0.45);
+        s.markers = markers;
+        return Some(s);
+    };
     use ChannelComponent as C;
     let tr = &anim.translation;
     let rot = &anim.rotation;
+    let sc = &anim.scale;
     let (curve, polygon, markers) = match spec.component {
+        C::ScaleX => channel_series(sc, |v: DVec3| v.x, DVec3::ONE, span),
+        C::ScaleY => channel_series(sc, |v: DVec3| v.y, DVec3::ONE, span),
+        C::ScaleZ => channel_series(sc, |v: DVec3| v.z, DVec3::ONE, span),
         C::TranslationX => channel_series(tr, |v: DVec3| v.x, DVec3::ZERO, span),
         C::TranslationY => channel_series(tr, |v: DVec3| v.y, DVec3::ZERO, span),
         C::TranslationZ => channel_series(tr, |v: DVec3| v.z, DVec3::ZERO, span),

@@ -137,7 +137,7 @@ fn located_refusals() {
         ("[[object]]\nname = \"a\"\nkeys = [{ t = 0, translation = [0, 0, 0], out = { translation = [1, 0, 0] } }]\n", 3, 49, "only by interpolation = \"bezier\""),
         ("[[object]]\nname = \"a\"\nmesh = \"teapot\"\n", 3, 8, "unknown mesh `teapot`"),
         ("[[object]]\nname = \"a\"\nmesh = \"nothere.obj\"\n", 3, 8, "not found"),
-        ("[[object]]\nname = \"a\"\nkeys = [{ t = 0 }]\n", 3, 9, "neither translation nor rotation"),
+        ("[[object]]\nname = \"a\"\nkeys = [{ t = 0 }]\n", 3, 9, "neither translation, rotation nor scale"),
         ("[[object]]\nname = \"a\"\nkeys = [{ t = 0, rotation = { look_at = [0, 0, 0] } }]\n", 3, 29, "sets no translation"),
         ("[[object]]\nname = \"a\"\nscale = 0\n", 3, 9, "non-zero"),
         ("[[object]]\nname = \"a\"\ncolor = [1, 2, 0]\n", 3, 9, "outside [0, 1]"),

@@ -4,6 +4,7 @@
 mod util;
 
 mod diff;
+mod gltf;
 mod golden;
 mod plot;
 mod poses;

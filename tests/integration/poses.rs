@@ -24,15 +24,19 @@ struct Row {
     object: String,
     t: DVec3,
     q: DQuat,
+    s: DVec3,
 }
 
 fn parse_csv(text: &str) -> Vec<Row> {
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("frame,time,object,tx,ty,tz,qw,qx,qy,qz"));
+    assert_eq!(
+        lines.next(),
+        Some("frame,time,object,tx,ty,tz,qw,qx,qy,qz,sx,sy,sz")
+    );
     lines
         .map(|l| {
             let f: Vec<&str> = l.split(',').collect();
-            assert_eq!(f.len(), 10, "{l}");
+            assert_eq!(f.len(), 13, "{l}");
             let n = |i: usize| -> f64 {
                 let x: f32 = f[i].parse().unwrap_or_else(|_| panic!("{l}"));
                 x as f64
@@ -43,6 +47,7 @@ fn parse_csv(text: &str) -> Vec<Row> {
                 object: f[2].to_string(),
                 t: DVec3::new(n(3), n(4), n(5)),
                 q: DQuat::from_xyzw(n(7), n(8), n(9), n(6)),
+                s: DVec3::new(n(10), n(11), n(12)),
             }
         })
         .collect()
@@ -214,7 +219,7 @@ fn names_with_commas_and_quotes_are_quoted() {
     assert_status(&o, 0);
     let out = stdout(&o);
     assert!(
-        out.contains("0,0,\"arm, \"\"left\"\"\",0,0,0,1,0,0,0\n"),
+        out.contains("0,0,\"arm, \"\"left\"\"\",0,0,0,1,0,0,0,1,1,1\n"),
         "{out}"
     );
 }
@@ -336,4 +341,54 @@ fn obj_meshes_resolve_against_the_scene_directory() {
             m => panic!("{m:?}"),
         }
     }
+}
+
+/// Keyed scale interpolates like translation and multiplies the static scale; it is not
+/// inherited; `--matrix` prints `RBT · S` column-major.
+#[test]
+fn scale_keys_interpolate_multiply_the_static_scale_and_are_not_inherited() {
+    let dir = tmp();
+    let path = write(
+        dir.path(),
+        "scale.toml",
+        "[render]\nfps = 4\n\n[[object]]\nname = 'a'\nscale = [2, 1, 1]\ninterpolation = 'linear'\n\
+         keys = [{ t = 0, scale = 1, translation = [1, 2, 3] }, { t = 1, scale = [3, 5, 1] }]\n\n\
+         [[object]]\nname = 'b'\nparent = 'a'\nkeys = [{ t = 0, translation = [1, 0, 0] }]\n",
+    );
+    let o = run(flipbook(dir.path()).arg("poses").arg(&path));
+    assert_status(&o, 0);
+    let rows = parse_csv(&stdout(&o));
+    let a: Vec<&Row> = rows.iter().filter(|r| r.object == "a").collect();
+    assert_eq!(a.len(), 5);
+    for r in &a {
+        let u = r.time;
+        let keyed = DVec3::ONE.lerp(DVec3::new(3.0, 5.0, 1.0), u);
+        assert!(
+            (r.s - DVec3::new(2.0, 1.0, 1.0) * keyed).length() < 1e-6,
+            "{}: {}",
+            r.time,
+            r.s
+        );
+    }
+    for r in rows.iter().filter(|r| r.object == "b") {
+        assert_eq!(r.s, DVec3::ONE, "scale is not inherited");
+        assert_eq!(
+            r.t,
+            DVec3::new(2.0, 2.0, 3.0),
+            "nor applied to the child's translation"
+        );
+    }
+    let o = run(flipbook(dir.path()).args(["poses", "--matrix"]).arg(&path));
+    assert_status(&o, 0);
+    let text = stdout(&o);
+    let line = text.lines().find(|l| l.starts_with("4,1,a,")).unwrap();
+    let m: Vec<f64> = line
+        .split(',')
+        .skip(3)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(
+        m,
+        [6., 0., 0., 0., 0., 5., 0., 0., 0., 0., 1., 0., 1., 2., 3., 1.]
+    );
 }

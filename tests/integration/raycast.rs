@@ -51,18 +51,37 @@ fn hit(b: &BoxObj, o: DVec3, d: DVec3) -> Option<f64> {
 
 #[test]
 fn unlit_boxes_match_an_independent_ray_caster_pixel_for_pixel() {
-    compare_with_ray_caster(DVec3::new(1.5, 2.0, 6.0), DVec3::new(0.0, 0.4, 0.0));
+    compare_with_ray_caster(DVec3::new(1.5, 2.0, 6.0), DVec3::new(0.0, 0.4, 0.0), None);
 }
 
 /// The eye stands on the floor box, low, between the objects: the floor's triangles cross
 /// the camera plane (rendering.md: "renders its visible part, never wraps around").
 #[test]
 fn geometry_crossing_the_camera_plane_matches_the_ray_caster() {
-    compare_with_ray_caster(DVec3::new(0.3, 0.35, 1.6), DVec3::new(-0.5, 0.6, -2.0));
+    compare_with_ray_caster(
+        DVec3::new(0.3, 0.35, 1.6),
+        DVec3::new(-0.5, 0.6, -2.0),
+        None,
+    );
 }
 
-fn compare_with_ray_caster(eye: DVec3, target: DVec3) {
+/// An orthographic camera (`projection = "orthographic"`, `ymag`): parallel rays from the
+/// image plane, `origin = eye + R (x_n · ymag · aspect, y_n · ymag, 0)`, direction `R (0, 0, −1)`.
+#[test]
+fn orthographic_camera_matches_the_ray_caster() {
+    compare_with_ray_caster(
+        DVec3::new(2.5, 3.0, 6.0),
+        DVec3::new(0.0, 0.4, 0.0),
+        Some(1.7),
+    );
+}
+
+fn compare_with_ray_caster(eye: DVec3, target: DVec3, ymag: Option<f64>) {
     let (w, h, fov) = (160u32, 90u32, 50.0f64);
+    let projection = match ymag {
+        Some(y) => format!("projection = \"orthographic\"\nymag = {y}"),
+        None => String::new(),
+    };
     let scene = format!(
         r##"
 [render]
@@ -73,6 +92,7 @@ background = "#000000"
 
 [camera]
 fov_degrees = {fov}
+{projection}
 keys = [{{ t = 0, translation = [{}, {}, {}], rotation = {{ look_at = [{}, {}, {}] }} }}]
 
 [[object]]
@@ -158,10 +178,16 @@ keys = [{{ t = 0, translation = [1.4, 0.8, -0.6], rotation = {{ w = 0.8, x = 0.3
     let cast = |x: f64, y: f64| -> [u8; 3] {
         let xn = 2.0 * x / f64::from(w) - 1.0;
         let yn = 1.0 - 2.0 * y / f64::from(h);
-        let d = cam_r * DVec3::new(xn * tan * aspect, yn * tan, -1.0);
+        let (o, d) = match ymag {
+            Some(m) => (
+                eye + cam_r * DVec3::new(xn * m * aspect, yn * m, 0.0),
+                cam_r * DVec3::new(0.0, 0.0, -1.0),
+            ),
+            None => (eye, cam_r * DVec3::new(xn * tan * aspect, yn * tan, -1.0)),
+        };
         let mut best: Option<(f64, [u8; 3])> = None;
         for b in &boxes {
-            if let Some(s) = hit(b, eye, d) {
+            if let Some(s) = hit(b, o, d) {
                 if best.is_none_or(|(bs, _)| s < bs) {
                     best = Some((s, b.color));
                 }
