@@ -113,6 +113,14 @@ impl Renderer {
                     let m = Arc::new(match &o.mesh {
                         MeshSpec::Builtin(b) => Mesh::builtin(*b),
                         MeshSpec::Obj(path) => Mesh::load_obj(path)?,
+                        MeshSpec::Model(_) => Mesh {
+                            positions: Vec::new(),
+                            normals: Vec::new(),
+                            triangles: Vec::new(),
+                            closed: false,
+                            palette: Vec::new(),
+                            tri_palette: Vec::new(),
+                        },
                     });
                     cache.push((o.mesh.clone(), m.clone()));
                     m

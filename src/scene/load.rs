@@ -104,7 +104,7 @@ impl Loader<'_> {
 
     fn scene(&self, file: raw::File) -> Result<Scene> {
         let camera = self.camera(file.camera)?;
-        let (objects, order) = self.objects(file.object)?;
+        let (objects, order, models) = self.objects(file.object)?;
         let lights = if file.light.is_empty() {
             vec![Light {
                 direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
@@ -121,6 +121,13 @@ impl Loader<'_> {
             .map(|o| &o.animation)
             .chain(std::iter::once(&camera.animation))
             .filter_map(Animation::time_range)
+            // A placed glTF model's animations run from the scene's time 0 to their end.
+            .chain(
+                models
+                    .iter()
+                    .filter(|m| m.model.end > 0.0)
+                    .map(|m| (0.0, m.model.end)),
+            )
             .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)));
         let render = self.render(file.render, key_range)?;
         Ok(Scene {
@@ -130,7 +137,7 @@ impl Loader<'_> {
             objects,
             lights,
             order,
-            models: Vec::new(),
+            models,
         })
     }
 
@@ -447,7 +454,11 @@ impl Loader<'_> {
     }
 
     /// Objects in file order, and an order in which every parent comes before its children.
-    fn objects(&self, raws: Vec<Spanned<raw::Object>>) -> Result<(Vec<Object>, Vec<usize>)> {
+    #[allow(clippy::type_complexity)]
+    fn objects(
+        &self,
+        raws: Vec<Spanned<raw::Object>>,
+    ) -> Result<(Vec<Object>, Vec<usize>, Vec<super::ModelInstance>)> {
         let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
         for o in &raws {
             let Some(name) = &o.get_ref().name else {
@@ -502,10 +513,19 @@ impl Loader<'_> {
         }
         let order = self.parent_order(&raws, &parents, &names)?;
         let mut objects = Vec::with_capacity(raws.len());
-        for (o, parent) in raws.into_iter().zip(parents) {
-            objects.push(self.object(o.into_inner(), parent)?);
+        let mut models = Vec::new();
+        for (i, (o, parent)) in raws.into_iter().zip(parents).enumerate() {
+            let (object, model) = self.object(o.into_inner(), parent)?;
+            if let Some(m) = model {
+                models.push(super::ModelInstance {
+                    model: std::sync::Arc::new(m),
+                    parent: Some(i),
+                    prefix: format!("{}/", object.name),
+                });
+            }
+            objects.push(object);
         }
-        Ok((objects, order))
+        Ok((objects, order, models))
     }
 
     /// Parents before children, refusing loops (each chain is walked once).
@@ -561,12 +581,19 @@ impl Loader<'_> {
         Ok(order)
     }
 
-    fn object(&self, o: raw::Object, parent: Option<usize>) -> Result<Object> {
-        let name = o.name.map(Spanned::into_inner).unwrap_or_default();
-        let mesh = match &o.mesh {
-            Some(m) => self.mesh(m)?,
-            None => MeshSpec::Builtin(BuiltinMesh::Cube),
+    fn object(
+        &self,
+        o: raw::Object,
+        parent: Option<usize>,
+    ) -> Result<(Object, Option<crate::gltf::Model>)> {
+        let name = o.name.clone().map(Spanned::into_inner).unwrap_or_default();
+        let model = self.model(&o)?;
+        let mesh = match (&o.mesh, &model) {
+            (Some(m), None) => self.mesh(m)?,
+            (None, None) => MeshSpec::Builtin(BuiltinMesh::Cube),
+            (_, Some((path, _))) => MeshSpec::Model(path.clone()),
         };
+        let model = model.map(|(_, m)| m);
         let color = match &o.color {
             Some(c) => self.color(c, "color")?,
             None => Vec3::splat(0xcc as f32 / 255.0),
@@ -603,17 +630,85 @@ impl Loader<'_> {
             o.ends,
             &o.keys,
         )?;
-        Ok(Object {
-            name,
-            mesh,
-            color,
-            scale,
-            unlit: o.unlit.unwrap_or(false),
-            parent,
-            ks: ks as f32,
-            shininess: shininess as f32,
-            motion_path: o.motion_path.unwrap_or(false),
-            animation,
-        })
+        Ok((
+            Object {
+                name,
+                mesh,
+                color,
+                scale,
+                unlit: o.unlit.unwrap_or(false),
+                parent,
+                ks: ks as f32,
+                shininess: shininess as f32,
+                motion_path: o.motion_path.unwrap_or(false),
+                animation,
+            },
+            model,
+        ))
+    }
+
+    /// `model = "file.glb"` with its `animation` and `gltf_scene`, loaded.
+    fn model(&self, o: &raw::Object) -> Result<Option<(std::path::PathBuf, crate::gltf::Model)>> {
+        let Some(m) = &o.model else {
+            for (key, span) in [
+                ("animation", o.animation.as_ref().map(|a| a.span())),
+                ("gltf_scene", o.gltf_scene.as_ref().map(|a| a.span())),
+            ] {
+                if let Some(span) = span {
+                    return Err(self.err(
+                        span,
+                        format!("`{key}` applies to a glTF model, and this object has no `model`"),
+                        "add model = \"file.glb\", or remove it",
+                    ));
+                }
+            }
+            return Ok(None);
+        };
+        if let Some(mesh) = &o.mesh {
+            return Err(self.err(
+                mesh.span(),
+                "`mesh` and `model` exclude each other: the object draws the model's meshes",
+                "remove `mesh`, or `model`",
+            ));
+        }
+        let dir = self.file.parent().unwrap_or(Path::new(""));
+        let path = dir.join(m.get_ref());
+        let sel = crate::gltf::Selection {
+            animations: o
+                .animation
+                .as_ref()
+                .map(|a| {
+                    a.get_ref()
+                        .split(',')
+                        .map(|s| s.trim().to_string())
+                        .collect()
+                })
+                .unwrap_or_default(),
+            scene: o.gltf_scene.as_ref().map(|s| match s.get_ref() {
+                raw::NameOrIndex::Index(i) => i.to_string(),
+                raw::NameOrIndex::Name(n) => n.clone(),
+            }),
+            camera: None,
+        };
+        let model = crate::gltf::Model::load(&path, &sel).map_err(|e| {
+            let span = match &e.kind {
+                crate::gltf::GltfErrorKind::Selection(_)
+                    if o.animation.is_some() || o.gltf_scene.is_some() =>
+                {
+                    o.animation
+                        .as_ref()
+                        .map(|a| a.span())
+                        .or(o.gltf_scene.as_ref().map(|a| a.span()))
+                        .unwrap_or(m.span())
+                }
+                _ => m.span(),
+            };
+            self.err(
+                span,
+                e.to_string(),
+                "the model is a glTF 2.0 file (.gltf or .glb), relative to the scene file",
+            )
+        })?;
+        Ok(Some((path, model)))
     }
 }

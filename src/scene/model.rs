@@ -104,6 +104,9 @@ pub enum MeshSpec {
     Builtin(BuiltinMesh),
     /// A Wavefront OBJ file, already resolved against the scene's directory.
     Obj(PathBuf),
+    /// No mesh of its own: the object places a glTF file's scene (`model =`), whose nodes
+    /// are drawn from [`Scene::models`].
+    Model(PathBuf),
 }
 
 /// Built-in meshes and their tessellation.

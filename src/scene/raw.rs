@@ -72,6 +72,20 @@ pub struct Object {
     pub ks: Option<Spanned<f64>>,
     pub shininess: Option<Spanned<f64>>,
     pub motion_path: Option<bool>,
+    /// A glTF file placed under this object (relative to the scene file).
+    pub model: Option<Spanned<String>>,
+    /// The model's animations: names or indices, comma-separated, or `all`.
+    pub animation: Option<Spanned<String>>,
+    /// The model's scene: a name or an index.
+    pub gltf_scene: Option<Spanned<NameOrIndex>>,
+}
+
+/// A name or an index (`gltf_scene = "Scene"` or `gltf_scene = 1`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum NameOrIndex {
+    Index(u64),
+    Name(String),
 }
 
 /// `[[light]]`.

@@ -359,3 +359,55 @@ fn broken_copies_of_a_sample_are_refused_with_exit_2_and_nothing_written() {
     refuse("cut.glb", &cut, &["GLB", "at byte"]);
     refuse("empty.glb", b"", &["empty"]);
 }
+
+/// `[[object]] model = …`: the file's roots hang from the object's world RBT and scale, its
+/// nodes are named `OBJECT/NODE` and follow their object in `poses`.
+#[test]
+fn a_model_inside_a_toml_scene_hangs_from_its_object() {
+    let t = tmp();
+    let gltf = r#"{"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
+        "nodes": [{"name": "wheel", "translation": [1, 0, 0], "scale": [2, 2, 2], "children": [1]},
+                  {"name": "hub", "translation": [0, 1, 0]}]}"#;
+    crate::util::write(t.path(), "models/t.gltf", gltf);
+    let scene = "[[object]]\nname = 'truck'\nmodel = 'models/t.gltf'\nscale = 3\n\
+        keys = [{ t = 0, translation = [10, 0, 0], rotation = { axis = [0, 1, 0], degrees = 90 } }]\n\
+        [[object]]\nname = 'after'\n";
+    crate::util::write(t.path(), "s.toml", scene);
+    let o = run(flipbook(t.path()).args(["poses", "s.toml"]));
+    assert_status(&o, 0);
+    let text = stdout(&o);
+    let names: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(2).unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["truck", "truck/wheel", "truck/hub", "after", "camera"]
+    );
+    let p = poses(t.path(), &["s.toml"]);
+    // hub origin: T(10,0,0) R_y(90°) S(3) · T(1,0,0) S(2) · (0, 1, 0) = (10, 0, 0) + R_y(90°)(3, 6, 0).
+    let hub = &p[&(0, "truck/hub".into())];
+    for (got, want) in hub[..3].iter().zip([10.0, 6.0, -3.0]) {
+        near(*got, want, "hub translation");
+    }
+    for s in &hub[7..] {
+        near(*s, 6.0, "inherited scale 3 · 2");
+    }
+    // Refusals, located in the scene file.
+    let bad = |text: &str, want: &str| {
+        crate::util::write(t.path(), "bad.toml", text);
+        let o = run(flipbook(t.path()).args(["poses", "bad.toml"]));
+        assert_status(&o, 2);
+        assert!(stderr(&o).contains(want), "{}", stderr(&o));
+    };
+    bad(
+        "[[object]]\nname = 'a'\nmesh = 'cube'\nmodel = 'models/t.gltf'\n",
+        "bad.toml:3:8",
+    );
+    bad(
+        "[[object]]\nname = 'a'\nmodel = 'models/none.glb'\n",
+        "bad.toml:3:9",
+    );
+    bad("[[object]]\nname = 'a'\nanimation = 'x'\n", "no `model`");
+}
