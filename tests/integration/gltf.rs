@@ -411,3 +411,74 @@ fn a_model_inside_a_toml_scene_hangs_from_its_object() {
     );
     bad("[[object]]\nname = 'a'\nanimation = 'x'\n", "no `model`");
 }
+
+/// Golden frames of a few samples at 160×90 (first, middle, last frame): the automatic
+/// camera, a glTF perspective and an orthographic camera, a hierarchy, a sparse accessor.
+/// Bless with `FLIPBOOK_UPDATE=1 cargo test gltf_goldens` (that run fails), look at them.
+#[test]
+fn gltf_goldens() {
+    use flipbook::{
+        frame_file_name, GoldenCheck, RenderOptions, Renderer, Scene, SceneOptions, Selection,
+        Tolerance,
+    };
+    let Some(root) = samples() else { return };
+    let cases: [(&str, &str, Option<&str>); 5] = [
+        (
+            "interpolation-test",
+            "InterpolationTest/glTF-Binary/InterpolationTest.glb",
+            None,
+        ),
+        (
+            "box-animated",
+            "BoxAnimated/glTF-Binary/BoxAnimated.glb",
+            None,
+        ),
+        ("cameras-perspective", "Cameras/glTF/Cameras.gltf", None),
+        (
+            "cameras-orthographic",
+            "Cameras/glTF/Cameras.gltf",
+            Some("1"),
+        ),
+        (
+            "simple-sparse-accessor",
+            "SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf",
+            None,
+        ),
+    ];
+    let check = GoldenCheck::new(Tolerance::default());
+    let mut failed = Vec::new();
+    for (name, rel, camera) in cases {
+        let opts = SceneOptions {
+            gltf: Selection {
+                camera: camera.map(str::to_string),
+                ..Selection::default()
+            },
+            fps: None,
+        };
+        let scene = Scene::load_with(&root.join(rel), &opts).unwrap_or_else(|e| panic!("{e}"));
+        let r = Renderer::new(
+            &scene,
+            &RenderOptions {
+                size: Some(crate::golden::SIZE),
+                ..RenderOptions::default()
+            },
+        )
+        .unwrap();
+        for k in crate::golden::golden_frames(r.frame_count()) {
+            let golden = crate::util::repo("golden/gltf")
+                .join(name)
+                .join(frame_file_name(k));
+            let o = check
+                .check(&r.render_frame(k), &golden)
+                .unwrap_or_else(|e| panic!("{e}"));
+            if !o.passed() {
+                failed.push(o.describe());
+            }
+        }
+    }
+    assert!(
+        failed.is_empty(),
+        "glTF goldens differ:\n{}",
+        failed.join("\n")
+    );
+}
