@@ -20,6 +20,16 @@ pub struct SceneArgs {
     /// Frames per second (glTF default 24; overrides a TOML scene's `[render] fps`).
     #[arg(long, value_name = "F")]
     pub fps: Option<f64>,
+    /// glTF: re-interpolate LINEAR channels through the same keys (catmull-rom: vectors by
+    /// Catmull-Rom, rotations by the quaternion Catmull-Rom of slerps and powers).
+    #[arg(long, value_enum, value_name = "MODE")]
+    pub resample: Option<Resample>,
+}
+
+/// `--resample`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Resample {
+    CatmullRom,
 }
 
 impl SceneArgs {
@@ -29,6 +39,7 @@ impl SceneArgs {
                 animations: self.animation.clone(),
                 scene: self.gltf_scene.clone(),
                 camera: self.camera.clone(),
+                resample: self.resample == Some(Resample::CatmullRom),
             },
             fps: self.fps,
         }

@@ -176,8 +176,9 @@ fn mode_of(m: SamplerMode) -> Interpolation {
     }
 }
 
-/// The channel of a translation or scale sampler.
-pub fn vec_channel(s: &Sampler) -> VecChannel {
+/// The channel of a translation or scale sampler; with `resample`, a `LINEAR` sampler's keys
+/// are interpolated by Catmull-Rom instead (reflect ends, non-uniform times).
+pub fn vec_channel(s: &Sampler, resample: bool) -> VecChannel {
     let v = |i: usize| DVec3::from_slice(s.values.get(i));
     let keys = match s.mode {
         SamplerMode::CubicSpline => hermite_keys(
@@ -202,16 +203,22 @@ pub fn vec_channel(s: &Sampler) -> VecChannel {
             })
             .collect(),
     };
+    let mode = match s.mode {
+        SamplerMode::Linear if resample => Interpolation::CatmullRom,
+        m => mode_of(m),
+    };
     // Times were checked above, so the channel accepts the keys.
-    Channel::new(keys, mode_of(s.mode), Ends::Reflect).unwrap_or_else(|_| empty())
+    Channel::new(keys, mode, Ends::Reflect).unwrap_or_else(|_| empty())
 }
 
 fn empty<T: crate::spline::SplineValue>() -> Channel<T> {
     Channel::new(Vec::new(), Interpolation::Linear, Ends::Reflect).expect("no keys is valid")
 }
 
-/// The channel of a rotation sampler; `Err(k)` when key `k` is the zero quaternion.
-pub fn rotation_channel(s: &Sampler) -> Result<RotationChannel, usize> {
+/// The channel of a rotation sampler; `Err(k)` when key `k` is the zero quaternion. With
+/// `resample`, a `LINEAR` sampler's unit keys are interpolated by the quaternion Catmull-Rom
+/// (controls by powers, evaluation by slerps).
+pub fn rotation_channel(s: &Sampler, resample: bool) -> Result<RotationChannel, usize> {
     let v = |i: usize| DVec4::from_slice(s.values.get(i));
     let unit = |k: usize| -> Result<DVec4, usize> {
         let q = v(k);
@@ -263,9 +270,13 @@ pub fn rotation_channel(s: &Sampler) -> Result<RotationChannel, usize> {
                     })
                 })
                 .collect::<Result<Vec<_>, usize>>()?;
+            let mode = if resample {
+                Interpolation::CatmullRom
+            } else {
+                Interpolation::Linear
+            };
             RotationChannel::Slerp(
-                Channel::new(keys, Interpolation::Linear, Ends::Reflect)
-                    .unwrap_or_else(|_| empty()),
+                Channel::new(keys, mode, Ends::Reflect).unwrap_or_else(|_| empty()),
             )
         }
     };

@@ -18,6 +18,8 @@ pub struct Selection {
     pub animations: Vec<String>,
     pub scene: Option<String>,
     pub camera: Option<String>,
+    /// Re-interpolate `LINEAR` channels through the same keys with Catmull-Rom.
+    pub resample: bool,
 }
 
 /// A node's static local transform.
@@ -368,10 +370,10 @@ impl Model {
                 }
                 let node = &mut nodes[node];
                 match ch.target.path.as_str() {
-                    "translation" => node.translation = Some(vec_channel(&s)),
-                    "scale" => node.scale = Some(vec_channel(&s)),
+                    "translation" => node.translation = Some(vec_channel(&s, sel.resample)),
+                    "scale" => node.scale = Some(vec_channel(&s, sel.resample)),
                     _ => {
-                        let r = rotation_channel(&s).map_err(|k| {
+                        let r = rotation_channel(&s, sel.resample).map_err(|k| {
                             GltfErrorKind::accessor(
                                 anim.samplers[ch.sampler].output,
                                 format!("rotation key {k} is the zero quaternion"),

@@ -583,3 +583,48 @@ fn later_animations_win_and_selection_by_name_or_index() {
         .to_string();
     assert!(e.contains("0 (one), 1 (two)"), "{e}");
 }
+
+#[test]
+fn resample_turns_linear_channels_into_catmull_rom_through_the_same_keys() {
+    let times = [0.0, 1.0, 2.0, 4.0];
+    let vals = [0.0, 0.0, 0.0, 1.0, 2.0, 0.0, 3.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+    let root = animated("translation", "LINEAR", &times, &vals);
+    let doc = Document::from_bytes(Path::new("r.gltf"), root.to_string().as_bytes()).unwrap();
+    let sel = Selection {
+        resample: true,
+        ..Selection::default()
+    };
+    let m = Model::from_document(doc, &sel).unwrap();
+    let c = |k: usize| {
+        DVec3::new(
+            vals[3 * k].into(),
+            vals[3 * k + 1].into(),
+            vals[3 * k + 2].into(),
+        )
+    };
+    for (k, &t) in times.iter().enumerate() {
+        assert_eq!(m.local_trs(0, t.into()).unwrap().t, c(k), "the keys stay");
+    }
+    // Segment 1 (t 1..2): d = c1 + a (c2 − c0), e = c2 − b (c3 − c1) with
+    // a = h / 3(t2 − t0) = 1/6, b = h / 3(t3 − t1) = 1/9; at u = 1/2 the Bezier is (c1 + 3d + 3e + c2)/8.
+    let d = c(1) + (c(2) - c(0)) / 6.0;
+    let e = c(2) - (c(3) - c(1)) / 9.0;
+    let want = (c(1) + d * 3.0 + e * 3.0 + c(2)) / 8.0;
+    assert!(close3(m.local_trs(0, 1.5).unwrap().t, want));
+    // Rotations: through the keys, unit, and off the slerp between them.
+    let keys = [
+        q(DVec3::Y, 0.0),
+        q(DVec3::Y, 60.0),
+        q(DVec3::X, 60.0),
+        q(DVec3::Z, 10.0),
+    ];
+    let root = animated("rotation", "LINEAR", &[0.0, 1.0, 2.0, 3.0], &qflat(&keys));
+    let doc = Document::from_bytes(Path::new("r.gltf"), root.to_string().as_bytes()).unwrap();
+    let m = Model::from_document(doc, &sel).unwrap();
+    for (k, key) in keys.iter().enumerate() {
+        assert!((m.local_trs(0, k as f64).unwrap().r.dot(*key).abs() - 1.0).abs() < 1e-6);
+    }
+    let mid = m.local_trs(0, 1.5).unwrap().r;
+    assert!((mid.length() - 1.0).abs() < 1e-12);
+    assert!(!qclose(mid, crate::spline::slerp(keys[1], keys[2], 0.5)));
+}

@@ -689,6 +689,7 @@ impl Loader<'_> {
                 raw::NameOrIndex::Name(n) => n.clone(),
             }),
             camera: None,
+            resample: false,
         };
         let model = crate::gltf::Model::load(&path, &sel).map_err(|e| {
             let span = match &e.kind {
