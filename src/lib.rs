@@ -6,14 +6,19 @@
 //! ```text
 //! scene/  TOML → validated `Scene` (file, line and column in every error)
 //! spline/ keys → value at time t (one generic de Casteljau / Catmull-Rom for
-//!         numbers, vectors and quaternions)
+//!         numbers, vectors and quaternions; `Interpolation` and `Ends` defined once)
 //! gltf/   glTF 2.0 files → nodes, animation channels, meshes, cameras
-//! anim    RBTs, channels, parent chains → world pose of every object at time t
+//! anim    RBTs, channels, parent chains (`Hierarchy`) → world pose of every object at t
+//! mesh/   built-in meshes and OBJ files → triangles
 //! raster/ triangles → pixels (our own half-space rasterizer)
+//! render/ scene → frames on disk: frame ranges, shards, threads, preview, contact sheet
 //! plot/   curves → tiny-skia
 //! output/ PNG encoding, frame names, atomic writes
-//! diff/   golden-image comparison
+//! diff/   golden-image comparison (and the crate's one PNG decoder, `read_png`)
 //! ```
+//!
+//! Beside the flow: `limits` (every limit refused up front), the colour grammar of scene
+//! and plot files, and `SourceError` (file:line:column errors).
 //!
 //! # Conventions
 //!
@@ -30,22 +35,73 @@
 //! Source of the interpolation method: S. Gortler, *Foundations of 3D Computer Graphics*
 //! (MIT Press, 2012), chapter 9.
 
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
 mod anim;
+mod color;
 mod diag;
 mod diff;
 pub mod gltf;
+pub mod limits;
+pub mod mesh;
 mod output;
 mod plot;
 mod raster;
+mod render;
 mod scene;
 mod spline;
 
-pub use anim::*;
-pub use diag::*;
-pub use diff::*;
+// Scene files → the validated model.
+pub use scene::{
+    BuiltinMesh, Camera, CameraProjection, Color, Light, LoadError, MeshSpec, ModelInstance,
+    Object, PoseRow, PoseSpace, RenderSettings, Scene, SceneOptions,
+};
+
+// glTF files → nodes, channels, meshes, cameras.
 pub use gltf::Selection;
-pub use output::*;
-pub use plot::*;
-pub use raster::*;
-pub use scene::*;
-pub use spline::*;
+
+// Keys → values at time t.
+pub use spline::{
+    hermite_keys, qpow, short, slerp, Channel, ChannelError, CubicBezier, DeCasteljau, Ends,
+    HermiteKey, Interpolation, Key, PreparedBezier, QuatArc, Segment, SplineValue,
+};
+
+// Channels and parent chains → poses.
+pub use anim::{Animation, Hierarchy, HierarchyError, Rbt};
+
+// Triangles → pixels.
+pub use raster::{
+    blinn_phong, rasterize, DrawList, Material, SamplePattern, Shading, Surface, Triangle, Vertex,
+    Viewport, BACKGROUND, SUB_BITS, TILE,
+};
+
+// Scenes → frames on disk: `flipbook render`'s jobs.
+pub use render::{
+    parse_frame_list, FrameError, FrameRange, FrameSet, JobReport, RenderError, RenderJob,
+    RenderOptions, Renderer, Shard,
+};
+
+// Curves → plots.
+pub use plot::{
+    available_channels, format_tick, nice_step, subscript, tick_values, ChannelComponent,
+    ChannelSpec, Construction, Curve, Insets, LegendPos, Marker, MarkerKind, Plot, PlotError,
+    Rgba8, Series, Spines, TextMetrics, View, TAB10,
+};
+
+// Images → PNG files.
+pub use output::{
+    encode_png, frame_file_name, write_atomic, write_png_atomic, Image, PixelFormat, PngLevel,
+};
+
+// Golden-image comparison.
+pub use diff::{
+    artifact_path, assert_golden, brightness_delta, color_delta, compare_images, decode_png,
+    faded_grey, pair_line, read_png, run_diff, summary_line, update_requested, write_golden_report,
+    DiffError, DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng,
+    PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW,
+    DIFF_RED, MAX_YIQ_DELTA, UPDATE_ENV,
+};
+
+// Errors located in a source file.
+pub use diag::{line_col, SourceError};

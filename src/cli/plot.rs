@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use flipbook::{ChannelSpec, Plot, PngLevel, Scene, MAX_SIDE};
+use flipbook::limits::MAX_SIDE;
+use flipbook::{ChannelSpec, Plot, PngLevel, Scene};
 
 /// Arguments of `flipbook plot`.
 #[derive(Debug, clap::Args)]
@@ -105,6 +106,9 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     });
     let img = plot.render();
     img.write_png(&out, args.png)
-        .map_err(|e| format!("{}: cannot write the PNG: {e}", out.display()))?;
+        .map_err(|source| super::IoError::WritePng {
+            path: out.clone(),
+            source,
+        })?;
     Ok(ExitCode::SUCCESS)
 }

@@ -8,9 +8,10 @@ use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use super::compare::{compare_images, PixelDiff, SizeMismatch, Tolerance};
+use super::compare::{compare_images, Tolerance};
 use super::load::{read_png, DiffError, LoadedPng};
 use super::report;
+use super::result::{DiffSummary, PairOutcome, PairResult};
 use crate::{write_atomic, Image, PngLevel};
 
 /// What to compare and where the results go.
@@ -20,6 +21,7 @@ pub struct DiffJob {
     pub expected: PathBuf,
     /// What is checked against it: the same kind as `expected`.
     pub actual: PathBuf,
+    /// When a pair matches.
     pub tolerance: Tolerance,
     /// Diff image(s): a PNG file when comparing two files, a directory when comparing two
     /// directories (one `<frame name>` per differing pair). None: no diff image.
@@ -31,84 +33,17 @@ pub struct DiffJob {
 /// Two files or two directories.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DiffMode {
+    /// Two PNG files.
     Files,
+    /// Two directories of PNG frames, paired by file name.
     Dirs,
-}
-
-/// What happened to one pair.
-#[derive(Debug, Clone, PartialEq)]
-pub enum PairOutcome {
-    /// Compared pixel by pixel.
-    Compared(PixelDiff),
-    /// The sizes differ (a difference, not an error).
-    SizeMismatch(SizeMismatch),
-    /// In the expected directory only.
-    Missing,
-    /// In the actual directory only.
-    Extra,
-}
-
-/// One pair's result, handed to the caller as soon as it is known.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PairResult {
-    /// The frame's file name (directory mode) or `EXPECTED vs ACTUAL` (file mode).
-    pub name: String,
-    pub expected: Option<PathBuf>,
-    pub actual: Option<PathBuf>,
-    pub outcome: PairOutcome,
-    /// Within the tolerance.
-    pub passed: bool,
-    /// Pixels that may differ in this pair (from the tolerance's limits).
-    pub allowed: u64,
-    /// Where the diff image was written, if it was.
-    pub diff_image: Option<PathBuf>,
-}
-
-/// Totals over all pairs.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct DiffSummary {
-    pub pairs: u64,
-    pub failed: u64,
-    pub missing: u64,
-    pub extra: u64,
-    pub size_mismatches: u64,
-    /// Pixels compared (pairs of equal size).
-    pub compared_pixels: u64,
-    /// Counted differing pixels over all compared pairs.
-    pub different_pixels: u64,
-    pub antialiased_pixels: u64,
-    pub max_distance: f64,
-}
-
-impl DiffSummary {
-    /// Every pair within the tolerance, nothing missing or extra.
-    #[must_use]
-    pub fn passed(&self) -> bool {
-        self.failed == 0
-    }
-
-    fn add(&mut self, r: &PairResult) {
-        self.pairs += 1;
-        self.failed += u64::from(!r.passed);
-        match &r.outcome {
-            PairOutcome::Compared(d) => {
-                self.compared_pixels += d.total();
-                self.different_pixels += d.different;
-                self.antialiased_pixels += d.antialiased;
-                self.max_distance = self.max_distance.max(d.max_distance);
-            }
-            PairOutcome::SizeMismatch(_) => self.size_mismatches += 1,
-            PairOutcome::Missing => self.missing += 1,
-            PairOutcome::Extra => self.extra += 1,
-        }
-    }
 }
 
 impl DiffJob {
     /// Checks the paths and the tolerance before any work: both exist, are of one kind, and
     /// `out` fits the mode.
     pub fn validate(&self) -> Result<DiffMode, DiffError> {
-        self.tolerance.validate().map_err(DiffError::Invalid)?;
+        self.tolerance.validate()?;
         let kind = |p: &Path| -> Result<bool, DiffError> {
             match fs::metadata(p) {
                 Ok(m) => Ok(m.is_dir()),
@@ -140,27 +75,16 @@ impl DiffJob {
         if let Some(out) = &self.out {
             let is_dir = out.is_dir();
             match mode {
-                DiffMode::Files if is_dir => {
-                    return Err(DiffError::Invalid(format!(
-                        "-o `{}` is a directory: when comparing two files, -o names the diff PNG to write",
-                        out.display()
-                    )))
-                }
+                DiffMode::Files if is_dir => return Err(DiffError::OutIsDir(out.clone())),
                 DiffMode::Dirs if out.exists() && !is_dir => {
-                    return Err(DiffError::Invalid(format!(
-                        "-o `{}` is a file: when comparing two directories, -o names a directory for the diff images",
-                        out.display()
-                    )))
+                    return Err(DiffError::OutIsFile(out.clone()))
                 }
                 _ => {}
             }
         }
         if let Some(r) = &self.report {
             if r.is_dir() {
-                return Err(DiffError::Invalid(format!(
-                    "--report `{}` is a directory: give the name of the HTML file to write",
-                    r.display()
-                )));
+                return Err(DiffError::ReportIsDir(r.clone()));
             }
         }
         Ok(mode)

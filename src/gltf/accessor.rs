@@ -11,12 +11,15 @@ pub const MAX_ZERO_ELEMENTS: u64 = 1 << 26;
 /// A decoded accessor: `count` elements of `width` components each, row after row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Decoded {
+    /// Components per element (1 for SCALAR … 16 for MAT4).
     pub width: usize,
+    /// Every component of every element, in order (matrices column by column).
     pub data: Vec<f64>,
 }
 
 impl Decoded {
     #[must_use]
+    /// Number of elements.
     pub fn count(&self) -> usize {
         self.data.len().checked_div(self.width).unwrap_or(0)
     }
@@ -133,7 +136,7 @@ pub(super) fn view_range(
         )));
     }
     if let Some(s) = v.byte_stride {
-        if !(4..=252).contains(&s) || s % 4 != 0 {
+        if !(4..=252).contains(&s) || !s.is_multiple_of(4) {
             return Err(err(format!(
                 "byteStride {s}: must be a multiple of 4 from 4 to 252"
             )));

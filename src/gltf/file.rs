@@ -24,6 +24,7 @@ const CHUNK_BIN: u32 = 0x004E_4942;
 pub struct Document {
     /// The file, as named.
     pub path: PathBuf,
+    /// The JSON.
     pub root: raw::Root,
     /// `buffers[i]`'s bytes (exactly `byteLength` of them).
     pub buffers: Vec<Vec<u8>>,
@@ -276,7 +277,7 @@ fn read_uri(dir: &Path, uri: &str) -> Result<Vec<u8>> {
                 .decode(data.trim_end())
                 .map_err(|e| err(&format!("invalid base64 data: {e}")));
         }
-        return Ok(percent_decode(data).ok_or_else(|| err("invalid percent-encoding"))?);
+        return percent_decode(data).ok_or_else(|| err("invalid percent-encoding"));
     }
     let decoded = percent_decode(uri).ok_or_else(|| err("invalid percent-encoding"))?;
     let rel = String::from_utf8(decoded).map_err(|_| err("the decoded path is not UTF-8"))?;

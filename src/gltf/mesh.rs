@@ -15,9 +15,11 @@ use super::file::Document;
 /// One drawable primitive, every attribute decoded to `f32`, one entry per vertex.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Primitive {
+    /// Object-space positions.
     pub positions: Vec<Vec3>,
     /// Unit length; flat (per face, vertices unshared) when the file gives none.
     pub normals: Vec<Vec3>,
+    /// `TEXCOORD_0` and `TEXCOORD_1`, when present.
     pub texcoords: [Option<Vec<[f32; 2]>>; 2],
     /// RGBA, linear as stored (`COLOR_0` VEC3 gets alpha 1).
     pub colors: Option<Vec<[f32; 4]>>,
@@ -30,6 +32,7 @@ pub struct Primitive {
 /// A mesh: its drawable primitives.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MeshData {
+    /// The primitives that are triangles.
     pub primitives: Vec<Primitive>,
 }
 

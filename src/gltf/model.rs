@@ -16,7 +16,9 @@ use super::mesh::{read_mesh, MeshData};
 pub struct Selection {
     /// Names or indices; empty or `all`: every animation.
     pub animations: Vec<String>,
+    /// A scene name or index; `None`: the file's `scene`, else 0.
     pub scene: Option<String>,
+    /// A camera node name or camera index; `None`: the first node with a camera.
     pub camera: Option<String>,
     /// Re-interpolate `LINEAR` channels through the same keys with Catmull-Rom.
     pub resample: bool,
@@ -25,8 +27,17 @@ pub struct Selection {
 /// A node's static local transform.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Local {
+    /// A `matrix`.
     Matrix(DMat4),
-    Trs { t: DVec3, r: DQuat, s: DVec3 },
+    /// `T · R · S` from `translation`, `rotation`, `scale`.
+    Trs {
+        /// Translation.
+        t: DVec3,
+        /// Rotation (unit).
+        r: DQuat,
+        /// Scale.
+        s: DVec3,
+    },
 }
 
 /// A glTF camera's projection.
@@ -34,14 +45,22 @@ pub enum Local {
 pub enum Projection {
     /// `yfov` in radians; `zfar = None` is an infinite far plane.
     Perspective {
+        /// Vertical field of view in radians.
         yfov: f64,
+        /// Near plane distance.
         znear: f64,
+        /// Far plane distance; `None`: infinite.
         zfar: Option<f64>,
     },
+    /// An orthographic camera.
     Orthographic {
+        /// Half-width of the view volume.
         xmag: f64,
+        /// Half-height of the view volume.
         ymag: f64,
+        /// Near plane distance.
         znear: f64,
+        /// Far plane distance.
         zfar: f64,
     },
 }
@@ -51,12 +70,19 @@ pub enum Projection {
 pub struct Node {
     /// The object name (README rule: `name`, or `node<i>`; later duplicates get `#<i>`).
     pub name: String,
+    /// The parent node, if any.
     pub parent: Option<usize>,
+    /// The static local transform.
     pub local: Local,
+    /// Index into [`Model::meshes`].
     pub mesh: Option<usize>,
+    /// Index into [`Model::cameras`].
     pub camera: Option<usize>,
+    /// Animated translation (the selected animations), if any.
     pub translation: Option<VecChannel>,
+    /// Animated rotation, if any.
     pub rotation: Option<RotationChannel>,
+    /// Animated scale, if any.
     pub scale: Option<VecChannel>,
 }
 
@@ -71,7 +97,9 @@ pub struct Model {
     pub order: Vec<usize>,
     /// The largest sampler input of the selected animations (0 without any).
     pub end: f64,
+    /// The file's meshes, shared (never copied per frame).
     pub meshes: Vec<Arc<MeshData>>,
+    /// The file's cameras.
     pub cameras: Vec<Projection>,
     /// The camera node chosen (`--camera`, else the first node with a camera), if any.
     pub camera_node: Option<usize>,
@@ -84,13 +112,17 @@ pub struct Model {
 /// A local transform at one time: translation, rotation, scale, or a matrix.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trs {
+    /// Translation.
     pub t: DVec3,
+    /// Rotation (unit).
     pub r: DQuat,
+    /// Scale.
     pub s: DVec3,
 }
 
 impl Trs {
     #[must_use]
+    /// `T · R · S`.
     pub fn matrix(&self) -> DMat4 {
         DMat4::from_scale_rotation_translation(self.s, self.r, self.t)
     }

@@ -17,7 +17,7 @@ pub(crate) struct Builder {
 
 impl Builder {
     fn view(&mut self, bytes: &[u8]) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         self.views
@@ -380,7 +380,7 @@ fn hierarchy_inherits_scale_and_matrix_nodes_decompose() {
         "asset": {"version": "2.0"},
         "nodes": [
             {"name": "p", "children": [1], "translation": [1, 0, 0], "scale": [2, 2, 2],
-             "rotation": [0, 0.7071067811865476, 0, 0.7071067811865476]},
+             "rotation": [0, 0.5, 0, 0.5]},
             {"name": "c", "children": [2], "translation": [0, 0, 1], "scale": [1, 3, 1]},
             {"name": "p", "matrix": [0, 0, -1, 0,  0, 1, 0, 0,  1, 0, 0, 0,  5, 6, 7, 1]},
         ],
@@ -529,7 +529,7 @@ fn json_errors_name_line_and_column_and_glb_errors_the_chunk_and_offset() {
     // A well-formed GLB with a BIN chunk.
     let json = br#"{"asset":{"version":"2.0"},"buffers":[{"byteLength":4}]}"#;
     let mut j = json.to_vec();
-    while j.len() % 4 != 0 {
+    while !j.len().is_multiple_of(4) {
         j.push(b' ');
     }
     let mut glb = b"glTF".to_vec();

@@ -2,10 +2,8 @@
 //!
 //! Two steps: serde reads the text into the spanned mirror types of `raw.rs` (syntax, types,
 //! unknown fields), then [`Loader`] checks every value and builds the model, so that every
-//! refusal points at the offending value and says what is allowed. Meshes are checked in
-//! `mesh.rs`, keys and rotations in `keys.rs`.
-//!
-//! OWNER: issue 2.
+//! refusal points at the offending value and says what is allowed. Objects and their
+//! parents are checked in `objects.rs`, meshes in `mesh.rs`, keys and rotations in `keys.rs`.
 
 use std::ops::Range;
 use std::path::Path;
@@ -14,19 +12,23 @@ use glam::{DVec3, Vec3};
 use toml::Spanned;
 
 use super::raw;
-use super::{
-    BuiltinMesh, Camera, CameraProjection, Color, Light, MeshSpec, Object, RenderSettings, Scene,
-};
+use super::{Camera, CameraProjection, Color, Light, RenderSettings, Scene};
 use crate::anim::Animation;
+use crate::color::{ColorLiteral, ColorProblem};
 use crate::diag::SourceError;
+use crate::limits::{
+    MAX_COORDINATE, MAX_FPS, MAX_FRAMES, MAX_PIXELS, MAX_SAMPLES, MAX_SIDE, MAX_TIME,
+};
 
 /// Why a scene could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     /// The file could not be read.
-    #[error("{path}: cannot read the scene file: {source}")]
+    #[error("{path}: cannot read the scene file")]
     Io {
+        /// The scene file.
         path: std::path::PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// The file was read but is not a valid scene.
@@ -40,17 +42,6 @@ pub enum LoadError {
     Option(String),
 }
 
-/// Limits refused up front (README "Scene format").
-pub const MAX_SIDE: i64 = crate::output::MAX_SIDE as i64;
-pub const MAX_PIXELS: i64 = 64 << 20;
-pub const MAX_FPS: f64 = 10_000.0;
-pub const MAX_FRAMES: f64 = 10_000_000.0;
-pub const MAX_ANTIALIAS: i64 = crate::raster::MAX_SAMPLES as i64;
-pub const MAX_TESSELLATION: i64 = 1024;
-pub const MAX_COORDINATE: f64 = 1e12;
-pub const MAX_TIME: f64 = 1e9;
-
-pub(super) const SHAPES: &str = "cube, sphere, plane, cylinder, cone, torus, axes";
 const FORMAT_HELP: &str = "the scene format is described in README.md, section \"Scene format\"";
 
 impl Scene {
@@ -104,7 +95,7 @@ impl Loader<'_> {
 
     fn scene(&self, file: raw::File) -> Result<Scene> {
         let camera = self.camera(file.camera)?;
-        let (objects, order, models) = self.objects(file.object)?;
+        let (objects, hierarchy, models) = self.objects(file.object)?;
         let lights = if file.light.is_empty() {
             vec![Light {
                 direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
@@ -130,15 +121,15 @@ impl Loader<'_> {
             )
             .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)));
         let render = self.render(file.render, key_range)?;
-        Ok(Scene {
-            path: self.file.to_path_buf(),
+        Ok(Scene::new(
+            self.file.to_path_buf(),
             render,
             camera,
             objects,
             lights,
-            order,
+            hierarchy,
             models,
-        })
+        ))
     }
 
     pub(super) fn finite(&self, v: &Spanned<f64>, what: &str) -> Result<f64> {
@@ -187,23 +178,31 @@ impl Loader<'_> {
         }
     }
 
-    fn color(&self, c: &Spanned<raw::Color>, what: &str) -> Result<Color> {
-        match *c.get_ref() {
-            raw::Color::Hex([r, g, b]) => Ok(Vec3::new(r as f32, g as f32, b as f32) / 255.0),
-            raw::Color::Rgb(v) => {
-                if v.iter().all(|x| (0.0..=1.0).contains(x)) {
-                    Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
-                } else {
-                    Err(self.err(
-                        c.span(),
-                        format!(
-                            "{what} [{}, {}, {}] has a component outside [0, 1]",
-                            v[0], v[1], v[2]
-                        ),
-                        r##"write [r, g, b] with each component in [0, 1], or "#rrggbb""##,
-                    ))
-                }
+    /// A scene colour: the shared grammar (`crate::color`) without alpha.
+    pub(super) fn color(&self, c: &Spanned<toml::Value>, what: &str) -> Result<Color> {
+        let v = c.get_ref();
+        match ColorLiteral::parse(v) {
+            Ok((_, true)) => Err(self.err(
+                c.span(),
+                format!("{what} {v} has an alpha component, and scene colours are opaque"),
+                r##"drop the alpha: write "#rrggbb", "#rgb" or [r, g, b]"##,
+            )),
+            Ok((ColorLiteral::Hex([r, g, b, _]), false)) => {
+                Ok(Vec3::new(r as f32, g as f32, b as f32) / 255.0)
             }
+            Ok((ColorLiteral::Components(v), false)) => {
+                Ok(Vec3::new(v[0] as f32, v[1] as f32, v[2] as f32))
+            }
+            Err(ColorProblem::OutOfRange) => Err(self.err(
+                c.span(),
+                format!("{what} {v} has a component outside [0, 1]"),
+                r##"write [r, g, b] with each component in [0, 1], or "#rrggbb""##,
+            )),
+            Err(ColorProblem::NotAColour) => Err(self.err(
+                c.span(),
+                format!("{what} {v} is not a colour"),
+                r##"write "#rrggbb" or "#rgb" (hex digits), or [r, g, b] with components in [0, 1]"##,
+            )),
         }
     }
 
@@ -257,14 +256,14 @@ impl Loader<'_> {
             ambient: None,
         });
         let width = match &r.width {
-            Some(v) => self.int_in(v, "width", 1, MAX_SIDE)?,
+            Some(v) => self.int_in(v, "width", 1, i64::from(MAX_SIDE))?,
             None => 640,
         };
         let height = match &r.height {
-            Some(v) => self.int_in(v, "height", 1, MAX_SIDE)?,
+            Some(v) => self.int_in(v, "height", 1, i64::from(MAX_SIDE))?,
             None => 360,
         };
-        if width * height > MAX_PIXELS {
+        if width * height > MAX_PIXELS as i64 {
             let at = r
                 .height
                 .as_ref()
@@ -286,7 +285,7 @@ impl Loader<'_> {
             None => 24.0,
         };
         let antialias = match &r.antialias {
-            Some(v) => self.int_in(v, "antialias", 1, MAX_ANTIALIAS)?,
+            Some(v) => self.int_in(v, "antialias", 1, MAX_SAMPLES as i64)?,
             None => 4,
         };
         let ambient = match &r.ambient {
@@ -326,7 +325,7 @@ impl Loader<'_> {
             ));
         }
         let frames = ((end - start) * fps + 1e-9).floor() + 1.0;
-        if frames.is_nan() || frames > MAX_FRAMES {
+        if frames.is_nan() || frames > MAX_FRAMES as f64 {
             let at = r.fps.as_ref().map_or(at, |v| v.span());
             return Err(self.err(
                 at,
@@ -451,265 +450,5 @@ impl Loader<'_> {
             direction: direction.as_vec3(),
             color: color * intensity as f32,
         })
-    }
-
-    /// Objects in file order, and an order in which every parent comes before its children.
-    #[allow(clippy::type_complexity)]
-    fn objects(
-        &self,
-        raws: Vec<Spanned<raw::Object>>,
-    ) -> Result<(Vec<Object>, Vec<usize>, Vec<super::ModelInstance>)> {
-        let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
-        for o in &raws {
-            let Some(name) = &o.get_ref().name else {
-                return Err(self.err(
-                    o.span(),
-                    "an [[object]] needs a name",
-                    "add name = \"…\", unique in the scene",
-                ));
-            };
-            let n = name.get_ref();
-            if n.is_empty() || n == "camera" {
-                return Err(self.err(
-                    name.span(),
-                    format!("`{n}` cannot be an object name"),
-                    "names must be non-empty, and `camera` is reserved for the camera",
-                ));
-            }
-            if let Some((_, first)) = names.iter().find(|(m, _)| m == n) {
-                let (line, _) = crate::diag::line_col(self.src, first.start);
-                return Err(self.err(
-                    name.span(),
-                    format!("duplicate object name `{n}` (first used on line {line})"),
-                    "object names must be unique: rename one of them",
-                ));
-            }
-            names.push((n.clone(), name.span()));
-        }
-        let mut parents = Vec::with_capacity(raws.len());
-        for o in &raws {
-            let p = match &o.get_ref().parent {
-                None => None,
-                Some(p) => match names.iter().position(|(n, _)| n == p.get_ref()) {
-                    Some(i) => Some(i),
-                    None => {
-                        let known: Vec<&str> = names.iter().map(|(n, _)| n.as_str()).collect();
-                        return Err(self.err(
-                            p.span(),
-                            format!("no object is named `{}`", p.get_ref()),
-                            format!(
-                                "parent must be the name of another object: {}",
-                                if known.is_empty() {
-                                    "this scene has none".to_string()
-                                } else {
-                                    known.join(", ")
-                                }
-                            ),
-                        ));
-                    }
-                },
-            };
-            parents.push(p);
-        }
-        let order = self.parent_order(&raws, &parents, &names)?;
-        let mut objects = Vec::with_capacity(raws.len());
-        let mut models = Vec::new();
-        for (i, (o, parent)) in raws.into_iter().zip(parents).enumerate() {
-            let (object, model) = self.object(o.into_inner(), parent)?;
-            if let Some(m) = model {
-                models.push(super::ModelInstance {
-                    model: std::sync::Arc::new(m),
-                    parent: Some(i),
-                    prefix: format!("{}/", object.name),
-                });
-            }
-            objects.push(object);
-        }
-        Ok((objects, order, models))
-    }
-
-    /// Parents before children, refusing loops (each chain is walked once).
-    fn parent_order(
-        &self,
-        raws: &[Spanned<raw::Object>],
-        parents: &[Option<usize>],
-        names: &[(String, Range<usize>)],
-    ) -> Result<Vec<usize>> {
-        // 0 = not visited, 1 = on the current chain, 2 = placed.
-        let mut state = vec![0u8; parents.len()];
-        let mut order = Vec::with_capacity(parents.len());
-        let mut chain: Vec<usize> = Vec::new();
-        for i in 0..parents.len() {
-            let mut j = i;
-            chain.clear();
-            loop {
-                match state[j] {
-                    2 => break,
-                    1 => {
-                        let start = chain.iter().position(|&k| k == j).unwrap_or(0);
-                        let mut path: Vec<&str> = chain[start..]
-                            .iter()
-                            .map(|&k| names[k].0.as_str())
-                            .collect();
-                        path.push(names[j].0.as_str());
-                        let span = raws[j]
-                            .get_ref()
-                            .parent
-                            .as_ref()
-                            .map_or(names[j].1.clone(), |p| p.span());
-                        return Err(self.err(
-                            span,
-                            format!("parents form a loop: {}", path.join(" → ")),
-                            "parent chains must end at an object without a parent",
-                        ));
-                    }
-                    _ => {
-                        state[j] = 1;
-                        chain.push(j);
-                        match parents[j] {
-                            Some(p) => j = p,
-                            None => break,
-                        }
-                    }
-                }
-            }
-            for &k in chain.iter().rev() {
-                state[k] = 2;
-                order.push(k);
-            }
-        }
-        Ok(order)
-    }
-
-    fn object(
-        &self,
-        o: raw::Object,
-        parent: Option<usize>,
-    ) -> Result<(Object, Option<crate::gltf::Model>)> {
-        let name = o.name.clone().map(Spanned::into_inner).unwrap_or_default();
-        let model = self.model(&o)?;
-        let mesh = match (&o.mesh, &model) {
-            (Some(m), None) => self.mesh(m)?,
-            (None, None) => MeshSpec::Builtin(BuiltinMesh::Cube),
-            (_, Some((path, _))) => MeshSpec::Model(path.clone()),
-        };
-        let model = model.map(|(_, m)| m);
-        let color = match &o.color {
-            Some(c) => self.color(c, "color")?,
-            None => Vec3::splat(0xcc as f32 / 255.0),
-        };
-        let scale = match &o.scale {
-            Some(s) => {
-                let v = s.get_ref().0;
-                if v.iter().all(|x| x.is_finite() && *x != 0.0) {
-                    DVec3::from_array(v)
-                } else {
-                    return Err(self.err(
-                        s.span(),
-                        format!(
-                            "scale [{}, {}, {}] must be finite and non-zero",
-                            v[0], v[1], v[2]
-                        ),
-                        "write a non-zero number, or [x, y, z] with non-zero finite components",
-                    ));
-                }
-            }
-            None => DVec3::ONE,
-        };
-        let ks = match &o.ks {
-            Some(v) => self.number(v, "ks", |x| x >= 0.0, "0 or more")?,
-            None => 0.5,
-        };
-        let shininess = match &o.shininess {
-            Some(v) => self.number(v, "shininess", |x| x > 0.0, "above 0")?,
-            None => 32.0,
-        };
-        let animation = self.animation(
-            &format!("object `{name}`"),
-            o.interpolation,
-            o.ends,
-            &o.keys,
-        )?;
-        Ok((
-            Object {
-                name,
-                mesh,
-                color,
-                scale,
-                unlit: o.unlit.unwrap_or(false),
-                parent,
-                ks: ks as f32,
-                shininess: shininess as f32,
-                motion_path: o.motion_path.unwrap_or(false),
-                animation,
-            },
-            model,
-        ))
-    }
-
-    /// `model = "file.glb"` with its `animation` and `gltf_scene`, loaded.
-    fn model(&self, o: &raw::Object) -> Result<Option<(std::path::PathBuf, crate::gltf::Model)>> {
-        let Some(m) = &o.model else {
-            for (key, span) in [
-                ("animation", o.animation.as_ref().map(|a| a.span())),
-                ("gltf_scene", o.gltf_scene.as_ref().map(|a| a.span())),
-            ] {
-                if let Some(span) = span {
-                    return Err(self.err(
-                        span,
-                        format!("`{key}` applies to a glTF model, and this object has no `model`"),
-                        "add model = \"file.glb\", or remove it",
-                    ));
-                }
-            }
-            return Ok(None);
-        };
-        if let Some(mesh) = &o.mesh {
-            return Err(self.err(
-                mesh.span(),
-                "`mesh` and `model` exclude each other: the object draws the model's meshes",
-                "remove `mesh`, or `model`",
-            ));
-        }
-        let dir = self.file.parent().unwrap_or(Path::new(""));
-        let path = dir.join(m.get_ref());
-        let sel = crate::gltf::Selection {
-            animations: o
-                .animation
-                .as_ref()
-                .map(|a| {
-                    a.get_ref()
-                        .split(',')
-                        .map(|s| s.trim().to_string())
-                        .collect()
-                })
-                .unwrap_or_default(),
-            scene: o.gltf_scene.as_ref().map(|s| match s.get_ref() {
-                raw::NameOrIndex::Index(i) => i.to_string(),
-                raw::NameOrIndex::Name(n) => n.clone(),
-            }),
-            camera: None,
-            resample: false,
-        };
-        let model = crate::gltf::Model::load(&path, &sel).map_err(|e| {
-            let span = match &e.kind {
-                crate::gltf::GltfErrorKind::Selection(_)
-                    if o.animation.is_some() || o.gltf_scene.is_some() =>
-                {
-                    o.animation
-                        .as_ref()
-                        .map(|a| a.span())
-                        .or(o.gltf_scene.as_ref().map(|a| a.span()))
-                        .unwrap_or(m.span())
-                }
-                _ => m.span(),
-            };
-            self.err(
-                span,
-                e.to_string(),
-                "the model is a glTF 2.0 file (.gltf or .glb), relative to the scene file",
-            )
-        })?;
-        Ok(Some((path, model)))
     }
 }

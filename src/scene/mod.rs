@@ -1,6 +1,6 @@
 //! Scene files: TOML → a validated [`Scene`].
 //!
-//! OWNER: issue 2 (loader). The model in `model.rs` is what the renderer and the plots read.
+//! The model in `model.rs` is what the renderer and the plots read.
 
 mod gltf;
 mod keys;
@@ -9,13 +9,17 @@ mod load;
 mod load_tests;
 mod mesh;
 mod model;
+mod objects;
 mod raw;
 mod rows;
 
 #[cfg(test)]
 mod fuzz;
 
-pub use gltf::{SceneOptions, AUTO_DIRECTION, AUTO_FILL, AUTO_FOV_DEGREES};
+pub use gltf::SceneOptions;
 pub use load::LoadError;
-pub use model::*;
+pub use model::{
+    BuiltinMesh, Camera, CameraProjection, Color, Light, MeshSpec, ModelInstance, Object,
+    RenderSettings, Scene,
+};
 pub use rows::{PoseRow, PoseSpace};

@@ -23,9 +23,13 @@ use super::{Key, SplineValue};
 /// One Hermite key: time, value, in-tangent `a` and out-tangent `b` (per second).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HermiteKey<T> {
+    /// Time.
     pub t: f64,
+    /// Value `v_k`.
     pub value: T,
+    /// In-tangent `a_k` (per second).
     pub in_tangent: T,
+    /// Out-tangent `b_k` (per second).
     pub out_tangent: T,
 }
 

@@ -1,63 +1,14 @@
-//! Triangle meshes: the built-ins (all centred on the origin, counter-clockwise seen from
-//! outside) and Wavefront OBJ files.
+//! The geometry of the built-in meshes: all centred on the origin, counter-clockwise seen
+//! from outside.
 
 use std::f32::consts::PI;
-use std::path::Path;
 
 use glam::{Quat, Vec3};
 
-use super::RenderError;
-use crate::scene::{BuiltinMesh, Color};
-
-/// An indexed triangle mesh in object space.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Mesh {
-    pub positions: Vec<Vec3>,
-    /// One per position, unit length.
-    pub normals: Vec<Vec3>,
-    /// Counter-clockwise seen from the side the normals point to.
-    pub triangles: Vec<[u32; 3]>,
-    /// Closed meshes are drawn with back faces culled; open ones (plane, OBJ files) are
-    /// two-sided: a back face is drawn with its normal flipped.
-    pub closed: bool,
-    /// Colours of parts (the axes gizmo); empty: the whole mesh has the object's colour.
-    pub palette: Vec<Color>,
-    /// Per triangle, an index into `palette` (empty when `palette` is).
-    pub tri_palette: Vec<u8>,
-}
+use super::Mesh;
 
 impl Mesh {
-    fn empty(closed: bool) -> Mesh {
-        Mesh {
-            positions: Vec::new(),
-            normals: Vec::new(),
-            triangles: Vec::new(),
-            closed,
-            palette: Vec::new(),
-            tri_palette: Vec::new(),
-        }
-    }
-
-    /// The built-in mesh `b`.
-    #[must_use]
-    pub fn builtin(b: BuiltinMesh) -> Mesh {
-        match b {
-            BuiltinMesh::Cube => Mesh::cube(),
-            BuiltinMesh::Sphere { segments, rings } => Mesh::sphere(segments, rings),
-            BuiltinMesh::Plane => Mesh::plane(),
-            BuiltinMesh::Cylinder { segments } => Mesh::cylinder(segments),
-            BuiltinMesh::Cone { segments } => Mesh::cone(segments),
-            BuiltinMesh::Torus {
-                major,
-                minor,
-                segments,
-                rings,
-            } => Mesh::torus(major, minor, segments, rings),
-            BuiltinMesh::Axes => Mesh::axes(),
-        }
-    }
-
-    fn push_quad(&mut self, corners: [Vec3; 4], normal: Vec3) {
+    pub(super) fn push_quad(&mut self, corners: [Vec3; 4], normal: Vec3) {
         let base = self.positions.len() as u32;
         self.positions.extend_from_slice(&corners);
         self.normals.extend_from_slice(&[normal; 4]);
@@ -66,7 +17,8 @@ impl Mesh {
     }
 
     /// Cube of side 1, flat faces: 24 vertices, 12 triangles, each face split along the
-    /// same diagonal as W1's reference geometry (`peers/common/w1_scene.py`).
+    /// same diagonal as the W1 benchmark's reference geometry (peers render the same
+    /// triangles).
     #[must_use]
     pub fn cube() -> Mesh {
         let mut m = Mesh::empty(true);
@@ -117,7 +69,7 @@ impl Mesh {
         m
     }
 
-    /// UV sphere of radius 0.5 (WORKLOADS.md W1): poles `(0, ±½, 0)`, rings `r = 1 … N−1` of
+    /// UV sphere of radius 0.5 (the W1 benchmark's construction): poles `(0, ±½, 0)`, rings `r = 1 … N−1` of
     /// `S` vertices `p = ½ (sin φ cos θ, cos φ, −sin φ sin θ)`, `φ = π r/N`, `θ = 2π s/S`;
     /// cap fans `(pole, v(1,s), v(1,s+1))` and `(pole, v(N−1,s+1), v(N−1,s))`, quads
     /// `v(r,s) v(r+1,s) v(r+1,s+1) v(r,s+1)` split (0,1,2) (0,2,3); smooth normals `p/R`.
@@ -332,172 +284,5 @@ impl Mesh {
             3,
         );
         m
-    }
-
-    /// Loads a Wavefront OBJ file: every object in it, polygons triangulated, normals from
-    /// the file or, when it has none, flat face normals (as Blender and three.js do).
-    /// Drawn two-sided, since an OBJ file need not be closed.
-    pub fn load_obj(path: &Path) -> Result<Mesh, RenderError> {
-        let err = |message: String| RenderError::Mesh {
-            path: path.to_path_buf(),
-            message,
-        };
-        std::fs::metadata(path).map_err(|e| err(format!("cannot read the mesh file: {e}")))?;
-        let opts = tobj::LoadOptions {
-            triangulate: true,
-            single_index: true,
-            ..Default::default()
-        };
-        let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| {
-            err(format!(
-                "not a valid Wavefront OBJ file ({e}); faces must index existing `v` lines"
-            ))
-        })?;
-        let mut m = Mesh::empty(false);
-        for model in &models {
-            let mesh = &model.mesh;
-            let count = mesh.positions.len() / 3;
-            let pos: Vec<Vec3> = mesh
-                .positions
-                .chunks_exact(3)
-                .map(|c| Vec3::new(c[0], c[1], c[2]))
-                .collect();
-            if pos.iter().any(|p| !p.is_finite()) {
-                return Err(err(format!(
-                    "object `{}` has a vertex that is not a finite number",
-                    model.name
-                )));
-            }
-            let has_normals = mesh.normals.len() == mesh.positions.len();
-            for tri in mesh.indices.chunks_exact(3) {
-                if tri.iter().any(|&i| i as usize >= count) {
-                    return Err(err(format!(
-                        "object `{}` has a face with a vertex index past its {count} vertices",
-                        model.name
-                    )));
-                }
-                let p = [0, 1, 2].map(|k| pos[tri[k] as usize]);
-                let face = (p[1] - p[0]).cross(p[2] - p[0]);
-                if face.length_squared() == 0.0 {
-                    continue;
-                }
-                let base = m.positions.len() as u32;
-                for k in 0..3 {
-                    let i = tri[k] as usize;
-                    m.positions.push(p[k]);
-                    let n = if has_normals {
-                        let n = Vec3::new(
-                            mesh.normals[3 * i],
-                            mesh.normals[3 * i + 1],
-                            mesh.normals[3 * i + 2],
-                        );
-                        n.try_normalize().unwrap_or(face.normalize())
-                    } else {
-                        face.normalize()
-                    };
-                    m.normals.push(n);
-                }
-                m.triangles.push([base, base + 1, base + 2]);
-            }
-        }
-        if m.triangles.is_empty() {
-            return Err(err(
-                "the file has no faces (`f` lines); a mesh needs at least one triangle".into(),
-            ));
-        }
-        Ok(m)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Every triangle's geometric normal agrees with its vertex normals (so it is
-    /// counter-clockwise seen from outside), and a closed mesh has every edge used once
-    /// in each direction.
-    fn check_outward_and_closed(m: &Mesh, name: &str) {
-        for (k, t) in m.triangles.iter().enumerate() {
-            let p = t.map(|i| m.positions[i as usize]);
-            let face = (p[1] - p[0]).cross(p[2] - p[0]);
-            let n: Vec3 = t.iter().map(|&i| m.normals[i as usize]).sum();
-            assert!(face.dot(n) > 0.0, "{name}: triangle {k} {p:?} faces inward");
-        }
-        if m.closed {
-            use std::collections::HashMap;
-            // Edges by position (flat meshes duplicate vertices at creases).
-            let key = |v: Vec3| (v * 1e5).round().as_ivec3().to_array();
-            let mut edges: HashMap<([i32; 3], [i32; 3]), i32> = HashMap::new();
-            for t in &m.triangles {
-                for i in 0..3 {
-                    let a = key(m.positions[t[i] as usize]);
-                    let b = key(m.positions[t[(i + 1) % 3] as usize]);
-                    *edges.entry((a, b)).or_default() += 1;
-                    *edges.entry((b, a)).or_default() -= 1;
-                }
-            }
-            let open: Vec<_> = edges.iter().filter(|(_, &c)| c != 0).collect();
-            assert!(open.is_empty(), "{name}: {} unmatched edges", open.len());
-        }
-    }
-
-    #[test]
-    fn builtins_are_outward_and_closed() {
-        check_outward_and_closed(&Mesh::cube(), "cube");
-        check_outward_and_closed(&Mesh::sphere(32, 16), "sphere");
-        check_outward_and_closed(&Mesh::sphere(5, 3), "coarse sphere");
-        check_outward_and_closed(&Mesh::plane(), "plane");
-        check_outward_and_closed(&Mesh::cylinder(12), "cylinder");
-        check_outward_and_closed(&Mesh::cone(12), "cone");
-        check_outward_and_closed(&Mesh::torus(0.35, 0.15, 24, 12), "torus");
-        check_outward_and_closed(&Mesh::axes(), "axes");
-    }
-
-    #[test]
-    fn sphere_is_the_w1_construction() {
-        let m = Mesh::sphere(32, 16);
-        assert_eq!(m.positions.len(), 482);
-        assert_eq!(m.triangles.len(), 960);
-        for (p, n) in m.positions.iter().zip(&m.normals) {
-            assert!((p.length() - 0.5).abs() < 1e-6, "{p}");
-            assert!((*n - *p * 2.0).length() < 1e-6);
-        }
-        // v(1, 0) = ½ (sin(π/16), cos(π/16), 0); v(1, 8) at θ = π/2: z = −½ sin(π/16).
-        let a = std::f32::consts::PI / 16.0;
-        assert!((m.positions[1] - Vec3::new(0.5 * a.sin(), 0.5 * a.cos(), 0.0)).length() < 1e-6);
-        assert!((m.positions[9].z + 0.5 * a.sin()).abs() < 1e-6);
-        // Top cap fan first: (pole, v(1,0), v(1,1)).
-        assert_eq!(m.triangles[0], [0, 1, 2]);
-    }
-
-    #[test]
-    fn cube_has_side_one() {
-        let m = Mesh::cube();
-        assert_eq!(m.triangles.len(), 12);
-        for p in &m.positions {
-            assert_eq!(p.abs(), Vec3::splat(0.5));
-        }
-    }
-
-    #[test]
-    fn obj_without_normals_gets_face_normals_and_bad_files_are_named() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("quad.obj");
-        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n").unwrap();
-        let m = Mesh::load_obj(&p).unwrap();
-        assert_eq!(m.triangles.len(), 2);
-        assert!(m.normals.iter().all(|n| *n == Vec3::Z));
-
-        let bad = dir.path().join("bad.obj");
-        std::fs::write(&bad, "v 0 0 0\nf 1 2 3\n").unwrap();
-        let e = Mesh::load_obj(&bad).unwrap_err().to_string();
-        assert!(e.contains("bad.obj"), "{e}");
-
-        let missing = dir.path().join("missing.obj");
-        let e = Mesh::load_obj(&missing).unwrap_err().to_string();
-        assert!(
-            e.contains("missing.obj") && e.contains("cannot read"),
-            "{e}"
-        );
     }
 }
