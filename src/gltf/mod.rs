@@ -8,6 +8,8 @@
 //! animation.rs  samplers → spline channels (STEP, LINEAR, CUBICSPLINE)
 //! mesh.rs       primitives → triangles with their attributes
 //! model.rs      the selected scene: nodes, names, local and world transforms, cameras
+//! select.rs     picking animations, scenes and cameras by name or index; camera checks
+//! trs.rs        T, R, S and matrix decomposition
 //! ```
 
 mod accessor;
@@ -17,9 +19,13 @@ mod file;
 mod mesh;
 mod model;
 mod raw;
+mod select;
+mod trs;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_input;
 
 pub use accessor::{decode, Decoded};
 pub use animation::{RotationChannel, SamplerMode, VecChannel};

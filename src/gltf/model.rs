@@ -3,12 +3,14 @@
 
 use std::sync::Arc;
 
-use glam::{DMat3, DMat4, DQuat, DVec3};
+use glam::{DMat4, DQuat, DVec3};
 
 use super::animation::{read_sampler, rotation_channel, vec_channel, RotationChannel, VecChannel};
 use super::error::{GltfError, GltfErrorKind, Result};
 use super::file::Document;
 use super::mesh::{read_mesh, MeshData};
+use super::select::{camera, pick, select_animations, select_camera};
+pub use super::trs::{decompose, Trs};
 
 /// Which animations, scene and camera to use (the command line's `--animation`,
 /// `--gltf-scene`, `--camera`).
@@ -107,59 +109,6 @@ pub struct Model {
     pub warnings: Vec<String>,
     /// The parsed file, for the shading stage (materials, textures, images).
     pub document: Arc<Document>,
-}
-
-/// A local transform at one time: translation, rotation, scale, or a matrix.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Trs {
-    /// Translation.
-    pub t: DVec3,
-    /// Rotation (unit).
-    pub r: DQuat,
-    /// Scale.
-    pub s: DVec3,
-}
-
-impl Trs {
-    #[must_use]
-    /// `T · R · S`.
-    pub fn matrix(&self) -> DMat4 {
-        DMat4::from_scale_rotation_translation(self.s, self.r, self.t)
-    }
-}
-
-/// `M = T·R·S` split into translation, rotation and scale: `s_i = |column i|`, with `s_x`
-/// negated when the determinant is negative; the rotation is that of the columns divided by
-/// their scales (exact when `M` has no shear). A zero column keeps the rotation of the
-/// others (the identity when fewer than two remain).
-#[must_use]
-pub fn decompose(m: &DMat4) -> Trs {
-    let t = m.w_axis.truncate();
-    let cols = [
-        m.x_axis.truncate(),
-        m.y_axis.truncate(),
-        m.z_axis.truncate(),
-    ];
-    let mut s = DVec3::new(cols[0].length(), cols[1].length(), cols[2].length());
-    let det = DMat3::from_cols(cols[0], cols[1], cols[2]).determinant();
-    if det < 0.0 {
-        s.x = -s.x;
-    }
-    let tiny = 1e-300;
-    let unit = |c: DVec3, l: f64| if l.abs() > tiny { Some(c / l) } else { None };
-    let (x, y, z) = (unit(cols[0], s.x), unit(cols[1], s.y), unit(cols[2], s.z));
-    let r = match (x, y, z) {
-        (Some(x), Some(y), Some(z)) => DQuat::from_mat3(&DMat3::from_cols(x, y, z)),
-        (None, Some(y), Some(z)) => DQuat::from_mat3(&DMat3::from_cols(y.cross(z), y, z)),
-        (Some(x), None, Some(z)) => DQuat::from_mat3(&DMat3::from_cols(x, z.cross(x), z)),
-        (Some(x), Some(y), None) => DQuat::from_mat3(&DMat3::from_cols(x, y, x.cross(y))),
-        _ => DQuat::IDENTITY,
-    };
-    Trs {
-        t,
-        r: r.normalize(),
-        s,
-    }
 }
 
 impl Model {
@@ -536,150 +485,5 @@ impl Model {
     #[must_use]
     pub fn frame_count(&self, fps: f64) -> u64 {
         (self.end * fps + 1e-9).floor() as u64 + 1
-    }
-}
-
-/// Index of `s` among `names` (a name, or an index when it is a number and no name matches).
-fn pick<'a>(
-    s: &str,
-    names: impl Iterator<Item = Option<&'a str>>,
-    option: &str,
-    what: &str,
-) -> Result<usize> {
-    let names: Vec<Option<&str>> = names.collect();
-    if let Some(i) = names.iter().position(|n| *n == Some(s)) {
-        return Ok(i);
-    }
-    if let Ok(i) = s.parse::<usize>() {
-        if i < names.len() {
-            return Ok(i);
-        }
-    }
-    let list: Vec<String> = names
-        .iter()
-        .enumerate()
-        .map(|(i, n)| match n {
-            Some(n) => format!("{i} ({n})"),
-            None => i.to_string(),
-        })
-        .collect();
-    Err(GltfErrorKind::Selection(format!(
-        "{option} {s}: the file has no {what} of that name or index; it has: {}",
-        if list.is_empty() {
-            "none".to_string()
-        } else {
-            list.join(", ")
-        }
-    )))
-}
-
-fn select_animations(doc: &Document, wanted: &[String]) -> Result<Vec<usize>> {
-    let anims = &doc.root.animations;
-    if wanted.is_empty() || wanted.iter().any(|w| w == "all") {
-        return Ok((0..anims.len()).collect());
-    }
-    let mut out = Vec::new();
-    for w in wanted {
-        out.push(pick(
-            w,
-            anims.iter().map(|a| a.name.as_deref()),
-            "--animation",
-            "animation",
-        )?);
-    }
-    out.sort_unstable();
-    out.dedup();
-    Ok(out)
-}
-
-fn select_camera(s: &str, objects: &[usize], nodes: &[Node], count: usize) -> Result<usize> {
-    if let Some(&i) = objects
-        .iter()
-        .find(|&&i| nodes[i].name == s && nodes[i].camera.is_some())
-    {
-        return Ok(i);
-    }
-    if let Ok(c) = s.parse::<usize>() {
-        if let Some(&i) = objects.iter().find(|&&i| nodes[i].camera == Some(c)) {
-            return Ok(i);
-        }
-    }
-    let list: Vec<String> = objects
-        .iter()
-        .filter_map(|&i| {
-            nodes[i]
-                .camera
-                .map(|c| format!("{} (camera {c})", nodes[i].name))
-        })
-        .collect();
-    Err(GltfErrorKind::Selection(format!(
-        "--camera {s}: no node of the scene with a camera has that name, and no node uses camera index {s} (the file has {count} cameras); camera nodes: {}",
-        if list.is_empty() { "none".to_string() } else { list.join(", ") }
-    )))
-}
-
-fn camera(i: usize, c: &super::raw::Camera) -> Result<Projection> {
-    let at = |p: &str| format!("cameras[{i}].{p}");
-    match c.kind.as_str() {
-        "perspective" => {
-            let p = c.perspective.as_ref().ok_or_else(|| {
-                GltfErrorKind::at(at("perspective"), "is missing for a perspective camera")
-            })?;
-            if !(p.yfov > 0.0 && p.yfov < std::f64::consts::PI) {
-                return Err(GltfErrorKind::at(
-                    at("perspective.yfov"),
-                    format!("{} must be between 0 and π radians", p.yfov),
-                ));
-            }
-            if !(p.znear > 0.0 && p.znear.is_finite()) {
-                return Err(GltfErrorKind::at(
-                    at("perspective.znear"),
-                    format!("{} must be a positive number", p.znear),
-                ));
-            }
-            if let Some(f) = p.zfar {
-                if !(f > p.znear && f.is_finite()) {
-                    return Err(GltfErrorKind::at(
-                        at("perspective.zfar"),
-                        format!("{f} must be larger than znear ({})", p.znear),
-                    ));
-                }
-            }
-            Ok(Projection::Perspective {
-                yfov: p.yfov,
-                znear: p.znear,
-                zfar: p.zfar,
-            })
-        }
-        "orthographic" => {
-            let o = c.orthographic.as_ref().ok_or_else(|| {
-                GltfErrorKind::at(at("orthographic"), "is missing for an orthographic camera")
-            })?;
-            if !(o.xmag.is_finite() && o.ymag.is_finite() && o.xmag != 0.0 && o.ymag != 0.0) {
-                return Err(GltfErrorKind::at(
-                    at("orthographic"),
-                    "xmag and ymag must be finite and not zero",
-                ));
-            }
-            if !(o.znear >= 0.0 && o.zfar > o.znear && o.zfar.is_finite()) {
-                return Err(GltfErrorKind::at(
-                    at("orthographic"),
-                    format!(
-                        "znear = {} and zfar = {}: need 0 ≤ znear < zfar",
-                        o.znear, o.zfar
-                    ),
-                ));
-            }
-            Ok(Projection::Orthographic {
-                xmag: o.xmag,
-                ymag: o.ymag,
-                znear: o.znear,
-                zfar: o.zfar,
-            })
-        }
-        other => Err(GltfErrorKind::at(
-            at("type"),
-            format!("`{other}`: must be perspective or orthographic"),
-        )),
     }
 }
