@@ -373,8 +373,8 @@ fn channel_series(cx: &Ctx, s: &Spanned<RawSeries>, index: usize) -> Result<Seri
             )
             .with_help("the path is relative to the plot file"),
         e @ (crate::scene::LoadError::Gltf(_) | crate::scene::LoadError::Option(_)) => cx
-            .err(scene_rel.span(), e.to_string())
-            .with_help("a plot file's channels read TOML scenes"),
+            .at(scene_rel.span(), e.to_string())
+            .with_help("the scene is a TOML or glTF file, relative to the plot file"),
     })?;
     let spec = crate::plot::ChannelSpec::parse(chan.get_ref())
         .map_err(|e| cx.at(chan.span(), e.to_string()))?;
