@@ -7,6 +7,7 @@
 //! scene/  TOML → validated `Scene` (file, line and column in every error)
 //! spline/ keys → value at time t (one generic de Casteljau / Catmull-Rom for
 //!         numbers, vectors and quaternions; `Interpolation` and `Ends` defined once)
+//! gltf/   glTF 2.0 files → nodes, animation channels, meshes, cameras
 //! anim    RBTs, channels, parent chains (`Hierarchy`) → world pose of every object at t
 //! mesh/   built-in meshes and OBJ files → triangles
 //! raster/ triangles → pixels (our own half-space rasterizer)
@@ -44,6 +45,7 @@ mod color;
 mod diag;
 mod diff;
 mod encode;
+pub mod gltf;
 pub mod limits;
 pub mod mesh;
 mod output;
@@ -55,15 +57,19 @@ mod spline;
 
 // Scene files → the validated model.
 pub use scene::{
-    arcball_drag, arcball_key, arcball_point, BuiltinMesh, Camera, Color, Light, LoadError,
-    MeshSpec, Object, RenderSettings, Scene,
+    arcball_drag, arcball_key, arcball_point, BuiltinMesh, Camera, CameraProjection, Color, Light,
+    LoadError, MeshSpec, ModelInstance, Object, PoseRow, PoseSpace, RenderSettings, Scene,
+    SceneOptions,
 };
+
+// glTF files → nodes, channels, meshes, cameras.
+pub use gltf::Selection;
 
 // Keys → values at time t.
 pub use spline::{
-    bernstein, de_casteljau, de_casteljau_levels, qpow, short, slerp, BezierPatch, Channel,
-    ChannelError, CubicBezier, DeCasteljau, Ends, Interpolation, Key, PatchSample, PreparedBezier,
-    QuatArc, Segment, SplineValue, MAX_PATCH_DEGREE,
+    bernstein, de_casteljau, de_casteljau_levels, hermite_keys, qpow, short, slerp, BezierPatch,
+    Channel, ChannelError, CubicBezier, DeCasteljau, Ends, HermiteKey, Interpolation, Key,
+    PatchSample, PreparedBezier, QuatArc, Segment, SplineValue, MAX_PATCH_DEGREE,
 };
 
 // Channels and parent chains → poses.

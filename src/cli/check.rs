@@ -62,6 +62,8 @@ pub struct Args {
     out: Option<PathBuf>,
     #[command(flatten)]
     ci: CiArgs,
+    #[command(flatten)]
+    select: super::scene_args::SceneArgs,
 }
 
 /// `0,12,20..24` or `1-3,5` → the frames, sorted, without repeats, all below `total` (the
@@ -97,14 +99,17 @@ fn golden_frames(dir: &Path, name: &NamePattern, total: u64) -> Vec<u64> {
 
 /// True when the TOML file is a plot file ([figure] or [[series]] at the top level).
 fn is_plot(path: &Path) -> Result<bool, super::Error> {
-    let text = std::fs::read_to_string(path).map_err(|source| match source.kind() {
+    let bytes = std::fs::read(path).map_err(|source| match source.kind() {
         std::io::ErrorKind::NotFound => super::IoError::Missing(path.to_path_buf()),
         _ => super::IoError::Read {
             path: path.to_path_buf(),
             source,
         },
     })?;
-    Ok(Plot::is_plot_text(&text))
+    if flipbook::gltf::is_gltf(path, &bytes) {
+        return Ok(false);
+    }
+    Ok(Plot::is_plot_text(&String::from_utf8_lossy(&bytes)))
 }
 
 /// What is checked: the images, one at a time, with their golden paths.
@@ -158,7 +163,8 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
             .unwrap_or_else(|| "plot".to_string());
         Subject::Plot(Box::new(plot), args.golden.join(format!("{stem}.png")))
     } else {
-        let scene = Scene::load(&args.subject)?;
+        let scene = Scene::load_with(&args.subject, &args.select.options())?;
+        super::warn(&scene);
         let opts = RenderOptions {
             antialias: args.antialias,
             size: args.size,

@@ -7,6 +7,7 @@ mod plot;
 mod poses;
 mod render;
 mod review;
+mod scene_args;
 
 use std::process::ExitCode;
 
@@ -75,6 +76,15 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Diff(a) => diff::run(a),
         Command::Check(a) => check::run(a),
         Command::Review(a) => review::run(a),
+    }
+}
+
+/// Prints the things a glTF file has that flipbook ignores, one line each, to stderr.
+pub fn warn(scene: &flipbook::Scene) {
+    for m in &scene.models {
+        for w in &m.model.warnings {
+            eprintln!("warning: {}: {w}", m.model.document.path.display());
+        }
     }
 }
 

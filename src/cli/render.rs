@@ -18,7 +18,7 @@ use super::encode::{check_output_file, progress_bar};
 /// Arguments of `flipbook render`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The scene file (TOML).
+    /// The scene file (TOML, or glTF: `.gltf`, `.glb`).
     pub scene: PathBuf,
     /// Output directory for the frames, frame_0000.png, … (created if missing). Optional
     /// with --video.
@@ -93,6 +93,8 @@ pub struct Args {
     /// No progress bar and no summary line.
     #[arg(short, long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub select: super::scene_args::SceneArgs,
 }
 
 /// The frames of this run: the list, then the shard's part of it.
@@ -115,7 +117,8 @@ fn job_frames(args: &Args, total: u64) -> Result<(Vec<u64>, Option<ResolvedShard
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
-    let scene = Scene::load(&args.scene)?;
+    let scene = Scene::load_with(&args.scene, &args.select.options())?;
+    super::warn(&scene);
     let opts = RenderOptions {
         antialias: args.antialias,
         size: args.size,

@@ -49,6 +49,12 @@ pub enum ChannelComponent {
     RotationY,
     /// `.rotation.z`
     RotationZ,
+    /// `.scale.x`
+    ScaleX,
+    /// `.scale.y`
+    ScaleY,
+    /// `.scale.z`
+    ScaleZ,
 }
 
 impl ChannelComponent {
@@ -64,10 +70,13 @@ impl ChannelComponent {
             ChannelComponent::RotationX => "rotation.x",
             ChannelComponent::RotationY => "rotation.y",
             ChannelComponent::RotationZ => "rotation.z",
+            ChannelComponent::ScaleX => "scale.x",
+            ChannelComponent::ScaleY => "scale.y",
+            ChannelComponent::ScaleZ => "scale.z",
         }
     }
 
-    const ALL: [ChannelComponent; 8] = [
+    const ALL: [ChannelComponent; 11] = [
         ChannelComponent::TranslationX,
         ChannelComponent::TranslationY,
         ChannelComponent::TranslationZ,
@@ -76,6 +85,9 @@ impl ChannelComponent {
         ChannelComponent::RotationX,
         ChannelComponent::RotationY,
         ChannelComponent::RotationZ,
+        ChannelComponent::ScaleX,
+        ChannelComponent::ScaleY,
+        ChannelComponent::ScaleZ,
     ];
 }
 
@@ -137,13 +149,18 @@ impl std::fmt::Display for ChannelSpec {
 /// Every channel spec a scene offers, objects in file order, then the camera.
 #[must_use]
 pub fn available_channels(scene: &Scene) -> Vec<String> {
-    let names = scene
-        .objects()
-        .iter()
-        .map(|o| o.name.as_str())
-        .chain(std::iter::once("camera"));
+    let mut names: Vec<String> = scene.pose_names();
+    // Without a glTF camera node the camera is the TOML one (or the fixed automatic one).
+    if scene.camera.node.is_some() {
+        names.retain(|n| n != "camera");
+    }
     names
-        .map(|n| format!("{n}.translation.{{x,y,z}}  {n}.rotation.{{angle,w,x,y,z}}"))
+        .iter()
+        .map(|n| {
+            format!(
+                "{n}.translation.{{x,y,z}}  {n}.rotation.{{angle,w,x,y,z}}  {n}.scale.{{x,y,z}}"
+            )
+        })
         .collect()
 }
 
@@ -302,13 +319,35 @@ fn hemisphere(q: DQuat, r: DQuat) -> DQuat {
 /// The series of one channel spec in `scene`, in colour `color`; `None` when the scene has
 /// no such object.
 pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8) -> Option<Series> {
-    let anim = find(scene, &spec.object)?;
     let span = (scene.render.start, scene.render.end);
+    let toml = if spec.object == "camera" && scene.camera.node.is_some() {
+        None
+    } else {
+        find(scene, &spec.object)
+    };
+    let Some(anim) = toml else {
+        let target = match (spec.object.as_str(), scene.camera.node) {
+            ("camera", Some((m, node))) => Some((&*scene.models[m].model, node)),
+            _ => gltf_node(scene, &spec.object),
+        };
+        let (model, node) = target?;
+        let (curve, polygon, markers) = gltf_series(model, node, spec.component, span);
+        let mut s = Series::new(curve, color);
+        s.label = spec.to_string();
+        s.polygon = polygon;
+        s.polygon_color = lighten(color, 0.45);
+        s.markers = markers;
+        return Some(s);
+    };
     use ChannelComponent as C;
     let tr = &anim.translation;
     let rot = &anim.rotation;
+    let sc = &anim.scale;
     let same = |v: DVec3, _: DVec3| v;
     let (curve, polygon, markers) = match spec.component {
+        C::ScaleX => channel_series(sc, |v: DVec3| v.x, same, DVec3::ONE, span),
+        C::ScaleY => channel_series(sc, |v: DVec3| v.y, same, DVec3::ONE, span),
+        C::ScaleZ => channel_series(sc, |v: DVec3| v.z, same, DVec3::ONE, span),
         C::TranslationX => channel_series(tr, |v: DVec3| v.x, same, DVec3::ZERO, span),
         C::TranslationY => channel_series(tr, |v: DVec3| v.y, same, DVec3::ZERO, span),
         C::TranslationZ => channel_series(tr, |v: DVec3| v.z, same, DVec3::ZERO, span),
@@ -379,6 +418,10 @@ pub(crate) fn lighten(c: super::Rgba8, k: f64) -> super::Rgba8 {
     let l = |v: u8| (f64::from(v) + (255.0 - f64::from(v)) * k).round() as u8;
     [l(c[0]), l(c[1]), l(c[2]), c[3]]
 }
+
+#[path = "channel_gltf.rs"]
+mod gltf;
+use self::gltf::{gltf_node, gltf_series};
 
 #[cfg(test)]
 #[path = "channel_tests.rs"]

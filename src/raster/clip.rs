@@ -11,11 +11,13 @@ use super::setup::{snap, Setup};
 /// clamped to the image).
 const GUARD: f64 = 4.0;
 
-/// The planes a vertex must be inside of, as signed distances (≥ 0 inside).
-fn plane_distances(c: DVec4, near: f64, far: f64) -> [f64; 6] {
+/// The planes a vertex must be inside of, as signed distances (≥ 0 inside). The eye
+/// distance is `w` (perspective) or `z` (orthographic).
+fn plane_distances(c: DVec4, near: f64, far: f64, ortho: bool) -> [f64; 6] {
+    let d = if ortho { c.z } else { c.w };
     [
-        c.w - near,
-        far - c.w,
+        d - near,
+        far - d,
         GUARD * c.w - c.x,
         GUARD * c.w + c.x,
         GUARD * c.w - c.y,
@@ -39,17 +41,17 @@ fn clip_polygon(
     poly: &[u32],
     verts: &mut Vec<Vertex>,
     p: usize,
-    near: f64,
-    far: f64,
+    vp: &Viewport,
     out: &mut Vec<u32>,
 ) {
+    let (near, far, ortho) = (vp.near, vp.far, vp.orthographic);
     out.clear();
     let n = poly.len();
     for i in 0..n {
         let a = poly[i];
         let b = poly[(i + 1) % n];
-        let da = plane_distances(verts[a as usize].clip, near, far)[p];
-        let db = plane_distances(verts[b as usize].clip, near, far)[p];
+        let da = plane_distances(verts[a as usize].clip, near, far, ortho)[p];
+        let db = plane_distances(verts[b as usize].clip, near, far, ortho)[p];
         if da >= 0.0 {
             out.push(a);
         }
@@ -82,7 +84,7 @@ pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewpor
             continue;
         }
         let flip = det < 0.0;
-        let d = c.map(|v| plane_distances(v, vp.near, vp.far));
+        let d = c.map(|v| plane_distances(v, vp.near, vp.far, vp.orthographic));
         let mut outside_all = false;
         let mut any_outside = [false; 6];
         for p in 0..6 {
@@ -103,7 +105,7 @@ pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewpor
         poly.extend_from_slice(&tri.v);
         for (p, &out) in any_outside.iter().enumerate() {
             if out && poly.len() >= 3 {
-                clip_polygon(&poly, verts, p, vp.near, vp.far, &mut tmp);
+                clip_polygon(&poly, verts, p, vp, &mut tmp);
                 std::mem::swap(&mut poly, &mut tmp);
             }
         }

@@ -24,7 +24,7 @@ fn oracle(draw: &mut DrawList, vp: &Viewport) -> Vec<u32> {
     for s in &setups {
         for py in s.bbox[1]..s.bbox[3] {
             for px in s.bbox[0]..s.bbox[2] {
-                let z = (s.iw[0] + s.dz[0] * (px as f32 - s.origin[0]))
+                let z = (s.z[0] + s.dz[0] * (px as f32 - s.origin[0]))
                     + s.dz[1] * (py as f32 - s.origin[1]);
                 for (k, &(ox, oy)) in vp.pattern.fixed.iter().enumerate() {
                     let (sx, sy) = (
@@ -103,6 +103,7 @@ proptest! {
             height: 90,
             near: 0.1,
             far: 100.0,
+            orthographic: false,
             pattern: SamplePattern::new(samples).unwrap(),
         };
         let mut a = draw_list(&tris, vp.width, vp.height);

@@ -34,8 +34,11 @@ pub(super) struct Setup {
     pub(super) origin: [f32; 2],
     pub(super) l1: [f32; 2],
     pub(super) l2: [f32; 2],
-    /// `1/w` at the vertices and its screen-space gradient.
+    /// `1/w` at the vertices (the perspective-correct weights; 1 when orthographic).
     pub(super) iw: [f32; 3],
+    /// Depth at the vertices (larger is nearer: `1/w`, or `2 − d/far` when orthographic,
+    /// affine in screen space either way) and its screen-space gradient.
+    pub(super) z: [f32; 3],
     pub(super) dz: [f32; 2],
     /// Vertex indices (same order as `x`, `y`), material, and whether the normal flips.
     pub(super) v: [u32; 3],
@@ -55,6 +58,10 @@ pub(super) fn snap(
     let mut x = [0i64; 3];
     let mut y = [0i64; 3];
     let mut iw = [0f32; 3];
+    let mut z = [0f32; 3];
+    // Orthographic depth 2 − d/far lies in (1, 2] for d in [0, far) (an orthographic far
+    // plane is finite).
+    let far = if vp.far.is_finite() { vp.far } else { 1e30 };
     for k in 0..3 {
         let c = verts[v[k] as usize].clip;
         let inv = 1.0 / c.w;
@@ -63,6 +70,11 @@ pub(super) fn snap(
         x[k] = (px * ONE as f64).round() as i64;
         y[k] = (py * ONE as f64).round() as i64;
         iw[k] = inv as f32;
+        z[k] = if vp.orthographic {
+            (2.0 - c.z / far) as f32
+        } else {
+            inv as f32
+        };
     }
     let mut v = v;
     let mut area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
@@ -72,6 +84,7 @@ pub(super) fn snap(
         x.swap(1, 2);
         y.swap(1, 2);
         iw.swap(1, 2);
+        z.swap(1, 2);
         v.swap(1, 2);
         area = -area;
     }
@@ -107,7 +120,7 @@ pub(super) fn snap(
     // both vanish at v0, so relative to v0 they are linear: E(p) = −Δy·(px − x0) + Δx·(py − y0).
     let l1 = [-(fy[0] - fy[2]) / area_f, (fx[0] - fx[2]) / area_f];
     let l2 = [-(fy[1] - fy[0]) / area_f, (fx[1] - fx[0]) / area_f];
-    let (d1, d2) = (f64::from(iw[1] - iw[0]), f64::from(iw[2] - iw[0]));
+    let (d1, d2) = (f64::from(z[1] - z[0]), f64::from(z[2] - z[0]));
     let dz = [l1[0] * d1 + l2[0] * d2, l1[1] * d1 + l2[1] * d2];
     Some(Setup {
         x,
@@ -118,6 +131,7 @@ pub(super) fn snap(
         l1: l1.map(|v| v as f32),
         l2: l2.map(|v| v as f32),
         iw,
+        z,
         dz: dz.map(|v| v as f32),
         v,
         material,

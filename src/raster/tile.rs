@@ -56,11 +56,11 @@ fn raster_tile<const S: usize>(
     }
     let step_x = ea.map(|a| a * ONE);
     let step_y = eb.map(|b| b * ONE);
-    // z(px, py) = iw₀ + ∂z/∂x·(px − x₀) + ∂z/∂y·(py − y₀), summed in that order: the
+    // z(px, py) = z₀ + ∂z/∂x·(px − x₀) + ∂z/∂y·(py − y₀), summed in that order: the
     // column terms once per triangle and tile, the row term once per row.
     let mut zcol = [0f32; TILE];
     for px in x0..x1 {
-        zcol[(px - x0) as usize] = s.iw[0] + s.dz[0] * (px as f32 - s.origin[0]);
+        zcol[(px - x0) as usize] = s.z[0] + s.dz[0] * (px as f32 - s.origin[0]);
     }
     let z_row = |py: i32| s.dz[1] * (py as f32 - s.origin[1]);
     // Blocks of BLOCK × BLOCK pixels on the tile's grid: a block whose box is outside an

@@ -12,7 +12,7 @@ use toml::Spanned;
 
 use super::keys::KeyContext;
 use super::raw;
-use super::{Camera, Color, Light, RenderSettings, Scene};
+use super::{Camera, CameraProjection, Color, Light, RenderSettings, Scene};
 use crate::anim::Animation;
 use crate::color::{ColorLiteral, ColorProblem};
 use crate::diag::SourceError;
@@ -34,6 +34,12 @@ pub enum LoadError {
     /// The file was read but is not a valid scene.
     #[error(transparent)]
     Invalid(#[from] SourceError),
+    /// A glTF file that cannot be used.
+    #[error(transparent)]
+    Gltf(#[from] crate::gltf::GltfError),
+    /// A command-line option does not fit the scene.
+    #[error("{0}")]
+    Option(String),
 }
 
 const FORMAT_HELP: &str = "the scene format is described in README.md, section \"Scene format\"";
@@ -41,11 +47,7 @@ const FORMAT_HELP: &str = "the scene format is described in README.md, section \
 impl Scene {
     /// Reads and validates the scene file at `path`.
     pub fn load(path: &Path) -> Result<Scene, LoadError> {
-        let src = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Ok(Scene::parse(&src, path)?)
+        Scene::load_with(path, &super::SceneOptions::default())
     }
 
     /// Validates scene text; `path` names the file in errors and anchors relative mesh paths.
@@ -82,7 +84,7 @@ impl Loader<'_> {
     fn scene(&self, file: raw::File) -> Result<Scene> {
         let camera = self.camera(file.camera)?;
         let size = self.render_size(file.render.as_ref())?;
-        let (objects, hierarchy) = self.objects(file.object, &camera.animation, size)?;
+        let (objects, hierarchy, models) = self.objects(file.object, &camera.animation, size)?;
         let lights = if file.light.is_empty() {
             vec![Light {
                 direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
@@ -103,6 +105,13 @@ impl Loader<'_> {
                 let k = f.keys();
                 Some((k.first()?.t, k.last()?.t))
             }))
+            // A placed glTF model's animations run from the scene's time 0 to their end.
+            .chain(
+                models
+                    .iter()
+                    .filter(|m| m.model.end > 0.0)
+                    .map(|m| (0.0, m.model.end)),
+            )
             .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)));
         let render = self.render(file.render, key_range)?;
         Ok(Scene::new(
@@ -112,6 +121,7 @@ impl Loader<'_> {
             objects,
             lights,
             hierarchy,
+            models,
         ))
     }
 
@@ -346,6 +356,8 @@ impl Loader<'_> {
                     },
                 )?,
                 fov: None,
+                projection: CameraProjection::Perspective,
+                node: None,
             });
         };
         let c = c.into_inner();
@@ -385,12 +397,48 @@ impl Loader<'_> {
                 arcball: None,
             },
         )?;
+        let projection = match c.projection.as_ref().map(|p| p.get_ref().as_str()) {
+            None | Some("perspective") => {
+                if let Some(y) = &c.ymag {
+                    return Err(self.err(
+                        y.span(),
+                        "ymag is used only by projection = \"orthographic\"",
+                        "set projection = \"orthographic\", or remove ymag",
+                    ));
+                }
+                CameraProjection::Perspective
+            }
+            Some("orthographic") => {
+                let ymag = match &c.ymag {
+                    Some(v) => self.number(v, "ymag", |x| x > 0.0, "above 0")?,
+                    None => {
+                        let at = c.projection.as_ref().map_or(0..0, |v| v.span());
+                        return Err(self.err(
+                            at,
+                            "an orthographic camera needs ymag",
+                            "add ymag = h, half the height of the view in scene units",
+                        ));
+                    }
+                };
+                CameraProjection::Orthographic { xmag: None, ymag }
+            }
+            Some(other) => {
+                let at = c.projection.as_ref().map_or(0..0, |v| v.span());
+                return Err(self.err(
+                    at,
+                    format!("unknown projection `{other}`"),
+                    "projection is \"perspective\" (the default) or \"orthographic\"",
+                ));
+            }
+        };
         Ok(Camera {
             fov_degrees,
             near,
             far,
             animation,
             fov,
+            projection,
+            node: None,
         })
     }
 

@@ -3,6 +3,7 @@
 //! The model in `model.rs` is what the renderer and the plots read.
 
 mod arcball;
+mod gltf;
 mod keys;
 mod load;
 #[cfg(test)]
@@ -12,6 +13,7 @@ mod model;
 mod objects;
 mod patches;
 mod raw;
+mod rows;
 #[cfg(test)]
 mod surface_tests;
 
@@ -19,5 +21,10 @@ mod surface_tests;
 mod fuzz;
 
 pub use arcball::{arcball_drag, arcball_key, arcball_point};
+pub use gltf::SceneOptions;
 pub use load::LoadError;
-pub use model::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};
+pub use model::{
+    BuiltinMesh, Camera, CameraProjection, Color, Light, MeshSpec, ModelInstance, Object,
+    RenderSettings, Scene,
+};
+pub use rows::{PoseRow, PoseSpace};

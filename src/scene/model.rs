@@ -35,6 +35,34 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// The parent links of `objects`, checked acyclic by the loader.
     hierarchy: Hierarchy,
+    /// glTF scenes placed in this scene: a glTF file itself (no parent), or `model =`.
+    pub models: Vec<ModelInstance>,
+}
+
+/// A glTF file's selected scene inside a flipbook scene.
+#[derive(Debug, Clone)]
+pub struct ModelInstance {
+    /// The file's nodes, channels, meshes and cameras.
+    pub model: std::sync::Arc<crate::gltf::Model>,
+    /// The TOML object whose world transform (RBT and scale) the file's roots hang from.
+    pub parent: Option<usize>,
+    /// Object names are `prefix` + the node's name (`"truck/"` inside a TOML scene).
+    pub prefix: String,
+}
+
+/// How the camera projects.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum CameraProjection {
+    /// Vertical field of view `fov_degrees`, aspect `width/height`.
+    #[default]
+    Perspective,
+    /// An orthographic view volume.
+    Orthographic {
+        /// Half-width; `None`: `ymag · width/height`.
+        xmag: Option<f64>,
+        /// Half-height.
+        ymag: f64,
+    },
 }
 
 /// `[render]`.
@@ -65,13 +93,19 @@ pub struct Camera {
     pub fov_degrees: f64,
     /// Near clipping distance (> 0).
     pub near: f64,
-    /// Far clipping distance (> near).
+    /// Far clipping distance (> near); may be infinite (a glTF perspective camera without
+    /// `zfar`).
     pub far: f64,
     /// The eye's animated pose (world frame).
     pub animation: Animation,
     /// The field of view keyed by `fov` in camera keys (degrees), a scalar channel in the
     /// camera's interpolation and ends; `None` without `fov` keys (then `fov_degrees` holds).
     pub fov: Option<Channel<f64>>,
+    /// Perspective or orthographic.
+    pub projection: CameraProjection,
+    /// A glTF camera node `(models index, node index)`: the eye is that node's world
+    /// transform (its scale dropped) instead of `animation`.
+    pub node: Option<(usize, usize)>,
 }
 
 /// The interpolated field of view is kept inside `[MIN_FOV, MAX_FOV]` degrees: a
@@ -138,6 +172,9 @@ pub enum MeshSpec {
         /// Steps a patch side, 1 to 256.
         subdivisions: u32,
     },
+    /// No mesh of its own: the object places a glTF file's scene (`model =`), whose nodes
+    /// are drawn from [`Scene::models`].
+    Model(PathBuf),
 }
 
 /// `[[light]]`: a directional light.
@@ -158,6 +195,7 @@ impl Scene {
         objects: Vec<Object>,
         lights: Vec<Light>,
         hierarchy: Hierarchy,
+        models: Vec<ModelInstance>,
     ) -> Scene {
         debug_assert_eq!(objects.len(), hierarchy.len());
         Scene {
@@ -167,6 +205,7 @@ impl Scene {
             objects,
             lights,
             hierarchy,
+            models,
         }
     }
 
@@ -211,6 +250,44 @@ impl Scene {
     /// The camera's (eye's) world RBT at time `t`.
     #[must_use]
     pub fn camera_pose(&self, t: f64) -> Rbt {
-        self.camera.animation.pose_at(t)
+        match self.camera.node {
+            Some((m, node)) => {
+                let w = self.model_world(m, t, node);
+                let d = crate::gltf::decompose(&w);
+                Rbt::new(d.t, d.r)
+            }
+            None => self.camera.animation.pose_at(t),
+        }
+    }
+
+    /// An object's scale at time `t`: its static scale times its keyed scale.
+    #[must_use]
+    pub fn object_scale(&self, i: usize, t: f64) -> DVec3 {
+        let o = &self.objects[i];
+        o.scale * o.animation.scale_at(t)
+    }
+
+    /// The matrix that glTF model `m`'s roots hang from at `t`: the parent object's world
+    /// RBT times its scale, or the identity.
+    #[must_use]
+    pub fn model_root(&self, m: usize, t: f64) -> glam::DMat4 {
+        match self.models[m].parent {
+            None => glam::DMat4::IDENTITY,
+            Some(p) => {
+                let mut poses = Vec::new();
+                self.world_poses(t, &mut poses);
+                poses[p].to_mat4() * glam::DMat4::from_scale(self.object_scale(p, t))
+            }
+        }
+    }
+
+    /// The world matrix of node `node` of model `m` at `t`.
+    #[must_use]
+    pub fn model_world(&self, m: usize, t: f64, node: usize) -> glam::DMat4 {
+        let mut w = Vec::new();
+        self.models[m]
+            .model
+            .world_matrices(t, &self.model_root(m, t), &mut w);
+        w[node]
     }
 }

@@ -19,12 +19,14 @@ impl Loader<'_> {
     ///
     /// Objects are built parents first, so that an arcball key can use its parent's world
     /// rotation at the key's time (`eye` is the camera's animation, `size` the render size).
+    /// The glTF models that objects place (`model =`) come back in object order.
+    #[allow(clippy::type_complexity)]
     pub(super) fn objects(
         &self,
         raws: Vec<Spanned<raw::Object>>,
         eye: &Animation,
         size: (f64, f64),
-    ) -> Result<(Vec<Object>, Hierarchy)> {
+    ) -> Result<(Vec<Object>, Hierarchy, Vec<super::ModelInstance>)> {
         let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
         for o in &raws {
             let Some(name) = &o.get_ref().name else {
@@ -82,6 +84,7 @@ impl Loader<'_> {
         let mut raws: Vec<Option<raw::Object>> =
             raws.into_iter().map(|o| Some(o.into_inner())).collect();
         let mut built: Vec<Option<Object>> = (0..n).map(|_| None).collect();
+        let mut placed: Vec<Option<crate::gltf::Model>> = (0..n).map(|_| None).collect();
         for i in 0..n {
             // The chain of i's ancestors not built yet, built from the top down.
             let mut chain = Vec::new();
@@ -95,7 +98,7 @@ impl Loader<'_> {
             }
             for &k in chain.iter().rev() {
                 let Some(raw) = raws[k].take() else { continue };
-                let object = {
+                let (object, model) = {
                     let (built, parents) = (&built, &parents);
                     // R_parent(t): the parent's world rotation, composed up its chain.
                     let parent = move |t: f64| {
@@ -120,9 +123,22 @@ impl Loader<'_> {
                     self.object(raw, parents[k], &ctx)?
                 };
                 built[k] = Some(object);
+                placed[k] = model;
             }
         }
-        Ok((built.into_iter().flatten().collect(), hierarchy))
+        let objects: Vec<Object> = built.into_iter().flatten().collect();
+        let models = placed
+            .into_iter()
+            .enumerate()
+            .filter_map(|(i, m)| {
+                m.map(|m| super::ModelInstance {
+                    model: std::sync::Arc::new(m),
+                    parent: Some(i),
+                    prefix: format!("{}/", objects[i].name),
+                })
+            })
+            .collect();
+        Ok((objects, hierarchy, models))
     }
 
     /// The parent links as a [`Hierarchy`]; a loop is refused at the `parent =` that closes it.
@@ -151,12 +167,20 @@ impl Loader<'_> {
         })
     }
 
-    fn object(&self, o: raw::Object, parent: Option<usize>, ctx: &KeyContext) -> Result<Object> {
-        let name = o.name.map(Spanned::into_inner).unwrap_or_default();
-        let mesh = match &o.mesh {
-            Some(m) => self.mesh(m)?,
-            None => MeshSpec::Builtin(BuiltinMesh::Cube),
+    fn object(
+        &self,
+        o: raw::Object,
+        parent: Option<usize>,
+        ctx: &KeyContext,
+    ) -> Result<(Object, Option<crate::gltf::Model>)> {
+        let name = o.name.clone().map(Spanned::into_inner).unwrap_or_default();
+        let model = self.model(&o)?;
+        let mesh = match (&o.mesh, &model) {
+            (Some(m), None) => self.mesh(m)?,
+            (None, None) => MeshSpec::Builtin(BuiltinMesh::Cube),
+            (_, Some((path, _))) => MeshSpec::Model(path.clone()),
         };
+        let model = model.map(|(_, m)| m);
         let color = match &o.color {
             Some(c) => self.color(c, "color")?,
             None => Vec3::splat(0xcc as f32 / 255.0),
@@ -205,19 +229,82 @@ impl Loader<'_> {
                     "motion_path is true, false, or \"keys\" (the path with its Bezier controls)",
                 )),
             };
-        Ok(Object {
-            name,
-            mesh,
-            mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
-            color,
-            scale,
-            unlit: o.unlit.unwrap_or(false),
-            parent,
-            ks: ks as f32,
-            shininess: shininess as f32,
-            motion_path,
-            motion_handles,
-            animation,
-        })
+        Ok((
+            Object {
+                name,
+                mesh,
+                mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
+                color,
+                scale,
+                unlit: o.unlit.unwrap_or(false),
+                parent,
+                ks: ks as f32,
+                shininess: shininess as f32,
+                motion_path,
+                motion_handles,
+                animation,
+            },
+            model,
+        ))
+    }
+
+    /// `model = "file.glb"` with its `animation` and `gltf_scene`, loaded.
+    fn model(&self, o: &raw::Object) -> Result<Option<(std::path::PathBuf, crate::gltf::Model)>> {
+        let Some(m) = &o.model else {
+            for (key, span) in [
+                ("animation", o.animation.as_ref().map(|a| a.span())),
+                ("gltf_scene", o.gltf_scene.as_ref().map(|a| a.span())),
+            ] {
+                if let Some(span) = span {
+                    return Err(self.err(
+                        span,
+                        format!("`{key}` applies to a glTF model, and this object has no `model`"),
+                        "add model = \"file.glb\", or remove it",
+                    ));
+                }
+            }
+            return Ok(None);
+        };
+        if let Some(mesh) = &o.mesh {
+            return Err(self.err(
+                mesh.span(),
+                "`mesh` and `model` exclude each other: the object draws the model's meshes",
+                "remove `mesh`, or `model`",
+            ));
+        }
+        let dir = self.file.parent().unwrap_or(std::path::Path::new(""));
+        let path = dir.join(m.get_ref());
+        let sel = crate::gltf::Selection {
+            animations: o
+                .animation
+                .as_ref()
+                .map(|a| {
+                    a.get_ref()
+                        .split(',')
+                        .map(|s| s.trim().to_string())
+                        .collect()
+                })
+                .unwrap_or_default(),
+            scene: o.gltf_scene.as_ref().map(|s| match s.get_ref() {
+                raw::NameOrIndex::Index(i) => i.to_string(),
+                raw::NameOrIndex::Name(n) => n.clone(),
+            }),
+            camera: None,
+            resample: false,
+        };
+        let model = crate::gltf::Model::load(&path, &sel).map_err(|e| {
+            let selection = matches!(e.kind, crate::gltf::GltfErrorKind::Selection(_));
+            let span = match (&o.animation, &o.gltf_scene) {
+                (Some(a), _) if selection => a.span(),
+                (None, Some(s)) if selection => s.span(),
+                _ => m.span(),
+            };
+            self.err(
+                span,
+                e.to_string(),
+                "the model is a glTF 2.0 file (.gltf or .glb), relative to the scene file",
+            )
+        })?;
+        Ok(Some((path, model)))
     }
 }

@@ -21,6 +21,7 @@
 
 mod bezier;
 mod channel;
+mod hermite;
 mod mode;
 mod patch;
 mod quat;
@@ -31,6 +32,7 @@ mod properties;
 
 pub use bezier::{de_casteljau, de_casteljau_levels, CubicBezier, DeCasteljau, PreparedBezier};
 pub use channel::{Channel, ChannelError, Key, Segment};
+pub use hermite::{hermite_keys, HermiteKey};
 pub use mode::{Ends, Interpolation};
 pub use patch::{bernstein, BezierPatch, PatchSample, MAX_PATCH_DEGREE};
 pub use quat::{qpow, short, slerp};

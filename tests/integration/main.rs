@@ -9,6 +9,7 @@ mod encode;
 mod farm;
 mod farm_examples;
 mod flip;
+mod gltf;
 mod golden;
 mod mutation;
 mod plot;

@@ -1,0 +1,35 @@
+//! glTF 2.0 files: reading (`.gltf`, `.glb`, buffers), accessors, animations as spline
+//! channels, nodes and world matrices, meshes and cameras.
+//!
+//! ```text
+//! file.rs       bytes → JSON root + buffers (GLB chunks, data: URIs, files beside the asset)
+//! raw.rs        the JSON as serde reads it
+//! accessor.rs   accessor → f64 numbers (component types, normalized, stride, sparse)
+//! animation.rs  samplers → spline channels (STEP, LINEAR, CUBICSPLINE)
+//! mesh.rs       primitives → triangles with their attributes
+//! model.rs      the selected scene: nodes, names, local and world transforms, cameras
+//! select.rs     picking animations, scenes and cameras by name or index; camera checks
+//! trs.rs        T, R, S and matrix decomposition
+//! ```
+
+mod accessor;
+mod animation;
+mod error;
+mod file;
+mod mesh;
+mod model;
+mod raw;
+mod select;
+mod trs;
+
+#[cfg(test)]
+mod tests;
+#[cfg(test)]
+mod tests_input;
+
+pub use accessor::{decode, Decoded};
+pub use animation::{RotationChannel, SamplerMode, VecChannel};
+pub use error::{GltfError, GltfErrorKind};
+pub use file::{is_gltf, Document, MAX_BYTES};
+pub use mesh::{MeshData, Primitive};
+pub use model::{decompose, Local, Model, Node, Projection, Selection, Trs};
