@@ -8,6 +8,7 @@
 //! spline/ keys → value at time t (one generic de Casteljau / Catmull-Rom for
 //!         numbers, vectors and quaternions)
 //! anim    RBTs, channels, parent chains → world pose of every object at time t
+//! deform/ morph targets, then skins → deformed vertices of a frame
 //! raster/ triangles → pixels (our own half-space rasterizer)
 //! plot/   curves → tiny-skia
 //! output/ PNG encoding, frame names, atomic writes
@@ -30,6 +31,7 @@
 //! (MIT Press, 2012), chapter 9.
 
 mod anim;
+mod deform;
 mod diag;
 mod diff;
 mod output;
@@ -39,6 +41,7 @@ mod scene;
 mod spline;
 
 pub use anim::*;
+pub use deform::*;
 pub use diag::*;
 pub use diff::*;
 pub use output::*;
