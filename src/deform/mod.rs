@@ -4,7 +4,6 @@
 //! morph.rs    base attributes + Σ w_k · target_k displacements; the weights a node uses
 //! skin.rs     joint matrices J_j = W(joint_j) · IBM_j; linear blend skinning of the morphed
 //!             vertex, normals by the inverse transpose
-//! weights.rs  `weights` animation channels: one scalar channel per target
 //! ```
 //!
 //! The order is the specification's: a vertex is first morphed, then skinned.
@@ -25,14 +24,12 @@
 
 mod morph;
 mod skin;
-mod weights;
 
 #[cfg(test)]
 mod tests;
 
 pub use morph::{resolve_weights, MorphTarget, MorphTargets};
 pub use skin::{normal_matrix, InfluenceSet, Influences, Skin};
-pub use weights::{cubic_spline_keys, SamplerMode, WeightsTrack, WeightsTrackError};
 
 use glam::{Mat4, Vec3};
 
@@ -138,19 +135,6 @@ pub enum DeformError {
         source_of: &'static str,
         weights: usize,
         targets: usize,
-    },
-    /// A weights animation whose output count does not fit its targets.
-    #[error(
-        "a weights animation has {outputs} output values for {keys} keys; with {targets} \
-         morph targets it needs {needed} ({per_key} per key{})",
-        if *per_key == 3 * targets { ", CUBICSPLINE: in-tangent, value, out-tangent" } else { "" }
-    )]
-    WeightsOutputCount {
-        outputs: usize,
-        keys: usize,
-        targets: usize,
-        per_key: usize,
-        needed: usize,
     },
     /// A weight (static or animated) that is not finite.
     #[error("{source_of} weight {index} is {value}; weights must be finite")]
