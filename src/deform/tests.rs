@@ -383,4 +383,3 @@ fn node_weights_override_mesh_weights() {
         Ok(vec![1.0, 0.0])
     );
 }
-

@@ -74,6 +74,18 @@ pub struct Sampler {
 
 /// Reads and checks sampler `s` of animation `a` (`width` = 3 or 4 components).
 pub fn read_sampler(doc: &Document, a: usize, s: usize, width: usize) -> Result<Sampler> {
+    read_sampler_n(doc, a, s, width, 1)
+}
+
+/// Reads and checks sampler `s` of animation `a` whose keys each have `elements` values of
+/// `width` components (a `weights` sampler: one scalar per morph target).
+pub fn read_sampler_n(
+    doc: &Document,
+    a: usize,
+    s: usize,
+    width: usize,
+    elements: usize,
+) -> Result<Sampler> {
     let path = format!("animations[{a}].samplers[{s}]");
     let raw = doc.root.animations[a]
         .samplers
@@ -126,9 +138,9 @@ pub fn read_sampler(doc: &Document, a: usize, s: usize, width: usize) -> Result<
         ));
     }
     let per_key = if mode == SamplerMode::CubicSpline {
-        3
+        3 * elements
     } else {
-        1
+        elements
     };
     if values.count() != times.len() * per_key {
         return Err(GltfErrorKind::accessor(
@@ -137,16 +149,19 @@ pub fn read_sampler(doc: &Document, a: usize, s: usize, width: usize) -> Result<
                 "{} values for {} key times: {} needs {}{}",
                 values.count(),
                 times.len(),
-                if per_key == 3 {
+                if mode == SamplerMode::CubicSpline {
                     "CUBICSPLINE"
                 } else {
                     "STEP and LINEAR"
                 },
                 times.len() * per_key,
-                if per_key == 3 {
-                    " (in-tangent, value, out-tangent per key)"
-                } else {
-                    " (one per key)"
+                match (mode == SamplerMode::CubicSpline, elements) {
+                    (true, 1) => " (in-tangent, value, out-tangent per key)".to_string(),
+                    (false, 1) => " (one per key)".to_string(),
+                    (true, n) => format!(
+                        " (in-tangents, values, out-tangents of the {n} morph targets per key)"
+                    ),
+                    (false, n) => format!(" ({n} per key: one per morph target)"),
                 }
             ),
         ));

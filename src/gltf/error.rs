@@ -57,6 +57,13 @@ pub enum GltfErrorKind {
     /// Any other property: a JSON-pointer-like path (`nodes[3].children[0]`) and the problem.
     #[error("{path}: {message}")]
     Property { path: String, message: String },
+    /// Skin or morph target data that cannot deform the mesh, at a property path.
+    #[error("{path}")]
+    Deform {
+        path: String,
+        #[source]
+        source: crate::deform::DeformError,
+    },
     /// A command-line selection that the file does not have.
     #[error("{0}")]
     Selection(String),

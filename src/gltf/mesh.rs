@@ -25,6 +25,13 @@ pub struct Primitive {
     pub triangles: Vec<[u32; 3]>,
     /// Index into the file's `materials`.
     pub material: Option<usize>,
+    /// The primitive's index in the file's `mesh.primitives` (skipped modes leave gaps).
+    pub index: usize,
+    /// The element count of the primitive's `POSITION` accessor.
+    pub vertices: usize,
+    /// Per vertex, the accessor element it was read from, when vertices were duplicated
+    /// for flat normals; `None` when vertex `i` is element `i`.
+    pub source: Option<Vec<u32>>,
 }
 
 /// A mesh: its drawable primitives.
@@ -178,6 +185,8 @@ pub fn read_mesh(doc: &Document, m: usize) -> Result<(MeshData, Vec<&'static str
         };
         let mut prim_out = Primitive {
             material: prim.material,
+            index: p,
+            vertices: count,
             ..Primitive::default()
         };
         match &normals {
@@ -215,6 +224,7 @@ pub fn read_mesh(doc: &Document, m: usize) -> Result<(MeshData, Vec<&'static str
                 prim_out.triangles = (0..triangles.len() as u32)
                     .map(|k| [3 * k, 3 * k + 1, 3 * k + 2])
                     .collect();
+                prim_out.source = Some(src.iter().map(|&i| i as u32).collect());
             }
         }
         out.primitives.push(prim_out);

@@ -12,18 +12,24 @@
 
 mod accessor;
 mod animation;
+mod deform;
+mod deformed;
 mod error;
 mod file;
 mod mesh;
 mod model;
 mod raw;
+mod weights;
 
 #[cfg(test)]
 mod tests;
 
 pub use accessor::{decode, Decoded};
 pub use animation::{RotationChannel, SamplerMode, VecChannel};
+pub use deform::{MeshDeform, PrimitiveDeform};
+pub use deformed::{DeformScratch, Deformation, Space};
 pub use error::{GltfError, GltfErrorKind};
 pub use file::{is_gltf, Document, MAX_BYTES};
 pub use mesh::{MeshData, Primitive};
 pub use model::{decompose, Local, Model, Node, Projection, Selection, Trs};
+pub use weights::WeightsTrack;

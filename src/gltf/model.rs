@@ -6,6 +6,7 @@ use std::sync::Arc;
 use glam::{DMat3, DMat4, DQuat, DVec3};
 
 use super::animation::{read_sampler, rotation_channel, vec_channel, RotationChannel, VecChannel};
+use super::deformed::Deformation;
 use super::error::{GltfError, GltfErrorKind, Result};
 use super::file::Document;
 use super::mesh::{read_mesh, MeshData};
@@ -77,6 +78,8 @@ pub struct Model {
     pub warnings: Vec<String>,
     /// The parsed file, for the shading stage (materials, textures, images).
     pub document: Arc<Document>,
+    /// Skins, morph targets and weights: which nodes deform their mesh, and how.
+    pub deformation: Deformation,
 }
 
 /// A local transform at one time: translation, rotation, scale, or a matrix.
@@ -327,7 +330,6 @@ impl Model {
         // Animations: the selected ones, later indices winning on the same target.
         let selected = select_animations(&doc, &sel.animations)?;
         let mut end: f64 = 0.0;
-        let mut weights = false;
         let mut other_paths = Vec::new();
         for &a in &selected {
             let anim = &root.animations[a];
@@ -353,10 +355,8 @@ impl Model {
                 let width = match ch.target.path.as_str() {
                     "translation" | "scale" => 3,
                     "rotation" => 4,
-                    "weights" => {
-                        weights = true;
-                        continue;
-                    }
+                    // Read with the node's morph targets (`Deformation::read`).
+                    "weights" => continue,
                     other => {
                         other_paths.push(other.to_string());
                         continue;
@@ -386,14 +386,9 @@ impl Model {
         // Meshes and cameras.
         let mut meshes = Vec::with_capacity(root.meshes.len());
         let mut skipped_modes = std::collections::BTreeSet::new();
-        let mut morphs = false;
         for m in 0..root.meshes.len() {
             let (data, skipped) = read_mesh(&doc, m)?;
             skipped_modes.extend(skipped);
-            morphs |= root.meshes[m]
-                .primitives
-                .iter()
-                .any(|p| !p.targets.is_empty());
             meshes.push(Arc::new(data));
         }
         let cameras = root
@@ -407,19 +402,9 @@ impl Model {
             Some(s) => Some(select_camera(s, &objects, &nodes, cameras.len())?),
         };
 
-        let skinned = objects
-            .iter()
-            .filter(|&&i| root.nodes[i].skin.is_some())
-            .count();
-        if skinned > 0 || !root.skins.is_empty() {
-            warnings.push(format!(
-                "skins ignored ({} skin(s), {skinned} skinned node(s)): meshes are drawn undeformed",
-                root.skins.len()
-            ));
-        }
-        if morphs || weights {
-            warnings.push("morph targets and `weights` animation channels ignored: meshes are drawn with their base shape".to_string());
-        }
+        // Skins, morph targets and `weights` channels.
+        let deformation = Deformation::read(&doc, &meshes, &in_scene, &selected)?;
+        end = end.max(deformation.end);
         if !skipped_modes.is_empty() {
             let names: Vec<&str> = skipped_modes.iter().copied().collect();
             warnings.push(format!(
@@ -445,6 +430,7 @@ impl Model {
             camera_node,
             warnings,
             document: Arc::new(doc),
+            deformation,
         })
     }
 

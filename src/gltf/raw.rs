@@ -168,6 +168,8 @@ pub struct Orthographic {
 #[derive(Debug, Deserialize)]
 pub struct Mesh {
     pub primitives: Vec<Primitive>,
+    /// Default morph target weights.
+    pub weights: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

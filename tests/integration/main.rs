@@ -1,6 +1,7 @@
 //! The one integration test binary: CLI tests run the real `flipbook` binary in a fresh
 //! temporary directory each; golden tests compare renders and plots with `golden/`.
 
+mod gltf_build;
 mod util;
 
 mod diff;
@@ -9,3 +10,5 @@ mod plot;
 mod poses;
 mod raycast;
 mod render;
+mod skins;
+mod tube;
