@@ -46,6 +46,7 @@ pub use anim::*;
 pub use deform::*;
 pub use diag::*;
 pub use diff::*;
+pub use gltf::Selection;
 pub use output::*;
 pub use plot::*;
 pub use raster::*;
