@@ -10,6 +10,7 @@ use glam::{DMat3, DMat4, DVec4, Vec3};
 use serde_json::Value;
 
 use super::pipeline::{DrawList, Material, Triangle, Vertex};
+use crate::gltf::{DeformScratch, Space};
 use crate::scene::Scene;
 
 /// The materials of one glTF model: `material[m][p]` for primitive `p` of mesh `m`, and
@@ -89,7 +90,15 @@ pub fn prepare(scene: &Scene, materials: &mut Vec<Material>) -> Vec<ModelDraw> {
         .collect()
 }
 
-/// Appends every mesh node of every glTF model at time `t`.
+std::thread_local! {
+    /// One deformed copy of a mesh per thread, reused from frame to frame.
+    static SCRATCH: std::cell::RefCell<DeformScratch> = std::cell::RefCell::default();
+}
+
+/// Appends every mesh node of every glTF model at time `t`. A node that deforms its mesh
+/// (skin, morph targets) is drawn from its deformed vertices of the frame: a skinned
+/// primitive is already in world space (its node's matrix is not applied), a morphed one is
+/// placed by its node's world matrix.
 pub fn append(scene: &Scene, models: &[ModelDraw], t: f64, view_proj: &DMat4, draw: &mut DrawList) {
     let mut world = Vec::new();
     for (mi, (inst, md)) in scene.models.iter().zip(models).enumerate() {
@@ -99,40 +108,84 @@ pub fn append(scene: &Scene, models: &[ModelDraw], t: f64, view_proj: &DMat4, dr
             let Some(mesh) = model.nodes[node].mesh else {
                 continue;
             };
-            let w = world[node];
-            let clip = *view_proj * w;
-            let m3 = DMat3::from_mat4(w);
-            let mirrored = m3.determinant() < 0.0;
-            let normal = m3.inverse().transpose().as_mat3();
-            for (p, prim) in model.meshes[mesh].primitives.iter().enumerate() {
-                let (material, cull_back) = md.material[mesh][p];
-                let base = draw.vertices.len() as u32;
-                for (pos, n) in prim.positions.iter().zip(&prim.normals) {
-                    let p4 = DVec4::new(f64::from(pos.x), f64::from(pos.y), f64::from(pos.z), 1.0);
-                    let nn = normal * *n;
-                    draw.vertices.push(Vertex {
-                        clip: clip * p4,
-                        world: (w * p4).truncate().as_vec3(),
-                        normal: if nn.is_finite() {
-                            nn.normalize_or_zero()
-                        } else {
-                            Vec3::ZERO
-                        },
-                    });
-                }
-                for tri in &prim.triangles {
-                    let v = if mirrored {
-                        [tri[0], tri[2], tri[1]]
-                    } else {
-                        *tri
-                    };
-                    draw.triangles.push(Triangle {
-                        v: v.map(|i| i + base),
-                        material,
-                        cull_back,
-                    });
-                }
+            let data = &model.meshes[mesh];
+            if model.deformation.is_deformed(node) {
+                SCRATCH.with_borrow_mut(|s| {
+                    model
+                        .deformation
+                        .deform(node, data, t, &world, s, |p, space, pos, nrm| {
+                            let w = match space {
+                                Space::World => DMat4::IDENTITY,
+                                Space::Object => world[node],
+                            };
+                            let prim = &data.primitives[p];
+                            push_primitive(
+                                draw,
+                                &w,
+                                view_proj,
+                                pos,
+                                nrm,
+                                &prim.triangles,
+                                md.material[mesh][p],
+                            );
+                        });
+                });
+                continue;
+            }
+            for (p, prim) in data.primitives.iter().enumerate() {
+                push_primitive(
+                    draw,
+                    &world[node],
+                    view_proj,
+                    &prim.positions,
+                    &prim.normals,
+                    &prim.triangles,
+                    md.material[mesh][p],
+                );
             }
         }
+    }
+}
+
+/// Appends one primitive's vertices, placed by the world matrix `w`, with normals by its
+/// inverse transpose, and its triangles (winding reversed when `w` mirrors).
+fn push_primitive(
+    draw: &mut DrawList,
+    w: &DMat4,
+    view_proj: &DMat4,
+    positions: &[Vec3],
+    normals: &[Vec3],
+    triangles: &[[u32; 3]],
+    (material, cull_back): (u32, bool),
+) {
+    let clip = *view_proj * *w;
+    let m3 = DMat3::from_mat4(*w);
+    let mirrored = m3.determinant() < 0.0;
+    let normal = m3.inverse().transpose().as_mat3();
+    let base = draw.vertices.len() as u32;
+    for (pos, n) in positions.iter().zip(normals) {
+        let p4 = DVec4::new(f64::from(pos.x), f64::from(pos.y), f64::from(pos.z), 1.0);
+        let nn = normal * *n;
+        draw.vertices.push(Vertex {
+            clip: clip * p4,
+            world: (*w * p4).truncate().as_vec3(),
+            normal: if nn.is_finite() {
+                nn.normalize_or_zero()
+            } else {
+                Vec3::ZERO
+            },
+        });
+    }
+    for tri in triangles {
+        let v = if mirrored {
+            [tri[0], tri[2], tri[1]]
+        } else {
+            *tri
+        };
+        draw.triangles.push(Triangle {
+            v: v.map(|i| i + base),
+            material,
+            cull_back,
+        });
     }
 }

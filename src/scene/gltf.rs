@@ -3,13 +3,13 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use glam::{DVec3, Vec3};
+use glam::{DMat4, DVec3, Vec3};
 
 use super::keys::look_rotation;
 use super::load::{LoadError, MAX_FPS, MAX_FRAMES};
 use super::{Camera, CameraProjection, Light, ModelInstance, RenderSettings, Scene};
 use crate::anim::Animation;
-use crate::gltf::{is_gltf, Model, Projection, Selection};
+use crate::gltf::{is_gltf, DeformScratch, Model, Projection, Selection, Space};
 use crate::spline::{Channel, Ends, Interpolation, Key};
 
 /// What the command line adds to a scene file: which parts of a glTF file, and `--fps`.
@@ -125,6 +125,7 @@ impl Scene {
         let frames = self.frame_count();
         let mut world = Vec::new();
         let mut points: Vec<DVec3> = Vec::new();
+        let mut scratch = DeformScratch::default();
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
         for k in 0..frames {
             let t = self.frame_time(k);
@@ -135,6 +136,24 @@ impl Scene {
                     let Some(mesh) = inst.model.nodes[i].mesh else {
                         continue;
                     };
+                    let deformation = &inst.model.deformation;
+                    if deformation.is_deformed(i) {
+                        // Skinned or morphed: the frame's deformed vertices.
+                        let data = &inst.model.meshes[mesh];
+                        deformation.deform(i, data, t, &world, &mut scratch, |_, space, pos, _| {
+                            let m = match space {
+                                Space::World => DMat4::IDENTITY,
+                                Space::Object => world[i],
+                            };
+                            for p in pos {
+                                let w = m.transform_point3(p.as_dvec3());
+                                lo = lo.min(w);
+                                hi = hi.max(w);
+                                points.push(w);
+                            }
+                        });
+                        continue;
+                    }
                     for p in inst.model.meshes[mesh].positions() {
                         let w = world[i].transform_point3(p.as_dvec3());
                         lo = lo.min(w);
