@@ -10,5 +10,6 @@ mod plot;
 mod poses;
 mod raycast;
 mod render;
+mod skin_samples;
 mod skins;
 mod tube;
