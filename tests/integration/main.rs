@@ -5,6 +5,7 @@ mod gltf_build;
 mod util;
 
 mod diff;
+mod gltf;
 mod golden;
 mod plot;
 mod poses;
