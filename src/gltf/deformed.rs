@@ -32,8 +32,8 @@ pub enum Space {
 
 #[derive(Debug, Clone, Default)]
 struct NodeDeform {
-    /// The node's mesh.
-    mesh: usize,
+    /// The node's mesh (`None`: no mesh, or a node outside the scene).
+    mesh: Option<usize>,
     /// The skin and, per drawn primitive, its influences (`None`: the primitive has no
     /// `JOINTS_0` and is drawn rigidly).
     skin: Option<(usize, Vec<Option<Influences>>)>,
@@ -126,7 +126,7 @@ impl Deformation {
                 }
             };
             d.nodes[i] = NodeDeform {
-                mesh: m,
+                mesh: Some(m),
                 skin,
                 weights,
                 track: None,
@@ -185,6 +185,16 @@ impl Deformation {
         }
     }
 
+    /// The number of morph targets of node `i`'s mesh (0 without a mesh or targets).
+    #[must_use]
+    pub fn targets(&self, i: usize) -> usize {
+        self.nodes
+            .get(i)
+            .and_then(|n| n.mesh)
+            .and_then(|m| self.meshes.get(m))
+            .map_or(0, |m| m.targets)
+    }
+
     /// The weights channel of node `i`, if it has one (for plots).
     #[must_use]
     pub fn track(&self, i: usize) -> Option<&WeightsTrack> {
@@ -217,7 +227,7 @@ impl Deformation {
                 &mut joints,
             );
         }
-        let md = self.meshes.get(n.mesh);
+        let md = n.mesh.and_then(|m| self.meshes.get(m));
         for (p, prim) in mesh.primitives.iter().enumerate() {
             let morph = md
                 .and_then(|md| md.primitives.get(p))

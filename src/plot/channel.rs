@@ -43,6 +43,8 @@ pub enum ChannelComponent {
     ScaleX,
     ScaleY,
     ScaleZ,
+    /// Morph target weight `i` of a glTF node (`weights.i`).
+    Weight(usize),
 }
 
 impl ChannelComponent {
@@ -61,6 +63,7 @@ impl ChannelComponent {
             ChannelComponent::ScaleX => "scale.x",
             ChannelComponent::ScaleY => "scale.y",
             ChannelComponent::ScaleZ => "scale.z",
+            ChannelComponent::Weight(_) => "weights",
         }
     }
 
@@ -103,6 +106,17 @@ impl ChannelSpec {
         if obj.is_empty() {
             return Err(bad("the object name is empty"));
         }
+        if chan == "weights" {
+            let i = comp.parse::<usize>().map_err(|_| {
+                bad(&format!(
+                    "`weights.{comp}`: give a morph target index, e.g. weights.0"
+                ))
+            })?;
+            return Ok(ChannelSpec {
+                object: obj.to_string(),
+                component: ChannelComponent::Weight(i),
+            });
+        }
         let suffix = format!("{chan}.{comp}");
         let component = ChannelComponent::ALL
             .into_iter()
@@ -128,7 +142,10 @@ impl ChannelSpec {
 
 impl std::fmt::Display for ChannelSpec {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}.{}", self.object, self.component.name())
+        match self.component {
+            ChannelComponent::Weight(i) => write!(f, "{}.weights.{i}", self.object),
+            c => write!(f, "{}.{}", self.object, c.name()),
+        }
     }
 }
 
@@ -140,14 +157,29 @@ pub fn available_channels(scene: &Scene) -> Vec<String> {
     if scene.camera.node.is_some() {
         names.retain(|n| n != "camera");
     }
-    names
+    let mut out: Vec<String> = names
         .iter()
         .map(|n| {
             format!(
                 "{n}.translation.{{x,y,z}}  {n}.rotation.{{angle,w,x,y,z}}  {n}.scale.{{x,y,z}}"
             )
         })
-        .collect()
+        .collect();
+    // Morph target weights of glTF nodes.
+    for m in &scene.models {
+        for &i in &m.model.objects {
+            let k = m.model.deformation.targets(i);
+            if k > 0 {
+                out.push(format!(
+                    "{}{}.weights.{{0..{}}}",
+                    m.prefix,
+                    m.model.nodes[i].name,
+                    k - 1
+                ));
+            }
+        }
+    }
+    out
 }
 
 fn find<'a>(scene: &'a Scene, name: &str) -> Option<&'a Animation> {
@@ -388,6 +420,30 @@ pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8)
     } else {
         find(scene, &spec.object)
     };
+    if let ChannelComponent::Weight(i) = spec.component {
+        let (model, node) = gltf_node(scene, &spec.object)?;
+        let d = &model.deformation;
+        if i >= d.targets(node) {
+            return None;
+        }
+        let (curve, polygon, markers) = match d.track(node).and_then(|t| t.channel(i)) {
+            Some(ch) => channel_series(ch, |w| w, 0.0, span),
+            None => {
+                // Not animated: the static weight, as a flat line.
+                let mut w = Vec::new();
+                d.weights_at(node, span.0, &mut w);
+                let empty = Channel::<f64>::new(Vec::new(), Interpolation::Linear, Ends::Reflect)
+                    .expect("no keys");
+                channel_series(&empty, |w| w, f64::from(w[i]), span)
+            }
+        };
+        let mut s = Series::new(curve, color);
+        s.label = spec.to_string();
+        s.polygon = polygon;
+        s.polygon_color = lighten(color, 0.45);
+        s.markers = markers;
+        return Some(s);
+    }
     let Some(anim) = toml else {
         let target = match (spec.object.as_str(), scene.camera.node) {
             ("camera", Some((m, node))) => Some((&*scene.models[m].model, node)),
@@ -421,6 +477,8 @@ pub(crate) fn series_for(scene: &Scene, spec: &ChannelSpec, color: super::Rgba8)
         C::RotationX => channel_series(rot, |q: DQuat| q.x, DQuat::IDENTITY, span),
         C::RotationY => channel_series(rot, |q: DQuat| q.y, DQuat::IDENTITY, span),
         C::RotationZ => channel_series(rot, |q: DQuat| q.z, DQuat::IDENTITY, span),
+        // TOML objects have no morph targets.
+        C::Weight(_) => return None,
     };
     let mut s = Series::new(curve, color);
     s.label = spec.to_string();

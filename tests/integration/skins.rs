@@ -443,3 +443,52 @@ fn bad_morphs_are_refused() {
         &["animations[0].channels[0]", "no mesh with morph targets"],
     );
 }
+
+/// `plot --scene FILE --channel NODE.weights.I`: the keys of the weights channel, and its
+/// CUBICSPLINE curve between them (zero tangents: `3s² − 2s³` of the way from key to key).
+#[test]
+fn weights_channels_plot_through_their_keys() {
+    let path = crate::util::repo("scenes/assets/bending-tube.gltf");
+    let scene = flipbook::Scene::load(&path).unwrap();
+    let specs = flipbook::ChannelSpec::parse_list(&["tube.weights.0"]).unwrap();
+    let plot = flipbook::Plot::from_channels(&scene, &path, &specs).unwrap();
+    let s = &plot.series[0];
+    let keys: Vec<_> = s
+        .markers
+        .iter()
+        .filter(|m| m.kind == flipbook::MarkerKind::Key)
+        .map(|m| (m.at.x, m.at.y))
+        .collect();
+    assert_eq!(keys, [(0.0, 0.0), (1.0, 1.0), (2.0, 0.0)]);
+    let flipbook::Curve::Polyline(pts) = &s.curve else {
+        panic!("a sampled curve")
+    };
+    for p in pts {
+        let u = if p.x <= 1.0 { p.x } else { 2.0 - p.x };
+        let want = 3.0 * u * u - 2.0 * u * u * u;
+        assert!((p.y - want).abs() < 1e-6, "t {}: {} vs {want}", p.x, p.y);
+    }
+    // Through the binary: a PNG; an index past the targets lists the weights it has.
+    let dir = crate::util::tmp();
+    let o = crate::util::run(
+        crate::util::flipbook(dir.path())
+            .args(["plot", "--scene"])
+            .arg(&path)
+            .args(["--channel", "tube.weights.0", "-o", "w.png"]),
+    );
+    crate::util::assert_status(&o, 0);
+    assert!(dir.path().join("w.png").exists());
+    let o = crate::util::run(
+        crate::util::flipbook(dir.path())
+            .args(["plot", "--scene"])
+            .arg(&path)
+            .args(["--channel", "tube.weights.1", "-o", "x.png"]),
+    );
+    crate::util::assert_status(&o, 2);
+    let err = crate::util::stderr(&o);
+    assert!(
+        err.contains("tube.weights.1") && err.contains("tube.weights.{0..0}"),
+        "{err}"
+    );
+    assert!(!dir.path().join("x.png").exists());
+}
