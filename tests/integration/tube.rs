@@ -3,7 +3,7 @@
 //! (`FLIPBOOK_UPDATE=1 cargo test tube` rewrites it, and still fails so that it is looked at).
 //!
 //! A capped tube along +y (height 2, radius 0.3) on a three-joint skin (`base` at y = 0,
-//! `middle` at 0.7, `tip` at 1.4) that bends it one way and then the other over 2 s, with a
+//! `middle` at 0.7, `tip` at 1.4) that bends it one way at t = 1 s and the other way at 2 s, with a
 //! morph target `bulge` that swells its middle, driven by a CUBICSPLINE `weights` channel.
 
 use std::f32::consts::TAU;
@@ -113,17 +113,17 @@ fn tube() -> String {
             .collect::<Vec<u8>>(),
         3,
     );
-    // Bends about z: the middle joint 0 → 35° → −30° → 0, the tip 0 → 45° → −40° → 0.
-    let times = b.f32s("SCALAR", &[0.0, 0.5, 1.5, 2.0]);
-    let rot = |deg: [f32; 4], b: &mut GltfBuild| {
+    // Bends about z: the middle joint 0 → 40° → −35°, the tip 0 → 50° → −45°, at t = 0, 1, 2.
+    let times = b.f32s("SCALAR", &[0.0, 1.0, 2.0]);
+    let rot = |deg: [f32; 3], b: &mut GltfBuild| {
         let q: Vec<f32> = deg
             .iter()
             .flat_map(|d| Quat::from_rotation_z(d.to_radians()).to_array())
             .collect();
         b.f32s("VEC4", &q)
     };
-    let mid = rot([0.0, 35.0, -30.0, 0.0], &mut b);
-    let tip = rot([0.0, 45.0, -40.0, 0.0], &mut b);
+    let mid = rot([0.0, 40.0, -35.0], &mut b);
+    let tip = rot([0.0, 50.0, -45.0], &mut b);
     // The bulge: CUBICSPLINE (in-tangent, value, out-tangent) 0 → 1 at t = 1 → 0, flat at
     // the keys.
     let wt = b.f32s("SCALAR", &[0.0, 1.0, 2.0]);
@@ -188,7 +188,7 @@ fn tube_asset_is_the_generated_one() {
 }
 
 /// The tube bends and never tears or explodes: at every frame, every triangle edge keeps its
-/// bind length within a factor 0.3–1.6 (the inside of a bend is squeezed), and the tip's top moves where its joints take it.
+/// bind length within a factor 0.2–2 (the inside of a bend is squeezed, the outside stretched and swollen by the bulge), and the tip's top moves where its joints take it.
 #[test]
 fn tube_bends_without_tearing() {
     let model = Model::load(
@@ -217,7 +217,7 @@ fn tube_bends_without_tearing() {
                 for &e in &edges {
                     let r = len(p, e) / len(&prim.positions, e);
                     assert!(
-                        (0.3..1.6).contains(&r),
+                        (0.2..2.0).contains(&r),
                         "t {t}: edge {e:?} stretched by {r}"
                     );
                 }
@@ -229,14 +229,8 @@ fn tube_bends_without_tearing() {
             });
         assert!(drawn);
     }
-    // Bent towards −x (positive angles about z) at t = 0.5, towards +x at t = 1.5, straight
-    // at 0 and 2.
-    assert!(
-        tip_x[0].abs() < 1e-5 && tip_x[48].abs() < 1e-5,
-        "{} {}",
-        tip_x[0],
-        tip_x[48]
-    );
-    assert!(tip_x[12] < -0.5, "t = 0.5: {}", tip_x[12]);
-    assert!(tip_x[36] > 0.5, "t = 1.5: {}", tip_x[36]);
+    // Straight at 0, bent towards −x (positive angles about z) at t = 1, towards +x at t = 2.
+    assert!(tip_x[0].abs() < 1e-5, "{}", tip_x[0]);
+    assert!(tip_x[24] < -0.5, "t = 1: {}", tip_x[24]);
+    assert!(tip_x[48] > 0.5, "t = 2: {}", tip_x[48]);
 }
