@@ -21,8 +21,11 @@ use crate::spline::{hermite_keys, Channel, Ends, HermiteKey, Interpolation, Key}
 /// glTF's three interpolation modes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SamplerMode {
+    /// `STEP`: the key's value until the next key.
     Step,
+    /// `LINEAR`: lerp, slerp for rotations.
     Linear,
+    /// `CUBICSPLINE`: Hermite with in- and out-tangents.
     CubicSpline,
 }
 
@@ -33,7 +36,9 @@ pub type VecChannel = Channel<DVec3>;
 /// the keys; `CUBICSPLINE`, per-component Hermite) normalised after evaluation.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RotationChannel {
+    /// `LINEAR` rotations: unit quaternions, slerped.
     Slerp(Channel<DQuat>),
+    /// `STEP` and `CUBICSPLINE` rotations: 4-vectors `(x, y, z, w)`, normalised after evaluation.
     Components(Channel<DVec4>),
 }
 

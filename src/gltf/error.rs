@@ -6,8 +6,10 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 #[error("{}: {kind}", file.display())]
 pub struct GltfError {
+    /// The glTF file.
     pub file: PathBuf,
     #[source]
+    /// What is wrong.
     pub kind: GltfErrorKind,
 }
 
@@ -15,12 +17,17 @@ pub struct GltfError {
 #[derive(Debug, thiserror::Error)]
 pub enum GltfErrorKind {
     #[error("cannot read the file")]
+    /// The file cannot be read.
     Io(#[source] std::io::Error),
     #[error("cannot read the buffer or image `{uri}` ({})", path.display())]
+    /// An external buffer or image cannot be read.
     ExternalIo {
+        /// The URI as written.
         uri: String,
+        /// The path it resolved to.
         path: PathBuf,
         #[source]
+        /// Why it cannot be read.
         source: std::io::Error,
     },
     /// JSON syntax or schema: line and column of the JSON text (in a GLB: of its JSON chunk).
@@ -28,39 +35,78 @@ pub enum GltfErrorKind {
         "{line}:{column}: invalid glTF JSON: {message} (the file must follow the glTF 2.0 schema)"
     )]
     Json {
+        /// 1-based line.
         line: usize,
+        /// 1-based column.
         column: usize,
+        /// What serde_json found.
         message: String,
     },
     /// A GLB container problem, at a byte offset of the file.
     #[error("GLB {chunk} at byte {offset}: {message}")]
     Glb {
+        /// Which chunk (or the header).
         chunk: &'static str,
+        /// Byte offset in the file.
         offset: u64,
+        /// What is wrong there.
         message: String,
     },
     #[error("the file is empty: a glTF file is JSON with an `asset` member, or a GLB")]
+    /// An empty file.
     Empty,
     #[error("asset.version is `{0}`: only glTF 2.x is supported")]
+    /// `asset.version` is not 2.x.
     Version(String),
     #[error("required extension `{0}` is not supported (supported: KHR_mesh_quantization, KHR_materials_unlit, KHR_texture_transform, KHR_lights_punctual); re-export the file without it")]
+    /// A required extension flipbook does not read.
     UnsupportedExtension(String),
     /// An accessor problem: its index and what is out of range.
     #[error("accessors[{index}]: {message}")]
-    Accessor { index: usize, message: String },
+    Accessor {
+        /// The accessor's index.
+        index: usize,
+        /// What is out of range.
+        message: String,
+    },
+    /// A buffer view problem: its index and what is out of range.
     #[error("bufferViews[{index}]: {message}")]
-    BufferView { index: usize, message: String },
+    BufferView {
+        /// The buffer view's index.
+        index: usize,
+        /// What is out of range.
+        message: String,
+    },
+    /// A buffer problem.
     #[error("buffers[{index}]: {message}")]
-    Buffer { index: usize, message: String },
+    Buffer {
+        /// The buffer's index.
+        index: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A refused or broken URI.
     #[error("URI `{uri}`: {message}")]
-    Uri { uri: String, message: String },
+    Uri {
+        /// The URI (shortened when long).
+        uri: String,
+        /// Why it is refused.
+        message: String,
+    },
     /// Any other property: a JSON-pointer-like path (`nodes[3].children[0]`) and the problem.
     #[error("{path}: {message}")]
-    Property { path: String, message: String },
+    Property {
+        /// Where, as `nodes[3].children[0]`.
+        path: String,
+        /// What is wrong.
+        message: String,
+    },
     /// Skin or morph target data that cannot deform the mesh, at a property path.
     #[error("{path}")]
     Deform {
+        /// Where, as `skins[0].inverseBindMatrices`.
         path: String,
+        /// What is wrong.
         #[source]
         source: crate::deform::DeformError,
     },
@@ -78,6 +124,7 @@ impl GltfErrorKind {
         }
     }
 
+    /// A problem with accessor `index`.
     pub fn accessor(index: usize, message: impl Into<String>) -> Self {
         GltfErrorKind::Accessor {
             index,

@@ -6,15 +6,17 @@ use std::sync::Arc;
 use glam::{DMat4, DVec3, Vec3};
 
 use super::keys::look_rotation;
-use super::load::{LoadError, MAX_FPS, MAX_FRAMES};
+use super::load::LoadError;
 use super::{Camera, CameraProjection, Light, ModelInstance, RenderSettings, Scene};
 use crate::anim::Animation;
 use crate::gltf::{is_gltf, DeformScratch, Model, Projection, Selection, Space};
+use crate::limits::{MAX_FPS, MAX_FRAMES};
 use crate::spline::{Channel, Ends, Interpolation, Key};
 
 /// What the command line adds to a scene file: which parts of a glTF file, and `--fps`.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SceneOptions {
+    /// Which animations, scene and camera of a glTF file.
     pub gltf: Selection,
     /// Frames per second (glTF default 24; a TOML scene's `[render] fps` otherwise).
     pub fps: Option<f64>,
@@ -63,22 +65,24 @@ impl Scene {
             antialias: 4,
             ambient: 0.15,
         };
-        let mut scene = Scene {
-            path: path.to_path_buf(),
+        let no_objects = crate::anim::Hierarchy::new(Vec::new())
+            .map_err(|e| LoadError::Option(e.to_string()))?;
+        let mut scene = Scene::new(
+            path.to_path_buf(),
             render,
-            camera: fixed_camera(DVec3::new(0.0, 0.0, 5.0), glam::DQuat::IDENTITY),
-            objects: Vec::new(),
-            lights: vec![Light {
+            fixed_camera(DVec3::new(0.0, 0.0, 5.0), glam::DQuat::IDENTITY),
+            Vec::new(),
+            vec![Light {
                 direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
                 color: Vec3::ONE,
             }],
-            order: Vec::new(),
-            models: vec![ModelInstance {
+            no_objects,
+            vec![ModelInstance {
                 model: model.clone(),
                 parent: None,
                 prefix: String::new(),
             }],
-        };
+        );
         scene.camera = match model.camera_node {
             Some(node) => {
                 let cam = model.nodes[node].camera.unwrap_or(0);
@@ -209,7 +213,7 @@ fn check_fps(fps: f64, span: f64) -> Result<f64, LoadError> {
         )));
     }
     let frames = (span * fps + 1e-9).floor() + 1.0;
-    if frames > MAX_FRAMES {
+    if frames.is_nan() || frames > MAX_FRAMES as f64 {
         return Err(bad(format!(
             "--fps {fps}: {span} s at {fps} fps is {frames} frames, more than 10000000"
         )));

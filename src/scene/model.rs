@@ -1,29 +1,39 @@
 //! The validated scene model: everything the renderer needs, already checked.
-//!
-//! OWNER: issue 2. The renderer (issue 3) reads these types; add fields as features need them.
 
 use std::path::PathBuf;
 
 use glam::{DVec3, Vec3};
 
-use crate::anim::{Animation, Rbt};
+use crate::anim::{Animation, Hierarchy, Rbt};
+pub use crate::mesh::BuiltinMesh;
 
 /// A colour with components in `[0, 1]` (8-bit sRGB values divided by 255; no gamma).
 pub type Color = Vec3;
 
 /// A loaded, validated scene.
+///
+/// The objects and their parent links are fixed at load, so the order in which poses are
+/// resolved always matches them: they can be read, not changed.
+///
+/// ```compile_fail
+/// let mut s = flipbook::Scene::parse("", std::path::Path::new("s.toml")).unwrap();
+/// s.objects.clear(); // private: the hierarchy would go stale
+/// ```
 #[derive(Debug, Clone)]
 pub struct Scene {
     /// The scene file (mesh paths are relative to its directory).
     pub path: PathBuf,
+    /// `[render]`: size, frame times, background, antialiasing, ambient.
     pub render: RenderSettings,
+    /// `[camera]`: projection and the eye's animation.
     pub camera: Camera,
-    /// In file order. Parents come from `Object::parent`.
-    pub objects: Vec<Object>,
+    /// In file order; read with [`Scene::objects`]. Private, like `hierarchy`, so that the
+    /// two cannot disagree.
+    objects: Vec<Object>,
     /// Directional lights; the default is one white light along `normalize(−0.5, −1, −0.3)`.
     pub lights: Vec<Light>,
-    /// Object indices with every parent before its children (set by the loader).
-    pub(crate) order: Vec<usize>,
+    /// The parent links of `objects`, checked acyclic by the loader.
+    hierarchy: Hierarchy,
     /// glTF scenes placed in this scene: a glTF file itself (no parent), or `model =`.
     pub models: Vec<ModelInstance>,
 }
@@ -31,6 +41,7 @@ pub struct Scene {
 /// A glTF file's selected scene inside a flipbook scene.
 #[derive(Debug, Clone)]
 pub struct ModelInstance {
+    /// The file's nodes, channels, meshes and cameras.
     pub model: std::sync::Arc<crate::gltf::Model>,
     /// The TOML object whose world transform (RBT and scale) the file's roots hang from.
     pub parent: Option<usize>,
@@ -44,19 +55,29 @@ pub enum CameraProjection {
     /// Vertical field of view `fov_degrees`, aspect `width/height`.
     #[default]
     Perspective,
-    /// Half-height `ymag` of the view volume; half-width `xmag`, or `ymag · width/height`.
-    Orthographic { xmag: Option<f64>, ymag: f64 },
+    /// An orthographic view volume.
+    Orthographic {
+        /// Half-width; `None`: `ymag · width/height`.
+        xmag: Option<f64>,
+        /// Half-height.
+        ymag: f64,
+    },
 }
 
 /// `[render]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderSettings {
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
+    /// Frames per second.
     pub fps: f64,
     /// Seconds: frame `k` shows `start + k / fps`.
     pub start: f64,
+    /// Seconds: the last frame is at or before `end`.
     pub end: f64,
+    /// Background colour.
     pub background: Color,
     /// Samples per pixel; 1 = one sample at the pixel centre.
     pub antialias: u32,
@@ -67,11 +88,16 @@ pub struct RenderSettings {
 /// `[camera]`: the eye's RBT looks along its local −z, local +y up.
 #[derive(Debug, Clone)]
 pub struct Camera {
+    /// Vertical field of view in degrees.
     pub fov_degrees: f64,
+    /// Near clipping distance (> 0).
     pub near: f64,
-    /// May be infinite (a glTF perspective camera without `zfar`).
+    /// Far clipping distance (> near); may be infinite (a glTF perspective camera without
+    /// `zfar`).
     pub far: f64,
+    /// The eye's animated pose (world frame).
     pub animation: Animation,
+    /// Perspective or orthographic.
     pub projection: CameraProjection,
     /// A glTF camera node `(models index, node index)`: the eye is that node's world
     /// transform (its scale dropped) instead of `animation`.
@@ -81,19 +107,28 @@ pub struct Camera {
 /// `[[object]]`.
 #[derive(Debug, Clone)]
 pub struct Object {
+    /// Unique name (`camera` is reserved).
     pub name: String,
+    /// What it draws.
     pub mesh: MeshSpec,
+    /// Line and column (1-based) of the object's `mesh =` value, for errors found later
+    /// (an unreadable mesh file); `None` when the object has no `mesh =`.
+    pub mesh_at: Option<(usize, usize)>,
+    /// Albedo (or flat colour when unlit).
     pub color: Color,
     /// Static scale, applied before the pose; never interpolated or inherited.
     pub scale: DVec3,
+    /// Drawn in its flat colour, without shading.
     pub unlit: bool,
     /// Index into `Scene::objects` of the parent; parents are acyclic.
     pub parent: Option<usize>,
     /// Blinn-Phong specular factor (default 0.5) and exponent (default 32).
     pub ks: f32,
+    /// Blinn-Phong exponent.
     pub shininess: f32,
-    /// Draw the path that the object's origin traces (issue 3, "motion paths").
+    /// Draw the path that the object's origin traces ("motion paths" in the README).
     pub motion_path: bool,
+    /// The local (parent-relative) animated pose.
     pub animation: Animation,
 }
 
@@ -109,30 +144,6 @@ pub enum MeshSpec {
     Model(PathBuf),
 }
 
-/// Built-in meshes and their tessellation.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum BuiltinMesh {
-    /// Side 1, flat faces.
-    Cube,
-    /// Radius 0.5, UV sphere (W1 uses 32 segments × 16 rings), smooth normals.
-    Sphere { segments: u32, rings: u32 },
-    /// 1 × 1 in the xz plane, normal +y.
-    Plane,
-    /// Radius 0.5, height 1 along y.
-    Cylinder { segments: u32 },
-    /// Base radius 0.5 at y = −0.5, apex at y = +0.5.
-    Cone { segments: u32 },
-    /// In the xz plane: ring radius `major`, tube radius `minor`.
-    Torus {
-        major: f32,
-        minor: f32,
-        segments: u32,
-        rings: u32,
-    },
-    /// Three arrows along +x (red), +y (green), +z (blue), length 1.
-    Axes,
-}
-
 /// `[[light]]`: a directional light.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Light {
@@ -143,6 +154,40 @@ pub struct Light {
 }
 
 impl Scene {
+    /// The model from validated parts; `hierarchy` holds `objects`' parent links.
+    pub(crate) fn new(
+        path: PathBuf,
+        render: RenderSettings,
+        camera: Camera,
+        objects: Vec<Object>,
+        lights: Vec<Light>,
+        hierarchy: Hierarchy,
+        models: Vec<ModelInstance>,
+    ) -> Scene {
+        debug_assert_eq!(objects.len(), hierarchy.len());
+        Scene {
+            path,
+            render,
+            camera,
+            objects,
+            lights,
+            hierarchy,
+            models,
+        }
+    }
+
+    /// The objects, in file order (the order of [`Scene::world_poses`]).
+    #[must_use]
+    pub fn objects(&self) -> &[Object] {
+        &self.objects
+    }
+
+    /// The parent links of the objects.
+    #[must_use]
+    pub fn hierarchy(&self) -> &Hierarchy {
+        &self.hierarchy
+    }
+
     /// `N = floor((end − start)·fps + 1e-9) + 1`.
     #[must_use]
     pub fn frame_count(&self) -> u64 {
@@ -155,19 +200,11 @@ impl Scene {
         self.render.start + k as f64 / self.render.fps
     }
 
-    /// World RBTs of every object at time `t`, in file order, into `out` (cleared first).
-    /// Parents are resolved in order, each once: `world_i = world_{parent(i)} ∘ local_i`.
+    /// World RBTs of every object at time `t`, in file order, into `out` (cleared first):
+    /// `world_i = world_{parent(i)} ∘ local_i` (see [`Hierarchy::world_poses`]).
     pub fn world_poses(&self, t: f64, out: &mut Vec<Rbt>) {
-        out.clear();
-        out.resize(self.objects.len(), Rbt::IDENTITY);
-        for &i in &self.order {
-            let o = &self.objects[i];
-            let local = o.animation.pose_at(t);
-            out[i] = match o.parent {
-                Some(p) => out[p].compose(&local),
-                None => local,
-            };
-        }
+        self.hierarchy
+            .world_poses(|i| self.objects[i].animation.pose_at(t), out);
     }
 
     /// Local (parent-relative) RBTs of every object at time `t`, in file order, into `out`
