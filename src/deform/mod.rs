@@ -68,9 +68,13 @@ pub enum DeformError {
         joints.saturating_sub(1)
     )]
     JointOutOfRange {
+        /// The vertex (element of the attribute).
         vertex: usize,
+        /// The set `n` of `JOINTS_n` / `WEIGHTS_n`.
         set: usize,
+        /// The joint index given.
         joint: u32,
+        /// How many joints the skin has.
         joints: usize,
     },
     /// A weight that is NaN, infinite or negative.
@@ -79,8 +83,11 @@ pub enum DeformError {
          not negative"
     )]
     BadWeight {
+        /// The vertex (element of the attribute).
         vertex: usize,
+        /// The set `n` of `JOINTS_n` / `WEIGHTS_n`.
         set: usize,
+        /// The weight given.
         weight: f32,
     },
     /// `JOINTS_n` and `WEIGHTS_n` come in pairs of the mesh's vertex count.
@@ -89,8 +96,11 @@ pub enum DeformError {
          JOINTS_n and WEIGHTS_n must have one value per vertex"
     )]
     InfluenceCount {
+        /// The attribute, e.g. `WEIGHTS_1` or `NORMAL`.
         attribute: String,
+        /// How many values it has.
         count: usize,
+        /// How many vertices the primitive has.
         vertices: usize,
     },
     /// `inverseBindMatrices` must have one matrix per joint.
@@ -98,7 +108,12 @@ pub enum DeformError {
         "inverseBindMatrices has {count} matrices but the skin has {joints} joints; give one \
          matrix per joint, or none (identity)"
     )]
-    InverseBindCount { count: usize, joints: usize },
+    InverseBindCount {
+        /// How many matrices the accessor has.
+        count: usize,
+        /// How many joints the skin has.
+        joints: usize,
+    },
     /// A skin without joints.
     #[error("the skin has no joints; list at least one node in `joints`")]
     NoJoints,
@@ -107,23 +122,35 @@ pub enum DeformError {
         "joint {joint} is node {node}, which is not part of the scene being drawn; a skin's \
          joints must be nodes of the same scene"
     )]
-    JointNotInScene { joint: usize, node: usize },
+    JointNotInScene {
+        /// The joint's position in the skin's `joints`.
+        joint: usize,
+        /// Its node index.
+        node: usize,
+    },
     /// A target attribute with a different count than the base attribute it displaces.
     #[error(
         "morph target {target}: {attribute} has {count} values but the base {attribute} has \
          {base}; a target gives one displacement per vertex"
     )]
     TargetCount {
+        /// The morph target index.
         target: usize,
+        /// The attribute, e.g. `WEIGHTS_1` or `NORMAL`.
         attribute: &'static str,
+        /// How many values it has.
         count: usize,
+        /// How many values the base attribute has.
         base: usize,
     },
     /// A displacement that is not finite.
     #[error("morph target {target}: {attribute} {index} is not finite")]
     TargetNotFinite {
+        /// The morph target index.
         target: usize,
+        /// The attribute, e.g. `WEIGHTS_1` or `NORMAL`.
         attribute: &'static str,
+        /// The offending value's index.
         index: usize,
     },
     /// `weights` with a different count than the mesh's targets.
@@ -132,15 +159,21 @@ pub enum DeformError {
          give one weight per target"
     )]
     WeightsCount {
+        /// Whose weights: the mesh's, the node's or the animation's.
         source_of: &'static str,
+        /// How many weights are given.
         weights: usize,
+        /// How many morph targets the mesh has.
         targets: usize,
     },
     /// A weight (static or animated) that is not finite.
     #[error("{source_of} weight {index} is {value}; weights must be finite")]
     WeightNotFinite {
+        /// Whose weights: the mesh's, the node's or the animation's.
         source_of: &'static str,
+        /// The offending value's index.
         index: usize,
+        /// The value given.
         value: f32,
     },
 }

@@ -16,8 +16,11 @@ use super::DeformError;
 /// One target's displacements; an attribute the target does not move is empty.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct MorphTarget {
+    /// `POSITION` displacements, one per vertex (or none).
     pub position: Vec<Vec3>,
+    /// `NORMAL` displacements, one per vertex (or none).
     pub normal: Vec<Vec3>,
+    /// `TANGENT` displacements (xyz), one per vertex (or none).
     pub tangent: Vec<Vec3>,
 }
 

@@ -116,6 +116,7 @@ impl PrimitiveDeform {
 /// A mesh's deformation data: one entry per drawn primitive, and the target count.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MeshDeform {
+    /// One per drawn primitive, in the order of the mesh's primitives as read.
     pub primitives: Vec<PrimitiveDeform>,
     /// Morph targets per primitive (the same for every primitive of the mesh).
     pub targets: usize,

@@ -57,7 +57,9 @@ pub struct Deformation {
 pub struct DeformScratch {
     joints: Vec<Mat4>,
     weights: Vec<f32>,
+    /// The last deformed primitive's positions.
     pub positions: Vec<Vec3>,
+    /// The last deformed primitive's normals.
     pub normals: Vec<Vec3>,
 }
 

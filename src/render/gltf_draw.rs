@@ -9,8 +9,8 @@
 use glam::{DMat3, DMat4, DVec4, Vec3};
 use serde_json::Value;
 
-use crate::raster::{DrawList, Material, Triangle, Vertex};
 use crate::gltf::{DeformScratch, Space};
+use crate::raster::{DrawList, Material, Triangle, Vertex};
 use crate::scene::Scene;
 
 /// The materials of one glTF model: `material[m][p]` for primitive `p` of mesh `m`, and
