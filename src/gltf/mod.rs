@@ -8,6 +8,11 @@
 //! animation.rs  samplers → spline channels (STEP, LINEAR, CUBICSPLINE)
 //! mesh.rs       primitives → triangles with their attributes
 //! model.rs      the selected scene: nodes, names, local and world transforms, cameras
+//! select.rs     picking animations, scenes and cameras by name or index; camera checks
+//! trs.rs        T, R, S and matrix decomposition
+//! deform.rs     skins, JOINTS_n/WEIGHTS_n and morph targets, read and checked
+//! deformed.rs   which nodes deform their mesh, and the deformed vertices at a time
+//! weights.rs    `weights` samplers → one scalar channel per morph target
 //! ```
 
 mod accessor;
@@ -19,10 +24,14 @@ mod file;
 mod mesh;
 mod model;
 mod raw;
+mod select;
+mod trs;
 mod weights;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_input;
 
 pub use accessor::{decode, Decoded};
 pub use animation::{RotationChannel, SamplerMode, VecChannel};

@@ -82,7 +82,7 @@ fn same_rotation(row: &[f64], want: [f64; 4], what: &str) {
 }
 
 #[test]
-fn every_sample_renders_and_poses_with_the_warnings_it_deserves() {
+fn every_sample_renders_and_poses_without_warnings() {
     let Some(root) = samples() else { return };
     let files = sample_files(&root);
     assert!(files.len() >= 20, "{files:?}");
@@ -94,15 +94,8 @@ fn every_sample_renders_and_poses_with_the_warnings_it_deserves() {
         let rows = stdout(&o).lines().count();
         assert!(rows >= 2, "{name}: {rows} rows");
         let err = stderr(&o);
-        let skinned = name.contains("Rigged") || name.contains("SimpleSkin");
-        let morphed = name.contains("Morph");
-        assert_eq!(err.contains("skins ignored"), skinned, "{name}: {err}");
-        assert_eq!(err.contains("morph targets"), morphed, "{name}: {err}");
-        assert_eq!(
-            err.lines().count(),
-            usize::from(skinned) + usize::from(morphed),
-            "{name}: one line per thing ignored: {err}"
-        );
+        // Skins and morph targets are drawn, so no sample has anything ignored.
+        assert_eq!(err.lines().count(), 0, "{name}: nothing is ignored: {err}");
         let out = t.path().join(format!("out{i}"));
         let o = run(flipbook(t.path())
             .args(["render", "--frames", "0", "--size", "160x90", "-q", "-o"])
