@@ -5,6 +5,9 @@ mod gltf_build;
 mod util;
 
 mod diff;
+mod encode;
+mod farm;
+mod farm_examples;
 mod gltf;
 mod golden;
 mod plot;
