@@ -9,6 +9,7 @@
 //!         numbers, vectors and quaternions; `Interpolation` and `Ends` defined once)
 //! gltf/   glTF 2.0 files → nodes, animation channels, meshes, cameras
 //! anim    RBTs, channels, parent chains (`Hierarchy`) → world pose of every object at t
+//! deform/ morph targets, then skins → deformed vertices of a frame
 //! mesh/   built-in meshes and OBJ files → triangles
 //! raster/ triangles → pixels (our own half-space rasterizer)
 //! render/ scene → frames on disk: farm frame lists, shards (`--shard auto`), threads,
@@ -42,6 +43,7 @@
 
 mod anim;
 mod color;
+mod deform;
 mod diag;
 mod diff;
 mod encode;
@@ -74,6 +76,12 @@ pub use spline::{
 
 // Channels and parent chains → poses.
 pub use anim::{Animation, Hierarchy, HierarchyError, Rbt};
+
+// Morph targets, then skins → deformed vertices.
+pub use deform::{
+    deform, normal_matrix, resolve_weights, DeformError, InfluenceSet, Influences, MorphTarget,
+    MorphTargets, Skin,
+};
 
 // Triangles → pixels.
 pub use raster::{

@@ -101,6 +101,15 @@ pub enum GltfErrorKind {
         /// What is wrong.
         message: String,
     },
+    /// Skin or morph target data that cannot deform the mesh, at a property path.
+    #[error("{path}")]
+    Deform {
+        /// Where, as `skins[0].inverseBindMatrices`.
+        path: String,
+        /// What is wrong.
+        #[source]
+        source: crate::deform::DeformError,
+    },
     /// A command-line selection that the file does not have.
     #[error("{0}")]
     Selection(String),

@@ -10,10 +10,15 @@
 //! model.rs      the selected scene: nodes, names, local and world transforms, cameras
 //! select.rs     picking animations, scenes and cameras by name or index; camera checks
 //! trs.rs        T, R, S and matrix decomposition
+//! deform.rs     skins, JOINTS_n/WEIGHTS_n and morph targets, read and checked
+//! deformed.rs   which nodes deform their mesh, and the deformed vertices at a time
+//! weights.rs    `weights` samplers → one scalar channel per morph target
 //! ```
 
 mod accessor;
 mod animation;
+mod deform;
+mod deformed;
 mod error;
 mod file;
 mod mesh;
@@ -21,6 +26,7 @@ mod model;
 mod raw;
 mod select;
 mod trs;
+mod weights;
 
 #[cfg(test)]
 mod tests;
@@ -29,7 +35,10 @@ mod tests_input;
 
 pub use accessor::{decode, Decoded};
 pub use animation::{RotationChannel, SamplerMode, VecChannel};
+pub use deform::{MeshDeform, PrimitiveDeform};
+pub use deformed::{DeformScratch, Deformation, Space};
 pub use error::{GltfError, GltfErrorKind};
 pub use file::{is_gltf, Document, MAX_BYTES};
 pub use mesh::{MeshData, Primitive};
 pub use model::{decompose, Local, Model, Node, Projection, Selection, Trs};
+pub use weights::WeightsTrack;

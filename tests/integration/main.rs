@@ -1,6 +1,7 @@
 //! The one integration test binary: CLI tests run the real `flipbook` binary in a fresh
 //! temporary directory each; golden tests compare renders and plots with `golden/`.
 
+mod gltf_build;
 mod util;
 
 mod ci;
@@ -19,5 +20,8 @@ mod render;
 mod report;
 mod review;
 mod settings;
+mod skin_samples;
+mod skins;
 mod surfaces;
 mod translucent;
+mod tube;
