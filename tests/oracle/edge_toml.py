@@ -1,0 +1,141 @@
+"""TOML scenes for the oracle: scale keys in every mode and end rule, parents, arcball keys."""
+
+import os
+
+SCALE_KEYS = """
+  {{ t = 0.0, translation = [0, 0, 0], scale = [1, 1, 1], rotation = {{ axis = [0, 1, 0], degrees = 0 }} }},
+  {{ t = 0.4, translation = [1, 2, 0], scale = [2, 0.5, 1], rotation = {{ axis = [0, 1, 0], degrees = 100 }} }},
+  {{ t = 1.1, translation = [0, 1, 3], scale = 3, rotation = {{ axis = [1, 0, 0], degrees = 60 }} }},
+  {{ t = 1.5, translation = [2, 0, 1], scale = [0.5, 2, 1.5], rotation = {{ w = 0.2, x = 0.1, y = -0.9, z = 0.3 }} }},
+  {{ t = 2.25, translation = [0, 0, 0], scale = [1, 1, 1], rotation = {{ axis = [0, 1, 0], degrees = 0 }} }},
+"""
+
+SCENE = """
+[render]
+fps = {fps}
+
+[camera]
+interpolation = "linear"
+keys = [ {{ t = 0.0, translation = [0, 1, 6] }}, {{ t = 2.0, translation = [1, 2, 7], rotation = {{ axis = [0, 1, 0], degrees = 20 }} }} ]
+
+[[object]]
+name = "base"
+mesh = "cube"
+scale = [2, 1, 0.5]
+interpolation = "{mode}"
+ends = "{ends}"
+keys = [
+{keys}]
+
+[[object]]
+name = "arm"
+mesh = "cube"
+parent = "base"
+scale = 1.5
+interpolation = "catmull-rom"
+keys = [
+  {{ t = 0.2, translation = [0, 1, 0], scale = [1, 2, 1] }},
+  {{ t = 0.9, rotation = {{ axis = [0, 0, 1], degrees = 45 }}, scale = [2, 1, 1] }},
+  {{ t = 1.7, translation = [0, 2, 0], rotation = {{ axis = [0, 0, 1], degrees = -30 }} }},
+]
+
+[[object]]
+name = "hand"
+mesh = "sphere"
+parent = "arm"
+keys = [ {{ t = 0.0, translation = [0.5, 0, 0], rotation = {{ look_at = [0, 0, 0] }} }} ]
+"""
+
+BEZIER_KEYS = """
+  { t = 0.0, translation = [0, 0, 0], scale = [1, 1, 1], out = { translation = [0.5, 1, 0] } },
+  { t = 0.7, translation = [1, 0, 0], scale = [2, 2, 2], in = { translation = [1, 1, 1] } },
+  { t = 2.0, translation = [3, 0, 0], scale = [1, 3, 1], rotation = { axis = [0, 0, 1], degrees = 90 } },
+"""
+
+ARCBALL = """
+[render]
+width = 320
+height = 180
+fps = 12
+
+[camera]
+keys = [ {{ t = 0.0, translation = [0, 0, 6], rotation = {{ axis = [0, 1, 0], degrees = 30 }} }},
+         {{ t = 1.0, translation = [2, 0, 6], rotation = {{ axis = [1, 0, 0], degrees = -20 }} }} ]
+
+[[object]]
+name = "base"
+mesh = "cube"
+keys = [ {{ t = 0.0, rotation = {{ axis = [0, 0, 1], degrees = 40 }} }},
+         {{ t = 1.0, rotation = {{ axis = [0, 1, 0], degrees = 70 }} }} ]
+
+[[object]]
+name = "ball"
+mesh = "sphere"
+parent = "base"
+interpolation = "{mode}"
+keys = [
+  {{ t = 0.0, rotation = {{ arcball = {{ from = [160, 90], to = [200, 60] }} }} }},
+  {{ t = 0.5, rotation = {{ arcball = {{ from = [10, 10], to = [300, 170], center = [150, 80], radius = 50 }} }} }},
+  {{ t = 0.75, rotation = {{ arcball = {{ from = [100, 100], to = [100, 100] }} }} }},
+  {{ t = 1.0, rotation = {{ arcball = {{ from = [160, 90], to = [160, 30], radius = 200 }} }} }},
+]
+"""
+
+
+MODEL = """
+[render]
+fps = 10
+end = 3.5
+
+[[object]]
+name = "truck"
+model = "{model}"
+scale = [1, 2, 0.5]
+interpolation = "linear"
+keys = [ {{ t = 0.0, translation = [1, 0, 0], scale = 2 }},
+         {{ t = 1.0, translation = [0, 0, 2], rotation = {{ axis = [0, 1, 0], degrees = 90 }}, scale = [1, 3, 1] }} ]
+
+[[object]]
+name = "after"
+mesh = "cube"
+parent = "truck"
+keys = [ {{ t = 0.5, translation = [0, 1, 0] }} ]
+"""
+
+
+def cases(tmp, samples=None):
+    out = []
+    if samples:
+        for rel in ("BoxAnimated/glTF-Binary/BoxAnimated.glb", "RiggedSimple/glTF/RiggedSimple.gltf",
+                    "InterpolationTest/glTF/InterpolationTest.gltf"):
+            model = os.path.join(os.path.abspath(samples), rel)
+            if os.path.exists(model):
+                p = os.path.join(tmp, "model-" + os.path.basename(rel) + ".toml")
+                with open(p, "w") as f:
+                    f.write(MODEL.format(model=os.path.relpath(model, tmp)))
+                out.append((f"model {os.path.basename(rel)}", p, {}))
+    for mode in ("step", "linear", "catmull-rom", "bezier"):
+        for ends in ("reflect", "phantom", "cyclic"):
+            if ends == "phantom" and mode in ("step", "linear"):
+                continue
+            keys = SCALE_KEYS
+            if ends == "cyclic":  # the last key closes the loop already
+                pass
+            p = os.path.join(tmp, f"scale-{mode}-{ends}.toml")
+            with open(p, "w") as f:
+                f.write(SCENE.format(fps=24, mode=mode, ends=ends, keys=keys.format()))
+            out.append((f"scale {mode} {ends}", p, {}))
+    p = os.path.join(tmp, "scale-fps.toml")
+    with open(p, "w") as f:
+        f.write(SCENE.format(fps=24, mode="catmull-rom", ends="reflect", keys=SCALE_KEYS.format()))
+    out.append(("scale --fps 7", p, dict(fps=7)))
+    p = os.path.join(tmp, "bezier.toml")
+    with open(p, "w") as f:
+        f.write(SCENE.format(fps=24, mode="bezier", ends="reflect", keys=BEZIER_KEYS))
+    out.append(("bezier controls", p, {}))
+    for mode in ("linear", "catmull-rom"):
+        p = os.path.join(tmp, f"arcball-{mode}.toml")
+        with open(p, "w") as f:
+            f.write(ARCBALL.format(mode=mode))
+        out.append((f"arcball {mode}", p, {}))
+    return out
