@@ -353,12 +353,21 @@ impl Model {
                 let width = match ch.target.path.as_str() {
                     "translation" | "scale" => 3,
                     "rotation" => 4,
-                    "weights" => {
-                        weights = true;
-                        continue;
-                    }
-                    other => {
-                        other_paths.push(other.to_string());
+                    skipped => {
+                        // Not played, but its keys still count toward the sequence's end
+                        // (the largest sampler input of the selected animations).
+                        if skipped == "weights" {
+                            weights = true;
+                        } else {
+                            other_paths.push(skipped.to_string());
+                        }
+                        let input = anim.samplers[ch.sampler].input;
+                        let times = super::accessor::decode(&doc, input)?.data;
+                        end = times
+                            .iter()
+                            .copied()
+                            .filter(|t| t.is_finite())
+                            .fold(end, f64::max);
                         continue;
                     }
                 };

@@ -3,6 +3,7 @@
 
 mod util;
 
+mod audit;
 mod diff;
 mod gltf;
 mod golden;

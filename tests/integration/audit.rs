@@ -1,0 +1,78 @@
+//! Conformance regressions found by the independent spec oracle (`tests/oracle/`): small
+//! hand-built glTF files through the real binary.
+
+use std::path::Path;
+
+use crate::util::{assert_status, flipbook, run, stdout, tmp, write};
+
+/// `poses` rows as (frame, time, object, numbers).
+fn rows(dir: &Path, args: &[&str]) -> Vec<(u64, f64, String, Vec<f64>)> {
+    let o = run(flipbook(dir).arg("poses").args(args));
+    assert_status(&o, 0);
+    stdout(&o)
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            let nums = f[3..].iter().map(|x| x.parse().unwrap()).collect();
+            (
+                f[0].parse().unwrap(),
+                f[1].parse().unwrap(),
+                f[2].to_string(),
+                nums,
+            )
+        })
+        .collect()
+}
+
+fn le(values: &[f32]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// A morph-weights channel that outlasts every transform channel still sets the end:
+/// the sequence runs to the largest sampler input of the selected animations, and the
+/// translation channel holds its last key after its own range.
+#[test]
+fn weights_keys_count_toward_the_end() {
+    let t = tmp();
+    let mut bin = Vec::new();
+    bin.extend(le(&[0.0, 1.5])); // 0: weights times
+    bin.extend(le(&[0.0, 1.0])); // 8: weights
+    bin.extend(le(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0])); // 16: positions
+    bin.extend(le(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0])); // 52: target
+    bin.extend(le(&[0.0, 0.5])); // 88: translation times
+    bin.extend(le(&[0.0, 0.0, 0.0, 1.0, 2.0, 3.0])); // 96: translations
+    std::fs::write(t.path().join("m.bin"), &bin).unwrap();
+    let views: Vec<String> = [(0, 8), (8, 8), (16, 36), (52, 36), (88, 8), (96, 24)]
+        .iter()
+        .map(|(o, l)| format!(r#"{{"buffer":0,"byteOffset":{o},"byteLength":{l}}}"#))
+        .collect();
+    let gltf = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],
+        "nodes":[{{"mesh":0}}],
+        "meshes":[{{"primitives":[{{"attributes":{{"POSITION":2}},"targets":[{{"POSITION":3}}]}}],"weights":[0]}}],
+        "buffers":[{{"uri":"m.bin","byteLength":{}}}],
+        "bufferViews":[{}],
+        "accessors":[
+          {{"bufferView":0,"componentType":5126,"count":2,"type":"SCALAR","min":[0],"max":[1.5]}},
+          {{"bufferView":1,"componentType":5126,"count":2,"type":"SCALAR"}},
+          {{"bufferView":2,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}},
+          {{"bufferView":3,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,1],"max":[0,0,1]}},
+          {{"bufferView":4,"componentType":5126,"count":2,"type":"SCALAR","min":[0],"max":[0.5]}},
+          {{"bufferView":5,"componentType":5126,"count":2,"type":"VEC3"}}],
+        "animations":[{{"samplers":[{{"input":0,"output":1}},{{"input":4,"output":5}}],
+          "channels":[{{"sampler":0,"target":{{"node":0,"path":"weights"}}}},
+                      {{"sampler":1,"target":{{"node":0,"path":"translation"}}}}]}}]}}"#,
+        bin.len(),
+        views.join(",")
+    );
+    let f = write(t.path(), "morph.gltf", &gltf);
+    let r = rows(t.path(), &[f.to_str().unwrap()]);
+    // N = floor(1.5 · 24 + 1e-9) + 1 frames, two rows each (the node, the camera).
+    let n = (1.5f64 * 24.0 + 1e-9).floor() as u64 + 1;
+    assert_eq!(r.len() as u64, 2 * n);
+    let last = &r[r.len() - 2];
+    assert_eq!((last.0, last.2.as_str()), (n - 1, "node0"));
+    assert!((last.1 - 1.5).abs() < 1e-12, "last frame time {}", last.1);
+    assert_eq!(last.3[..3], [1.0, 2.0, 3.0]);
+}
