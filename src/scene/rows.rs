@@ -80,7 +80,9 @@ impl Scene {
     ///   never inherited); the matrix is `RBT · S`.
     /// - glTF nodes: world, the world matrix decomposed; local, the node's animated T, R, S
     ///   (a `matrix` node: its matrix decomposed); the matrix is the world or local one.
-    /// - The camera: its eye (a glTF camera node: as that node), scale 1 otherwise.
+    /// - The camera: its eye, the RBT it renders from, in either space (it has no parent);
+    ///   for a glTF camera node that is the node's world matrix with its scale dropped, so
+    ///   the scale is 1 and the matrix is the RBT's. The node itself has its own row.
     pub fn pose_rows(&self, t: f64, space: PoseSpace, out: &mut Vec<PoseRow>) {
         out.clear();
         let mut rbts: Vec<Rbt> = Vec::new();
@@ -134,18 +136,15 @@ impl Scene {
                     }
                 }
                 Source::Node { model, node } => node_row(model, node),
-                Source::Camera => match self.camera.node {
-                    Some((model, node)) => node_row(model, node),
-                    None => {
-                        let p = self.camera_pose(t);
-                        PoseRow {
-                            t: p.t,
-                            r: p.r,
-                            s: DVec3::ONE,
-                            matrix: p.to_mat4(),
-                        }
+                Source::Camera => {
+                    let p = self.camera_pose(t);
+                    PoseRow {
+                        t: p.t,
+                        r: p.r,
+                        s: DVec3::ONE,
+                        matrix: p.to_mat4(),
                     }
-                },
+                }
             });
         }
     }

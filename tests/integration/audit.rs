@@ -76,3 +76,53 @@ fn weights_keys_count_toward_the_end() {
     assert!((last.1 - 1.5).abs() < 1e-12, "last frame time {}", last.1);
     assert_eq!(last.3[..3], [1.0, 2.0, 3.0]);
 }
+
+/// The camera row is the eye: the camera node's world transform with its scale dropped, in
+/// either space, even under a scaled and rotated parent; the node keeps its own row.
+#[test]
+fn the_camera_row_is_the_eye_without_scale() {
+    let t = tmp();
+    let (s, c) = (20f64.to_radians().sin(), 20f64.to_radians().cos());
+    let n = 14f64.sqrt();
+    let (s30, c30) = (15f64.to_radians().sin(), 15f64.to_radians().cos());
+    let gltf = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0]}}],
+        "cameras":[{{"type":"perspective","perspective":{{"yfov":0.7,"znear":0.1}}}}],
+        "nodes":[
+          {{"name":"rig","translation":[1,0,0],"scale":[2,3,4],
+            "rotation":[{},{},{},{c}],"children":[1]}},
+          {{"name":"eye","camera":0,"translation":[0,0,5],"rotation":[0,{s30},0,{c30}]}}]}}"#,
+        s / n,
+        2.0 * s / n,
+        3.0 * s / n
+    );
+    let f = write(t.path(), "cam.gltf", &gltf);
+    let f = f.to_str().unwrap();
+    let world = rows(t.path(), &[f]);
+    let local = rows(t.path(), &["--space", "local", f]);
+    let find = |r: &[(u64, f64, String, Vec<f64>)], name: &str| {
+        r.iter().find(|x| x.2 == name).unwrap().3.clone()
+    };
+    let eye = find(&world, "eye");
+    assert!(
+        eye[7..].iter().any(|s| (s - 1.0).abs() > 0.1),
+        "the node row keeps its scale"
+    );
+    for cam in [find(&world, "camera"), find(&local, "camera")] {
+        assert_eq!(cam[7..], [1.0, 1.0, 1.0]);
+        assert_eq!(cam[..3], eye[..3]);
+        let dot: f64 = (3..7).map(|i| cam[i] * eye[i]).sum();
+        assert!(dot.abs() > 1.0 - 1e-6, "camera {cam:?} eye node {eye:?}");
+    }
+    let m = rows(t.path(), &["--matrix", f]);
+    let cam = find(&m, "camera");
+    for col in 0..3 {
+        let len: f64 = cam[4 * col..4 * col + 3]
+            .iter()
+            .map(|x| x * x)
+            .sum::<f64>()
+            .sqrt();
+        assert!((len - 1.0).abs() < 1e-6, "column {col} of {cam:?}");
+    }
+    assert_eq!(cam[12..15], eye[..3]);
+}
