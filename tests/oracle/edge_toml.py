@@ -103,6 +103,36 @@ keys = [ {{ t = 0.5, translation = [0, 1, 0] }} ]
 """
 
 
+WINDOW = """
+[render]
+fps = 30
+start = 0.35
+end = 1.9
+
+[[object]]
+name = "keyless"
+mesh = "cube"
+scale = 0.25
+
+[[object]]
+name = "onescale"
+mesh = "cube"
+parent = "keyless"
+keys = [ { t = 3.0, scale = [1, 2, 3] } ]
+
+[[object]]
+name = "mixed"
+mesh = "cube"
+interpolation = "catmull-rom"
+ends = "cyclic"
+keys = [ { t = 0.5, scale = [1, 1, 1], translation = [0, 0, 0] },
+         { t = 0.8, scale = [2, 1, 1] },
+         { t = 1.0, translation = [1, 0, 0] },
+         { t = 1.6, scale = [1, 1, 4], translation = [0, 2, 0] },
+         { t = 2.0, scale = [1, 1, 1], translation = [0, 0, 0] } ]
+"""
+
+
 def cases(tmp, samples=None):
     out = []
     if samples:
@@ -133,6 +163,10 @@ def cases(tmp, samples=None):
     with open(p, "w") as f:
         f.write(SCENE.format(fps=24, mode="bezier", ends="reflect", keys=BEZIER_KEYS))
     out.append(("bezier controls", p, {}))
+    p = os.path.join(tmp, "window.toml")
+    with open(p, "w") as f:
+        f.write(WINDOW)
+    out.append(("start/end window, keyless, one key", p, {}))
     for mode in ("linear", "catmull-rom"):
         p = os.path.join(tmp, f"arcball-{mode}.toml")
         with open(p, "w") as f:
