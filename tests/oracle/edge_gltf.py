@@ -13,15 +13,22 @@ class Builder:
         self.doc = {"asset": {"version": "2.0"}, "buffers": [], "bufferViews": [],
                     "accessors": [], "nodes": [], "scenes": [{"nodes": []}], "scene": 0}
 
-    def acc(self, rows, typ):
+    def acc(self, rows, typ, ctype=5126):
         while len(self.data) % 4:
             self.data.append(0)
         off = len(self.data)
         flat = [float(x) for r in rows for x in (r if isinstance(r, (list, tuple)) else [r])]
-        self.data += struct.pack("<%df" % len(flat), *flat)
-        self.doc["bufferViews"].append({"buffer": 0, "byteOffset": off, "byteLength": 4 * len(flat)})
-        a = {"bufferView": len(self.doc["bufferViews"]) - 1, "componentType": 5126,
+        if ctype == 5126:
+            self.data += struct.pack("<%df" % len(flat), *flat)
+        else:  # normalized signed integers: round(v * max)
+            fmt, mx = {5120: ("b", 127), 5122: ("h", 32767)}[ctype]
+            self.data += struct.pack("<%d%s" % (len(flat), fmt), *[round(v * mx) for v in flat])
+        self.doc["bufferViews"].append({"buffer": 0, "byteOffset": off,
+                                        "byteLength": len(self.data) - off})
+        a = {"bufferView": len(self.doc["bufferViews"]) - 1, "componentType": ctype,
              "count": len(rows), "type": typ}
+        if ctype != 5126:
+            a["normalized"] = True
         if typ == "SCALAR":
             a["min"], a["max"] = [min(rows)], [max(rows)]
         if typ == "VEC3":
@@ -44,10 +51,13 @@ class Builder:
         an = {"samplers": [], "channels": []}
         if name:
             an["name"] = name
-        for node, path, times, values, interp in channels:
+        for ch in channels:
+            node, path, times, values, interp = ch[:5]
+            ctype = ch[5] if len(ch) > 5 else 5126
             typ = "VEC4" if path == "rotation" else "VEC3"
             an["samplers"].append({"input": self.acc(times, "SCALAR"),
-                                   "output": self.acc(values, typ), "interpolation": interp})
+                                   "output": self.acc(values, typ, ctype),
+                                   "interpolation": interp})
             an["channels"].append({"sampler": len(an["samplers"]) - 1,
                                    "target": {"node": node, "path": path}})
         self.doc.setdefault("animations", []).append(an)
@@ -148,4 +158,16 @@ def cases(tmp):
     b.doc["scenes"][0]["nodes"] = [0, 1]
     del b.doc["scene"]
     out.append(("autocam moving", b.write(os.path.join(tmp, "autocam.gltf")), {}))
+    # 6. quantized rotation outputs (normalized BYTE and SHORT), one of them a cubic spline
+    b = Builder()
+    m = b.mesh(TRI)
+    b.node(name="short", mesh=m)
+    b.node(name="byte", mesh=m)
+    qs = [qaxis([0, 1, 0], 0), qaxis([0, 1, 1], 130), qaxis([1, 0, 0], -70)]
+    b.anim([(0, "rotation", [0, 0.6, 1.3], qs, "LINEAR", 5122),
+            (1, "rotation", [0.1, 0.9, 1.2],
+             [v for q in qs for v in ([0.1, 0.2, -0.1, 0.0], q, [0.0, -0.3, 0.2, 0.1])],
+             "CUBICSPLINE", 5120)])
+    b.doc["scenes"][0]["nodes"] = [0, 1]
+    out.append(("quantized rotations", b.write(os.path.join(tmp, "quant.gltf")), {}))
     return out
