@@ -56,13 +56,21 @@ impl Loader<'_> {
                 ));
             }
             if let Some(s) = &k.scale {
-                let [x, y, z] = s.get_ref().0;
-                let v = self.vec3(&Spanned::new(s.span(), raw::V3([x, y, z])), "scale")?;
+                let scale = |s: &Spanned<raw::Scale>, what: &str| {
+                    let [x, y, z] = s.get_ref().0;
+                    self.vec3(&Spanned::new(s.span(), raw::V3([x, y, z])), what)
+                };
+                let ctl = |c: &Option<Spanned<raw::Controls>>, what: &str| {
+                    c.as_ref()
+                        .and_then(|c| c.get_ref().scale.as_ref())
+                        .map(|s| scale(s, what))
+                        .transpose()
+                };
                 sk.push(Key {
                     t,
-                    value: v,
-                    inn: None,
-                    out: None,
+                    value: scale(s, "scale")?,
+                    inn: ctl(&k.inn, "in.scale")?,
+                    out: ctl(&k.out, "out.scale")?,
                 });
                 sk_src.push((i, s.span()));
             }
@@ -83,6 +91,13 @@ impl Loader<'_> {
                             ct.span(),
                             format!("{owner}: keys[{i}] has `{which}.translation` but sets no translation"),
                             "a control belongs to a key's value: set the key's translation too, or remove the control",
+                        ));
+                    }
+                    if let (Some(cs), None) = (&c.scale, &k.scale) {
+                        return Err(self.err(
+                            cs.span(),
+                            format!("{owner}: keys[{i}] has `{which}.scale` but sets no scale"),
+                            "a control belongs to a key's value: set the key's scale too, or remove the control",
                         ));
                     }
                     if let (Some(cr), None) = (&c.rotation, &k.rotation) {

@@ -134,6 +134,7 @@ pub struct Key {
 pub struct Controls {
     pub translation: Option<Spanned<V3>>,
     pub rotation: Option<Spanned<Rotation>>,
+    pub scale: Option<Spanned<Scale>>,
 }
 
 /// Three numbers `[x, y, z]` (integers are fine).

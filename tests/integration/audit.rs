@@ -126,3 +126,64 @@ fn the_camera_row_is_the_eye_without_scale() {
     }
     assert_eq!(cam[12..15], eye[..3]);
 }
+
+/// Bezier `in`/`out` controls apply to the scale channel too ("per channel", and scale is
+/// interpolated like translation): the keyed scale follows the cubic Bernstein form
+/// `(1−u)³c₀ + 3u(1−u)²d + 3u²(1−u)e + u³c₁`, times the static scale.
+#[test]
+fn bezier_controls_shape_the_scale_channel() {
+    let t = tmp();
+    let f = write(
+        t.path(),
+        "s.toml",
+        r#"
+[render]
+fps = 4
+[[object]]
+name = "box"
+mesh = "cube"
+scale = [2, 1, 1]
+interpolation = "bezier"
+keys = [
+  { t = 0.0, scale = 1, out = { scale = [5, 1, 1] } },
+  { t = 1.0, scale = 3, in = { scale = [-1, 3, 3] } },
+]
+"#,
+    );
+    let r = rows(t.path(), &[f.to_str().unwrap()]);
+    let boxes: Vec<_> = r.iter().filter(|x| x.2 == "box").collect();
+    assert_eq!(boxes.len(), 5);
+    for (k, row) in boxes.iter().enumerate() {
+        let u = k as f64 / 4.0;
+        let v = 1.0 - u;
+        let bez = |c0: f64, d: f64, e: f64, c1: f64| {
+            v * v * v * c0 + 3.0 * u * v * v * d + 3.0 * u * u * v * e + u * u * u * c1
+        };
+        let want = [2.0 * bez(1.0, 5.0, -1.0, 3.0), bez(1.0, 1.0, 3.0, 3.0)];
+        for (got, want) in row.3[7..9].iter().zip(want) {
+            assert!(
+                (got - want).abs() < 1e-5,
+                "frame {k}: {:?}, want {want}",
+                &row.3[7..]
+            );
+        }
+    }
+    let bad = write(
+        t.path(),
+        "bad.toml",
+        r#"
+[[object]]
+name = "box"
+mesh = "cube"
+interpolation = "bezier"
+keys = [ { t = 0.0, translation = [0, 0, 0], out = { scale = 2 } }, { t = 1.0, scale = 3 } ]
+"#,
+    );
+    let o = run(flipbook(t.path()).args(["poses", bad.to_str().unwrap()]));
+    assert_status(&o, 2);
+    let e = crate::util::stderr(&o);
+    assert!(
+        e.contains("bad.toml:6:") && e.contains("`out.scale`"),
+        "{e}"
+    );
+}
