@@ -48,7 +48,8 @@ keys = [ {{ t = 0.0, translation = [0.5, 0, 0], rotation = {{ look_at = [0, 0, 0
 
 BEZIER_KEYS = """
   { t = 0.0, translation = [0, 0, 0], scale = [1, 1, 1], out = { translation = [0.5, 1, 0] } },
-  { t = 0.7, translation = [1, 0, 0], scale = [2, 2, 2], in = { translation = [1, 1, 1] } },
+  { t = 0.7, translation = [1, 0, 0], scale = [2, 2, 2], in = { translation = [1, 1, 1], scale = [4, 0, 1] },
+    out = { scale = 0.5 } },
   { t = 2.0, translation = [3, 0, 0], scale = [1, 3, 1], rotation = { axis = [0, 0, 1], degrees = 90 } },
 """
 
@@ -133,6 +134,41 @@ keys = [ { t = 0.5, scale = [1, 1, 1], translation = [0, 0, 0] },
 """
 
 
+ARCBALL2 = """
+[render]
+fps = 8
+
+[camera]
+interpolation = "linear"
+keys = [ { t = 0.0, translation = [0, 2, 6], rotation = { look_at = [0, 0, 0] } },
+         { t = 2.0, translation = [6, 2, 0], rotation = { look_at = [0, 0, 0] } } ]
+
+[[object]]
+name = "root"
+mesh = "cube"
+interpolation = "linear"
+keys = [ { t = 0.0, rotation = { arcball = { from = [320, 180], to = [420, 180] } } },
+         { t = 2.0, rotation = { axis = [1, 1, 0], degrees = 50 } } ]
+
+[[object]]
+name = "mid"
+mesh = "cube"
+parent = "root"
+keys = [ { t = 0.3, rotation = { axis = [0, 0, 1], degrees = 30 }, translation = [1, 0, 0] },
+         { t = 0.9, rotation = { arcball = { from = [0, 0], to = [640, 360] } } },
+         { t = 1.4, rotation = { arcball = { from = [320, 18], to = [420, 120], radius = 162 } } } ]
+
+[[object]]
+name = "tip"
+mesh = "sphere"
+parent = "mid"
+interpolation = "step"
+keys = [ { t = 0.1, rotation = { arcball = { from = [300, 100], to = [330, 120], center = [310, 110], radius = 20 } } },
+         { t = 1.1, rotation = { arcball = { from = [330, 120], to = [300, 100], center = [310, 110], radius = 20 } } },
+         { t = 1.7, rotation = { arcball = { from = [320, 180], to = [320, 180] } } } ]
+"""
+
+
 def cases(tmp, samples=None):
     out = []
     if samples:
@@ -167,6 +203,10 @@ def cases(tmp, samples=None):
     with open(p, "w") as f:
         f.write(WINDOW)
     out.append(("start/end window, keyless, one key", p, {}))
+    p = os.path.join(tmp, "arcball-chain.toml")
+    with open(p, "w") as f:
+        f.write(ARCBALL2)
+    out.append(("arcball chain, rim, look_at camera", p, {}))
     for mode in ("linear", "catmull-rom"):
         p = os.path.join(tmp, f"arcball-{mode}.toml")
         with open(p, "w") as f:

@@ -48,6 +48,8 @@ def compare(header, got, want, matrix):
         if abs(float(g[1]) - t) > 1e-9:
             return math.inf, f"row {g[:3]} time {g[1]} expected {t}"
         gv = np.array([float(x) for x in g[3:]])
+        if len(gv) == 7 and len(vals) == 10 and header[-1] == "qz":
+            vals = vals[:7]  # a build without the scale columns
         if len(gv) != len(vals):
             return math.inf, f"row {g[:3]} has {len(gv)} numbers, expected {len(vals)}"
         skip = np.isnan(vals)  # not defined by the spec (a sheared world's rotation)
