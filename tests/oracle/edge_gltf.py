@@ -170,4 +170,23 @@ def cases(tmp):
              "CUBICSPLINE", 5120)])
     b.doc["scenes"][0]["nodes"] = [0, 1]
     out.append(("quantized rotations", b.write(os.path.join(tmp, "quant.gltf")), {}))
+
+    # 7. roots listed out of order, children with lower indices than their parents, two
+    #    scenes with an animation on the other scene's node, one-key samplers
+    b = Builder()
+    m = b.mesh(TRI)
+    b.node(name="late-root", mesh=m, translation=[0, 0, 1])
+    b.node(name="kid-of-3", translation=[1, 0, 0], rotation=qaxis([0, 1, 0], 45))
+    b.node(name="other-scene", mesh=m)
+    b.node(name="root3", children=[1, 4], scale=[1, 2, 1], mesh=m)
+    b.node(name="grandkid", translation=[0, 1, 0])
+    b.doc["scenes"] = [{"nodes": [3, 0], "name": "main"}, {"nodes": [2], "name": "aside"}]
+    b.anim([(2, "translation", [0, 3.0], [[0, 0, 0], [0, 9, 0]], "LINEAR")], name="far")
+    b.anim([(4, "rotation", [0.5], [qaxis([1, 0, 0], 33)], "LINEAR"),
+            (1, "scale", [0.25], [[1, 1, 1], [2, 3, 4], [0, 0, 0]], "CUBICSPLINE"),
+            (0, "translation", [0.2, 1.0], [[0, 0, 0], [5, 5, 5]], "STEP")], name="near")
+    p = b.write(os.path.join(tmp, "order.gltf"))
+    out += [("order all", p, {}), ("order scene aside", p, dict(gltf_scene="aside")),
+            ("order near", p, dict(animation="near")), ("order scene 1 near", p,
+                                                         dict(gltf_scene="1", animation="near"))]
     return out
