@@ -180,6 +180,12 @@ def cases(tmp, samples=None):
                 with open(p, "w") as f:
                     f.write(MODEL.format(model=os.path.relpath(model, tmp)))
                 out.append((f"model {os.path.basename(rel)}", p, {}))
+                p2 = p.replace(".toml", "-late.toml")
+                with open(p2, "w") as f:
+                    f.write(MODEL.format(model=os.path.relpath(model, tmp))
+                            .replace("end = 3.5\n", "").replace("t = 0.0,", "t = 1.5,")
+                            .replace("t = 1.0,", "t = 2.0,"))
+                out.append((f"model {os.path.basename(rel)} late keys, default end", p2, {}))
     for mode in ("step", "linear", "catmull-rom", "bezier"):
         for ends in ("reflect", "phantom", "cyclic"):
             if ends == "phantom" and mode in ("step", "linear"):

@@ -208,7 +208,7 @@ def model(path, animation="all", scene=None):
     else:
         sel = sorted({pick(anims, s.strip(), "animation") for s in animation.split(",")})
     # channels: (node, path) -> sampler of the highest selected animation index
-    chans, end = {}, 0.0
+    chans, end, first = {}, 0.0, math.inf
     for ai in sel:
         an = anims[ai]
         samplers = []
@@ -217,6 +217,7 @@ def model(path, animation="all", scene=None):
             vo = accessor(doc, buffers, s["output"])
             samplers.append((ti, vo, s.get("interpolation", "LINEAR")))
             end = max(end, float(ti.max()))
+            first = min(first, float(ti.min()))
         for c in an["channels"]:
             tgt = c["target"]
             if "node" not in tgt or tgt["path"] not in ("translation", "rotation", "scale"):
@@ -284,7 +285,7 @@ def model(path, animation="all", scene=None):
         return w, l
 
     return dict(doc=doc, buffers=buffers, nodes=nodes, objs=objs, names=names, end=end,
-                worlds=worlds)
+                first=first, worlds=worlds)
 
 
 def node_vals(w, l, i, space, matrix):

@@ -278,6 +278,9 @@ def oracle_toml(path, fps=None, space="world", matrix=False):
         build_rot(tr)
 
     times_all = [k["t"] for tr in objs + [cam] for k in tr.keys]
+    for tr in objs:  # a placed model's sequence, [0, end] as gltf.md runs it, counts too
+        if tr.model is not None and tr.model["first"] != math.inf:
+            times_all += [0.0, tr.model["end"]]
     start = render.get("start", min(times_all) if times_all else 0.0)
     end = render.get("end", max(times_all) if times_all else 0.0)
     f = fps if fps is not None else render.get("fps", 24)
