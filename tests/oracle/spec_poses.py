@@ -12,6 +12,7 @@ Exit status 1 when any case mismatches.
 import argparse
 import csv
 import io
+import json
 import math
 import os
 import subprocess
@@ -35,6 +36,20 @@ def run_flipbook(exe, scene, args):
         raise RuntimeError(f"flipbook exit {p.returncode}: {p.stderr.strip()}")
     rd = list(csv.reader(io.StringIO(p.stdout)))
     return rd[0], rd[1:]
+
+
+def json_check(exe, scene, args, header, got):
+    """`--format json` carries the same rows and numbers as the CSV."""
+    p = subprocess.run([exe, "poses", scene, "--format", "json"] + args,
+                       capture_output=True, text=True)
+    rows = json.loads(p.stdout)
+    if len(rows) != len(got):
+        raise RuntimeError(f"--format json: {len(rows)} rows, CSV {len(got)}")
+    for r, g in zip(rows, got):
+        vals = [r[h] for h in header]
+        if str(vals[0]) != g[0] or vals[2] != g[2] or any(
+                float(v) != float(x) for v, x in zip(vals[3:] + [vals[1]], g[3:] + [g[1]])):
+            raise RuntimeError(f"--format json row {r} differs from CSV {g}")
 
 
 def compare(header, got, want, matrix):
@@ -92,6 +107,7 @@ def main():
             args.append("--matrix")
         try:
             header, got = run_flipbook(a.flipbook, scene, args)
+            json_check(a.flipbook, scene, args, header, got)
             if kind == "gltf":
                 want = spec_gltf.oracle_gltf(
                     scene, animation=opts.get("animation", "all"), scene=opts.get("gltf_scene"),
