@@ -3,11 +3,8 @@
 use std::io;
 use std::path::{Path, PathBuf};
 
+use crate::limits::MAX_DIFF_PIXELS;
 use crate::{Image, PixelFormat};
-
-/// The largest image flipbook will decode for a comparison: 2²⁸ pixels (16384 × 16384).
-/// Larger headers are refused before any pixel memory is allocated.
-pub const MAX_DIFF_PIXELS: u64 = 1 << 28;
 
 /// The 8-byte signature every PNG file starts with.
 const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
@@ -16,40 +13,84 @@ const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n
 #[derive(Debug, thiserror::Error)]
 pub enum DiffError {
     #[error("`{}` does not exist: give the path of a PNG file or a directory of PNG frames", .path.display())]
-    Missing { path: PathBuf },
-    #[error("cannot read `{}`: {source}", .path.display())]
-    Read {
+    /// The path does not exist.
+    Missing {
+        /// The path as given.
         path: PathBuf,
+    },
+    #[error("cannot read `{}`", .path.display())]
+    /// The file exists but cannot be read.
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
         #[source]
         source: io::Error,
     },
     #[error("`{}` is not a PNG file ({found}); flipbook compares PNG images", .path.display())]
-    NotPng { path: PathBuf, found: String },
-    #[error("`{}` is a corrupt or truncated PNG: {reason}", .path.display())]
-    BadPng { path: PathBuf, reason: String },
-    #[error("`{}` is {width}×{height} pixels, more than the {MAX_DIFF_PIXELS} pixels flipbook compares", .path.display())]
-    TooLarge {
+    /// The file does not start with the PNG signature.
+    NotPng {
+        /// The file.
         path: PathBuf,
+        /// What it starts with instead ("a GIF image", "text `hello`", …).
+        found: String,
+    },
+    #[error("`{}` is a corrupt or truncated PNG: {reason}", .path.display())]
+    /// The PNG decoder refused the file.
+    BadPng {
+        /// The file.
+        path: PathBuf,
+        /// The decoder's reason, in words.
+        reason: String,
+    },
+    #[error("`{}` is {width}×{height} pixels, more than the {MAX_DIFF_PIXELS} pixels flipbook compares", .path.display())]
+    /// The header announces more than [`MAX_DIFF_PIXELS`] pixels.
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Width from the header.
         width: u32,
+        /// Height from the header.
         height: u32,
     },
     #[error("`{}` is a directory but `{}` is a file: give two PNG files or two directories", .dir.display(), .file.display())]
-    KindMismatch { dir: PathBuf, file: PathBuf },
-    #[error("cannot write `{}`: {source}", .path.display())]
+    /// One path is a directory and the other a file.
+    KindMismatch {
+        /// The directory.
+        dir: PathBuf,
+        /// The file.
+        file: PathBuf,
+    },
+    #[error("cannot write `{}`", .path.display())]
+    /// A diff image or report cannot be written.
     Write {
+        /// The file.
         path: PathBuf,
+        /// The I/O error.
         #[source]
         source: io::Error,
     },
-    #[error("{0}")]
-    Invalid(String),
+    /// The comparison's tolerance is out of range.
+    #[error(transparent)]
+    Tolerance(#[from] super::compare::ToleranceError),
+    /// `-o` names a directory where a file is written (two files compared).
+    #[error("-o `{}` is a directory: when comparing two files, -o names the diff PNG to write", .0.display())]
+    OutIsDir(PathBuf),
+    /// `-o` names a file where a directory is written (two directories compared).
+    #[error("-o `{}` is a file: when comparing two directories, -o names a directory for the diff images", .0.display())]
+    OutIsFile(PathBuf),
+    /// `--report` names a directory.
+    #[error("--report `{}` is a directory: give the name of the HTML file to write", .0.display())]
+    ReportIsDir(PathBuf),
 }
 
 /// A PNG read from disk: the decoded pixels and the file's bytes (embedded as they are in
 /// the HTML report).
 #[derive(Debug, Clone)]
 pub struct LoadedPng {
+    /// The decoded pixels.
     pub image: Image,
+    /// The file's bytes as read.
     pub bytes: Vec<u8>,
 }
 

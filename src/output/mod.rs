@@ -7,10 +7,6 @@ use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-/// The largest image side flipbook makes or reads, in pixels: larger sizes are refused up
-/// front rather than allocated.
-pub const MAX_SIDE: u32 = 16384;
-
 /// How hard the PNG encoder works.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PngLevel {
@@ -46,8 +42,11 @@ impl PixelFormat {
 /// what the diff compares.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Image {
+    /// Width in pixels.
     pub width: u32,
+    /// Height in pixels.
     pub height: u32,
+    /// Bytes a pixel and their meaning.
     pub format: PixelFormat,
     /// `width × height × format.bytes_per_pixel()` bytes.
     pub pixels: Vec<u8>,

@@ -11,15 +11,20 @@ use crate::gltf::decompose;
 /// World poses (parent chains applied) or local, parent-relative ones.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PoseSpace {
+    /// Parent chains applied.
     World,
+    /// Parent-relative.
     Local,
 }
 
 /// One printed pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseRow {
+    /// Translation.
     pub t: DVec3,
+    /// Rotation (unit quaternion).
     pub r: DQuat,
+    /// Scale.
     pub s: DVec3,
     /// The 4 × 4 matrix (column vectors): world, or local with [`PoseSpace::Local`].
     pub matrix: DMat4,
@@ -41,7 +46,7 @@ impl Scene {
                 out.push(Source::Node { model: m, node });
             }
         };
-        for i in 0..self.objects.len() {
+        for i in 0..self.objects().len() {
             out.push(Source::Object(i));
             for m in 0..self.models.len() {
                 if self.models[m].parent == Some(i) {
@@ -64,7 +69,7 @@ impl Scene {
         self.row_sources()
             .into_iter()
             .map(|s| match s {
-                Source::Object(i) => self.objects[i].name.clone(),
+                Source::Object(i) => self.objects()[i].name.clone(),
                 Source::Node { model, node } => {
                     let m = &self.models[model];
                     format!("{}{}", m.prefix, m.model.nodes[node].name)

@@ -507,7 +507,7 @@ fn unknown_channel_exits_2_and_lists_the_scene_s_channels() {
         "--scene",
         "s.toml",
         "--channel",
-        "arm.scale.x",
+        "arm.scale.w",
         "-o",
         "c.png",
     ]));
