@@ -48,8 +48,7 @@ keys = [ {{ t = 0.0, translation = [0.5, 0, 0], rotation = {{ look_at = [0, 0, 0
 
 BEZIER_KEYS = """
   { t = 0.0, translation = [0, 0, 0], scale = [1, 1, 1], out = { translation = [0.5, 1, 0] } },
-  { t = 0.7, translation = [1, 0, 0], scale = [2, 2, 2], in = { translation = [1, 1, 1], scale = [4, 0, 1] },
-    out = { scale = 0.5 } },
+  { t = 0.7, translation = [1, 0, 0], scale = [2, 2, 2], in = { translation = [1, 1, 1], scale = [4, 0, 1] }, out = { scale = 0.5 } },
   { t = 2.0, translation = [3, 0, 0], scale = [1, 3, 1], rotation = { axis = [0, 0, 1], degrees = 90 } },
 """
 
