@@ -1,6 +1,7 @@
-"""An independent reading of animation.md for TOML scenes (translation, rotation, scale
-channels; step, linear, catmull-rom, bezier; reflect, phantom, cyclic ends; parents;
-arcball keys), sharing no code with flipbook. numpy and tomllib only.
+"""An independent reading of the animation rules (README: scene format, poses) for TOML
+scenes (translation, rotation, scale channels; step, linear, catmull-rom, bezier; reflect,
+phantom, cyclic ends; parents; arcball keys; glTF models), sharing no code with flipbook.
+numpy and tomllib only.
 """
 
 import math
@@ -278,7 +279,7 @@ def oracle_toml(path, fps=None, space="world", matrix=False):
         build_rot(tr)
 
     times_all = [k["t"] for tr in objs + [cam] for k in tr.keys]
-    for tr in objs:  # a placed model's sequence, [0, end] as gltf.md runs it, counts too
+    for tr in objs:  # a placed model's sequence, [0, end] as a glTF file's, counts too
         if tr.model is not None and tr.model["first"] != math.inf:
             times_all += [0.0, tr.model["end"]]
     start = render.get("start", min(times_all) if times_all else 0.0)
