@@ -1,319 +1,321 @@
-//! Which frames a job renders or checks: ranges and lists as written on the command line,
-//! shards, and the checked set.
+//! Frame lists as render farms and CI systems write them, and the part of a list one job
+//! renders (`--shard I/N`, interleaved or contiguous).
+//!
+//! A list is comma-separated items; each item is one of
+//!
+//! | item | frames | written by |
+//! | --- | --- | --- |
+//! | `7` | 7 | everyone |
+//! | `1-10` | 1, 2, …, 10 (both ends included) | Blender `-s/-e`, Flamenco chunks, Deadline, OpenJD |
+//! | `1-20:2` | 1, 3, …, 19 (every 2nd, from the start) | OpenJD `RANGE_EXPR` |
+//! | `1-20x2` | 1, 3, …, 19 | OpenCue |
+//! | `A..B` | A, …, B−1 (B excluded) | flipbook's Rust-style ranges |
+//! | `A..=B` | A, …, B | flipbook |
+//! | `A..`, `..B`, `..=B` | to the last frame, from frame 0 | flipbook |
+//!
+//! A step may follow any range (`0..24:3`). The frames of the list are the union of its
+//! items: overlaps are merged and the result is sorted. A frame at or past the scene's frame
+//! count is an error, or, with `clamp`, dropped (OpenCue-style chunking hands the last chunk a
+//! range that runs past the end).
 
-use crate::limits::{MAX_CHECK_FRAMES, MAX_FRAMES};
+use std::fmt;
 
-/// Why a frame range, list or shard is refused.
+use crate::limits::MAX_FRAMES as MAX_LIST_FRAMES;
+
+/// A bad frame list or shard.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum FrameError {
-    /// Not a frame range.
-    #[error(
-        "`{text}` is not a frame range: use A..B (B excluded), A..=B (B included), A.. or a \
-         single frame number, e.g. 0..24"
-    )]
-    RangeSyntax {
-        /// The text given.
-        text: String,
+    /// An item that is no frame or range.
+    #[error("--frames `{list}`: `{token}` is not a frame or range: use N, A-B (both included), A-B:STEP, A-BxSTEP, A..B (B excluded) or A..=B, separated by commas, e.g. 1-3,5,7-20:2")]
+    Token {
+        /// The whole list.
+        list: String,
+        /// The item.
+        token: String,
     },
-    /// A range whose end is not after its start.
-    #[error("`{text}` is an empty frame range: the end must come after the start")]
-    EmptyRange {
-        /// The text given.
-        text: String,
+    /// A range whose end comes before its start.
+    #[error("--frames `{list}`: `{token}` is empty: the end comes before the start")]
+    Empty {
+        /// The whole list.
+        list: String,
+        /// The item.
+        token: String,
     },
-    /// Not a shard `I/N` with `1 ≤ I ≤ N`.
-    #[error("`{text}` is not a shard: use I/N with 1 ≤ I ≤ N, e.g. 2/4 for the second of four")]
-    ShardSyntax {
-        /// The text given.
-        text: String,
+    /// A step of 0.
+    #[error("--frames `{list}`: `{token}` has step 0: a step is 1 or more")]
+    ZeroStep {
+        /// The whole list.
+        list: String,
+        /// The item.
+        token: String,
     },
-    /// A range reaching past the scene's last frame.
-    #[error("--frames {text}: the scene has {total} frames (0..{total})")]
+    /// A list of nothing but commas and spaces.
+    #[error("--frames `{list}` names no frame: give at least one frame or range, e.g. 0-23")]
+    Nothing {
+        /// The whole list.
+        list: String,
+    },
+    /// An item reaching past the scene's last frame (without clamping).
+    #[error("--frames `{list}`: `{token}` reaches frame {frame}, but the scene has {total} frames (0 to {last}); shorten the range or pass --clamp to drop the frames past the end", last = total.saturating_sub(1))]
     PastEnd {
-        /// The range given.
-        text: String,
+        /// The whole list.
+        list: String,
+        /// The item.
+        token: String,
+        /// The farthest frame it names.
+        frame: u64,
         /// Frames in the scene.
         total: u64,
     },
-    /// More than [`MAX_FRAMES`] frames to render.
+    /// More frames than [`crate::limits::MAX_FRAMES`].
     #[error(
-        "{count} frames to render: more than {MAX_FRAMES}; pick a range with --frames or lower \
-         the scene's fps"
+        "--frames `{list}` names {count} frames: more than {MAX_LIST_FRAMES}; pick a shorter range"
     )]
     TooMany {
-        /// Frames asked for.
+        /// The whole list.
+        list: String,
+        /// Frames named (at least).
         count: u64,
     },
-    /// More than [`MAX_CHECK_FRAMES`] frames in one `check --frames` item.
-    #[error("--frames {text}: {count} frames; check at most {MAX_CHECK_FRAMES} at a time")]
-    TooManyToCheck {
-        /// The item given.
-        text: String,
-        /// Frames it names.
-        count: u64,
-    },
-    /// A frame list naming no frame.
-    #[error("--frames `{text}` names no frame: use e.g. 0,12,23 or 0..24")]
-    NoFrame {
-        /// The text given.
-        text: String,
+    /// A clamped list with no frame left.
+    #[error("--frames `{list}` with --clamp keeps no frame: the scene has {total} frames (0 to {last})", last = total.saturating_sub(1))]
+    NothingLeft {
+        /// The whole list.
+        list: String,
+        /// Frames in the scene.
+        total: u64,
     },
 }
 
-/// A frame range as written on the command line: `A..B` (B excluded), `A..=B` (B included),
-/// `A..` (to the last frame), `..B`, `..=B`, or a single frame `A`.
+/// One item of a list: `start, start + step, …` up to `end` (inclusive), where `None` means
+/// the scene's last frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct FrameRange {
+pub struct FrameItem {
     /// The first frame.
     pub start: u64,
-    /// Exclusive end; `None` = the scene's frame count.
+    /// Inclusive end; `None` = to the last frame.
     pub end: Option<u64>,
+    /// Distance between two frames of the item (1 = every frame).
+    pub step: u64,
 }
 
-impl std::str::FromStr for FrameRange {
-    type Err = FrameError;
-    fn from_str(s: &str) -> Result<Self, FrameError> {
-        let bad = || FrameError::RangeSyntax {
-            text: s.to_string(),
-        };
-        let num = |t: &str| t.trim().parse::<u64>().map_err(|_| bad());
-        let s = s.trim();
-        let r = if let Some((a, b)) = s.split_once("..") {
-            let start = if a.is_empty() { 0 } else { num(a)? };
-            let end = if let Some(b) = b.strip_prefix('=') {
-                Some(num(b)?.checked_add(1).ok_or_else(bad)?)
-            } else if b.is_empty() {
-                None
-            } else {
-                Some(num(b)?)
-            };
-            FrameRange { start, end }
-        } else {
-            let a = num(s)?;
-            FrameRange {
-                start: a,
-                end: Some(a.checked_add(1).ok_or_else(bad)?),
-            }
-        };
-        if let Some(e) = r.end {
-            if e <= r.start {
-                return Err(FrameError::EmptyRange {
-                    text: s.to_string(),
-                });
-            }
-        }
-        Ok(r)
+/// A parsed frame list (not yet checked against a scene).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FrameList {
+    text: String,
+    items: Vec<(String, FrameItem)>,
+}
+
+impl fmt::Display for FrameList {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.text)
     }
 }
 
-impl FrameRange {
-    /// The range's frames `start..end` in a scene of `total` frames; a range reaching past
-    /// the last frame is refused, not clamped. `text` names the range in the error.
-    fn within(&self, total: u64, text: impl FnOnce() -> String) -> Result<(u64, u64), FrameError> {
-        let end = self.end.unwrap_or(total);
-        if self.start >= total || end > total {
-            return Err(FrameError::PastEnd {
-                text: text(),
+impl std::str::FromStr for FrameList {
+    type Err = FrameError;
+    fn from_str(s: &str) -> Result<Self, FrameError> {
+        let list = s.trim().to_string();
+        let mut items = Vec::new();
+        for token in list.split(',').map(str::trim) {
+            if token.is_empty() {
+                continue;
+            }
+            let item = parse_item(token).map_err(|kind| kind.into_error(&list, token))?;
+            items.push((token.to_string(), item));
+        }
+        if items.is_empty() {
+            return Err(FrameError::Nothing { list });
+        }
+        Ok(FrameList { text: list, items })
+    }
+}
+
+enum ItemError {
+    Token,
+    Empty,
+    ZeroStep,
+}
+
+impl ItemError {
+    fn into_error(self, list: &str, token: &str) -> FrameError {
+        let (list, token) = (list.to_string(), token.to_string());
+        match self {
+            ItemError::Token => FrameError::Token { list, token },
+            ItemError::Empty => FrameError::Empty { list, token },
+            ItemError::ZeroStep => FrameError::ZeroStep { list, token },
+        }
+    }
+}
+
+fn number(t: &str) -> Result<u64, ItemError> {
+    let t = t.trim();
+    if t.is_empty() || !t.bytes().all(|b| b.is_ascii_digit()) {
+        return Err(ItemError::Token);
+    }
+    t.parse().map_err(|_| ItemError::Token)
+}
+
+fn parse_item(token: &str) -> Result<FrameItem, ItemError> {
+    // The step: `:S` (OpenJD) or `xS` (OpenCue) after a range.
+    let (range, step) = match token.rsplit_once([':', 'x']) {
+        Some((r, s)) => (r, Some(number(s)?)),
+        None => (token, None),
+    };
+    if step == Some(0) {
+        return Err(ItemError::ZeroStep);
+    }
+    let (start, end) = if let Some((a, b)) = range.split_once("..") {
+        let start = if a.trim().is_empty() { 0 } else { number(a)? };
+        let end = if let Some(b) = b.strip_prefix('=') {
+            Some(number(b)?)
+        } else if b.trim().is_empty() {
+            None
+        } else {
+            let b = number(b)?;
+            if b <= start {
+                return Err(ItemError::Empty);
+            }
+            Some(b - 1)
+        };
+        (start, end)
+    } else if let Some((a, b)) = range.split_once('-') {
+        (number(a)?, Some(number(b)?))
+    } else {
+        if step.is_some() {
+            return Err(ItemError::Token);
+        }
+        let a = number(range)?;
+        (a, Some(a))
+    };
+    if end.is_some_and(|e| e < start) {
+        return Err(ItemError::Empty);
+    }
+    Ok(FrameItem {
+        start,
+        end,
+        step: step.unwrap_or(1),
+    })
+}
+
+impl FrameList {
+    /// Every frame of the scene (`0..`).
+    #[must_use]
+    pub fn all() -> FrameList {
+        FrameList {
+            text: "0..".to_string(),
+            items: vec![(
+                "0..".to_string(),
+                FrameItem {
+                    start: 0,
+                    end: None,
+                    step: 1,
+                },
+            )],
+        }
+    }
+
+    /// The items as parsed, each with its text.
+    #[must_use]
+    pub fn items(&self) -> &[(String, FrameItem)] {
+        &self.items
+    }
+
+    /// The frames of the list in a scene of `total` frames: sorted, each once.
+    pub fn resolve(&self, total: u64, clamp: bool) -> Result<Vec<u64>, FrameError> {
+        let list = || self.text.clone();
+        let last = total.checked_sub(1);
+        let mut count = 0u64;
+        let mut runs = Vec::with_capacity(self.items.len());
+        for (token, item) in &self.items {
+            let Some(l) = last else {
+                return Err(FrameError::NothingLeft {
+                    list: list(),
+                    total,
+                });
+            };
+            let wanted = item.end.unwrap_or(l);
+            let end = if item.start > l || wanted > l {
+                if !clamp {
+                    return Err(FrameError::PastEnd {
+                        list: list(),
+                        token: token.clone(),
+                        frame: wanted.max(item.start),
+                        total,
+                    });
+                }
+                if item.start > l {
+                    continue;
+                }
+                l
+            } else {
+                wanted
+            };
+            let n = (end - item.start) / item.step + 1;
+            count = count.saturating_add(n);
+            if count > MAX_LIST_FRAMES {
+                return Err(FrameError::TooMany {
+                    list: list(),
+                    count,
+                });
+            }
+            runs.push((item.start, end, item.step));
+        }
+        let mut frames: Vec<u64> = Vec::with_capacity(count as usize);
+        for (start, end, step) in runs {
+            frames.extend((start..=end).step_by(step as usize));
+        }
+        frames.sort_unstable();
+        frames.dedup();
+        if frames.is_empty() {
+            return Err(FrameError::NothingLeft {
+                list: list(),
                 total,
             });
         }
-        Ok((self.start, end))
+        Ok(frames)
     }
 }
 
-/// A frame list, as `flipbook check --frames` takes it: `0,12,20..24` → the frames, sorted,
-/// without repeats, all below `total`; each item a [`FrameRange`] of at most
-/// [`MAX_CHECK_FRAMES`] frames.
-pub fn parse_frame_list(list: &str, total: u64) -> Result<Vec<u64>, FrameError> {
-    let mut frames = Vec::new();
-    for item in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let r: FrameRange = item.parse()?;
-        let (start, end) = r.within(total, || item.to_string())?;
-        if end - start > MAX_CHECK_FRAMES {
-            return Err(FrameError::TooManyToCheck {
-                text: item.to_string(),
-                count: end - start,
-            });
-        }
-        frames.extend(start..end);
-    }
-    if frames.is_empty() {
-        return Err(FrameError::NoFrame {
-            text: list.to_string(),
-        });
-    }
-    frames.sort_unstable();
-    frames.dedup();
-    Ok(frames)
-}
-
-/// One of `count` interleaved parts of the frames: `--shard I/N`, `I` from 1 to `N`.
-/// Shard `I` takes frames `A + (I−1)`, `A + (I−1) + N`, … of the range `A..B`.
+/// Part `index` (1-based) of `count` of a job: `--shard I/N`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Shard {
+pub struct ShardPart {
     /// 1-based.
     pub index: u64,
     /// How many parts.
     pub count: u64,
 }
 
-impl std::str::FromStr for Shard {
-    type Err = FrameError;
-    fn from_str(s: &str) -> Result<Self, FrameError> {
-        let bad = || FrameError::ShardSyntax {
-            text: s.to_string(),
-        };
-        let (i, n) = s.split_once('/').ok_or_else(bad)?;
-        let index: u64 = i.trim().parse().map_err(|_| bad())?;
-        let count: u64 = n.trim().parse().map_err(|_| bad())?;
-        if index == 0 || count == 0 || index > count {
-            return Err(bad());
-        }
-        Ok(Shard { index, count })
-    }
+/// How a list is split among shards.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShardLayout {
+    /// Shard I takes the list's frames at positions I−1, I−1+N, …: every shard gets early
+    /// and late frames, so shards of a scene that gets heavier take about the same time.
+    #[default]
+    Interleaved,
+    /// Shard I takes one contiguous run of the list; run lengths differ by at most one, the
+    /// longer runs first. For encode-each-chunk-then-concatenate pipelines.
+    Contiguous,
 }
 
-/// The frames a job renders, already checked against the scene.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct FrameSet {
-    /// The first frame.
-    pub first: u64,
-    /// Frames between two of the set (the shard count).
-    pub step: u64,
-    /// Frames in the set.
-    pub count: u64,
-}
-
-impl FrameSet {
-    /// Frames of `range` (default: all) in shard `shard` (default: all) of a scene with
-    /// `total` frames.
-    pub fn new(
-        range: Option<FrameRange>,
-        shard: Option<Shard>,
-        total: u64,
-    ) -> Result<FrameSet, FrameError> {
-        let r = range.unwrap_or(FrameRange {
-            start: 0,
-            end: None,
-        });
-        let (start, end) =
-            r.within(total, || format!("{}..{}", r.start, r.end.unwrap_or(total)))?;
-        let sh = shard.unwrap_or(Shard { index: 1, count: 1 });
-        let first = start + (sh.index - 1);
-        let count = if first >= end {
-            0
-        } else {
-            (end - first).div_ceil(sh.count)
-        };
-        if count > MAX_FRAMES {
-            return Err(FrameError::TooMany { count });
-        }
-        Ok(FrameSet {
-            first,
-            step: sh.count,
-            count,
-        })
-    }
-
-    /// The `j`-th frame of the set.
+impl ShardPart {
+    /// The frames of `frames` (the whole job's list, sorted) that this shard renders.
     #[must_use]
-    pub fn frame(&self, j: u64) -> u64 {
-        self.first + j * self.step
+    pub fn select(&self, frames: &[u64], layout: ShardLayout) -> Vec<u64> {
+        let n = self.count as usize;
+        let i = (self.index - 1) as usize;
+        match layout {
+            ShardLayout::Interleaved => frames.iter().skip(i).step_by(n).copied().collect(),
+            ShardLayout::Contiguous => {
+                let (base, extra) = (frames.len() / n, frames.len() % n);
+                let start = i * base + i.min(extra);
+                let len = base + usize::from(i < extra);
+                frames[start..start + len].to_vec()
+            }
+        }
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn frame_ranges_parse_like_rust_ranges() {
-        let r = |s: &str| s.parse::<FrameRange>();
-        assert_eq!(
-            r("2..5"),
-            Ok(FrameRange {
-                start: 2,
-                end: Some(5)
-            })
-        );
-        assert_eq!(
-            r("2..=5"),
-            Ok(FrameRange {
-                start: 2,
-                end: Some(6)
-            })
-        );
-        assert_eq!(
-            r("7"),
-            Ok(FrameRange {
-                start: 7,
-                end: Some(8)
-            })
-        );
-        assert_eq!(
-            r("3.."),
-            Ok(FrameRange {
-                start: 3,
-                end: None
-            })
-        );
-        assert_eq!(
-            r("..4"),
-            Ok(FrameRange {
-                start: 0,
-                end: Some(4)
-            })
-        );
-        for bad in ["5..5", "5..2", "a..b", "", "1..=x", "-1..3"] {
-            assert!(r(bad).is_err(), "{bad}");
-        }
-    }
-
-    #[test]
-    fn shards_partition_the_range_exactly() {
-        for total in [1u64, 7, 24, 25] {
-            for n in 1..=5u64 {
-                let mut seen = vec![0u32; total as usize];
-                for i in 1..=n {
-                    let s = FrameSet::new(None, Some(Shard { index: i, count: n }), total).unwrap();
-                    for j in 0..s.count {
-                        seen[s.frame(j) as usize] += 1;
-                    }
-                }
-                assert!(
-                    seen.iter().all(|&c| c == 1),
-                    "total {total}, {n} shards: {seen:?}"
-                );
-            }
-        }
-        assert!("0/3".parse::<Shard>().is_err());
-        assert!("4/3".parse::<Shard>().is_err());
-        assert_eq!("2/3".parse::<Shard>(), Ok(Shard { index: 2, count: 3 }));
-        // A range past the scene's end is refused, not clamped.
-        assert!(FrameSet::new(
-            Some(FrameRange {
-                start: 0,
-                end: Some(30)
-            }),
-            None,
-            24
-        )
-        .is_err());
-    }
-
-    #[test]
-    fn frame_lists_merge_sort_and_stay_in_range() {
-        let list = |s: &str| parse_frame_list(s, 24);
-        assert_eq!(list("12,0,3..5").unwrap(), vec![0, 3, 4, 12]);
-        assert_eq!(list("20..").unwrap(), vec![20, 21, 22, 23]);
-        assert_eq!(list("1..=2, 2").unwrap(), vec![1, 2]);
-        assert!(list("24").unwrap_err().to_string().contains("24 frames"));
-        assert!(list("3..30").is_err());
-        assert!(matches!(list(","), Err(FrameError::NoFrame { .. })));
-        assert!(matches!(list("x"), Err(FrameError::RangeSyntax { .. })));
-        assert!(matches!(
-            parse_frame_list("0..200000", 1_000_000),
-            Err(FrameError::TooManyToCheck { count: 200_000, .. })
-        ));
-    }
-}
+#[path = "frames_tests.rs"]
+mod tests;

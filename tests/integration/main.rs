@@ -5,6 +5,9 @@ mod util;
 
 mod audit;
 mod diff;
+mod encode;
+mod farm;
+mod farm_examples;
 mod gltf;
 mod golden;
 mod plot;
