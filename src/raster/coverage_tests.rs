@@ -103,6 +103,7 @@ proptest! {
             height: 90,
             near: 0.1,
             far: 100.0,
+            orthographic: false,
             pattern: SamplePattern::new(samples).unwrap(),
         };
         let mut a = draw_list(&tris, vp.width, vp.height);
