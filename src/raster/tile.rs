@@ -56,7 +56,7 @@ fn raster_tile<const S: usize>(
     }
     let step_x = ea.map(|a| a * ONE);
     let step_y = eb.map(|b| b * ONE);
-    // z(px, py) = iw₀ + ∂z/∂x·(px − x₀) + ∂z/∂y·(py − y₀), summed in that order: the
+    // z(px, py) = z₀ + ∂z/∂x·(px − x₀) + ∂z/∂y·(py − y₀), summed in that order: the
     // column terms once per triangle and tile, the row term once per row.
     let mut zcol = [0f32; TILE];
     for px in x0..x1 {
