@@ -338,10 +338,21 @@ impl Model {
                 let width = match ch.target.path.as_str() {
                     "translation" | "scale" => 3,
                     "rotation" => 4,
-                    // Read with the node's morph targets (`Deformation::read`).
-                    "weights" => continue,
-                    other => {
-                        other_paths.push(other.to_string());
+                    skipped => {
+                        // Not read here (`weights` is read with the node's morph targets by
+                        // `Deformation::read`; other paths are not played), but its keys still
+                        // count toward the sequence's end (the largest sampler input of the
+                        // selected animations).
+                        if skipped != "weights" {
+                            other_paths.push(skipped.to_string());
+                        }
+                        let input = anim.samplers[ch.sampler].input;
+                        let times = super::accessor::decode(&doc, input)?.data;
+                        end = times
+                            .iter()
+                            .copied()
+                            .filter(|t| t.is_finite())
+                            .fold(end, f64::max);
                         continue;
                     }
                 };

@@ -4,6 +4,7 @@
 mod gltf_build;
 mod util;
 
+mod audit;
 mod ci;
 mod diff;
 mod encode;
