@@ -122,14 +122,14 @@ pub use diff::{
     color_delta_on, compare_images, decode_png, faded_grey, is_lfs_pointer, pair_line, read_png,
     run_diff, summary_line, update_requested, write_golden_report, Blend, DiffError, DiffJob,
     DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng, PairOutcome,
-    PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW, DIFF_RED,
-    EDGE_CONTRAST, MAX_YIQ_DELTA, UPDATE_ENV,
+    PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, Unwritable, AA_YELLOW,
+    DIFF_RED, EDGE_CONTRAST, MAX_YIQ_DELTA, UPDATE_ENV,
 };
 
 // FLIP (NVIDIA's perceptual metric, LDR).
 pub use diff::{
-    flip_ldr, run_flip, FlipJob, FlipLimits, FlipMap, FlipPair, FlipStats, DEFAULT_PPD, MAGMA,
-    MAX_PPD,
+    flip_ldr, run_flip, FlipJob, FlipLimitError, FlipLimits, FlipMap, FlipPair, FlipStats,
+    DEFAULT_PPD, MAGMA, MAX_PPD,
 };
 
 // Golden settings (golden.toml) and the review step.

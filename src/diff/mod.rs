@@ -39,14 +39,14 @@ pub use compare::{
     compare_images, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW, DIFF_RED,
 };
 pub use flip::{
-    flip_ldr, run_flip, FlipJob, FlipLimits, FlipMap, FlipPair, FlipStats, DEFAULT_PPD, MAGMA,
-    MAX_PPD,
+    flip_ldr, run_flip, FlipJob, FlipLimitError, FlipLimits, FlipMap, FlipPair, FlipStats,
+    DEFAULT_PPD, MAGMA, MAX_PPD,
 };
 pub use golden::{
     artifact_path, assert_golden, update_requested, write_golden_report, GoldenCheck,
     GoldenOutcome, GoldenStatus, UPDATE_ENV,
 };
-pub use load::{decode_png, is_lfs_pointer, read_png, DiffError, LoadedPng};
+pub use load::{decode_png, is_lfs_pointer, read_png, DiffError, LoadedPng, Unwritable};
 pub use pairs::{run_diff, DiffJob, DiffMode};
 pub use pixel::{
     brightness_delta, brightness_delta_on, channel_gap, color_delta, color_delta_on, faded_grey,

@@ -92,10 +92,9 @@ pub fn patterns(globs: &[String]) -> Result<Vec<glob::Pattern>, DiffError> {
     globs
         .iter()
         .map(|g| {
-            glob::Pattern::new(g).map_err(|e| {
-                DiffError::Invalid(format!(
-                    "pattern `{g}` is not a glob: {e}; use e.g. scenes/*/frame_0000.png"
-                ))
+            glob::Pattern::new(g).map_err(|source| DiffError::Pattern {
+                pattern: g.clone(),
+                source,
             })
         })
         .collect()

@@ -127,7 +127,7 @@ impl GoldenSettings {
                 .map_err(|m| located(at(&entry.raw.pattern), m.to_string()))?;
             if let Some(f) = &resolved.flip {
                 f.validate()
-                    .map_err(|m| located(at(&entry.raw.pattern), m))?;
+                    .map_err(|m| located(at(&entry.raw.pattern), m.to_string()))?;
             }
             entries.push(entry);
         }
@@ -197,12 +197,13 @@ impl Resolved {
         for m in &self.masks {
             let img: Image = read_png(m)?.image;
             if (img.width, img.height) != (w, h) {
-                return Err(DiffError::Invalid(format!(
-                    "mask `{}` is {}×{} but the golden is {w}×{h}: make the mask the golden's size",
-                    m.display(),
-                    img.width,
-                    img.height
-                )));
+                return Err(DiffError::MaskSize {
+                    mask: m.clone(),
+                    width: img.width,
+                    height: img.height,
+                    golden_width: w,
+                    golden_height: h,
+                });
             }
             let bpp = img.format.bytes_per_pixel();
             for (i, p) in img.pixels.chunks_exact(bpp).enumerate() {

@@ -16,7 +16,7 @@ pub use github::{annotations, github_actions, step_summary, write_step_summary, 
 pub use json::{to_json, write_json};
 pub use junit::{junit_xml, write_junit};
 
-use super::load::DiffError;
+use super::load::{DiffError, Unwritable};
 use crate::write_atomic;
 
 /// One compared pair (a test case).
@@ -80,26 +80,22 @@ pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), DiffError> {
 /// Checks before any work that `path` can be written: its directory exists and is not
 /// read-only, and it is not itself a directory.
 pub fn check_writable(path: &Path, flag: &str) -> Result<(), DiffError> {
-    let bad = |why: String| DiffError::Invalid(format!("{flag} `{}`: {why}", path.display()));
+    let bad = |problem: Unwritable| DiffError::Unwritable {
+        flag: flag.to_string(),
+        path: path.to_path_buf(),
+        problem,
+    };
     if path.is_dir() {
-        return Err(bad(
-            "is a directory; give the name of the file to write".into()
-        ));
+        return Err(bad(Unwritable::IsDirectory));
     }
     let parent = match path.parent().filter(|p| !p.as_os_str().is_empty()) {
         Some(p) => p.to_path_buf(),
         None => PathBuf::from("."),
     };
     match std::fs::metadata(&parent) {
-        Ok(m) if !m.is_dir() => Err(bad(format!("`{}` is not a directory", parent.display()))),
-        Ok(m) if m.permissions().readonly() => Err(bad(format!(
-            "the directory `{}` is not writable",
-            parent.display()
-        ))),
+        Ok(m) if !m.is_dir() => Err(bad(Unwritable::ParentNotDirectory(parent))),
+        Ok(m) if m.permissions().readonly() => Err(bad(Unwritable::ParentReadOnly(parent))),
         Ok(_) => Ok(()),
-        Err(_) => Err(bad(format!(
-            "the directory `{}` does not exist; create it first",
-            parent.display()
-        ))),
+        Err(_) => Err(bad(Unwritable::ParentMissing(parent))),
     }
 }

@@ -22,19 +22,15 @@ pub struct FlipLimits {
 
 impl FlipLimits {
     /// Checks the ranges: limits in `[0, 1]`, percentiles in `[0, 100]`.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), FlipLimitError> {
         if let Some(m) = self.max_mean {
             if !(0.0..=1.0).contains(&m) {
-                return Err(format!(
-                    "FLIP mean limit {m} is outside [0, 1]: FLIP errors lie in [0, 1]"
-                ));
+                return Err(FlipLimitError::Mean(m));
             }
         }
         for &(p, x) in &self.max_percentiles {
             if !(0.0..=100.0).contains(&p) || !(0.0..=1.0).contains(&x) {
-                return Err(format!(
-                    "FLIP percentile limit p{p} ≤ {x}: give P in [0, 100] and a limit in [0, 1], e.g. 99=0.5"
-                ));
+                return Err(FlipLimitError::Percentile { p, limit: x });
             }
         }
         Ok(())
@@ -129,12 +125,12 @@ pub fn run_flip(
     mut on_pair: impl FnMut(&FlipPair),
 ) -> Result<Vec<FlipPair>, DiffError> {
     if !(job.ppd > 0.0 && job.ppd <= MAX_PPD) {
-        return Err(DiffError::Invalid(format!(
-            "--ppd {} is outside (0, {MAX_PPD}]: 67.02 is a 0.7 m wide 4K monitor seen from 0.7 m",
-            job.ppd
-        )));
+        return Err(DiffError::Ppd {
+            ppd: job.ppd,
+            max: MAX_PPD,
+        });
     }
-    job.limits.validate().map_err(DiffError::Invalid)?;
+    job.limits.validate()?;
     let mut pairs = Vec::new();
     let mut emit = |p: FlipPair| {
         on_pair(&p);
@@ -244,4 +240,20 @@ fn flip_pair(
         }
     }
     Ok(pair)
+}
+
+/// A FLIP limit outside its range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FlipLimitError {
+    /// A mean limit outside `[0, 1]`.
+    #[error("FLIP mean limit {0} is outside [0, 1]: FLIP errors lie in [0, 1]")]
+    Mean(f64),
+    /// A percentile outside `[0, 100]` or its limit outside `[0, 1]`.
+    #[error("FLIP percentile limit p{p} ≤ {limit}: give P in [0, 100] and a limit in [0, 1], e.g. 99=0.5")]
+    Percentile {
+        /// The percentile.
+        p: f64,
+        /// Its limit.
+        limit: f64,
+    },
 }

@@ -35,7 +35,7 @@ mod stats;
 
 use rayon::prelude::*;
 
-pub use job::{run_flip, FlipJob, FlipLimits, FlipPair};
+pub use job::{run_flip, FlipJob, FlipLimitError, FlipLimits, FlipPair};
 pub use kernel::MAX_PPD;
 pub use magma::MAGMA;
 pub use stats::FlipStats;
