@@ -8,6 +8,7 @@
 //! spline/ keys → value at time t (one generic de Casteljau / Catmull-Rom for
 //!         numbers, vectors and quaternions)
 //! anim    RBTs, channels, parent chains → world pose of every object at time t
+//! texture/ PNG / JPEG → mip chains → filtered, wrapped samples
 //! raster/ triangles → pixels (our own half-space rasterizer)
 //! plot/   curves → tiny-skia
 //! output/ PNG encoding, frame names, atomic writes
@@ -37,6 +38,7 @@ mod plot;
 mod raster;
 mod scene;
 mod spline;
+mod texture;
 
 pub use anim::*;
 pub use diag::*;
@@ -46,3 +48,4 @@ pub use plot::*;
 pub use raster::*;
 pub use scene::*;
 pub use spline::*;
+pub use texture::*;

@@ -1,0 +1,20 @@
+//! Textures: image bytes → decoded mip chains → filtered samples.
+//!
+//! ```text
+//! color.rs    the sRGB transfer function (decode for colour textures, encode for frames)
+//! image.rs    PNG / JPEG → 8-bit RGBA mip chain, size limits
+//! sampler.rs  wrap modes, nearest / bilinear / trilinear, level from UV derivatives,
+//!             KHR_texture_transform
+//! ```
+//!
+//! UV `(0, 0)` is the top-left corner of the image and `(1, 1)` its bottom-right corner,
+//! as glTF defines it. Samples are linear RGBA in 0–1.
+
+mod color;
+mod image;
+mod sampler;
+
+pub use color::{encode_srgb8, linear_to_srgb, srgb_to_linear};
+pub(crate) use color::DECODE8;
+pub use image::{check_texture_size, ColorSpace, Texture, TextureError, MAX_TEXELS};
+pub use sampler::{Filter, Sampler, UvTransform, Wrap};

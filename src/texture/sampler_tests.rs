@@ -1,0 +1,247 @@
+use glam::Vec2;
+
+use super::*;
+use crate::texture::image::Level;
+use crate::texture::ColorSpace;
+
+/// A `w × h` checkerboard of 1-texel squares: texel `(i, j)` is white when `i + j` is even,
+/// else black; the red channel also holds `i` and the green `j` (×10) so that every texel
+/// is distinct.
+fn checker(w: u32, h: u32) -> Texture {
+    let texels = (0..h)
+        .flat_map(|j| {
+            (0..w).map(move |i| {
+                let on = (i + j) % 2 == 0;
+                [(i * 10) as u8, (j * 10) as u8, if on { 255 } else { 0 }, 255]
+            })
+        })
+        .collect();
+    Texture::from_rgba8(w, h, texels, ColorSpace::Linear)
+}
+
+fn texel(t: &Texture, i: u32, j: u32) -> [f32; 4] {
+    t.fetch(0, i, j)
+}
+
+fn near(a: [f32; 4], b: [f32; 4]) -> bool {
+    a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5)
+}
+
+const NEAREST: Sampler = Sampler {
+    wrap_s: Wrap::Repeat,
+    wrap_t: Wrap::Repeat,
+    mag: Filter::Nearest,
+    min: Filter::Nearest,
+    mip: None,
+};
+
+#[test]
+fn wrap_indices() {
+    let r: Vec<u32> = (-5..9).map(|i| Wrap::Repeat.index(i, 4)).collect();
+    assert_eq!(r, [3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0]);
+    let c: Vec<u32> = (-2..6).map(|i| Wrap::ClampToEdge.index(i, 4)).collect();
+    assert_eq!(c, [0, 0, 0, 1, 2, 3, 3, 3]);
+    // Mirrored: … 1 0 | 0 1 2 3 | 3 2 1 0 | 0 1 …
+    let m: Vec<u32> = (-2..10).map(|i| Wrap::MirroredRepeat.index(i, 4)).collect();
+    assert_eq!(m, [1, 0, 0, 1, 2, 3, 3, 2, 1, 0, 0, 1]);
+    // Absurd indices never panic.
+    for w in [Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat] {
+        assert!(w.index(i64::MAX / 4, 3) < 3);
+        assert!(w.index(i64::MIN / 4, 3) < 3);
+    }
+}
+
+#[test]
+fn nearest_reads_the_texel_the_uv_falls_in() {
+    let t = checker(4, 4);
+    for j in 0..4 {
+        for i in 0..4 {
+            // Centre and just inside two corners of texel (i, j).
+            for (fx, fy) in [(0.5, 0.5), (0.01, 0.01), (0.99, 0.98)] {
+                let uv = Vec2::new((i as f32 + fx) / 4.0, (j as f32 + fy) / 4.0);
+                assert_eq!(t.sample(&NEAREST, uv, 0.0), texel(&t, i, j), "{uv}");
+            }
+        }
+    }
+}
+
+#[test]
+fn wrap_modes_outside_the_unit_square() {
+    let t = checker(4, 4);
+    let with = |w: Wrap| Sampler {
+        wrap_s: w,
+        wrap_t: w,
+        ..NEAREST
+    };
+    // u = 1.125 is texel 4.5 → repeat 0, clamp 3, mirror 3; u = −0.125 (texel −0.5) →
+    // repeat 3, clamp 0, mirror 0.
+    let uv = Vec2::new(1.125, -0.125);
+    let s = |w| t.sample(&with(w), uv, 0.0);
+    assert_eq!(s(Wrap::Repeat), texel(&t, 0, 3));
+    assert_eq!(s(Wrap::ClampToEdge), texel(&t, 3, 0));
+    assert_eq!(s(Wrap::MirroredRepeat), texel(&t, 3, 0));
+    // u = 1.625 (texel 6.5): repeat 2, mirror 1.
+    let uv = Vec2::new(1.625, 0.1);
+    assert_eq!(t.sample(&with(Wrap::Repeat), uv, 0.0), texel(&t, 2, 0));
+    assert_eq!(t.sample(&with(Wrap::MirroredRepeat), uv, 0.0), texel(&t, 1, 0));
+    // Different modes per axis.
+    let mixed = Sampler {
+        wrap_s: Wrap::ClampToEdge,
+        wrap_t: Wrap::Repeat,
+        ..NEAREST
+    };
+    assert_eq!(
+        t.sample(&mixed, Vec2::new(7.0, 1.3), 0.0),
+        texel(&t, 3, 1)
+    );
+}
+
+#[test]
+fn bilinear_by_hand() {
+    // 2 × 1 texture, linear: red 0 and 200.
+    let t = Texture::from_rgba8(
+        2,
+        1,
+        vec![[0, 0, 0, 255], [200, 0, 0, 255]],
+        ColorSpace::Linear,
+    );
+    let lin = |w: Wrap| Sampler {
+        wrap_s: w,
+        wrap_t: w,
+        mag: Filter::Linear,
+        min: Filter::Linear,
+        mip: None,
+    };
+    let red = |w: Wrap, u: f32| t.sample(&lin(w), Vec2::new(u, 0.5), 0.0)[0] * 255.0;
+    let close = |a: f32, b: f32| (a - b).abs() < 1e-3;
+    // u = 0.375: x = 0.375·2 − ½ = 0.25 → ¾·0 + ¼·200 = 50.
+    assert!(close(red(Wrap::ClampToEdge, 0.375), 50.0));
+    // At the texel centres exactly the texels.
+    assert!(close(red(Wrap::ClampToEdge, 0.25), 0.0));
+    assert!(close(red(Wrap::ClampToEdge, 0.75), 200.0));
+    // u = 0: x = −½ → between texel −1 and 0, half each. Repeat: texel −1 is texel 1 → 100;
+    // clamp: texel 0 twice → 0; mirror: texel −1 is texel 0 → 0.
+    assert!(close(red(Wrap::Repeat, 0.0), 100.0));
+    assert!(close(red(Wrap::ClampToEdge, 0.0), 0.0));
+    assert!(close(red(Wrap::MirroredRepeat, 0.0), 0.0));
+    // 2-D: a 2 × 2 checkerboard's blue channel at the image centre is the mean, ½.
+    let c = checker(2, 2);
+    let v = c.sample(&lin(Wrap::Repeat), Vec2::new(0.5, 0.5), 0.0);
+    assert!((v[2] - 0.5).abs() < 1e-6, "{v:?}");
+    // Off-centre in both axes: x = 0.6 − ½ = 0.1 → i = 0, a = 0.1; y = 0.8·2 − ½ = 1.1 →
+    // j = 1, b = 0.1; row 2 wraps to row 0. Blue: t(0,1) = 0, t(1,1) = 1, t(0,0) = 1,
+    // t(1,0) = 0, so (1−a)(1−b)·0 + a(1−b)·1 + (1−a)b·1 + ab·0 = 0.09 + 0.09 = 0.18.
+    let v = c.sample(&lin(Wrap::Repeat), Vec2::new(0.3, 0.8), 0.0);
+    assert!((v[2] - 0.18).abs() < 1e-5, "{v:?}");
+}
+
+/// A texture with the given solid-coloured levels (red = `level · 20`), for level selection.
+fn levels(n: u32) -> Texture {
+    let levels = (0..n)
+        .map(|k| {
+            let side = 1 << (n - 1 - k);
+            Level {
+                width: side,
+                height: side,
+                texels: vec![[(k * 20) as u8, 0, 0, 255]; (side * side) as usize],
+            }
+        })
+        .collect();
+    Texture {
+        levels,
+        space: ColorSpace::Linear,
+    }
+}
+
+#[test]
+fn lod_from_derivatives() {
+    let t = levels(9); // 256 × 256
+    // One pixel steps 1/64 in u: 4 texels → λ = 2.
+    assert!((t.lod(Vec2::new(1.0 / 64.0, 0.0), Vec2::new(0.0, 1.0 / 256.0)) - 2.0).abs() < 1e-6);
+    // The larger of the two axes wins; the length counts both components.
+    let d = 3.0 / 256.0;
+    let l = t.lod(Vec2::new(0.0, 1.0 / 256.0), Vec2::new(d, d));
+    assert!((l - (3.0f32 * 2f32.sqrt()).log2()).abs() < 1e-5);
+    // Non-square: ρ is measured in texels of each axis.
+    let wide = Texture::from_rgba8(64, 4, vec![[0; 4]; 256], ColorSpace::Linear);
+    assert!((wide.lod(Vec2::new(0.0, 0.5), Vec2::new(1.0 / 64.0, 0.0)) - 1.0).abs() < 1e-6);
+    assert_eq!(t.lod(Vec2::ZERO, Vec2::ZERO), f32::NEG_INFINITY);
+}
+
+#[test]
+fn mip_level_selection() {
+    let t = levels(9);
+    let red = |s: &Sampler, l: f32| t.sample(s, Vec2::new(0.3, 0.6), l)[0] * 255.0;
+    let tri = Sampler::default();
+    let near_mip = Sampler {
+        mip: Some(Filter::Nearest),
+        ..tri
+    };
+    let no_mip = Sampler { mip: None, ..tri };
+    let close = |a: f32, b: f32| (a - b).abs() < 1e-3;
+    // Magnification and no-mip read the base level.
+    assert!(close(red(&tri, -3.0), 0.0));
+    assert!(close(red(&tri, 0.0), 0.0));
+    assert!(close(red(&no_mip, 5.0), 0.0));
+    // Trilinear: λ = 1.25 → ¾ of level 1 (20) + ¼ of level 2 (40) = 25.
+    assert!(close(red(&tri, 1.25), 25.0));
+    assert!(close(red(&tri, 3.0), 60.0));
+    // Mip nearest: d = ⌈λ + ½⌉ − 1: λ = 1.4 → 1; 1.6 → 2; 0.4 → 0.
+    assert!(close(red(&near_mip, 1.4), 20.0));
+    assert!(close(red(&near_mip, 1.6), 40.0));
+    assert!(close(red(&near_mip, 0.4), 0.0));
+    // Past the last level (8, 1 × 1): clamped.
+    assert!(close(red(&tri, 20.0), 160.0));
+    assert!(close(red(&near_mip, f32::INFINITY), 160.0));
+    // NaN falls back to the base level instead of panicking.
+    assert!(close(red(&tri, f32::NAN), 0.0));
+}
+
+#[test]
+fn minified_checkerboard_averages_to_grey() {
+    // A 64 × 64 one-texel checkerboard seen from 64 texels a pixel is its mean: the 1 × 1
+    // level, linear ½ (blue channel).
+    let t = checker(64, 64);
+    let l = t.lod(Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0));
+    assert_eq!(l, 6.0);
+    let v = t.sample(&Sampler::default(), Vec2::new(0.37, 0.81), l);
+    assert!((v[2] - 0.5).abs() < 1.0 / 255.0, "{v:?}");
+}
+
+#[test]
+fn absurd_uvs_do_not_panic() {
+    let t = checker(4, 4);
+    for uv in [
+        Vec2::new(f32::NAN, 0.5),
+        Vec2::new(f32::INFINITY, f32::NEG_INFINITY),
+        Vec2::new(1e30, -1e30),
+    ] {
+        for s in [NEAREST, Sampler::default()] {
+            let v = t.sample(&s, uv, 0.0);
+            assert!(v.iter().all(|c| (0.0..=1.0).contains(c)), "{uv}: {v:?}");
+        }
+    }
+}
+
+#[test]
+fn texture_transform_examples_of_the_extension() {
+    // "The lower left quadrant of the source image, rotated clockwise 90°":
+    // offset (0, 1), rotation π/2, scale ½.
+    let t = UvTransform::new([0.0, 1.0], std::f32::consts::FRAC_PI_2, [0.5, 0.5]);
+    let at = |u: f32, v: f32| t.apply(Vec2::new(u, v));
+    let close = |a: Vec2, b: Vec2| (a - b).length() < 1e-6;
+    assert!(close(at(0.0, 0.0), Vec2::new(0.0, 1.0)));
+    assert!(close(at(1.0, 0.0), Vec2::new(0.0, 0.5)));
+    assert!(close(at(0.0, 1.0), Vec2::new(0.5, 1.0)));
+    assert!(close(at(1.0, 1.0), Vec2::new(0.5, 0.5)));
+    // "Inverts the T axis": offset (0, 1), scale (1, −1).
+    let flip = UvTransform::new([0.0, 1.0], 0.0, [1.0, -1.0]);
+    assert!(close(flip.apply(Vec2::new(0.25, 0.2)), Vec2::new(0.25, 0.8)));
+    // Derivatives see only the linear part.
+    assert!(close(
+        t.apply_linear(Vec2::new(1.0, 0.0)),
+        Vec2::new(0.0, -0.5)
+    ));
+    assert!(UvTransform::new([0.0; 2], 0.0, [1.0; 2]).is_identity());
+    assert!(!flip.is_identity());
+}
