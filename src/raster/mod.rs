@@ -13,6 +13,8 @@
 //! `(px + ½, py + ½)`; colours are used as stored (no gamma); shading is Blinn-Phong.
 
 mod job;
+mod light;
+mod material;
 mod mesh;
 mod overlay;
 mod pipeline;
@@ -21,6 +23,8 @@ mod renderer;
 mod tests;
 
 pub use job::{FrameRange, FrameSet, JobReport, RenderJob, Shard, MAX_FRAMES};
+pub use light::{LightKind, PunctualLight};
+pub use material::{blinn_phong_terms, AlphaMode, Attributes, Surface, TextureRef};
 pub use mesh::Mesh;
 pub use pipeline::{
     blinn_phong, rasterize, visibility, world_at_centres, DrawList, Material, SamplePattern,

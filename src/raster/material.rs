@@ -1,0 +1,326 @@
+//! Surface materials: what the shading stage needs to know about a triangle's surface, and
+//! how glTF's metallic-roughness materials map onto the renderer's Blinn-Phong.
+//!
+//! # The surface at a shading point
+//!
+//! ```text
+//! base   = color_factor · texture(base_texture) · vertex colour      (RGBA, linear 0–1)
+//! albedo = base.rgb
+//! emit   = emissive · texture(emissive_texture).rgb
+//! ```
+//!
+//! A texture that is absent counts as white, as does an absent `COLOR_0`. glTF's base-colour
+//! and emissive textures are decoded from sRGB ([`crate::ColorSpace::Srgb`]); glTF's factors
+//! and the renderer's arithmetic are linear. TOML materials use the same formulas with the
+//! colours taken as stored (no gamma).
+//!
+//! # Blinn-Phong terms
+//!
+//! ```text
+//! colour = albedo · ambient
+//!        + Σ_lights kd · albedo · E · max(N·L, 0)
+//!        + Σ_lights (N·L > 0 ? (ks + km · albedo) · E · max(N·H, 0)^shininess · c : 0)
+//!        + emit
+//! c = N·L for glTF materials (`spec_cosine`), 1 for TOML ones (the rendering spec's form)
+//! ```
+//!
+//! TOML objects have `kd = 1`, `km = 0`, their own `ks` and `shininess`: exactly the
+//! rendering spec's formula. glTF's metallic `m` and roughness `r` map monotonically
+//! ([`Material::metallic_roughness`]):
+//!
+//! ```text
+//! α = r²,  shininess n = round(clamp(2/α² − 2, 1, 1024))    (Blinn-Phong ≈ Beckmann/GGX α)
+//! kd = 1 − m                                                 metals have no diffuse
+//! ks = 0.04 · (1 − m) · (n + 8)/8                            dielectric F0 = 4 %, white
+//! km = m · (n + 8)/8                                         metal F0 = the albedo
+//! ```
+//!
+//! `(n + 8)/8` is the normalisation of the Blinn-Phong lobe (the energy of a sharper lobe is
+//! concentrated, not lost), and the specular term is weighted by `N·L` so that rough
+//! surfaces have no hard terminator. Rougher ⇒ smaller `n` (broader, dimmer highlight);
+//! more metallic ⇒ less diffuse, more albedo-coloured specular. The exponent is rounded so
+//! that the shading stage's exponentiation by squaring applies.
+
+use glam::{Vec2, Vec3, Vec4};
+
+use crate::texture::{Sampler, Texture, UvTransform};
+
+/// How a surface's alpha is used (glTF `alphaMode`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum AlphaMode {
+    /// Alpha is ignored: the surface is opaque.
+    #[default]
+    Opaque,
+    /// A sample is drawn when `alpha ≥ cutoff` and discarded otherwise (glTF `MASK`,
+    /// `alphaCutoff`, default 0.5). Tested per sample, so antialiasing smooths the cut edge.
+    Mask(f32),
+    /// Composited over what is behind: `out = α · colour + (1 − α) · behind` (glTF `BLEND`).
+    Blend,
+}
+
+/// A texture as a material uses it: which image (an index into the frame's texture table),
+/// the sampler, `KHR_texture_transform`, and which UV set (0 or 1: `TEXCOORD_0`/`_1`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TextureRef {
+    pub texture: u32,
+    pub sampler: Sampler,
+    pub transform: UvTransform,
+    pub tex_coord: u8,
+}
+
+/// How a triangle is shaded (see the module docs for the formulas).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    /// Base colour factor, RGB 0–1.
+    pub color: Vec3,
+    /// Base colour factor, alpha.
+    pub alpha: f32,
+    /// Weight of the diffuse term.
+    pub kd: f32,
+    /// White specular weight.
+    pub ks: f32,
+    /// Albedo-coloured (metallic) specular weight.
+    pub km: f32,
+    pub shininess: f32,
+    /// Weight the specular term by `N·L` (glTF materials).
+    pub spec_cosine: bool,
+    /// Write the base colour unchanged (TOML `unlit`, `KHR_materials_unlit`).
+    pub unlit: bool,
+    /// Emitted light, linear RGB.
+    pub emissive: Vec3,
+    pub base_texture: Option<TextureRef>,
+    pub emissive_texture: Option<TextureRef>,
+    pub alpha_mode: AlphaMode,
+}
+
+impl Material {
+    /// A TOML object's material: the rendering spec's Blinn-Phong with a flat colour.
+    #[must_use]
+    pub fn flat(color: Vec3, ks: f32, shininess: f32, unlit: bool) -> Material {
+        Material {
+            color,
+            alpha: 1.0,
+            kd: 1.0,
+            ks,
+            km: 0.0,
+            shininess,
+            spec_cosine: false,
+            unlit,
+            emissive: Vec3::ZERO,
+            base_texture: None,
+            emissive_texture: None,
+            alpha_mode: AlphaMode::Opaque,
+        }
+    }
+
+    /// A glTF metallic-roughness material with base colour factor `base` (linear RGBA),
+    /// `metallic` and `roughness` (clamped to [0, 1]; see the module docs for the mapping).
+    #[must_use]
+    pub fn metallic_roughness(base: Vec4, metallic: f32, roughness: f32) -> Material {
+        let (kd, ks, km, shininess) = blinn_phong_terms(metallic, roughness);
+        Material {
+            color: base.truncate(),
+            alpha: base.w,
+            kd,
+            ks,
+            km,
+            shininess,
+            spec_cosine: true,
+            ..Material::flat(Vec3::ONE, 0.0, 1.0, false)
+        }
+    }
+
+    /// Whether shading this material reads per-vertex attributes beyond position and
+    /// normal (UVs, colours).
+    #[must_use]
+    pub fn is_textured(&self) -> bool {
+        self.base_texture.is_some() || self.emissive_texture.is_some()
+    }
+}
+
+/// `(kd, ks, km, shininess)` for metallic `m` and roughness `r` (module docs).
+#[must_use]
+pub fn blinn_phong_terms(metallic: f32, roughness: f32) -> (f32, f32, f32, f32) {
+    let m = if metallic.is_nan() {
+        1.0
+    } else {
+        metallic.clamp(0.0, 1.0)
+    };
+    let r = if roughness.is_nan() {
+        1.0
+    } else {
+        roughness.clamp(0.0, 1.0)
+    };
+    let a = r * r;
+    let n = if a == 0.0 {
+        1024.0
+    } else {
+        (2.0 / (a * a) - 2.0).clamp(1.0, 1024.0).round()
+    };
+    let norm = (n + 8.0) / 8.0;
+    (1.0 - m, 0.04 * (1.0 - m) * norm, m * norm, n)
+}
+
+/// The interpolated vertex attributes at a shading point: the two UV sets with their
+/// screen-space derivatives (per pixel), and the vertex colour (linear RGBA; white without
+/// `COLOR_0`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Attributes {
+    pub uv: [Vec2; 2],
+    pub duv_dx: [Vec2; 2],
+    pub duv_dy: [Vec2; 2],
+    pub color: Vec4,
+}
+
+/// The textured surface at a shading point: albedo and alpha, and emitted light.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Surface {
+    pub base: Vec4,
+    pub emit: Vec3,
+}
+
+impl Material {
+    /// `base = color_factor · texture · vertex colour`, `emit = emissive · texture` at a
+    /// point with attributes `a`; `textures` is the frame's texture table.
+    #[must_use]
+    pub fn surface(&self, a: &Attributes, textures: &[Texture]) -> Surface {
+        let mut base = self.color.extend(self.alpha) * a.color;
+        if let Some(t) = &self.base_texture {
+            base *= sample(t, a, textures);
+        }
+        let mut emit = self.emissive;
+        if let Some(t) = &self.emissive_texture {
+            if emit != Vec3::ZERO {
+                emit *= sample(t, a, textures).truncate();
+            }
+        }
+        Surface { base, emit }
+    }
+
+    /// The base alpha alone (for the alpha test of `MASK` materials).
+    #[must_use]
+    pub fn alpha_at(&self, a: &Attributes, textures: &[Texture]) -> f32 {
+        let mut alpha = self.alpha * a.color.w;
+        if let Some(t) = &self.base_texture {
+            alpha *= sample(t, a, textures).w;
+        }
+        alpha
+    }
+}
+
+/// Samples texture reference `t` at the UV set it names, after its transform, at the level
+/// of detail of the transformed derivatives. A texture index past the table reads white.
+#[inline]
+fn sample(t: &TextureRef, a: &Attributes, textures: &[Texture]) -> Vec4 {
+    let Some(tex) = textures.get(t.texture as usize) else {
+        return Vec4::ONE;
+    };
+    let k = usize::from(t.tex_coord.min(1));
+    let (uv, dx, dy) = if t.transform.is_identity() {
+        (a.uv[k], a.duv_dx[k], a.duv_dy[k])
+    } else {
+        (
+            t.transform.apply(a.uv[k]),
+            t.transform.apply_linear(a.duv_dx[k]),
+            t.transform.apply_linear(a.duv_dy[k]),
+        )
+    };
+    Vec4::from_array(tex.sample(&t.sampler, uv, tex.lod(dx, dy)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::texture::{ColorSpace, Filter, Wrap};
+
+    #[test]
+    fn mapping_is_monotone_and_hits_its_ends() {
+        // Rougher: smaller exponent (non-increasing), from 1024 down to 1.
+        let mut prev = f32::INFINITY;
+        for i in 0..=100 {
+            let r = i as f32 / 100.0;
+            let (_, _, _, n) = blinn_phong_terms(0.0, r);
+            assert!(n <= prev, "r = {r}: {n} > {prev}");
+            assert!((1.0..=1024.0).contains(&n));
+            prev = n;
+        }
+        assert_eq!(blinn_phong_terms(0.0, 0.0).3, 1024.0);
+        assert_eq!(blinn_phong_terms(0.0, 1.0).3, 1.0);
+        // r = ½: α = ¼, 2/α² − 2 = 30.
+        assert_eq!(blinn_phong_terms(0.0, 0.5).3, 30.0);
+        // More metallic: less diffuse and white specular, more albedo specular.
+        let mut last = blinn_phong_terms(0.0, 0.5);
+        for i in 1..=10 {
+            let t = blinn_phong_terms(i as f32 / 10.0, 0.5);
+            assert!(t.0 < last.0 && t.1 < last.1 && t.2 > last.2);
+            last = t;
+        }
+        // Dielectric: kd 1, 4 % specular times the normalisation; metal: no diffuse.
+        let (kd, ks, km, n) = blinn_phong_terms(0.0, 1.0);
+        assert_eq!((kd, km, n), (1.0, 0.0, 1.0));
+        assert!((ks - 0.04 * 9.0 / 8.0).abs() < 1e-7);
+        let (kd, ks, km, _) = blinn_phong_terms(1.0, 1.0);
+        assert_eq!((kd, ks), (0.0, 0.0));
+        assert!((km - 9.0 / 8.0).abs() < 1e-7);
+        // NaN and out-of-range inputs are clamped, never propagated.
+        let t = blinn_phong_terms(f32::NAN, 7.0);
+        assert!(t.0.is_finite() && t.1.is_finite() && t.2.is_finite() && t.3 == 1.0);
+    }
+
+    fn attrs(uv: Vec2, color: Vec4) -> Attributes {
+        Attributes {
+            uv: [uv, Vec2::ZERO],
+            duv_dx: [Vec2::ZERO; 2],
+            duv_dy: [Vec2::ZERO; 2],
+            color,
+        }
+    }
+
+    #[test]
+    fn albedo_is_the_product_of_factor_texture_and_vertex_colour() {
+        // A 2 × 1 texture: left texel sRGB 188 (linear ≈ ½), alpha 128; right white.
+        let tex = Texture::from_rgba8(
+            2,
+            1,
+            vec![[188, 188, 188, 128], [255, 255, 255, 255]],
+            ColorSpace::Srgb,
+        );
+        let nearest = Sampler {
+            wrap_s: Wrap::ClampToEdge,
+            wrap_t: Wrap::ClampToEdge,
+            mag: Filter::Nearest,
+            min: Filter::Nearest,
+            mip: None,
+        };
+        let mut m = Material::metallic_roughness(Vec4::new(0.5, 1.0, 1.0, 0.8), 0.0, 1.0);
+        m.base_texture = Some(TextureRef {
+            texture: 0,
+            sampler: nearest,
+            transform: UvTransform::IDENTITY,
+            tex_coord: 0,
+        });
+        let texels = [tex];
+        let vc = Vec4::new(1.0, 0.25, 1.0, 1.0);
+        let s = m.surface(&attrs(Vec2::new(0.25, 0.5), vc), &texels);
+        let lin = crate::texture::srgb_to_linear(188.0 / 255.0);
+        let want = Vec4::new(0.5 * lin, 0.25 * lin, lin, 0.8 * 128.0 / 255.0);
+        assert!((s.base - want).abs().max_element() < 1e-6, "{:?}", s.base);
+        assert!((m.alpha_at(&attrs(Vec2::new(0.25, 0.5), vc), &texels) - want.w).abs() < 1e-6);
+        // The right texel is white: the factor times the vertex colour.
+        let s = m.surface(&attrs(Vec2::new(0.75, 0.5), vc), &texels);
+        assert!((s.base - Vec4::new(0.5, 0.25, 1.0, 0.8)).abs().max_element() < 1e-6);
+        // texCoord = 1 reads the second UV set.
+        let mut m1 = m;
+        m1.base_texture.as_mut().unwrap().tex_coord = 1;
+        let mut a = attrs(Vec2::new(0.75, 0.5), Vec4::ONE);
+        a.uv[1] = Vec2::new(0.25, 0.5);
+        assert!((m1.surface(&a, &texels).base.x - 0.5 * lin).abs() < 1e-6);
+        // Emission: factor times texture; no texture, the factor.
+        let mut e = Material::metallic_roughness(Vec4::ONE, 0.0, 1.0);
+        e.emissive = Vec3::new(1.0, 0.5, 0.0);
+        assert_eq!(e.surface(&a, &texels).emit, Vec3::new(1.0, 0.5, 0.0));
+        e.emissive_texture = m.base_texture;
+        let got = e.surface(&attrs(Vec2::new(0.25, 0.5), Vec4::ONE), &texels).emit;
+        assert!((got - Vec3::new(lin, 0.5 * lin, 0.0)).abs().max_element() < 1e-6);
+    }
+}
