@@ -33,6 +33,7 @@
 mod anim;
 mod diag;
 mod diff;
+pub mod gltf;
 mod output;
 mod plot;
 mod raster;

@@ -154,7 +154,7 @@ mod tests {
         assert!(close(e, Vec3::ONE)); // 9 cd at 3 m
         let (_, e2) = l.incident(Vec3::new(0.0, -3.0, 0.0));
         assert!(close(e2, Vec3::splat(0.25))); // twice as far: a quarter
-        // With a range: F(r) = 1 − (r/range)⁴; zero at and beyond the range.
+                                               // With a range: F(r) = 1 − (r/range)⁴; zero at and beyond the range.
         let ranged = PunctualLight::point(Vec3::ZERO, Vec3::ONE, Some(2.0));
         let (_, e) = ranged.incident(Vec3::new(1.0, 0.0, 0.0));
         assert!(close(e, Vec3::splat(1.0 - 1.0 / 16.0)));
@@ -168,14 +168,7 @@ mod tests {
     fn spot_cone() {
         use std::f32::consts::FRAC_PI_4;
         let inner = FRAC_PI_4 / 2.0;
-        let l = PunctualLight::spot(
-            Vec3::ZERO,
-            Vec3::NEG_Y,
-            Vec3::ONE,
-            None,
-            inner,
-            FRAC_PI_4,
-        );
+        let l = PunctualLight::spot(Vec3::ZERO, Vec3::NEG_Y, Vec3::ONE, None, inner, FRAC_PI_4);
         let at_angle = |a: f32| l.incident(Vec3::new(a.sin(), -a.cos(), 0.0)).1.x;
         // On the axis and inside the inner cone: the full 1/r² (r = 1).
         assert!((at_angle(0.0) - 1.0).abs() < 1e-6);

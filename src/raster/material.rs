@@ -308,7 +308,12 @@ mod tests {
         assert!((m.alpha_at(&attrs(Vec2::new(0.25, 0.5), vc), &texels) - want.w).abs() < 1e-6);
         // The right texel is white: the factor times the vertex colour.
         let s = m.surface(&attrs(Vec2::new(0.75, 0.5), vc), &texels);
-        assert!((s.base - Vec4::new(0.5, 0.25, 1.0, 0.8)).abs().max_element() < 1e-6);
+        assert!(
+            (s.base - Vec4::new(0.5, 0.25, 1.0, 0.8))
+                .abs()
+                .max_element()
+                < 1e-6
+        );
         // texCoord = 1 reads the second UV set.
         let mut m1 = m;
         m1.base_texture.as_mut().unwrap().tex_coord = 1;
@@ -320,7 +325,9 @@ mod tests {
         e.emissive = Vec3::new(1.0, 0.5, 0.0);
         assert_eq!(e.surface(&a, &texels).emit, Vec3::new(1.0, 0.5, 0.0));
         e.emissive_texture = m.base_texture;
-        let got = e.surface(&attrs(Vec2::new(0.25, 0.5), Vec4::ONE), &texels).emit;
+        let got = e
+            .surface(&attrs(Vec2::new(0.25, 0.5), Vec4::ONE), &texels)
+            .emit;
         assert!((got - Vec3::new(lin, 0.5 * lin, 0.0)).abs().max_element() < 1e-6);
     }
 }

@@ -14,7 +14,7 @@
 
 mod job;
 mod light;
-mod material;
+pub(crate) mod material;
 mod mesh;
 mod overlay;
 mod pipeline;

@@ -172,7 +172,10 @@ fn downsample(l: &Level, space: ColorSpace) -> Option<Level> {
         return None;
     }
     let (w, h) = ((l.width / 2).max(1), (l.height / 2).max(1));
-    let (fx, fy) = (if l.width > 1 { 2 } else { 1 }, if l.height > 1 { 2 } else { 1 });
+    let (fx, fy) = (
+        if l.width > 1 { 2 } else { 1 },
+        if l.height > 1 { 2 } else { 1 },
+    );
     let n = (fx * fy) as f32;
     let mut texels = Vec::with_capacity(w as usize * h as usize);
     for j in 0..h {
@@ -219,7 +222,9 @@ mod tests {
 
     #[test]
     fn png_texels_arrive_in_place_and_decode_to_linear() {
-        let bytes = png(3, 2, |x, y| [(x * 100) as u8, (y * 200) as u8, 7, 255 - x as u8]);
+        let bytes = png(3, 2, |x, y| {
+            [(x * 100) as u8, (y * 200) as u8, 7, 255 - x as u8]
+        });
         let t = Texture::decode(&bytes, ColorSpace::Linear).unwrap();
         assert_eq!(t.size(), (3, 2));
         let v = t.fetch(0, 2, 1);

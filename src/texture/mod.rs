@@ -15,6 +15,5 @@ mod image;
 mod sampler;
 
 pub use color::{encode_srgb8, linear_to_srgb, srgb_to_linear};
-pub(crate) use color::DECODE8;
 pub use image::{check_texture_size, ColorSpace, Texture, TextureError, MAX_TEXELS};
 pub use sampler::{Filter, Sampler, UvTransform, Wrap};

@@ -12,7 +12,12 @@ fn checker(w: u32, h: u32) -> Texture {
         .flat_map(|j| {
             (0..w).map(move |i| {
                 let on = (i + j) % 2 == 0;
-                [(i * 10) as u8, (j * 10) as u8, if on { 255 } else { 0 }, 255]
+                [
+                    (i * 10) as u8,
+                    (j * 10) as u8,
+                    if on { 255 } else { 0 },
+                    255,
+                ]
             })
         })
         .collect();
@@ -21,10 +26,6 @@ fn checker(w: u32, h: u32) -> Texture {
 
 fn texel(t: &Texture, i: u32, j: u32) -> [f32; 4] {
     t.fetch(0, i, j)
-}
-
-fn near(a: [f32; 4], b: [f32; 4]) -> bool {
-    a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-5)
 }
 
 const NEAREST: Sampler = Sampler {
@@ -83,17 +84,17 @@ fn wrap_modes_outside_the_unit_square() {
     // u = 1.625 (texel 6.5): repeat 2, mirror 1.
     let uv = Vec2::new(1.625, 0.1);
     assert_eq!(t.sample(&with(Wrap::Repeat), uv, 0.0), texel(&t, 2, 0));
-    assert_eq!(t.sample(&with(Wrap::MirroredRepeat), uv, 0.0), texel(&t, 1, 0));
+    assert_eq!(
+        t.sample(&with(Wrap::MirroredRepeat), uv, 0.0),
+        texel(&t, 1, 0)
+    );
     // Different modes per axis.
     let mixed = Sampler {
         wrap_s: Wrap::ClampToEdge,
         wrap_t: Wrap::Repeat,
         ..NEAREST
     };
-    assert_eq!(
-        t.sample(&mixed, Vec2::new(7.0, 1.3), 0.0),
-        texel(&t, 3, 1)
-    );
+    assert_eq!(t.sample(&mixed, Vec2::new(7.0, 1.3), 0.0), texel(&t, 3, 1));
 }
 
 #[test]
@@ -156,7 +157,7 @@ fn levels(n: u32) -> Texture {
 #[test]
 fn lod_from_derivatives() {
     let t = levels(9); // 256 × 256
-    // One pixel steps 1/64 in u: 4 texels → λ = 2.
+                       // One pixel steps 1/64 in u: 4 texels → λ = 2.
     assert!((t.lod(Vec2::new(1.0 / 64.0, 0.0), Vec2::new(0.0, 1.0 / 256.0)) - 2.0).abs() < 1e-6);
     // The larger of the two axes wins; the length counts both components.
     let d = 3.0 / 256.0;
@@ -236,7 +237,10 @@ fn texture_transform_examples_of_the_extension() {
     assert!(close(at(1.0, 1.0), Vec2::new(0.5, 0.5)));
     // "Inverts the T axis": offset (0, 1), scale (1, −1).
     let flip = UvTransform::new([0.0, 1.0], 0.0, [1.0, -1.0]);
-    assert!(close(flip.apply(Vec2::new(0.25, 0.2)), Vec2::new(0.25, 0.8)));
+    assert!(close(
+        flip.apply(Vec2::new(0.25, 0.2)),
+        Vec2::new(0.25, 0.8)
+    ));
     // Derivatives see only the linear part.
     assert!(close(
         t.apply_linear(Vec2::new(1.0, 0.0)),
