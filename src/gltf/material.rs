@@ -23,8 +23,7 @@ use glam::{Vec3, Vec4};
 use serde::Deserialize;
 use serde_json::{Map, Value};
 
-use crate::raster::material::Material;
-use crate::raster::{AlphaMode, TextureRef};
+use crate::raster::{AlphaMode, Material, TextureRef};
 use crate::texture::{ColorSpace, Filter, Sampler, Texture, TextureError, UvTransform, Wrap};
 
 /// Why a material, texture, sampler or image cannot be used.

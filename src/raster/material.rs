@@ -91,6 +91,8 @@ pub struct Material {
     pub base_texture: Option<TextureRef>,
     pub emissive_texture: Option<TextureRef>,
     pub alpha_mode: AlphaMode,
+    /// Multiply the base colour by the vertex colour (glTF `COLOR_0`, linear).
+    pub vertex_color: bool,
 }
 
 impl Material {
@@ -110,6 +112,7 @@ impl Material {
             base_texture: None,
             emissive_texture: None,
             alpha_mode: AlphaMode::Opaque,
+            vertex_color: false,
         }
     }
 
@@ -133,8 +136,8 @@ impl Material {
     /// Whether shading this material reads per-vertex attributes beyond position and
     /// normal (UVs, colours).
     #[must_use]
-    pub fn is_textured(&self) -> bool {
-        self.base_texture.is_some() || self.emissive_texture.is_some()
+    pub fn reads_attributes(&self) -> bool {
+        self.vertex_color || self.base_texture.is_some() || self.emissive_texture.is_some()
     }
 }
 
@@ -172,19 +175,16 @@ pub struct Attributes {
     pub color: Vec4,
 }
 
-/// The textured surface at a shading point: albedo and alpha, and emitted light.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Surface {
-    pub base: Vec4,
-    pub emit: Vec3,
-}
-
 impl Material {
-    /// `base = color_factor · texture · vertex colour`, `emit = emissive · texture` at a
-    /// point with attributes `a`; `textures` is the frame's texture table.
+    /// `(base, emit)`: `base = color_factor · texture · vertex colour` (RGBA) and
+    /// `emit = emissive · texture` at a point with attributes `a` (whose colour is white
+    /// unless the material has `vertex_color`); `textures` is the frame's texture table.
     #[must_use]
-    pub fn surface(&self, a: &Attributes, textures: &[Texture]) -> Surface {
-        let mut base = self.color.extend(self.alpha) * a.color;
+    pub fn base_and_emit(&self, a: &Attributes, textures: &[Texture]) -> (Vec4, Vec3) {
+        let mut base = self.color.extend(self.alpha);
+        if self.vertex_color {
+            base *= a.color;
+        }
         if let Some(t) = &self.base_texture {
             base *= sample(t, a, textures);
         }
@@ -194,13 +194,16 @@ impl Material {
                 emit *= sample(t, a, textures).truncate();
             }
         }
-        Surface { base, emit }
+        (base, emit)
     }
 
     /// The base alpha alone (for the alpha test of `MASK` materials).
     #[must_use]
     pub fn alpha_at(&self, a: &Attributes, textures: &[Texture]) -> f32 {
-        let mut alpha = self.alpha * a.color.w;
+        let mut alpha = self.alpha;
+        if self.vertex_color {
+            alpha *= a.color.w;
+        }
         if let Some(t) = &self.base_texture {
             alpha *= sample(t, a, textures).w;
         }
@@ -299,35 +302,36 @@ mod tests {
             transform: UvTransform::IDENTITY,
             tex_coord: 0,
         });
+        m.vertex_color = true;
         let texels = [tex];
         let vc = Vec4::new(1.0, 0.25, 1.0, 1.0);
-        let s = m.surface(&attrs(Vec2::new(0.25, 0.5), vc), &texels);
+        let (base, _) = m.base_and_emit(&attrs(Vec2::new(0.25, 0.5), vc), &texels);
         let lin = crate::texture::srgb_to_linear(188.0 / 255.0);
         let want = Vec4::new(0.5 * lin, 0.25 * lin, lin, 0.8 * 128.0 / 255.0);
-        assert!((s.base - want).abs().max_element() < 1e-6, "{:?}", s.base);
+        assert!((base - want).abs().max_element() < 1e-6, "{base:?}");
         assert!((m.alpha_at(&attrs(Vec2::new(0.25, 0.5), vc), &texels) - want.w).abs() < 1e-6);
         // The right texel is white: the factor times the vertex colour.
-        let s = m.surface(&attrs(Vec2::new(0.75, 0.5), vc), &texels);
-        assert!(
-            (s.base - Vec4::new(0.5, 0.25, 1.0, 0.8))
-                .abs()
-                .max_element()
-                < 1e-6
-        );
+        let (base, _) = m.base_and_emit(&attrs(Vec2::new(0.75, 0.5), vc), &texels);
+        assert!((base - Vec4::new(0.5, 0.25, 1.0, 0.8)).abs().max_element() < 1e-6);
+        // Without `vertex_color` the vertex colour is not read.
+        let mut plain = m;
+        plain.vertex_color = false;
+        let (base, _) = plain.base_and_emit(&attrs(Vec2::new(0.75, 0.5), vc), &texels);
+        assert!((base - Vec4::new(0.5, 1.0, 1.0, 0.8)).abs().max_element() < 1e-6);
         // texCoord = 1 reads the second UV set.
         let mut m1 = m;
         m1.base_texture.as_mut().unwrap().tex_coord = 1;
         let mut a = attrs(Vec2::new(0.75, 0.5), Vec4::ONE);
         a.uv[1] = Vec2::new(0.25, 0.5);
-        assert!((m1.surface(&a, &texels).base.x - 0.5 * lin).abs() < 1e-6);
+        assert!((m1.base_and_emit(&a, &texels).0.x - 0.5 * lin).abs() < 1e-6);
         // Emission: factor times texture; no texture, the factor.
         let mut e = Material::metallic_roughness(Vec4::ONE, 0.0, 1.0);
         e.emissive = Vec3::new(1.0, 0.5, 0.0);
-        assert_eq!(e.surface(&a, &texels).emit, Vec3::new(1.0, 0.5, 0.0));
+        assert_eq!(e.base_and_emit(&a, &texels).1, Vec3::new(1.0, 0.5, 0.0));
         e.emissive_texture = m.base_texture;
         let got = e
-            .surface(&attrs(Vec2::new(0.25, 0.5), Vec4::ONE), &texels)
-            .emit;
+            .base_and_emit(&attrs(Vec2::new(0.25, 0.5), Vec4::ONE), &texels)
+            .1;
         assert!((got - Vec3::new(lin, 0.5 * lin, 0.0)).abs().max_element() < 1e-6);
     }
 }

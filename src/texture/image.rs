@@ -3,11 +3,7 @@
 use std::io::Cursor;
 
 use super::color::{encode_srgb8, DECODE8};
-use crate::output::MAX_SIDE;
-
-/// Most texels of one texture's base level (64 Mpx, the renderer's frame limit): larger
-/// images are refused before they are decoded.
-pub const MAX_TEXELS: u64 = 1 << 26;
+use crate::limits::{MAX_SIDE, MAX_TEXTURE_PIXELS as MAX_TEXELS};
 
 /// Why an image cannot be used as a texture.
 #[derive(Debug, thiserror::Error)]

@@ -1,34 +1,20 @@
-//! A scene's renderer: meshes built once, then any frame drawn on demand.
+//! A scene's renderer: meshes built once, then any frame drawn on demand. This is the
+//! vertex stage: poses → clip-space vertices, handed to the rasterizer.
 
-use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::{DMat4, DVec3, DVec4, Vec3};
 
-use super::mesh::Mesh;
-use super::pipeline::{
-    rasterize, DrawList, Material, SamplePattern, Shading, Triangle, Vertex, Viewport, MAX_SIDE,
-};
+use super::RenderError;
 use crate::anim::Rbt;
+use crate::limits::check_size;
+use crate::mesh::Mesh;
 use crate::output::Image;
+use crate::raster::{
+    overlay, rasterize, DrawList, Material, PunctualLight, SamplePattern, Shading, Triangle,
+    Vertex, Viewport,
+};
 use crate::scene::{MeshSpec, Scene};
-
-/// Why a scene cannot be rendered (before any frame is drawn), or a job failed.
-#[derive(Debug, thiserror::Error)]
-pub enum RenderError {
-    /// A mesh file is missing or broken.
-    #[error("{}: {message}", path.display())]
-    Mesh { path: PathBuf, message: String },
-    /// A setting or argument is out of range.
-    #[error("{0}")]
-    Setting(String),
-    /// Writing frames failed.
-    #[error("{}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-}
 
 /// Overrides of the scene's `[render]` table (command-line options).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -40,9 +26,6 @@ pub struct RenderOptions {
     /// Draw the motion path of every object, not only those with `motion_path = true`.
     pub motion_paths: bool,
 }
-
-/// Largest number of pixels in a frame (64 Mpx, e.g. 8192 × 8192).
-pub const MAX_PIXELS: u64 = 1 << 26;
 
 struct DrawObject {
     mesh: Arc<Mesh>,
@@ -64,7 +47,7 @@ pub struct Renderer {
     viewport: Viewport,
     objects: Vec<DrawObject>,
     materials: Vec<Material>,
-    lights: Vec<(Vec3, Vec3)>,
+    lights: Vec<PunctualLight>,
     paths: Vec<MotionPath>,
 }
 
@@ -76,24 +59,18 @@ impl Renderer {
             .unwrap_or((scene.render.width, scene.render.height));
         check_size(width, height)?;
         let samples = opts.antialias.unwrap_or(scene.render.antialias);
-        let pattern = SamplePattern::new(samples).ok_or_else(|| {
-            RenderError::Setting(format!(
-                "antialias = {samples}: the number of samples a pixel must be 1 to 16 \
-                 (1 = one sample at the pixel centre; 4 is a good default)"
-            ))
-        })?;
+        let pattern = SamplePattern::new(samples).ok_or(RenderError::Samples { samples })?;
         let cam = &scene.camera;
         if !(cam.near > 0.0 && cam.far > cam.near && cam.far.is_finite()) {
-            return Err(RenderError::Setting(format!(
-                "camera near = {} and far = {}: need 0 < near < far",
-                cam.near, cam.far
-            )));
+            return Err(RenderError::ClipDistances {
+                near: cam.near,
+                far: cam.far,
+            });
         }
         if !(cam.fov_degrees > 0.0 && cam.fov_degrees < 180.0) {
-            return Err(RenderError::Setting(format!(
-                "camera fov_degrees = {}: must be between 0 and 180",
-                cam.fov_degrees
-            )));
+            return Err(RenderError::FieldOfView {
+                fov: cam.fov_degrees,
+            });
         }
         let mut cache: Vec<(MeshSpec, Arc<Mesh>)> = Vec::new();
         let mut objects = Vec::with_capacity(scene.objects.len());
@@ -104,19 +81,23 @@ impl Renderer {
                 None => {
                     let m = Arc::new(match &o.mesh {
                         MeshSpec::Builtin(b) => Mesh::builtin(*b),
-                        MeshSpec::Obj(path) => Mesh::load_obj(path)?,
+                        MeshSpec::Obj(path) => Mesh::load_obj(path).map_err(|source| {
+                            let (line, column) = o.mesh_at.unwrap_or((1, 1));
+                            RenderError::Mesh {
+                                scene: scene.path.clone(),
+                                line,
+                                column,
+                                object: o.name.clone(),
+                                source,
+                            }
+                        })?,
                     });
                     cache.push((o.mesh.clone(), m.clone()));
                     m
                 }
             };
             let material = materials.len() as u32;
-            let base = Material {
-                color: o.color,
-                ks: o.ks,
-                shininess: o.shininess,
-                unlit: o.unlit,
-            };
+            let base = Material::flat(o.color, o.ks, o.shininess, o.unlit);
             if mesh.palette.is_empty() {
                 materials.push(base);
             } else {
@@ -131,7 +112,7 @@ impl Renderer {
         let lights = scene
             .lights
             .iter()
-            .map(|l| (-l.direction.normalize_or_zero(), l.color))
+            .map(|l| PunctualLight::directional(l.direction, l.color))
             .collect();
         let mut r = Renderer {
             scene: scene.clone(),
@@ -196,6 +177,7 @@ impl Renderer {
             vertices: Vec::with_capacity(vcount + vcount / 8),
             triangles: Vec::with_capacity(tcount),
             materials: self.materials.clone(),
+            textures: Default::default(),
         };
         for (o, pose) in self.objects.iter().zip(poses) {
             // p ↦ t + r·(s ⊙ p); normals by the inverse transpose: r·(n / s), renormalised.
@@ -207,11 +189,11 @@ impl Renderer {
             let m = &o.mesh;
             for (p, n) in m.positions.iter().zip(&m.normals) {
                 let p4 = DVec4::new(f64::from(p.x), f64::from(p.y), f64::from(p.z), 1.0);
-                draw.vertices.push(Vertex {
-                    clip: clip * p4,
-                    world: (model * p4).truncate().as_vec3(),
-                    normal: (rot * (*n * inv_s)).normalize_or_zero(),
-                });
+                draw.vertices.push(Vertex::new(
+                    clip * p4,
+                    (model * p4).truncate().as_vec3(),
+                    (rot * (*n * inv_s)).normalize_or_zero(),
+                ));
             }
             let cull_back = m.closed;
             for (k, t) in m.triangles.iter().enumerate() {
@@ -241,10 +223,11 @@ impl Renderer {
             ambient: self.scene.render.ambient,
             lights: self.lights.clone(),
             background: self.scene.render.background,
+            srgb: false,
         };
         let mut img = rasterize(&mut draw, &self.viewport, &shading);
         for p in &self.paths {
-            super::overlay::polyline(&mut img, &view_proj, self.viewport.near, &p.points, p.color);
+            overlay::polyline(&mut img, &view_proj, self.viewport.near, &p.points, p.color);
         }
         img
     }
@@ -286,19 +269,4 @@ impl Renderer {
             })
             .collect()
     }
-}
-
-/// Refuses sizes that cannot be rendered or would not fit in memory.
-pub fn check_size(width: u32, height: u32) -> Result<(), RenderError> {
-    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
-        return Err(RenderError::Setting(format!(
-            "image size {width}×{height}: each side must be 1 to {MAX_SIDE} pixels"
-        )));
-    }
-    if u64::from(width) * u64::from(height) > MAX_PIXELS {
-        return Err(RenderError::Setting(format!(
-            "image size {width}×{height}: more than {MAX_PIXELS} pixels (64 Mpx) a frame"
-        )));
-    }
-    Ok(())
 }

@@ -1,0 +1,74 @@
+//! What a frame hands the rasterizer: clip-space vertices, triangles, materials, and the
+//! viewport (image size, samples, clip distances).
+
+use std::sync::Arc;
+
+use glam::{DVec4, Vec2, Vec3, Vec4};
+
+use super::material::Material;
+use super::samples::SamplePattern;
+use crate::texture::Texture;
+
+/// A vertex after the vertex stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vertex {
+    /// Clip-space position (OpenGL convention; `w` is the distance in front of the eye).
+    pub clip: DVec4,
+    /// World-space position, for the view vector.
+    pub world: Vec3,
+    /// World-space normal (need not be unit length; it is renormalised after interpolation).
+    pub normal: Vec3,
+    /// Texture coordinates `TEXCOORD_0` and `TEXCOORD_1` (read only by textured materials).
+    pub uv: [Vec2; 2],
+    /// Vertex colour, linear RGBA (read only by materials with `vertex_color`).
+    pub color: Vec4,
+}
+
+impl Vertex {
+    /// A vertex without texture coordinates (zero) or colour (white).
+    #[must_use]
+    pub fn new(clip: DVec4, world: Vec3, normal: Vec3) -> Vertex {
+        Vertex {
+            clip,
+            world,
+            normal,
+            uv: [Vec2::ZERO; 2],
+            color: Vec4::ONE,
+        }
+    }
+}
+
+/// A triangle of a draw list: vertex indices (counter-clockwise seen from its front),
+/// its material, and whether back faces are culled (closed meshes) or drawn with the normal
+/// flipped (open meshes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Triangle {
+    pub v: [u32; 3],
+    pub material: u32,
+    pub cull_back: bool,
+}
+
+/// Everything one frame draws. Triangles whose material blends ([`AlphaMode::Blend`]) are
+/// composited after all the others, in draw-list order: the vertex stage puts them last,
+/// sorted back to front.
+///
+/// [`AlphaMode::Blend`]: super::material::AlphaMode::Blend
+#[derive(Debug, Clone, Default)]
+pub struct DrawList {
+    pub vertices: Vec<Vertex>,
+    pub triangles: Vec<Triangle>,
+    pub materials: Vec<Material>,
+    /// The textures that materials' [`TextureRef`](super::material::TextureRef)s index
+    /// (shared between frames).
+    pub textures: Arc<Vec<Texture>>,
+}
+
+/// Image size, samples and clip distances of a frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Viewport {
+    pub width: u32,
+    pub height: u32,
+    pub near: f64,
+    pub far: f64,
+    pub pattern: SamplePattern,
+}

@@ -1,0 +1,191 @@
+//! Resolve: per pixel, shade each distinct visible triangle once (at the pixel centre when
+//! it covers every sample, else at the centroid of its samples), average the colours in 0–1
+//! weighted by sample share, composite the blended triangles over that, and round to 8 bits
+//! (as stored, or sRGB-encoded).
+//!
+//! # Blending and its limits
+//!
+//! Triangles of `BLEND` materials do not enter the visibility buffer. After a tile's opaque
+//! (and alpha-tested) surfaces are resolved, each blended triangle, in draw-list order, is
+//! composited onto the pixels where it covers samples in front of the opaque depth:
+//!
+//! ```text
+//! a = alpha · covered/S,   colour ← (1 − a) · colour + a · shade(surface)
+//! ```
+//!
+//! shaded once per pixel like an opaque triangle. The vertex stage orders blended
+//! primitives back to front (by the distance of their centres from the eye), so the result
+//! is right for primitives that do not interpenetrate. The limits: blended triangles do not
+//! write depth and are not sorted among themselves inside a primitive, so a primitive that
+//! folds over itself, or two that intersect, composite in draw order rather than depth
+//! order; at an edge inside a pixel the covered share scales alpha (as alpha-to-coverage
+//! would), instead of blending per sample.
+
+use super::draw::{DrawList, Viewport};
+use super::setup::Setup;
+use super::shade::{blinn_phong, Batch, Shading};
+use super::tile::{covered, BACKGROUND, TILE};
+use crate::texture::encode_srgb8;
+
+/// `round(255 · c)` for `c` in [0, 1], without a libm call.
+#[inline]
+fn to8(c: f32) -> u8 {
+    // In [0.5, 255.5]: the truncating i32 conversion is one SIMD instruction.
+    ((c.clamp(0.0, 1.0) * 255.0 + 0.5) as i32).min(255) as u8
+}
+
+/// Shades and resolves one tile into `pixels` (RGB8, the band of image rows the tile is in).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn resolve_tile<const S: usize>(
+    draw: &DrawList,
+    setups: &[Setup],
+    tile: [i32; 4],
+    ids: &[u32],
+    depth: &[f32],
+    blend_bin: &[u32],
+    vp: &Viewport,
+    sh: &Shading,
+    pixels: &mut [u8],
+    acc: &mut [[f32; 3]],
+    batch: &mut Batch,
+) {
+    let offsets: [(f32, f32); S] = std::array::from_fn(|k| vp.pattern.offset(k));
+    let bg = sh.background.to_array();
+    let tw = (tile[2] - tile[0]) as usize;
+    for py in tile[1]..tile[3] {
+        for px in tile[0]..tile[2] {
+            let local = (py - tile[1]) as usize * TILE + (px - tile[0]) as usize;
+            let target = (py - tile[1]) as usize * tw + (px - tile[0]) as usize;
+            let samples = &ids[local * S..local * S + S];
+            let first = samples[0];
+            if samples.iter().all(|&i| i == first) {
+                if first == BACKGROUND {
+                    acc[target] = bg;
+                } else {
+                    acc[target] = [0.0; 3];
+                    let s = &setups[first as usize];
+                    batch.push(
+                        &s.surface(px as f32 + 0.5, py as f32 + 0.5, draw),
+                        target,
+                        1.0,
+                    );
+                }
+            } else {
+                // Distinct triangles in this pixel: each shaded once at the centroid of its
+                // samples (inside the triangle, which is convex), weighted by its share.
+                acc[target] = [0.0; 3];
+                let mut done = [false; S];
+                for k in 0..S {
+                    if done[k] {
+                        continue;
+                    }
+                    let id = samples[k];
+                    let (mut cx, mut cy, mut count) = (0.0f32, 0.0f32, 0u32);
+                    for j in k..S {
+                        if samples[j] == id {
+                            done[j] = true;
+                            cx += offsets[j].0;
+                            cy += offsets[j].1;
+                            count += 1;
+                        }
+                    }
+                    let w = count as f32 / S as f32;
+                    if id == BACKGROUND {
+                        for c in 0..3 {
+                            acc[target][c] += bg[c] * w;
+                        }
+                    } else {
+                        let n = count as f32;
+                        let s = &setups[id as usize];
+                        let (x, y) = (px as f32 + cx / n, py as f32 + cy / n);
+                        batch.push(&s.surface(x, y, draw), target, w);
+                        if batch.is_full() {
+                            batch.flush(sh, acc);
+                        }
+                    }
+                }
+            }
+            if batch.is_full() {
+                batch.flush(sh, acc);
+            }
+        }
+    }
+    batch.flush(sh, acc);
+    if !blend_bin.is_empty() {
+        blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
+    }
+    for py in tile[1]..tile[3] {
+        // `pixels` is the band of image rows that starts with the tile's first row.
+        let row = ((py - tile[1]) as usize * vp.width as usize + tile[0] as usize) * 3;
+        let r0 = (py - tile[1]) as usize * tw;
+        // Flat channel-by-channel, so that the conversion vectorizes without shuffles.
+        let src = acc[r0..r0 + tw].as_flattened();
+        let out = pixels[row..row + tw * 3].iter_mut().zip(src);
+        if sh.srgb {
+            for (out, &c) in out {
+                *out = encode_srgb8(c);
+            }
+        } else {
+            for (out, &c) in out {
+                *out = to8(c);
+            }
+        }
+    }
+}
+
+/// Composites the blended triangles of `bin` over the resolved tile `acc` (module docs).
+#[allow(clippy::too_many_arguments)]
+fn blend_tile<const S: usize>(
+    draw: &DrawList,
+    setups: &[Setup],
+    tile: [i32; 4],
+    depth: &[f32],
+    bin: &[u32],
+    vp: &Viewport,
+    sh: &Shading,
+    acc: &mut [[f32; 3]],
+) {
+    let offsets: [(f32, f32); S] = std::array::from_fn(|k| vp.pattern.offset(k));
+    let tw = (tile[2] - tile[0]) as usize;
+    for &i in bin {
+        let s = &setups[i as usize];
+        let (x0, y0) = (s.bbox[0].max(tile[0]), s.bbox[1].max(tile[1]));
+        let (x1, y1) = (s.bbox[2].min(tile[2]), s.bbox[3].min(tile[3]));
+        for py in y0..y1 {
+            for px in x0..x1 {
+                let local = (py - tile[1]) as usize * TILE + (px - tile[0]) as usize;
+                let mask = covered::<S>(
+                    s,
+                    &vp.pattern.fixed,
+                    px,
+                    py,
+                    &depth[local * S..local * S + S],
+                );
+                if mask == 0 {
+                    continue;
+                }
+                let count = mask.count_ones();
+                let (x, y) = if count as usize == S {
+                    (px as f32 + 0.5, py as f32 + 0.5)
+                } else {
+                    let (mut cx, mut cy) = (0.0f32, 0.0f32);
+                    for k in 0..S {
+                        if mask & (1 << k) != 0 {
+                            cx += offsets[k].0;
+                            cy += offsets[k].1;
+                        }
+                    }
+                    let n = count as f32;
+                    (px as f32 + cx / n, py as f32 + cy / n)
+                };
+                let surface = s.surface(x, y, draw);
+                let c = blinn_phong(&surface, sh);
+                let a = surface.alpha.clamp(0.0, 1.0) * count as f32 / S as f32;
+                let t = &mut acc[(py - tile[1]) as usize * tw + (px - tile[0]) as usize];
+                for ch in 0..3 {
+                    t[ch] += (c[ch] - t[ch]) * a;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,237 @@
+//! Triangle setup: project to pixels, snap to 1/4096 px, orient, apply the top-left rule,
+//! and prepare the screen-space gradients of the barycentrics and of the depth `1/w`.
+
+use glam::Vec2;
+
+use super::draw::{DrawList, Vertex, Viewport};
+use super::material::{Attributes, Material};
+use super::shade::Surface;
+use crate::limits::MAX_SIDE;
+
+/// Sub-pixel bits of the fixed-point vertex positions: a vertex snaps to 1/4096 px.
+pub const SUB_BITS: u32 = 12;
+/// One pixel in fixed point.
+pub(super) const ONE: i64 = 1 << SUB_BITS;
+// With the guard band of the clipper, snapped coordinates stay under 2^17 px, so edge
+// functions (products of two differences under 2^30) fit an `i64`.
+const _: () = assert!(
+    MAX_SIDE <= 16384,
+    "the guard band and i64 edge functions assume it"
+);
+
+/// A triangle ready for the tile loop.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Setup {
+    /// Snapped vertices (1/4096 px), ordered so that `(v1 − v0) × (v2 − v0) > 0` with `y`
+    /// growing downward.
+    pub(super) x: [i64; 3],
+    pub(super) y: [i64; 3],
+    /// Edge `i` runs from vertex `i+1` to `i+2` (it is opposite vertex `i`); its function
+    /// `E_i(p) = (b − a) × (p − a)` is ≥ 0 inside. `bias` is 0 on top and left edges and −1
+    /// on the others, so that `E + bias ≥ 0` is the top-left rule.
+    pub(super) bias: [i64; 3],
+    /// Pixel bounding box, clamped to the image: `[x0, x1) × [y0, y1)`.
+    pub(super) bbox: [i32; 4],
+    /// Vertex 0 in pixels, and the screen-space barycentrics `λ1`, `λ2` as
+    /// `(∂/∂x, ∂/∂y)` from it.
+    pub(super) origin: [f32; 2],
+    pub(super) l1: [f32; 2],
+    pub(super) l2: [f32; 2],
+    /// `1/w` at the vertices and its screen-space gradient.
+    pub(super) iw: [f32; 3],
+    pub(super) dz: [f32; 2],
+    /// Vertex indices (same order as `x`, `y`), material, and whether the normal flips.
+    pub(super) v: [u32; 3],
+    pub(super) material: u32,
+    pub(super) flip: bool,
+    /// The material's alpha is tested per sample (`MASK`): its cutoff.
+    pub(super) cutoff: Option<f32>,
+    /// The material blends: composited after the opaque pass, not in the visibility buffer.
+    pub(super) blend: bool,
+}
+
+/// Projects and snaps one triangle (all vertices inside the clip volume).
+pub(super) fn snap(
+    v: [u32; 3],
+    verts: &[Vertex],
+    vp: &Viewport,
+    material: u32,
+    flip: bool,
+) -> Option<Setup> {
+    let (w, h) = (f64::from(vp.width), f64::from(vp.height));
+    let mut x = [0i64; 3];
+    let mut y = [0i64; 3];
+    let mut iw = [0f32; 3];
+    for k in 0..3 {
+        let c = verts[v[k] as usize].clip;
+        let inv = 1.0 / c.w;
+        let px = (c.x * inv + 1.0) * 0.5 * w;
+        let py = (1.0 - c.y * inv) * 0.5 * h;
+        x[k] = (px * ONE as f64).round() as i64;
+        y[k] = (py * ONE as f64).round() as i64;
+        iw[k] = inv as f32;
+    }
+    let mut v = v;
+    let mut area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    // Front faces are counter-clockwise with y up, so clockwise here (y down): swap to make
+    // the area positive. Back faces (drawn flipped) already are.
+    if !flip {
+        x.swap(1, 2);
+        y.swap(1, 2);
+        iw.swap(1, 2);
+        v.swap(1, 2);
+        area = -area;
+    }
+    if area <= 0 {
+        // Degenerate, or turned over by snapping: covers no sample consistently.
+        return None;
+    }
+    let mut bias = [0i64; 3];
+    for (i, b) in bias.iter_mut().enumerate() {
+        let (a, e) = ((i + 1) % 3, (i + 2) % 3);
+        let (dx, dy) = (x[e] - x[a], y[e] - y[a]);
+        let top_left = dy < 0 || (dy == 0 && dx > 0);
+        *b = if top_left { 0 } else { -1 };
+    }
+    let min_x = *x.iter().min().unwrap();
+    let max_x = *x.iter().max().unwrap();
+    let min_y = *y.iter().min().unwrap();
+    let max_y = *y.iter().max().unwrap();
+    let bbox = [
+        (min_x >> SUB_BITS).max(0) as i32,
+        (min_y >> SUB_BITS).max(0) as i32,
+        ((max_x >> SUB_BITS) + 1).min(i64::from(vp.width)) as i32,
+        ((max_y >> SUB_BITS) + 1).min(i64::from(vp.height)) as i32,
+    ];
+    if bbox[0] >= bbox[2] || bbox[1] >= bbox[3] {
+        return None;
+    }
+    let s = 1.0 / ONE as f64;
+    let fx = x.map(|v| v as f64 * s);
+    let fy = y.map(|v| v as f64 * s);
+    let area_f = area as f64 * s * s;
+    // λ1 = E_1(p)/area with edge 1 from v2 to v0; λ2 = E_2(p)/area with edge 2 from v0 to v1;
+    // both vanish at v0, so relative to v0 they are linear: E(p) = −Δy·(px − x0) + Δx·(py − y0).
+    let l1 = [-(fy[0] - fy[2]) / area_f, (fx[0] - fx[2]) / area_f];
+    let l2 = [-(fy[1] - fy[0]) / area_f, (fx[1] - fx[0]) / area_f];
+    let (d1, d2) = (f64::from(iw[1] - iw[0]), f64::from(iw[2] - iw[0]));
+    let dz = [l1[0] * d1 + l2[0] * d2, l1[1] * d1 + l2[1] * d2];
+    Some(Setup {
+        x,
+        y,
+        bias,
+        bbox,
+        origin: [fx[0] as f32, fy[0] as f32],
+        l1: l1.map(|v| v as f32),
+        l2: l2.map(|v| v as f32),
+        iw,
+        dz: dz.map(|v| v as f32),
+        v,
+        material,
+        flip,
+        cutoff: None,
+        blend: false,
+    })
+}
+
+/// Perspective-correct barycentric weights of pixel position `(x, y)`:
+/// `μ_i = (λ_i / w_i) / Σ_j (λ_j / w_j)` with `λ` the screen-space barycentrics.
+#[inline]
+pub(super) fn perspective_weights(s: &Setup, x: f32, y: f32) -> [f32; 3] {
+    let (dx, dy) = (x - s.origin[0], y - s.origin[1]);
+    let l1 = s.l1[0] * dx + s.l1[1] * dy;
+    let l2 = s.l2[0] * dx + s.l2[1] * dy;
+    let l0 = 1.0 - l1 - l2;
+    let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
+    let inv = 1.0 / (q[0] + q[1] + q[2]);
+    q.map(|q| q * inv)
+}
+
+impl Setup {
+    /// The surface of this triangle at pixel position `(x, y)`, with perspective-correct
+    /// attributes `attribute = Σ μ_i a_i` (see [`perspective_weights`]); the normal is
+    /// flipped on a back face that is drawn. A material that reads UVs or colours gets them
+    /// with their per-pixel derivatives ([`Setup::attributes`]) and its textures sampled.
+    #[inline]
+    pub(super) fn surface(&self, x: f32, y: f32, draw: &DrawList) -> Surface {
+        let m = &draw.materials[self.material as usize];
+        let mu = perspective_weights(self, x, y);
+        let vs = self.v.map(|k| &draw.vertices[k as usize]);
+        let position = vs[0].world * mu[0] + vs[1].world * mu[1] + vs[2].world * mu[2];
+        let mut normal = vs[0].normal * mu[0] + vs[1].normal * mu[1] + vs[2].normal * mu[2];
+        if self.flip {
+            normal = -normal;
+        }
+        if !m.reads_attributes() {
+            return Surface::flat(position, normal, m);
+        }
+        let a = self.attributes(x, y, mu, vs);
+        let (base, emit) = m.base_and_emit(&a, &draw.textures);
+        Surface::new(position, normal, m, base.truncate(), base.w, emit)
+    }
+
+    /// Whether the alpha test of a `MASK` material passes at sample position `(x, y)`:
+    /// `alpha ≥ cutoff` (true for other materials).
+    #[inline]
+    pub(super) fn alpha_passes(&self, x: f32, y: f32, draw: &DrawList) -> bool {
+        let Some(cutoff) = self.cutoff else {
+            return true;
+        };
+        let m: &Material = &draw.materials[self.material as usize];
+        let mu = perspective_weights(self, x, y);
+        let vs = self.v.map(|k| &draw.vertices[k as usize]);
+        let alpha = if m.reads_attributes() {
+            m.alpha_at(&self.attributes(x, y, mu, vs), &draw.textures)
+        } else {
+            m.alpha
+        };
+        alpha >= cutoff
+    }
+
+    /// UVs and colour at `(x, y)` (weights `mu`), and the UVs' screen-space derivatives.
+    ///
+    /// With `q_i = λ_i / w_i` (the screen-space barycentrics `λ_i` are affine in `x`, `y`),
+    /// `Q = Σ q_i` and `a = Σ q_i a_i / Q`, the quotient rule gives, exactly at the point,
+    ///
+    /// ```text
+    /// ∂a/∂x = (Σ ∂q_i/∂x · a_i − a · ∂Q/∂x) / Q,   ∂q_i/∂x = ∂λ_i/∂x / w_i
+    /// ```
+    ///
+    /// (and the same in `y`): the derivatives of a perspective-correct attribute, per pixel.
+    fn attributes(&self, x: f32, y: f32, mu: [f32; 3], vs: [&Vertex; 3]) -> Attributes {
+        let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
+        let l1 = self.l1[0] * dx + self.l1[1] * dy;
+        let l2 = self.l2[0] * dx + self.l2[1] * dy;
+        let l0 = 1.0 - l1 - l2;
+        let q = l0 * self.iw[0] + l1 * self.iw[1] + l2 * self.iw[2];
+        let gx = [
+            -(self.l1[0] + self.l2[0]) * self.iw[0],
+            self.l1[0] * self.iw[1],
+            self.l2[0] * self.iw[2],
+        ];
+        let gy = [
+            -(self.l1[1] + self.l2[1]) * self.iw[0],
+            self.l1[1] * self.iw[1],
+            self.l2[1] * self.iw[2],
+        ];
+        let (qx, qy) = (gx[0] + gx[1] + gx[2], gy[0] + gy[1] + gy[2]);
+        let inv_q = 1.0 / q;
+        let mut uv = [Vec2::ZERO; 2];
+        let mut duv_dx = [Vec2::ZERO; 2];
+        let mut duv_dy = [Vec2::ZERO; 2];
+        for k in 0..2 {
+            let t = vs.map(|v| v.uv[k]);
+            let a = t[0] * mu[0] + t[1] * mu[1] + t[2] * mu[2];
+            uv[k] = a;
+            duv_dx[k] = (t[0] * gx[0] + t[1] * gx[1] + t[2] * gx[2] - a * qx) * inv_q;
+            duv_dy[k] = (t[0] * gy[0] + t[1] * gy[1] + t[2] * gy[2] - a * qy) * inv_q;
+        }
+        let color = vs[0].color * mu[0] + vs[1].color * mu[1] + vs[2].color * mu[2];
+        Attributes {
+            uv,
+            duv_dx,
+            duv_dy,
+            color,
+        }
+    }
+}

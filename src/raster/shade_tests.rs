@@ -1,0 +1,137 @@
+//! The SIMD batch against the scalar Blinn-Phong, its oracle: random surfaces, eyes, lights
+//! and materials; every channel within one 8-bit level.
+
+use glam::Vec3;
+use proptest::prelude::*;
+
+use super::*;
+use crate::raster::{Material, PunctualLight};
+
+fn vec3(r: f32) -> impl Strategy<Value = Vec3> {
+    [-r..r, -r..r, -r..r].prop_map(Vec3::from)
+}
+
+fn colour() -> impl Strategy<Value = Vec3> {
+    [0.0f32..1.0, 0.0f32..1.0, 0.0f32..1.0].prop_map(Vec3::from)
+}
+
+/// A non-degenerate direction, not normalised (shading must renormalise it).
+fn direction() -> impl Strategy<Value = Vec3> {
+    (vec3(1.0), 0.1f32..3.0)
+        .prop_filter("not near zero", |(v, _)| v.length() > 0.05)
+        .prop_map(|(v, s)| v * s)
+}
+
+/// Whole exponents (the squaring path) and fractional ones (`powf`).
+fn shininess() -> impl Strategy<Value = f32> {
+    prop_oneof![(1u32..=256).prop_map(|e| e as f32), 0.5f32..300.0]
+}
+
+/// TOML-like surfaces (`kd = 1`, `km = 0`) and glTF-like ones (metallic terms, emission,
+/// the `N·L` weight).
+fn surface() -> impl Strategy<Value = Surface> {
+    (
+        (vec3(5.0), direction(), colour()),
+        (0.0f32..1.0, shininess(), prop::bool::weighted(0.1)),
+        prop::option::weighted(0.5, (0.0f32..1.0, 0.0f32..2.0, colour())),
+    )
+        .prop_map(
+            |((position, normal, color), (ks, shininess, unlit), gltf)| {
+                let m = Material::flat(color, ks, shininess, unlit);
+                let mut s = Surface::flat(position, normal, &m);
+                if let Some((kd, km, emit)) = gltf {
+                    s.kd = kd;
+                    s.km = km;
+                    s.emit = emit * 0.3;
+                    s.spec_cosine = true;
+                }
+                s
+            },
+        )
+}
+
+fn light() -> impl Strategy<Value = PunctualLight> {
+    prop_oneof![
+        (direction(), colour()).prop_map(|(d, c)| PunctualLight::directional(d, c)),
+        (vec3(6.0), colour(), prop::option::of(1.0f32..20.0))
+            .prop_map(|(p, c, r)| PunctualLight::point(p, c * 10.0, r)),
+        (vec3(6.0), direction(), colour(), 0.0f32..0.5, 0.6f32..1.5).prop_map(
+            |(p, d, c, inner, outer)| PunctualLight::spot(p, d, c * 10.0, None, inner, outer)
+        ),
+    ]
+}
+
+fn shading() -> impl Strategy<Value = Shading> {
+    (
+        vec3(10.0),
+        0.0f32..1.0,
+        prop::collection::vec(light(), 0..=3),
+    )
+        .prop_map(|(eye, ambient, lights)| Shading {
+            eye,
+            ambient,
+            lights,
+            background: Vec3::ZERO,
+            srgb: false,
+        })
+}
+
+/// `round(255 · c)` of a channel in [0, 1].
+fn level(c: f32) -> i32 {
+    (c.clamp(0.0, 1.0) * 255.0).round() as i32
+}
+
+proptest! {
+    #[test]
+    fn simd_batch_matches_scalar_blinn_phong(
+        mut surfaces in prop::collection::vec(surface(), 1..=LANES),
+        same_exponent in any::<bool>(),
+        sh in shading(),
+    ) {
+        // Half the batches share one whole exponent: the lane-parallel squaring path.
+        if same_exponent {
+            let e = surfaces[0].shininess.round().max(1.0);
+            for s in &mut surfaces {
+                s.shininess = e;
+            }
+        }
+        let mut batch = Batch::new();
+        for (i, s) in surfaces.iter().enumerate() {
+            batch.push(s, i, 1.0);
+        }
+        let mut acc = vec![[0.0f32; 3]; surfaces.len()];
+        batch.flush(&sh, &mut acc);
+        for (i, s) in surfaces.iter().enumerate() {
+            let want = blinn_phong(s, &sh);
+            for c in 0..3 {
+                let (got, want) = (level(acc[i][c]), level(want[c]));
+                prop_assert!(
+                    (got - want).abs() <= 1,
+                    "lane {i} channel {c}: SIMD {got}, scalar {want}; {s:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn weights_scale_the_shaded_colour_into_the_accumulator() {
+    // An unlit surface adds exactly weight · colour; two pushes to one pixel add up.
+    let m = Material::flat(Vec3::new(0.2, 0.4, 0.8), 0.5, 32.0, true);
+    let s = Surface::flat(Vec3::ZERO, Vec3::Z, &m);
+    let sh = Shading {
+        eye: Vec3::Z,
+        ambient: 0.1,
+        lights: vec![],
+        background: Vec3::ZERO,
+        srgb: false,
+    };
+    let mut batch = Batch::new();
+    batch.push(&s, 0, 0.25);
+    batch.push(&s, 0, 0.5);
+    let mut acc = vec![[0.0f32; 3]];
+    batch.flush(&sh, &mut acc);
+    for c in 0..3 {
+        assert!((acc[0][c] - 0.75 * m.color[c]).abs() < 1e-6);
+    }
+}
