@@ -25,6 +25,8 @@ mod dispatch;
 mod draw;
 mod light;
 mod material;
+#[cfg(test)]
+mod material_tests;
 pub(crate) mod overlay;
 mod pipeline;
 mod resolve;
