@@ -19,16 +19,22 @@ use crate::raster::PunctualLight;
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct RawLight {
+    /// The light's name.
     #[serde(default)]
     pub name: Option<String>,
+    /// Linear RGB, default white.
     #[serde(default)]
     pub color: Option<[f32; 3]>,
+    /// Lux or candela, default 1.
     #[serde(default)]
     pub intensity: Option<f32>,
+    /// `directional`, `point` or `spot`.
     #[serde(rename = "type")]
     pub kind: String,
+    /// Distance of zero strength (point, spot), default infinite.
     #[serde(default)]
     pub range: Option<f32>,
+    /// The cone of a spot light.
     #[serde(default)]
     pub spot: Option<RawSpot>,
 }
@@ -37,7 +43,9 @@ pub struct RawLight {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
 #[serde(rename_all = "camelCase", default)]
 pub struct RawSpot {
+    /// Default 0.
     pub inner_cone_angle: Option<f32>,
+    /// Default π/4.
     pub outer_cone_angle: Option<f32>,
 }
 

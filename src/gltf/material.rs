@@ -31,18 +31,27 @@ use crate::texture::{ColorSpace, Filter, Sampler, Texture, TextureError, UvTrans
 pub enum MaterialError {
     /// A property with a wrong value: its path (`materials[2].alphaMode`) and the problem.
     #[error("{path}: {message}")]
-    Property { path: String, message: String },
+    Property {
+        /// Where in the JSON.
+        path: String,
+        /// What is wrong, and what to do.
+        message: String,
+    },
     /// An image that cannot be decoded or is too large.
     #[error("images[{index}]")]
     Image {
+        /// Index into `images`.
         index: usize,
+        /// Why it cannot be decoded.
         #[source]
         source: TextureError,
     },
     /// An image whose bytes cannot be read (its URI or buffer view).
     #[error("images[{index}]: cannot read its data")]
     ImageData {
+        /// Index into `images`.
         index: usize,
+        /// Why its bytes cannot be read.
         #[source]
         source: Box<dyn std::error::Error + Send + Sync>,
     },
@@ -59,8 +68,11 @@ fn prop(path: impl Into<String>, message: impl Into<String>) -> MaterialError {
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(rename_all = "camelCase", default)]
 pub struct RawImage {
+    /// A `data:` URI or a path relative to the asset.
     pub uri: Option<String>,
+    /// A buffer view holding the encoded image (GLB).
     pub buffer_view: Option<usize>,
+    /// `image/png` or `image/jpeg` (the bytes' signature decides).
     pub mime_type: Option<String>,
 }
 
@@ -145,9 +157,13 @@ pub struct MaterialTable {
 /// The arrays of a glTF document that materials read.
 #[derive(Debug, Clone, Copy)]
 pub struct MaterialSource<'a> {
+    /// `materials`.
     pub materials: &'a [Value],
+    /// `textures`.
     pub textures: &'a [Value],
+    /// `samplers`.
     pub samplers: &'a [Value],
+    /// `images`.
     pub images: &'a [Value],
 }
 

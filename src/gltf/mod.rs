@@ -5,6 +5,8 @@
 //! light.rs      KHR_lights_punctual → punctual lights placed by their nodes
 //! ```
 
+#![warn(missing_docs)]
+
 mod light;
 mod material;
 

@@ -1,6 +1,8 @@
 //! What a frame hands the rasterizer: clip-space vertices, triangles, materials, and the
 //! viewport (image size, samples, clip distances).
 
+#![warn(missing_docs)]
+
 use std::sync::Arc;
 
 use glam::{DVec4, Vec2, Vec3, Vec4};

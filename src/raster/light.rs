@@ -19,6 +19,8 @@
 //! default TOML light). `F` and `S` are the falloffs the extension recommends. `r` is floored
 //! at 1e-4 so that a light inside a surface stays finite.
 
+#![warn(missing_docs)]
+
 use glam::Vec3;
 
 /// The kind of a punctual light and its cone.
@@ -31,12 +33,18 @@ pub enum LightKind {
     /// Rays from `position` inside a cone around `direction`: full strength inside
     /// `inner_cone`, none outside `outer_cone` (half-angles in radians,
     /// `0 ≤ inner < outer ≤ π/2`).
-    Spot { inner_cone: f32, outer_cone: f32 },
+    Spot {
+        /// Half-angle of full strength, radians.
+        inner_cone: f32,
+        /// Half-angle beyond which the light is dark, radians.
+        outer_cone: f32,
+    },
 }
 
 /// A light as the shading stage uses it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PunctualLight {
+    /// Directional, point or spot.
     pub kind: LightKind,
     /// Linear colour times intensity.
     pub color: Vec3,

@@ -41,6 +41,8 @@
 //! more metallic ⇒ less diffuse, more albedo-coloured specular. The exponent is rounded so
 //! that the shading stage's exponentiation by squaring applies.
 
+#![warn(missing_docs)]
+
 use glam::{Vec2, Vec3, Vec4};
 
 use crate::texture::{Sampler, Texture, UvTransform};
@@ -62,9 +64,13 @@ pub enum AlphaMode {
 /// the sampler, `KHR_texture_transform`, and which UV set (0 or 1: `TEXCOORD_0`/`_1`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TextureRef {
+    /// Index into the frame's texture table.
     pub texture: u32,
+    /// Wrap modes and filters.
     pub sampler: Sampler,
+    /// `KHR_texture_transform` (the identity without it).
     pub transform: UvTransform,
+    /// The UV set: 0 or 1.
     pub tex_coord: u8,
 }
 
@@ -81,6 +87,7 @@ pub struct Material {
     pub ks: f32,
     /// Albedo-coloured (metallic) specular weight.
     pub km: f32,
+    /// Blinn-Phong exponent, at least 0.
     pub shininess: f32,
     /// Weight the specular term by `N·L` (glTF materials).
     pub spec_cosine: bool,
@@ -88,8 +95,11 @@ pub struct Material {
     pub unlit: bool,
     /// Emitted light, linear RGB.
     pub emissive: Vec3,
+    /// Multiplies the base colour (RGBA).
     pub base_texture: Option<TextureRef>,
+    /// Multiplies `emissive` (RGB).
     pub emissive_texture: Option<TextureRef>,
+    /// How alpha is used.
     pub alpha_mode: AlphaMode,
     /// Multiply the base colour by the vertex colour (glTF `COLOR_0`, linear).
     pub vertex_color: bool,
@@ -169,9 +179,13 @@ pub fn blinn_phong_terms(metallic: f32, roughness: f32) -> (f32, f32, f32, f32) 
 /// `COLOR_0`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Attributes {
+    /// `TEXCOORD_0`, `TEXCOORD_1`.
     pub uv: [Vec2; 2],
+    /// `∂uv/∂x` per UV set (per pixel to the right).
     pub duv_dx: [Vec2; 2],
+    /// `∂uv/∂y` per UV set (per pixel down).
     pub duv_dy: [Vec2; 2],
+    /// Vertex colour, linear RGBA.
     pub color: Vec4,
 }
 

@@ -33,6 +33,8 @@
 //! the rendering spec's Blinn-Phong to the bit. The scalar [`blinn_phong`] is the reference
 //! the batch is tested against (per channel within one level of 255).
 
+#![warn(missing_docs)]
+
 use glam::Vec3;
 
 use super::light::{LightKind, PunctualLight};
@@ -45,6 +47,7 @@ pub struct Shading {
     pub eye: Vec3,
     /// `albedo · ambient`.
     pub ambient: f32,
+    /// The lights, each adding its diffuse and specular terms.
     pub lights: Vec<PunctualLight>,
     /// In the same space as the shaded colours (linear when `srgb`).
     pub background: Vec3,
@@ -66,11 +69,17 @@ pub struct Surface {
     pub alpha: f32,
     /// Emitted light.
     pub emit: Vec3,
+    /// Diffuse weight ([`Material::kd`]).
     pub kd: f32,
+    /// White specular weight ([`Material::ks`]).
     pub ks: f32,
+    /// Albedo-coloured specular weight ([`Material::km`]).
     pub km: f32,
+    /// Blinn-Phong exponent.
     pub shininess: f32,
+    /// Weight the specular term by `N·L`.
     pub spec_cosine: bool,
+    /// Write the albedo unchanged.
     pub unlit: bool,
 }
 

@@ -16,7 +16,12 @@ pub enum TextureError {
         "the image is {width}×{height}: textures may be at most {MAX_SIDE} pixels a side \
          and {MAX_TEXELS} pixels in all; scale it down"
     )]
-    TooLarge { width: u32, height: u32 },
+    TooLarge {
+        /// Width from the image header.
+        width: u32,
+        /// Height from the image header.
+        height: u32,
+    },
     /// The decoder refused the bytes.
     #[error("the image cannot be decoded")]
     Decode(#[source] image::ImageError),

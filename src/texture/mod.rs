@@ -10,6 +10,8 @@
 //! UV `(0, 0)` is the top-left corner of the image and `(1, 1)` its bottom-right corner,
 //! as glTF defines it. Samples are linear RGBA in 0–1.
 
+#![warn(missing_docs)]
+
 mod color;
 mod image;
 mod sampler;
