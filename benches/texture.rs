@@ -61,7 +61,11 @@ fn texture() -> Texture {
 fn draw_list(textured: bool, tex: &Arc<Vec<Texture>>) -> DrawList {
     let aspect = f64::from(W) / f64::from(H);
     let proj = DMat4::perspective_rh_gl(50f64.to_radians(), aspect, 0.1, 100.0);
-    let eye = DMat4::look_at_rh(DVec3::new(0.0, 1.5, 6.0), DVec3::new(0.0, 0.0, -10.0), DVec3::Y);
+    let eye = DMat4::look_at_rh(
+        DVec3::new(0.0, 1.5, 6.0),
+        DVec3::new(0.0, 0.0, -10.0),
+        DVec3::Y,
+    );
     let vp = proj * eye;
     let mut m = Material::metallic_roughness(Vec4::new(1.0, 1.0, 1.0, 1.0), 0.0, 0.5);
     if textured {

@@ -118,7 +118,11 @@ fn one_quad(tex: Texture, m: Material, size: u32, samples: u32) -> Image {
     };
     let s = f64::from(size);
     quad(&mut d, [0.0, 0.0, s, s], [1.0; 4], 0, size, size, false);
-    rasterize(&mut d, &viewport(size, size, samples), &shading(vec![], false))
+    rasterize(
+        &mut d,
+        &viewport(size, size, samples),
+        &shading(vec![], false),
+    )
 }
 
 fn px(img: &Image, x: u32, y: u32) -> [u8; 3] {
@@ -221,14 +225,25 @@ fn uvs_are_perspective_correct() {
         ..Default::default()
     };
     let (w_l, w_r) = (1.0, 4.0);
-    quad(&mut d, [0.0, 0.0, 32.0, 4.0], [w_l, w_r, w_r, w_l], 0, 32, 4, false);
+    quad(
+        &mut d,
+        [0.0, 0.0, 32.0, 4.0],
+        [w_l, w_r, w_r, w_l],
+        0,
+        32,
+        4,
+        false,
+    );
     let img = rasterize(&mut d, &viewport(32, 4, 1), &shading(vec![], false));
     for x in 0..32u32 {
         let lam = (f64::from(x) + 0.5) / 32.0;
         let u = (lam / w_r) / ((1.0 - lam) / w_l + lam / w_r);
         let want = (u * f64::from(n)).floor() as i32;
         let got = i32::from(px(&img, x, 2)[0]);
-        assert!((got - want).abs() <= 1, "pixel {x}: texel {got}, want {want}");
+        assert!(
+            (got - want).abs() <= 1,
+            "pixel {x}: texel {got}, want {want}"
+        );
     }
     // Affine interpolation would be far off in the middle: λ = ½ gives u = 0.2, not 0.5.
     assert!(i32::from(px(&img, 16, 2)[0]) < 60);

@@ -22,10 +22,16 @@ pub enum TextureError {
         /// Height from the image header.
         height: u32,
     },
-    /// The decoder refused the bytes.
-    #[error("the image cannot be decoded")]
-    Decode(#[source] image::ImageError),
+    /// The PNG decoder refused the bytes.
+    #[error("the PNG image cannot be decoded")]
+    Png(#[source] png::DecodingError),
+    /// The JPEG decoder refused the bytes.
+    #[error("the JPEG image cannot be decoded")]
+    Jpeg(#[source] zune_jpeg::errors::DecodeErrors),
 }
+
+const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
+const JPEG_SOI: [u8; 3] = [0xff, 0xd8, 0xff];
 
 /// How a texture's 8-bit values map to the 0–1 values shading uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -58,23 +64,18 @@ pub struct Texture {
 impl Texture {
     /// Decodes a PNG or JPEG image (recognised by its signature, not by a name). The size is
     /// read from the header and checked against the limits before any pixel is decoded.
+    ///
+    /// PNG goes through the `png` crate (the crate's PNG decoder everywhere), every colour
+    /// type and depth normalised to 8 bits (16-bit samples keep their high byte); JPEG through
+    /// `zune-jpeg` (baseline and progressive, converted to RGBA).
     pub fn decode(bytes: &[u8], space: ColorSpace) -> Result<Texture, TextureError> {
-        let format = image::guess_format(bytes).map_err(|_| TextureError::UnknownFormat)?;
-        if !matches!(format, image::ImageFormat::Png | image::ImageFormat::Jpeg) {
+        let (width, height, texels) = if bytes.starts_with(&PNG_SIGNATURE) {
+            decode_png(bytes)?
+        } else if bytes.starts_with(&JPEG_SOI) {
+            decode_jpeg(bytes)?
+        } else {
             return Err(TextureError::UnknownFormat);
-        }
-        let reader = || image::ImageReader::with_format(Cursor::new(bytes), format);
-        let (width, height) = reader().into_dimensions().map_err(TextureError::Decode)?;
-        check_texture_size(width, height)?;
-        let mut r = reader();
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(MAX_SIDE);
-        limits.max_image_height = Some(MAX_SIDE);
-        // RGBA at 16 bits a channel is the largest buffer a decoder makes, plus the copy.
-        limits.max_alloc = Some(MAX_TEXELS * 16);
-        r.limits(limits);
-        let img = r.decode().map_err(TextureError::Decode)?.into_rgba8();
-        let texels = img.pixels().map(|p| p.0).collect();
+        };
         Ok(Texture::from_rgba8(width, height, texels, space))
     }
 
@@ -118,6 +119,67 @@ impl Texture {
         let t = l.texels[j as usize * l.width as usize + i as usize];
         decode(t, self.space)
     }
+}
+
+/// A PNG's texels, RGBA.
+fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<[u8; 4]>), TextureError> {
+    let mut decoder = png::Decoder::new(Cursor::new(bytes));
+    decoder.set_transformations(png::Transformations::normalize_to_color8());
+    decoder.set_limits(png::Limits {
+        bytes: (MAX_TEXELS * 8) as usize,
+    });
+    let header = decoder.read_header_info().map_err(TextureError::Png)?;
+    let (width, height) = (header.width, header.height);
+    check_texture_size(width, height)?;
+    let mut reader = decoder.read_info().map_err(TextureError::Png)?;
+    let size = reader
+        .output_buffer_size()
+        .ok_or(TextureError::TooLarge { width, height })?;
+    let mut buf = vec![0u8; size];
+    let info = reader.next_frame(&mut buf).map_err(TextureError::Png)?;
+    buf.truncate(info.buffer_size());
+    let texels = match info.color_type {
+        png::ColorType::Rgba => buf
+            .chunks_exact(4)
+            .map(|p| [p[0], p[1], p[2], p[3]])
+            .collect(),
+        png::ColorType::Rgb => buf
+            .chunks_exact(3)
+            .map(|p| [p[0], p[1], p[2], 255])
+            .collect(),
+        png::ColorType::GrayscaleAlpha => buf
+            .chunks_exact(2)
+            .map(|p| [p[0], p[0], p[0], p[1]])
+            .collect(),
+        // Palettes are expanded by the normalising transformation.
+        png::ColorType::Grayscale | png::ColorType::Indexed => {
+            buf.iter().map(|&g| [g, g, g, 255]).collect()
+        }
+    };
+    Ok((width, height, texels))
+}
+
+/// A JPEG's texels, RGBA (alpha 255).
+fn decode_jpeg(bytes: &[u8]) -> Result<(u32, u32, Vec<[u8; 4]>), TextureError> {
+    use zune_jpeg::zune_core::{bytestream::ZCursor, colorspace, options::DecoderOptions};
+    let options = DecoderOptions::default()
+        .set_max_width(MAX_SIDE as usize)
+        .set_max_height(MAX_SIDE as usize)
+        .jpeg_set_out_colorspace(colorspace::ColorSpace::RGBA);
+    let mut decoder = zune_jpeg::JpegDecoder::new_with_options(ZCursor::new(bytes), options);
+    decoder.decode_headers().map_err(TextureError::Jpeg)?;
+    let (w, h) = decoder.dimensions().unwrap_or((0, 0));
+    let (width, height) = (w as u32, h as u32);
+    check_texture_size(width, height)?;
+    let pixels = decoder.decode().map_err(TextureError::Jpeg)?;
+    let texels: Vec<[u8; 4]> = pixels
+        .chunks_exact(4)
+        .map(|p| [p[0], p[1], p[2], p[3]])
+        .collect();
+    if texels.len() != width as usize * height as usize {
+        return Err(TextureError::TooLarge { width, height });
+    }
+    Ok((width, height, texels))
 }
 
 /// Refuses a texture size that is empty or past the limits.
