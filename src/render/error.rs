@@ -52,6 +52,15 @@ pub enum RenderError {
         #[source]
         source: MeshError,
     },
+    /// A glTF file's material, texture, sampler or image cannot be used.
+    #[error("{}: a material cannot be used", path.display())]
+    Material {
+        /// The glTF file.
+        path: PathBuf,
+        /// The material, texture or image at fault.
+        #[source]
+        source: crate::gltf::MaterialError,
+    },
     /// The frame range or shard does not fit the scene.
     #[error(transparent)]
     Frames(#[from] FrameError),

@@ -15,6 +15,7 @@ use crate::raster::{
     Vertex, Viewport,
 };
 use crate::scene::{MeshSpec, Scene};
+use crate::texture::srgb_to_linear;
 
 /// Overrides of the scene's `[render]` table (command-line options).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -49,6 +50,8 @@ pub struct Renderer {
     materials: Vec<Material>,
     lights: Vec<PunctualLight>,
     paths: Vec<MotionPath>,
+    /// The background in the shading's colour space.
+    background: Vec3,
 }
 
 impl Renderer {
@@ -75,6 +78,16 @@ impl Renderer {
         let mut cache: Vec<(MeshSpec, Arc<Mesh>)> = Vec::new();
         let mut objects = Vec::with_capacity(scene.objects().len());
         let mut materials = Vec::new();
+        // `color = "srgb"`: the scene's colours are decoded for linear shading (and the
+        // frame encoded); by default they are used as stored.
+        let srgb = scene.render.srgb;
+        let lin = |c: Vec3| {
+            if srgb {
+                Vec3::new(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z))
+            } else {
+                c
+            }
+        };
         for o in scene.objects() {
             let mesh = match cache.iter().find(|(s, _)| *s == o.mesh) {
                 Some((_, m)) => m.clone(),
@@ -97,11 +110,14 @@ impl Renderer {
                 }
             };
             let material = materials.len() as u32;
-            let base = Material::flat(o.color, o.ks, o.shininess, o.unlit);
+            let base = Material::flat(lin(o.color), o.ks, o.shininess, o.unlit);
             if mesh.palette.is_empty() {
                 materials.push(base);
             } else {
-                materials.extend(mesh.palette.iter().map(|&color| Material { color, ..base }));
+                materials.extend(mesh.palette.iter().map(|&color| Material {
+                    color: lin(color),
+                    ..base
+                }));
             }
             objects.push(DrawObject {
                 mesh,
@@ -112,7 +128,7 @@ impl Renderer {
         let lights = scene
             .lights
             .iter()
-            .map(|l| PunctualLight::directional(l.direction, l.color))
+            .map(|l| PunctualLight::directional(l.direction, lin(l.color)))
             .collect();
         let mut r = Renderer {
             scene: scene.clone(),
@@ -127,6 +143,7 @@ impl Renderer {
             materials,
             lights,
             paths: Vec::new(),
+            background: lin(scene.render.background),
         };
         r.paths = r.motion_paths(opts.motion_paths);
         Ok(r)
@@ -222,8 +239,8 @@ impl Renderer {
             eye: eye.as_vec3(),
             ambient: self.scene.render.ambient,
             lights: self.lights.clone(),
-            background: self.scene.render.background,
-            srgb: false,
+            background: self.background,
+            srgb: self.scene.render.srgb,
         };
         let mut img = rasterize(&mut draw, &self.viewport, &shading);
         for p in &self.paths {

@@ -244,6 +244,7 @@ impl Loader<'_> {
             background: None,
             antialias: None,
             ambient: None,
+            color: None,
         });
         let width = match &r.width {
             Some(v) => self.int_in(v, "width", 1, i64::from(MAX_SIDE))?,
@@ -281,6 +282,21 @@ impl Loader<'_> {
         let ambient = match &r.ambient {
             Some(v) => self.number(v, "ambient", |x| (0.0..=1.0).contains(&x), "from 0 to 1")?,
             None => 0.15,
+        };
+        let srgb = match &r.color {
+            None => false,
+            Some(c) => match c.get_ref().as_str() {
+                "stored" => false,
+                "srgb" => true,
+                other => {
+                    return Err(self.err(
+                        c.span(),
+                        format!("color = \"{other}\" is not a colour handling"),
+                        "use \"stored\" (colours written as they are, the default) or \"srgb\" \
+                         (colours decoded from sRGB, lit linearly, frames sRGB-encoded)",
+                    ))
+                }
+            },
         };
         let background = match &r.background {
             Some(c) => self.color(c, "background")?,
@@ -332,6 +348,7 @@ impl Loader<'_> {
             background,
             antialias: antialias as u32,
             ambient: ambient as f32,
+            srgb,
         })
     }
 

@@ -55,6 +55,10 @@ pub struct RenderSettings {
     pub antialias: u32,
     /// Ambient factor: `albedo · ambient` (default 0.15).
     pub ambient: f32,
+    /// `color = "srgb"`: the scene's colours are sRGB-encoded, decoded for linear lighting,
+    /// and frames are sRGB-encoded (glTF's colour handling). Default `false`: colours are
+    /// used as stored, no gamma step.
+    pub srgb: bool,
 }
 
 /// `[camera]`: the eye's RBT looks along its local −z, local +y up.

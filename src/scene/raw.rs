@@ -38,6 +38,7 @@ pub struct Render {
     pub background: Option<Spanned<Color>>,
     pub antialias: Option<Spanned<i64>>,
     pub ambient: Option<Spanned<f64>>,
+    pub color: Option<Spanned<String>>,
 }
 
 /// `[camera]`.

@@ -59,6 +59,19 @@ pub(crate) struct Level {
 pub struct Texture {
     pub(crate) levels: Vec<Level>,
     pub(crate) space: ColorSpace,
+    /// The 8-bit → linear 0–1 table of `space`, looked up per channel of each fetch.
+    lut: &'static [f32; 256],
+}
+
+/// `k / 255` for every byte `k`.
+static LINEAR8: std::sync::LazyLock<[f32; 256]> =
+    std::sync::LazyLock::new(|| std::array::from_fn(|k| k as f32 * (1.0 / 255.0)));
+
+fn lut(space: ColorSpace) -> &'static [f32; 256] {
+    match space {
+        ColorSpace::Srgb => &DECODE8,
+        ColorSpace::Linear => &LINEAR8,
+    }
 }
 
 impl Texture {
@@ -96,7 +109,21 @@ impl Texture {
         while let Some(next) = downsample(levels.last().unwrap(), space) {
             levels.push(next);
         }
-        Texture { levels, space }
+        Texture {
+            levels,
+            space,
+            lut: lut(space),
+        }
+    }
+
+    /// A texture with the given levels (tests of level selection).
+    #[cfg(test)]
+    pub(crate) fn from_levels(levels: Vec<Level>, space: ColorSpace) -> Texture {
+        Texture {
+            levels,
+            space,
+            lut: lut(space),
+        }
     }
 
     /// Width and height of the base level.
@@ -115,9 +142,20 @@ impl Texture {
     #[inline]
     #[must_use]
     pub(crate) fn fetch(&self, level: usize, i: u32, j: u32) -> [f32; 4] {
-        let l = &self.levels[level];
+        self.fetch_in(&self.levels[level], i, j)
+    }
+
+    /// Texel `(i, j)` of level `l` (one of this texture's), decoded.
+    #[inline]
+    pub(crate) fn fetch_in(&self, l: &Level, i: u32, j: u32) -> [f32; 4] {
         let t = l.texels[j as usize * l.width as usize + i as usize];
-        decode(t, self.space)
+        let lut = self.lut;
+        [
+            lut[t[0] as usize],
+            lut[t[1] as usize],
+            lut[t[2] as usize],
+            f32::from(t[3]) * (1.0 / 255.0),
+        ]
     }
 }
 

@@ -162,30 +162,48 @@ impl UvTransform {
     }
 }
 
-/// Keeps texel coordinates of absurd UVs (1e30, ±∞) inside `i64` with room for `+1`;
-/// they still wrap to some texel, and NaN reads texel 0.
-const COORD_LIMIT: f64 = (1u64 << 40) as f64;
+impl Wrap {
+    /// `c` reduced to one period of the wrap (REPEAT: `[0, 1)`, MIRRORED_REPEAT: `[0, 2)`,
+    /// CLAMP_TO_EDGE: `[−1, 2]`), which leaves every texel index it leads to unchanged after
+    /// wrapping, and keeps texel coordinates small enough for `f32` and `i32`; NaN reads 0.
+    #[inline]
+    fn reduce(self, c: f32) -> f32 {
+        let r = match self {
+            Wrap::Repeat => c - c.floor(),
+            Wrap::MirroredRepeat => c - 2.0 * (c * 0.5).floor(),
+            Wrap::ClampToEdge => c.clamp(-1.0, 2.0),
+        };
+        if r.is_finite() {
+            r
+        } else {
+            0.0
+        }
+    }
 
-/// `c · n` in texels, NaN read as 0 and infinities limited to ±[`COORD_LIMIT`].
-#[inline]
-fn texel_coord(c: f32, n: u32) -> f64 {
-    let x = f64::from(c) * f64::from(n);
-    if x.is_nan() {
-        0.0
-    } else {
-        x.clamp(-COORD_LIMIT, COORD_LIMIT)
+    /// [`Wrap::index`] for the small indices of a reduced coordinate: in range, returned as
+    /// it is (the common case, no division).
+    #[inline]
+    fn small_index(self, i: i32, n: u32) -> u32 {
+        if (0..n as i32).contains(&i) {
+            i as u32
+        } else {
+            self.index(i64::from(i), n)
+        }
     }
 }
 
 impl Texture {
     /// `λ = log2 ρ` for the screen-space UV derivatives `∂uv/∂x`, `∂uv/∂y` (per pixel);
-    /// see the module docs. `−∞` when both are zero.
+    /// see the module docs. `−∞` when both are zero. (Computed as `½ log2 ρ²`: one
+    /// logarithm, no square root.)
     #[must_use]
     pub fn lod(&self, duv_dx: Vec2, duv_dy: Vec2) -> f32 {
         let (w, h) = self.size();
         let size = Vec2::new(w as f32, h as f32);
-        let rho = (duv_dx * size).length().max((duv_dy * size).length());
-        rho.log2()
+        let rho2 = (duv_dx * size)
+            .length_squared()
+            .max((duv_dy * size).length_squared());
+        0.5 * rho2.log2()
     }
 
     /// The filtered, linear RGBA value at `uv` for level-of-detail `lambda` (from
@@ -226,25 +244,25 @@ impl Texture {
     fn filter(&self, s: &Sampler, filter: Filter, level: usize, uv: Vec2) -> [f32; 4] {
         let l = &self.levels[level];
         let (w, h) = (l.width, l.height);
-        let x = texel_coord(uv.x, w);
-        let y = texel_coord(uv.y, h);
+        let x = s.wrap_s.reduce(uv.x) * w as f32;
+        let y = s.wrap_t.reduce(uv.y) * h as f32;
         match filter {
             Filter::Nearest => {
-                let i = s.wrap_s.index(x.floor() as i64, w);
-                let j = s.wrap_t.index(y.floor() as i64, h);
-                self.fetch(level, i, j)
+                let i = s.wrap_s.small_index(x.floor() as i32, w);
+                let j = s.wrap_t.small_index(y.floor() as i32, h);
+                self.fetch_in(l, i, j)
             }
             Filter::Linear => {
                 let (x, y) = (x - 0.5, y - 0.5);
                 let (fx, fy) = (x.floor(), y.floor());
-                let (a, b) = ((x - fx) as f32, (y - fy) as f32);
-                let (i0, j0) = (fx as i64, fy as i64);
-                let (i0, i1) = (s.wrap_s.index(i0, w), s.wrap_s.index(i0 + 1, w));
-                let (j0, j1) = (s.wrap_t.index(j0, h), s.wrap_t.index(j0 + 1, h));
-                let t00 = self.fetch(level, i0, j0);
-                let t10 = self.fetch(level, i1, j0);
-                let t01 = self.fetch(level, i0, j1);
-                let t11 = self.fetch(level, i1, j1);
+                let (a, b) = (x - fx, y - fy);
+                let (i0, j0) = (fx as i32, fy as i32);
+                let (i0, i1) = (s.wrap_s.small_index(i0, w), s.wrap_s.small_index(i0 + 1, w));
+                let (j0, j1) = (s.wrap_t.small_index(j0, h), s.wrap_t.small_index(j0 + 1, h));
+                let t00 = self.fetch_in(l, i0, j0);
+                let t10 = self.fetch_in(l, i1, j0);
+                let t01 = self.fetch_in(l, i0, j1);
+                let t11 = self.fetch_in(l, i1, j1);
                 std::array::from_fn(|c| {
                     let top = t00[c] + (t10[c] - t00[c]) * a;
                     let bottom = t01[c] + (t11[c] - t01[c]) * a;

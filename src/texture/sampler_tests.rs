@@ -148,10 +148,7 @@ fn levels(n: u32) -> Texture {
             }
         })
         .collect();
-    Texture {
-        levels,
-        space: ColorSpace::Linear,
-    }
+    Texture::from_levels(levels, ColorSpace::Linear)
 }
 
 #[test]

@@ -5,6 +5,7 @@ mod util;
 
 mod diff;
 mod golden;
+mod materials;
 mod plot;
 mod poses;
 mod raycast;
