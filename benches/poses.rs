@@ -82,6 +82,7 @@ fn pose_10_keys(b: Bencher) {
     let anim = Animation {
         translation: s1_channel(),
         rotation: rotation_channel(),
+        scale: Channel::new(Vec::new(), Interpolation::Linear, Ends::Reflect).unwrap(),
     };
     let ts = times(0.0, 9.0);
     let mut i = 0;

@@ -131,6 +131,7 @@ fn viewport() -> Viewport {
         height: H,
         near: 0.1,
         far: 100.0,
+        orthographic: false,
         pattern: SamplePattern::new(4).unwrap(),
     }
 }

@@ -7,6 +7,7 @@
 //! scene/  TOML → validated `Scene` (file, line and column in every error)
 //! spline/ keys → value at time t (one generic de Casteljau / Catmull-Rom for
 //!         numbers, vectors and quaternions; `Interpolation` and `Ends` defined once)
+//! gltf/   glTF 2.0 files → nodes, animation channels, meshes, cameras
 //! anim    RBTs, channels, parent chains (`Hierarchy`) → world pose of every object at t
 //! mesh/   built-in meshes and OBJ files → triangles
 //! texture/ PNG / JPEG → mip chains → filtered, wrapped samples
@@ -55,13 +56,17 @@ mod texture;
 
 // Scene files → the validated model.
 pub use scene::{
-    BuiltinMesh, Camera, Color, Light, LoadError, MeshSpec, Object, RenderSettings, Scene,
+    BuiltinMesh, Camera, CameraProjection, Color, Light, LoadError, MeshSpec, ModelInstance,
+    Object, PoseRow, PoseSpace, RenderSettings, Scene, SceneOptions,
 };
+
+// glTF files → nodes, channels, meshes, cameras.
+pub use gltf::Selection;
 
 // Keys → values at time t.
 pub use spline::{
-    qpow, short, slerp, Channel, ChannelError, CubicBezier, DeCasteljau, Ends, Interpolation, Key,
-    PreparedBezier, QuatArc, Segment, SplineValue,
+    hermite_keys, qpow, short, slerp, Channel, ChannelError, CubicBezier, DeCasteljau, Ends,
+    HermiteKey, Interpolation, Key, PreparedBezier, QuatArc, Segment, SplineValue,
 };
 
 // Channels and parent chains → poses.

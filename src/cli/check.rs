@@ -53,6 +53,8 @@ pub struct Args {
     /// Print only the failures and the total.
     #[arg(short, long)]
     quiet: bool,
+    #[command(flatten)]
+    select: super::scene_args::SceneArgs,
 }
 
 /// Frames `k` with a golden `DIR/frame_kkkk.png` (k < total).
@@ -78,14 +80,17 @@ fn golden_frames(dir: &Path, total: u64) -> Vec<u64> {
 
 /// True when the TOML file is a plot file ([figure] or [[series]] at the top level).
 fn is_plot(path: &Path) -> Result<bool, super::Error> {
-    let text = std::fs::read_to_string(path).map_err(|source| match source.kind() {
+    let bytes = std::fs::read(path).map_err(|source| match source.kind() {
         std::io::ErrorKind::NotFound => super::IoError::Missing(path.to_path_buf()),
         _ => super::IoError::Read {
             path: path.to_path_buf(),
             source,
         },
     })?;
-    Ok(Plot::is_plot_text(&text))
+    if flipbook::gltf::is_gltf(path, &bytes) {
+        return Ok(false);
+    }
+    Ok(Plot::is_plot_text(&String::from_utf8_lossy(&bytes)))
 }
 
 /// What is checked: the images, one at a time, with their golden paths.
@@ -126,7 +131,8 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
             .unwrap_or_else(|| "plot".to_string());
         Subject::Plot(Box::new(plot), args.golden.join(format!("{stem}.png")))
     } else {
-        let scene = Scene::load(&args.subject)?;
+        let scene = Scene::load_with(&args.subject, &args.select.options())?;
+        super::warn(&scene);
         let opts = RenderOptions {
             antialias: args.antialias,
             size: args.size,

@@ -15,6 +15,8 @@ use crate::texture::Texture;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Vertex {
     /// Clip-space position (OpenGL convention; `w` is the distance in front of the eye).
+    /// With an orthographic [`Viewport`], `(x, y)` is already in NDC, `w = 1` and `z` is the
+    /// distance in front of the eye.
     pub clip: DVec4,
     /// World-space position, for the view vector.
     pub world: Vec3,
@@ -80,8 +82,11 @@ pub struct Viewport {
     pub height: u32,
     /// Near clip distance, above 0.
     pub near: f64,
-    /// Far clip distance, beyond `near`.
+    /// Far clip distance, beyond `near`; may be infinite (perspective only).
     pub far: f64,
+    /// Orthographic projection: vertices carry their eye distance in `clip.z` (and `w = 1`),
+    /// depth is affine in it and attributes interpolate affinely in screen space.
+    pub orthographic: bool,
     /// Sample positions inside a pixel.
     pub pattern: SamplePattern,
 }

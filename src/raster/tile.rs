@@ -62,7 +62,7 @@ fn raster_tile<const S: usize, const MASK: bool>(
     let step_x = ea.map(|a| a * ONE);
     let step_y = eb.map(|b| b * ONE);
     let z_at = |px: i32, py: i32| {
-        s.iw[0] + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1])
+        s.z[0] + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1])
     };
     let pass = |px: i32, py: i32, k: usize| {
         let (sx, sy) = pattern[k];

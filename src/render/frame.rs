@@ -14,8 +14,8 @@ use crate::raster::{
     overlay, rasterize, DrawList, Material, PunctualLight, SamplePattern, Shading, Triangle,
     Vertex, Viewport,
 };
-use crate::scene::{MeshSpec, Scene};
-use crate::texture::srgb_to_linear;
+use crate::scene::{CameraProjection, MeshSpec, Scene};
+use crate::texture::{srgb_to_linear, Texture};
 
 /// Overrides of the scene's `[render]` table (command-line options).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -52,6 +52,10 @@ pub struct Renderer {
     paths: Vec<MotionPath>,
     /// The background in the shading's colour space.
     background: Vec3,
+    /// Per glTF model of the scene, the material of each mesh's primitives.
+    models: Vec<super::gltf_draw::ModelDraw>,
+    /// The glTF models' decoded textures.
+    textures: Arc<Vec<Texture>>,
 }
 
 impl Renderer {
@@ -64,13 +68,20 @@ impl Renderer {
         let samples = opts.antialias.unwrap_or(scene.render.antialias);
         let pattern = SamplePattern::new(samples).ok_or(RenderError::Samples { samples })?;
         let cam = &scene.camera;
-        if !(cam.near > 0.0 && cam.far > cam.near && cam.far.is_finite()) {
+        let ortho = matches!(cam.projection, CameraProjection::Orthographic { .. });
+        // Perspective: 0 < near < far, far possibly infinite; orthographic: 0 ≤ near < far < ∞.
+        let near_ok = if ortho {
+            cam.near >= 0.0
+        } else {
+            cam.near > 0.0
+        };
+        if !(near_ok && cam.far > cam.near && (cam.far.is_finite() || !ortho)) {
             return Err(RenderError::ClipDistances {
                 near: cam.near,
                 far: cam.far,
             });
         }
-        if !(cam.fov_degrees > 0.0 && cam.fov_degrees < 180.0) {
+        if !(ortho || cam.fov_degrees > 0.0 && cam.fov_degrees < 180.0) {
             return Err(RenderError::FieldOfView {
                 fov: cam.fov_degrees,
             });
@@ -83,7 +94,11 @@ impl Renderer {
         let srgb = scene.render.srgb;
         let lin = |c: Vec3| {
             if srgb {
-                Vec3::new(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z))
+                Vec3::new(
+                    srgb_to_linear(c.x),
+                    srgb_to_linear(c.y),
+                    srgb_to_linear(c.z),
+                )
             } else {
                 c
             }
@@ -94,6 +109,7 @@ impl Renderer {
                 None => {
                     let m = Arc::new(match &o.mesh {
                         MeshSpec::Builtin(b) => Mesh::builtin(*b),
+                        MeshSpec::Model(_) => Mesh::empty(false),
                         MeshSpec::Obj(path) => Mesh::load_obj(path).map_err(|source| {
                             let (line, column) = o.mesh_at.unwrap_or((1, 1));
                             RenderError::Mesh {
@@ -137,6 +153,7 @@ impl Renderer {
                 height,
                 near: cam.near,
                 far: cam.far,
+                orthographic: ortho,
                 pattern,
             },
             objects,
@@ -144,7 +161,12 @@ impl Renderer {
             lights,
             paths: Vec::new(),
             background: lin(scene.render.background),
+            models: Vec::new(),
+            textures: Default::default(),
         };
+        let mut textures = Vec::new();
+        r.models = super::gltf_draw::prepare(scene, &mut r.materials, &mut textures)?;
+        r.textures = Arc::new(textures);
         r.paths = r.motion_paths(opts.motion_paths);
         Ok(r)
     }
@@ -169,14 +191,37 @@ impl Renderer {
 
     /// The OpenGL-style perspective matrix: vertical field of view, aspect `width/height`.
     #[must_use]
+    ///
+    /// With an infinite far plane it is the limit of that matrix as far → ∞. Orthographic:
+    /// `(x, y, z) ↦ (x / xmag, y / ymag, −z, 1)`, with `xmag = ymag · width/height` unless
+    /// given; the eye distance `−z` goes to the clip `z` for the rasterizer's depth.
     pub fn projection(&self) -> DMat4 {
         let aspect = f64::from(self.viewport.width) / f64::from(self.viewport.height);
-        DMat4::perspective_rh_gl(
-            self.scene.camera.fov_degrees.to_radians(),
-            aspect,
-            self.viewport.near,
-            self.viewport.far,
-        )
+        let fov = self.scene.camera.fov_degrees.to_radians();
+        match self.scene.camera.projection {
+            CameraProjection::Orthographic { xmag, ymag } => {
+                let xmag = xmag.unwrap_or(ymag * aspect);
+                DMat4::from_cols(
+                    DVec4::new(1.0 / xmag, 0.0, 0.0, 0.0),
+                    DVec4::new(0.0, 1.0 / ymag, 0.0, 0.0),
+                    DVec4::new(0.0, 0.0, -1.0, 0.0),
+                    DVec4::new(0.0, 0.0, 0.0, 1.0),
+                )
+            }
+            CameraProjection::Perspective if !self.viewport.far.is_finite() => {
+                let f = 1.0 / (fov / 2.0).tan();
+                let n = self.viewport.near;
+                DMat4::from_cols(
+                    DVec4::new(f / aspect, 0.0, 0.0, 0.0),
+                    DVec4::new(0.0, f, 0.0, 0.0),
+                    DVec4::new(0.0, 0.0, -1.0, -1.0),
+                    DVec4::new(0.0, 0.0, -2.0 * n, 0.0),
+                )
+            }
+            CameraProjection::Perspective => {
+                DMat4::perspective_rh_gl(fov, aspect, self.viewport.near, self.viewport.far)
+            }
+        }
     }
 
     /// Projection × view at time `t` (view = inverse of the eye's world RBT) and the eye.
@@ -187,21 +232,22 @@ impl Renderer {
 
     /// The frame's draw list: every object's vertices in clip space (pre-transformed once
     /// per object), with world positions and normals for shading.
-    fn draw_list(&self, poses: &[Rbt], view_proj: &DMat4) -> DrawList {
+    fn draw_list(&self, t: f64, poses: &[Rbt], view_proj: &DMat4) -> DrawList {
         let vcount: usize = self.objects.iter().map(|o| o.mesh.positions.len()).sum();
         let tcount: usize = self.objects.iter().map(|o| o.mesh.triangles.len()).sum();
         let mut draw = DrawList {
             vertices: Vec::with_capacity(vcount + vcount / 8),
             triangles: Vec::with_capacity(tcount),
             materials: self.materials.clone(),
-            textures: Default::default(),
+            textures: self.textures.clone(),
         };
-        for (o, pose) in self.objects.iter().zip(poses) {
+        for (i, (o, pose)) in self.objects.iter().zip(poses).enumerate() {
             // p ↦ t + r·(s ⊙ p); normals by the inverse transpose: r·(n / s), renormalised.
-            let model = pose.to_mat4() * DMat4::from_scale(o.scale);
+            let scale = o.scale * self.scene.objects()[i].animation.scale_at(t);
+            let model = pose.to_mat4() * DMat4::from_scale(scale);
             let clip = *view_proj * model;
             let rot = pose.r.as_quat();
-            let inv_s = (1.0 / o.scale).as_vec3();
+            let inv_s = (1.0 / scale).as_vec3();
             let base = draw.vertices.len() as u32;
             let m = &o.mesh;
             for (p, n) in m.positions.iter().zip(&m.normals) {
@@ -222,6 +268,7 @@ impl Renderer {
                 });
             }
         }
+        super::gltf_draw::append(&self.scene, &self.models, t, view_proj, &mut draw);
         draw
     }
 
@@ -234,7 +281,7 @@ impl Renderer {
             self.scene.world_poses(t, &mut poses);
         }
         let (view_proj, eye) = self.camera_at(t);
-        let mut draw = self.draw_list(&poses, &view_proj);
+        let mut draw = self.draw_list(t, &poses, &view_proj);
         let shading = Shading {
             eye: eye.as_vec3(),
             ambient: self.scene.render.ambient,

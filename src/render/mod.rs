@@ -8,11 +8,13 @@
 //! job.rs      threads, resume, atomic writes, the frame loop
 //! preview.rs  preview GIF and contact sheet
 //! error.rs    RenderError
+//! gltf_draw.rs glTF nodes → world matrices and flat materials in the draw list
 //! ```
 
 mod error;
 mod frame;
 mod frames;
+mod gltf_draw;
 mod job;
 mod preview;
 

@@ -2,6 +2,7 @@
 //!
 //! The model in `model.rs` is what the renderer and the plots read.
 
+mod gltf;
 mod keys;
 mod load;
 #[cfg(test)]
@@ -10,9 +11,15 @@ mod mesh;
 mod model;
 mod objects;
 mod raw;
+mod rows;
 
 #[cfg(test)]
 mod fuzz;
 
+pub use gltf::SceneOptions;
 pub use load::LoadError;
-pub use model::{BuiltinMesh, Camera, Color, Light, MeshSpec, Object, RenderSettings, Scene};
+pub use model::{
+    BuiltinMesh, Camera, CameraProjection, Color, Light, MeshSpec, ModelInstance, Object,
+    RenderSettings, Scene,
+};
+pub use rows::{PoseRow, PoseSpace};

@@ -13,10 +13,11 @@ use crate::anim::{Hierarchy, HierarchyError};
 
 impl Loader<'_> {
     /// Objects in file order, and their parent links.
+    #[allow(clippy::type_complexity)]
     pub(super) fn objects(
         &self,
         raws: Vec<Spanned<raw::Object>>,
-    ) -> Result<(Vec<Object>, Hierarchy)> {
+    ) -> Result<(Vec<Object>, Hierarchy, Vec<super::ModelInstance>)> {
         let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
         for o in &raws {
             let Some(name) = &o.get_ref().name else {
@@ -71,10 +72,19 @@ impl Loader<'_> {
         }
         let hierarchy = self.hierarchy(&raws, &parents, &names)?;
         let mut objects = Vec::with_capacity(raws.len());
-        for (o, parent) in raws.into_iter().zip(parents) {
-            objects.push(self.object(o.into_inner(), parent)?);
+        let mut models = Vec::new();
+        for (i, (o, parent)) in raws.into_iter().zip(parents).enumerate() {
+            let (object, model) = self.object(o.into_inner(), parent)?;
+            if let Some(m) = model {
+                models.push(super::ModelInstance {
+                    model: std::sync::Arc::new(m),
+                    parent: Some(i),
+                    prefix: format!("{}/", object.name),
+                });
+            }
+            objects.push(object);
         }
-        Ok((objects, hierarchy))
+        Ok((objects, hierarchy, models))
     }
 
     /// The parent links as a [`Hierarchy`]; a loop is refused at the `parent =` that closes it.
@@ -103,12 +113,19 @@ impl Loader<'_> {
         })
     }
 
-    fn object(&self, o: raw::Object, parent: Option<usize>) -> Result<Object> {
-        let name = o.name.map(Spanned::into_inner).unwrap_or_default();
-        let mesh = match &o.mesh {
-            Some(m) => self.mesh(m)?,
-            None => MeshSpec::Builtin(BuiltinMesh::Cube),
+    fn object(
+        &self,
+        o: raw::Object,
+        parent: Option<usize>,
+    ) -> Result<(Object, Option<crate::gltf::Model>)> {
+        let name = o.name.clone().map(Spanned::into_inner).unwrap_or_default();
+        let model = self.model(&o)?;
+        let mesh = match (&o.mesh, &model) {
+            (Some(m), None) => self.mesh(m)?,
+            (None, None) => MeshSpec::Builtin(BuiltinMesh::Cube),
+            (_, Some((path, _))) => MeshSpec::Model(path.clone()),
         };
+        let model = model.map(|(_, m)| m);
         let color = match &o.color {
             Some(c) => self.color(c, "color")?,
             None => Vec3::splat(0xcc as f32 / 255.0),
@@ -145,18 +162,81 @@ impl Loader<'_> {
             o.ends,
             &o.keys,
         )?;
-        Ok(Object {
-            name,
-            mesh,
-            mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
-            color,
-            scale,
-            unlit: o.unlit.unwrap_or(false),
-            parent,
-            ks: ks as f32,
-            shininess: shininess as f32,
-            motion_path: o.motion_path.unwrap_or(false),
-            animation,
-        })
+        Ok((
+            Object {
+                name,
+                mesh,
+                mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
+                color,
+                scale,
+                unlit: o.unlit.unwrap_or(false),
+                parent,
+                ks: ks as f32,
+                shininess: shininess as f32,
+                motion_path: o.motion_path.unwrap_or(false),
+                animation,
+            },
+            model,
+        ))
+    }
+
+    /// `model = "file.glb"` with its `animation` and `gltf_scene`, loaded.
+    fn model(&self, o: &raw::Object) -> Result<Option<(std::path::PathBuf, crate::gltf::Model)>> {
+        let Some(m) = &o.model else {
+            for (key, span) in [
+                ("animation", o.animation.as_ref().map(|a| a.span())),
+                ("gltf_scene", o.gltf_scene.as_ref().map(|a| a.span())),
+            ] {
+                if let Some(span) = span {
+                    return Err(self.err(
+                        span,
+                        format!("`{key}` applies to a glTF model, and this object has no `model`"),
+                        "add model = \"file.glb\", or remove it",
+                    ));
+                }
+            }
+            return Ok(None);
+        };
+        if let Some(mesh) = &o.mesh {
+            return Err(self.err(
+                mesh.span(),
+                "`mesh` and `model` exclude each other: the object draws the model's meshes",
+                "remove `mesh`, or `model`",
+            ));
+        }
+        let dir = self.file.parent().unwrap_or(std::path::Path::new(""));
+        let path = dir.join(m.get_ref());
+        let sel = crate::gltf::Selection {
+            animations: o
+                .animation
+                .as_ref()
+                .map(|a| {
+                    a.get_ref()
+                        .split(',')
+                        .map(|s| s.trim().to_string())
+                        .collect()
+                })
+                .unwrap_or_default(),
+            scene: o.gltf_scene.as_ref().map(|s| match s.get_ref() {
+                raw::NameOrIndex::Index(i) => i.to_string(),
+                raw::NameOrIndex::Name(n) => n.clone(),
+            }),
+            camera: None,
+            resample: false,
+        };
+        let model = crate::gltf::Model::load(&path, &sel).map_err(|e| {
+            let selection = matches!(e.kind, crate::gltf::GltfErrorKind::Selection(_));
+            let span = match (&o.animation, &o.gltf_scene) {
+                (Some(a), _) if selection => a.span(),
+                (None, Some(s)) if selection => s.span(),
+                _ => m.span(),
+            };
+            self.err(
+                span,
+                e.to_string(),
+                "the model is a glTF 2.0 file (.gltf or .glb), relative to the scene file",
+            )
+        })?;
+        Ok(Some((path, model)))
     }
 }

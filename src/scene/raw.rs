@@ -48,6 +48,10 @@ pub struct Camera {
     pub fov_degrees: Option<Spanned<f64>>,
     pub near: Option<Spanned<f64>>,
     pub far: Option<Spanned<f64>>,
+    /// `"perspective"` (default) or `"orthographic"`.
+    pub projection: Option<Spanned<String>>,
+    /// Orthographic: half the view's height in scene units.
+    pub ymag: Option<Spanned<f64>>,
     pub interpolation: Option<Spanned<Interpolation>>,
     pub ends: Option<Spanned<Ends>>,
     #[serde(default)]
@@ -71,6 +75,20 @@ pub struct Object {
     pub ks: Option<Spanned<f64>>,
     pub shininess: Option<Spanned<f64>>,
     pub motion_path: Option<bool>,
+    /// A glTF file placed under this object (relative to the scene file).
+    pub model: Option<Spanned<String>>,
+    /// The model's animations: names or indices, comma-separated, or `all`.
+    pub animation: Option<Spanned<String>>,
+    /// The model's scene: a name or an index.
+    pub gltf_scene: Option<Spanned<NameOrIndex>>,
+}
+
+/// A name or an index (`gltf_scene = "Scene"` or `gltf_scene = 1`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum NameOrIndex {
+    Index(u64),
+    Name(String),
 }
 
 /// `[[light]]`.
@@ -89,6 +107,8 @@ pub struct Key {
     pub t: Spanned<f64>,
     pub translation: Option<Spanned<V3>>,
     pub rotation: Option<Spanned<Rotation>>,
+    /// Keyed scale, `[x, y, z]` or one number; multiplies the static `scale`.
+    pub scale: Option<Spanned<Scale>>,
     #[serde(rename = "in")]
     pub inn: Option<Spanned<Controls>>,
     pub out: Option<Spanned<Controls>>,

@@ -21,6 +21,7 @@
 
 mod bezier;
 mod channel;
+mod hermite;
 mod mode;
 mod quat;
 mod value;
@@ -30,6 +31,7 @@ mod properties;
 
 pub use bezier::{CubicBezier, DeCasteljau, PreparedBezier};
 pub use channel::{Channel, ChannelError, Key, Segment};
+pub use hermite::{hermite_keys, HermiteKey};
 pub use mode::{Ends, Interpolation};
 pub use quat::{qpow, short, slerp};
 pub use value::{QuatArc, SplineValue};

@@ -141,6 +141,7 @@ impl Texture {
     /// Texel `(i, j)` of `level`, decoded to linear 0–1 RGBA. Indices must be in range.
     #[inline]
     #[must_use]
+    #[cfg(test)]
     pub(crate) fn fetch(&self, level: usize, i: u32, j: u32) -> [f32; 4] {
         self.fetch_in(&self.levels[level], i, j)
     }

@@ -60,7 +60,8 @@ fn srgb_colour_handling_lights_linear_values() {
 fn srgb_background_round_trips() {
     // The background is decoded and encoded again: the same byte (here a view past the
     // cube's edge: the cube scaled down to nothing).
-    let src = scene("color = \"srgb\"").replace("scale = [4, 4, 4]", "scale = [0.001, 0.001, 0.001]");
+    let src =
+        scene("color = \"srgb\"").replace("scale = [4, 4, 4]", "scale = [0.001, 0.001, 0.001]");
     let (_, corner) = centre_and_corner(&src);
     assert_eq!(corner, [0x80; 3]);
 }

@@ -1,0 +1,200 @@
+//! The vertex stage for glTF nodes: world matrices (inherited scale, as glTF defines it),
+//! normals by the inverse transpose, texture coordinates and vertex colours, and the file's
+//! materials ([`MaterialTable`]: factors, textures, alpha modes, metallic-roughness mapped onto
+//! Blinn-Phong).
+//!
+//! Opaque and alpha-tested primitives are drawn in node order; `BLEND` primitives are appended
+//! after all of them, sorted back to front by the view depth of their bounding box's centre
+//! (the rasterizer composites them in that order). `doubleSided = false` culls back faces; a
+//! node with a negative determinant keeps its front faces.
+
+use std::path::PathBuf;
+
+use glam::{DMat3, DMat4, DVec3, DVec4, Vec2, Vec3, Vec4};
+
+use super::RenderError;
+use crate::gltf::{MaterialError, MaterialSource, MaterialTable, RawImage};
+use crate::raster::{AlphaMode, DrawList, Material, Triangle, Vertex};
+use crate::scene::Scene;
+use crate::texture::Texture;
+
+/// How one primitive is drawn: its material index in the draw list, whether it culls back
+/// faces, and whether it blends.
+#[derive(Debug, Clone, Copy)]
+struct PrimDraw {
+    material: u32,
+    cull_back: bool,
+    blend: bool,
+}
+
+/// The materials of one glTF model: `prims[m][p]` for primitive `p` of mesh `m`.
+pub struct ModelDraw {
+    prims: Vec<Vec<PrimDraw>>,
+}
+
+/// The encoded bytes of image `i` of `doc`: its `uri`, or its `bufferView`.
+fn image_bytes(
+    doc: &crate::gltf::Document,
+    i: usize,
+    img: &RawImage,
+) -> Result<Vec<u8>, MaterialError> {
+    let data = |e: crate::gltf::GltfErrorKind| MaterialError::ImageData {
+        index: i,
+        source: Box::new(e),
+    };
+    match (&img.uri, img.buffer_view) {
+        (Some(uri), _) => doc.read_uri(uri).map_err(data),
+        (None, Some(v)) => doc.buffer_view_bytes(v).map(<[u8]>::to_vec).map_err(data),
+        (None, None) => Err(MaterialError::Property {
+            path: format!("images[{i}]"),
+            message: "has neither a uri nor a bufferView".into(),
+        }),
+    }
+}
+
+/// Reads the materials (and decodes the textures) of every glTF model of `scene`, appending
+/// them to `materials` and `textures`. Prints one warning per model for what it ignores.
+pub fn prepare(
+    scene: &Scene,
+    materials: &mut Vec<Material>,
+    textures: &mut Vec<Texture>,
+) -> Result<Vec<ModelDraw>, RenderError> {
+    let mut out = Vec::with_capacity(scene.models.len());
+    for inst in &scene.models {
+        let doc = &inst.model.document;
+        let root = &doc.root;
+        let src = MaterialSource {
+            materials: &root.materials,
+            textures: &root.textures,
+            samplers: &root.samplers,
+            images: &root.images,
+        };
+        let mut table =
+            MaterialTable::read(src, |i, img| image_bytes(doc, i, img)).map_err(|source| {
+                RenderError::Material {
+                    path: PathBuf::from(&doc.path),
+                    source,
+                }
+            })?;
+        if !table.ignored.is_empty() {
+            eprintln!(
+                "warning: {}: ignored: {}",
+                doc.path.display(),
+                table.ignored.join(", ")
+            );
+        }
+        let tex_base = textures.len() as u32;
+        textures.append(&mut table.textures);
+        let prims = inst
+            .model
+            .meshes
+            .iter()
+            .map(|mesh| {
+                mesh.primitives
+                    .iter()
+                    .map(|p| {
+                        // An index past the file's materials reads as the default material.
+                        let k = table
+                            .material_index(p.material)
+                            .or_else(|| table.material_index(None))
+                            .unwrap_or(0) as usize;
+                        let mut m = table.materials[k];
+                        for t in [&mut m.base_texture, &mut m.emissive_texture]
+                            .into_iter()
+                            .flatten()
+                        {
+                            t.texture += tex_base;
+                        }
+                        m.vertex_color = p.colors.is_some();
+                        materials.push(m);
+                        PrimDraw {
+                            material: (materials.len() - 1) as u32,
+                            cull_back: !table.double_sided[k],
+                            blend: m.alpha_mode == AlphaMode::Blend,
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        out.push(ModelDraw { prims });
+    }
+    Ok(out)
+}
+
+/// Appends every mesh node of every glTF model at time `t`: opaque primitives in node order,
+/// then the blended ones back to front.
+pub fn append(scene: &Scene, models: &[ModelDraw], t: f64, view_proj: &DMat4, draw: &mut DrawList) {
+    let mut world = Vec::new();
+    let mut blended: Vec<(f64, Vec<Triangle>)> = Vec::new();
+    for (mi, (inst, md)) in scene.models.iter().zip(models).enumerate() {
+        let model = &inst.model;
+        model.world_matrices(t, &scene.model_root(mi, t), &mut world);
+        for &node in &model.objects {
+            let Some(mesh) = model.nodes[node].mesh else {
+                continue;
+            };
+            let w = world[node];
+            let clip = *view_proj * w;
+            let m3 = DMat3::from_mat4(w);
+            let mirrored = m3.determinant() < 0.0;
+            let normal = m3.inverse().transpose().as_mat3();
+            for (p, prim) in model.meshes[mesh].primitives.iter().enumerate() {
+                let pd = md.prims[mesh][p];
+                let base = draw.vertices.len() as u32;
+                for (i, (pos, n)) in prim.positions.iter().zip(&prim.normals).enumerate() {
+                    let p4 = DVec4::new(f64::from(pos.x), f64::from(pos.y), f64::from(pos.z), 1.0);
+                    let nn = normal * *n;
+                    let mut v = Vertex::new(
+                        clip * p4,
+                        (w * p4).truncate().as_vec3(),
+                        if nn.is_finite() {
+                            nn.normalize_or_zero()
+                        } else {
+                            Vec3::ZERO
+                        },
+                    );
+                    for k in 0..2 {
+                        if let Some(uv) = prim.texcoords[k].as_ref().and_then(|t| t.get(i)) {
+                            v.uv[k] = Vec2::from(*uv);
+                        }
+                    }
+                    if let Some(c) = prim.colors.as_ref().and_then(|c| c.get(i)) {
+                        v.color = Vec4::from(*c);
+                    }
+                    draw.vertices.push(v);
+                }
+                let tris = prim.triangles.iter().map(|tri| Triangle {
+                    v: if mirrored {
+                        [tri[0], tri[2], tri[1]]
+                    } else {
+                        *tri
+                    }
+                    .map(|i| i + base),
+                    material: pd.material,
+                    cull_back: pd.cull_back,
+                });
+                if pd.blend {
+                    blended.push((view_depth(&prim.positions, &clip), tris.collect()));
+                } else {
+                    draw.triangles.extend(tris);
+                }
+            }
+        }
+    }
+    // Farthest first; ties keep node order (a stable sort).
+    blended.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (_, tris) in blended {
+        draw.triangles.extend(tris);
+    }
+}
+
+/// The clip `w` (the distance in front of the eye along the view axis) of the centre of the
+/// positions' bounding box.
+fn view_depth(positions: &[Vec3], clip: &DMat4) -> f64 {
+    let (lo, hi) = positions.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let c: DVec3 = ((lo + hi) * 0.5).as_dvec3();
+    (*clip * c.extend(1.0)).w
+}
