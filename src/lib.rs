@@ -12,7 +12,9 @@
 //! mesh/   built-in meshes and OBJ files → triangles
 //! texture/ PNG / JPEG → mip chains → filtered, wrapped samples
 //! raster/ triangles → pixels (our own half-space rasterizer)
-//! render/ scene → frames on disk: frame ranges, shards, threads, preview, contact sheet
+//! render/ scene → frames on disk: farm frame lists, shards (`--shard auto`), threads,
+//!         preview, contact sheet, stale temporary files, video while rendering
+//! encode/ frames → one file: APNG and GIF in pure Rust, mp4/webm through ffmpeg
 //! plot/   curves → tiny-skia
 //! output/ PNG encoding, frame names, atomic writes
 //! diff/   golden-image comparison (and the crate's one PNG decoder, `read_png`)
@@ -43,6 +45,7 @@ mod anim;
 mod color;
 mod diag;
 mod diff;
+mod encode;
 pub mod gltf;
 pub mod limits;
 pub mod mesh;
@@ -87,8 +90,16 @@ pub use texture::{
 
 // Scenes → frames on disk: `flipbook render`'s jobs.
 pub use render::{
-    parse_frame_list, FrameError, FrameRange, FrameSet, JobReport, RenderError, RenderJob,
-    RenderOptions, Renderer, Shard,
+    resolve_shard, FrameError, FrameItem, FrameList, FrameOutcome, JobReport, RenderError,
+    RenderJob, RenderOptions, Renderer, ResolvedShard, ShardArg, ShardError, ShardLayout,
+    ShardPart, SHARD_SYSTEMS,
+};
+
+// Frames → one file (mp4, webm, GIF, APNG).
+pub use encode::{
+    check_video_size, concat_videos, frame_size, rational, run_in_order, scan_frames,
+    spread_delays, EncodeError, FrameFile, NamePattern, Prepared, Preparer, VideoFormat,
+    VideoSettings, VideoWriter,
 };
 
 // Curves → plots.
@@ -100,7 +111,8 @@ pub use plot::{
 
 // Images → PNG files.
 pub use output::{
-    encode_png, frame_file_name, write_atomic, write_png_atomic, Image, PixelFormat, PngLevel,
+    encode_png, frame_file_name, remove_stale_temps, sync_dir, temp_owner, temp_path, write_atomic,
+    write_atomic_with, write_png_atomic, Image, PixelFormat, PngLevel,
 };
 
 // Golden-image comparison.
