@@ -45,7 +45,7 @@ fn texture() -> Texture {
     let texels = (0..n * n)
         .map(|k| {
             let (i, j) = (k % n, k / n);
-            let on = ((i / 64) + (j / 64)) % 2 == 0;
+            let on = ((i / 64) + (j / 64)).is_multiple_of(2);
             let fine = ((i * 7 + j * 13) % 32) as u8;
             if on {
                 [220 - fine, 180, 120 + fine, 255]

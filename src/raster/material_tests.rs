@@ -99,7 +99,7 @@ fn checker(n: u32, b: u32) -> Texture {
     let texels = (0..n * n)
         .map(|k| {
             let (i, j) = (k % n, k / n);
-            let on = ((i / b) + (j / b)) % 2 == 0;
+            let on = ((i / b) + (j / b)).is_multiple_of(2);
             let v = if on { 255 } else { 0 };
             if b == 1 {
                 [(i * 16) as u8, (j * 16) as u8, v, 255]
@@ -136,10 +136,10 @@ fn nearest_reads_the_exact_texel_at_each_pixel() {
     // A 4 × 4 board on 8 × 8 pixels: pixel (x, y) has UV ((x + ½)/8, (y + ½)/8), inside
     // texel (⌊x/2⌋, ⌊y/2⌋).
     let img = one_quad(checker(4, 1), textured(0, NEAREST), 8, 1);
-    for y in 0..8 {
-        for x in 0..8 {
+    for y in 0..8u32 {
+        for x in 0..8u32 {
             let (i, j) = (x / 2, y / 2);
-            let on = (i + j) % 2 == 0;
+            let on = (i + j).is_multiple_of(2);
             let want = [(i * 16) as u8, (j * 16) as u8, if on { 255 } else { 0 }];
             assert_eq!(px(&img, x, y), want, "pixel ({x}, {y})");
         }
@@ -178,9 +178,9 @@ fn mip_level_follows_the_uv_derivatives() {
     // λ = 4: the 4 × 4 level, each texel the mean of 2 × 2 blocks, grey.
     let tri = Sampler::default();
     let img = one_quad(checker(64, 8), textured(0, tri), 8, 1);
-    for y in 0..8 {
-        for x in 0..8 {
-            let want = if (x + y) % 2 == 0 { 255 } else { 0 };
+    for y in 0..8u32 {
+        for x in 0..8u32 {
+            let want = if (x + y).is_multiple_of(2) { 255 } else { 0 };
             assert_eq!(px(&img, x, y)[0], want, "λ = 3, pixel ({x}, {y})");
         }
     }

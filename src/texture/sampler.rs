@@ -210,8 +210,8 @@ impl Texture {
     /// [`Texture::lod`]).
     #[must_use]
     pub fn sample(&self, s: &Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
-        // `!(λ > 0)` also sends NaN to the magnification filter.
-        if !(lambda > 0.0) {
+        // NaN goes to the magnification filter too.
+        if lambda.is_nan() || lambda <= 0.0 {
             return self.filter(s, s.mag, 0, uv);
         }
         let q = self.levels.len() - 1;

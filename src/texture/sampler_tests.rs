@@ -11,7 +11,7 @@ fn checker(w: u32, h: u32) -> Texture {
     let texels = (0..h)
         .flat_map(|j| {
             (0..w).map(move |i| {
-                let on = (i + j) % 2 == 0;
+                let on = (i + j).is_multiple_of(2);
                 [
                     (i * 10) as u8,
                     (j * 10) as u8,

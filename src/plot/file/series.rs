@@ -372,9 +372,11 @@ fn channel_series(cx: &Ctx, s: &Spanned<RawSeries>, index: usize) -> Result<Seri
                 format!("cannot read the scene {}: {source}", scene_path.display()),
             )
             .with_help("the path is relative to the plot file"),
-        e @ (crate::scene::LoadError::Gltf(_) | crate::scene::LoadError::Option(_)) => cx
-            .err(scene_rel.span(), e.to_string())
-            .with_help("a plot file's channels read TOML scenes"),
+        e @ (crate::scene::LoadError::Gltf(_) | crate::scene::LoadError::Option(_)) => cx.err(
+            scene_rel.span(),
+            e.to_string(),
+            "a plot file's channels read TOML scenes",
+        ),
     })?;
     let spec = crate::plot::ChannelSpec::parse(chan.get_ref())
         .map_err(|e| cx.at(chan.span(), e.to_string()))?;
