@@ -59,8 +59,9 @@ mod texture;
 
 // Scene files → the validated model.
 pub use scene::{
-    BuiltinMesh, Camera, CameraProjection, Color, Light, LoadError, MeshSpec, ModelInstance,
-    Object, PoseRow, PoseSpace, RenderSettings, Scene, SceneOptions,
+    arcball_drag, arcball_key, arcball_point, BuiltinMesh, Camera, CameraProjection, Color, Light,
+    LoadError, MeshSpec, ModelInstance, Object, PoseRow, PoseSpace, RenderSettings, Scene,
+    SceneOptions,
 };
 
 // glTF files → nodes, channels, meshes, cameras.
@@ -68,8 +69,9 @@ pub use gltf::Selection;
 
 // Keys → values at time t.
 pub use spline::{
-    hermite_keys, qpow, short, slerp, Channel, ChannelError, CubicBezier, DeCasteljau, Ends,
-    HermiteKey, Interpolation, Key, PreparedBezier, QuatArc, Segment, SplineValue,
+    bernstein, de_casteljau, de_casteljau_levels, hermite_keys, qpow, short, slerp, BezierPatch,
+    Channel, ChannelError, CubicBezier, DeCasteljau, Ends, HermiteKey, Interpolation, Key,
+    PatchSample, PreparedBezier, QuatArc, Segment, SplineValue, MAX_PATCH_DEGREE,
 };
 
 // Channels and parent chains → poses.
@@ -77,9 +79,9 @@ pub use anim::{Animation, Hierarchy, HierarchyError, Rbt};
 
 // Triangles → pixels.
 pub use raster::{
-    blinn_phong, blinn_phong_terms, rasterize, AlphaMode, Attributes, DrawList, LightKind,
-    Material, PunctualLight, SamplePattern, Shading, Surface, TextureRef, Triangle, Vertex,
-    Viewport, BACKGROUND, SUB_BITS, TILE,
+    blinn_phong, blinn_phong_terms, rasterize, rasterize_with_depth, AlphaMode, Attributes,
+    DrawList, LightKind, Material, PunctualLight, SamplePattern, Shading, Surface, TextureRef,
+    Triangle, Vertex, Viewport, BACKGROUND, SUB_BITS, TILE,
 };
 
 // Images → textures → samples.
@@ -117,11 +119,28 @@ pub use output::{
 
 // Golden-image comparison.
 pub use diff::{
-    artifact_path, assert_golden, brightness_delta, color_delta, compare_images, decode_png,
-    faded_grey, pair_line, read_png, run_diff, summary_line, update_requested, write_golden_report,
-    DiffError, DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng,
-    PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW,
-    DIFF_RED, MAX_YIQ_DELTA, UPDATE_ENV,
+    artifact_path, assert_golden, brightness_delta, brightness_delta_on, channel_gap, color_delta,
+    color_delta_on, compare_images, decode_png, faded_grey, is_lfs_pointer, pair_line, read_png,
+    run_diff, summary_line, update_requested, write_golden_report, Blend, DiffError, DiffJob,
+    DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng, PairOutcome,
+    PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, AA_YELLOW, DIFF_RED,
+    EDGE_CONTRAST, MAX_YIQ_DELTA, UPDATE_ENV,
+};
+
+// FLIP (NVIDIA's perceptual metric, LDR).
+pub use diff::{
+    flip_ldr, run_flip, FlipJob, FlipLimits, FlipMap, FlipPair, FlipStats, DEFAULT_PPD, MAGMA,
+    MAX_PPD,
+};
+
+// Golden settings (golden.toml) and the review step.
+pub use diff::review;
+pub use diff::{hatch, masked, GoldenSettings, Resolved, HATCH, SETTINGS_FILE};
+
+// CI reporters: JUnit XML, JSON, GitHub Actions.
+pub use diff::{
+    annotations, check_writable, github_actions, junit_xml, merge_flip, step_summary, to_json,
+    write_json, write_junit, write_step_summary, Case, Suite, SUMMARY_ENV,
 };
 
 // Errors located in a source file.

@@ -7,12 +7,12 @@ use std::process::ExitCode;
 use flipbook::limits::parse_size;
 use flipbook::limits::MAX_CHECK_FRAMES;
 use flipbook::{
-    update_requested, write_golden_report, DiffError, FrameList, GoldenCheck, GoldenOutcome,
-    GoldenStatus, NamePattern, Plot, RenderOptions, Renderer, Scene, Tolerance,
+    update_requested, write_golden_report, Case, DiffError, FrameList, GoldenCheck, GoldenOutcome,
+    GoldenStatus, NamePattern, Plot, RenderOptions, Renderer, Scene, Suite, Tolerance,
 };
 use rayon::prelude::*;
 
-use super::diff::ToleranceArgs;
+use super::diff::{CiArgs, ToleranceArgs};
 
 /// Arguments of `flipbook check`.
 #[derive(Debug, clap::Args)]
@@ -24,8 +24,8 @@ pub struct Args {
     /// A scene file, or a plot file (a TOML file with [figure] or [[series]] is a plot).
     subject: PathBuf,
     /// The golden directory: frame_0000.png, frame_0001.png, … for a scene; NAME.png for the
-    /// plot file NAME.toml. On failure NAME.actual.png and NAME.diff.png are written beside
-    /// each golden.
+    /// plot file NAME.toml. On failure NAME.new.png (the render, for `flipbook review`)
+    /// and NAME.diff.png are written beside each golden, or into --out.
     #[arg(long, value_name = "DIR")]
     golden: PathBuf,
     /// Rewrite the goldens that are missing or differ with the rendered images. The run
@@ -58,6 +58,12 @@ pub struct Args {
     quiet: bool,
     #[command(flatten)]
     select: super::scene_args::SceneArgs,
+    /// Write the failure artifacts (NAME.new.png, NAME.diff.png) into DIR instead of beside
+    /// the goldens, e.g. to upload as a CI artifact for `flipbook review --from DIR`.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    ci: CiArgs,
 }
 
 /// `0,12,20..24` or `1-3,5` → the frames, sorted, without repeats, all below `total` (the
@@ -116,7 +122,9 @@ enum Subject {
 }
 
 pub fn run(args: Args) -> Result<ExitCode, super::Error> {
-    let tolerance: Tolerance = args.tolerance.tolerance()?;
+    let tolerance: Tolerance = args
+        .tolerance
+        .tolerance(Tolerance::for_renders().max_delta)?;
     if args.golden.exists() && !args.golden.is_dir() {
         return Err(format!(
             "--golden `{}` is a file: give the directory that holds the golden PNGs",
@@ -124,10 +132,21 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         )
         .into());
     }
+    args.ci.validate()?;
+    let started = std::time::Instant::now();
     let check = GoldenCheck {
         tolerance,
         update: args.update || update_requested(),
+        out_dir: args.out.clone(),
     };
+    if let Some(out) = &args.out {
+        std::fs::create_dir_all(out).map_err(|e| {
+            format!(
+                "--out `{}`: cannot create the directory: {e}",
+                out.display()
+            )
+        })?;
+    }
     let subject = if is_plot(&args.subject)? {
         if args.frames.is_some() || args.size.is_some() || args.antialias.is_some() {
             return Err(format!(
@@ -172,9 +191,15 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
 
     let mut stdout = std::io::stdout().lock();
     let mut failed: Vec<GoldenOutcome> = Vec::new();
+    let mut cases: Vec<Case> = Vec::new();
     let (mut checked, mut updated) = (0u64, 0u64);
     let mut record = |outcome: GoldenOutcome| {
         checked += 1;
+        let mut case = Case::from(&outcome);
+        if let (Some(r), false) = (&args.report, outcome.passed()) {
+            case.files.push(("report".to_string(), r.clone()));
+        }
+        cases.push(case);
         let tag = match outcome.status {
             GoldenStatus::Matched => "ok  ",
             GoldenStatus::Updated => "NEW ",
@@ -236,6 +261,12 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         )?;
     }
     let _ = writeln!(stdout, "{summary}");
+    let suite = Suite {
+        name: format!("flipbook check {}", args.subject.display()),
+        cases,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    args.ci.emit(&suite, &mut stdout)?;
     Ok(if failed.is_empty() {
         ExitCode::SUCCESS
     } else {

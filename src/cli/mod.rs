@@ -6,6 +6,7 @@ mod encode;
 mod plot;
 mod poses;
 mod render;
+mod review;
 mod scene_args;
 
 use std::process::ExitCode;
@@ -61,6 +62,8 @@ enum Command {
     Diff(diff::Args),
     /// Render a scene or plot and compare it with golden images; exit 1 when they differ.
     Check(check::Args),
+    /// Accept or reject the pending golden changes (NAME.new.png) a failing check left.
+    Review(review::Args),
 }
 
 /// Runs the parsed command.
@@ -72,6 +75,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Encode(a) => encode::run(a),
         Command::Diff(a) => diff::run(a),
         Command::Check(a) => check::run(a),
+        Command::Review(a) => review::run(a),
     }
 }
 

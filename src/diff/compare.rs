@@ -20,7 +20,9 @@ use std::borrow::Cow;
 
 use rayon::prelude::*;
 
-use super::pixel::{antialiased, color_delta, faded_grey, View, MAX_YIQ_DELTA};
+use super::pixel::{
+    antialiased, channel_gap, color_delta_on, faded_grey, is_edge, Blend, View, MAX_YIQ_DELTA,
+};
 use crate::{Image, PixelFormat};
 
 /// Rows per rayon task.
@@ -50,6 +52,13 @@ pub struct Tolerance {
     pub max_diff_pixels: Option<u64>,
     /// At most this fraction (`[0, 1]`) of the pixels may differ.
     pub max_diff_ratio: Option<f64>,
+    /// A tolerance in levels: a pixel also differs when any channel (R, G, B or alpha,
+    /// 0–255) differs by more than `N`, whatever its YIQ distance. With it set, the
+    /// antialiasing test is kept only for *edge* pixels (see [`Tolerance::for_renders`]).
+    pub max_delta: Option<u8>,
+    /// What translucent pixels are blended on before the YIQ comparison (pixelmatch 7's
+    /// checkerboard by default).
+    pub blend: Blend,
 }
 
 impl Default for Tolerance {
@@ -59,11 +68,31 @@ impl Default for Tolerance {
             count_aa: false,
             max_diff_pixels: None,
             max_diff_ratio: None,
+            max_delta: None,
+            blend: Blend::Checkerboard,
         }
     }
 }
 
 impl Tolerance {
+    /// The tolerance for images flipbook rendered itself (its own goldens, and
+    /// `flipbook check`): pixelmatch's threshold 0.1 **and** `max_delta = 1`, no pixel
+    /// allowed to differ.
+    ///
+    /// Renders are deterministic; a last-bit difference of floating point on another CPU
+    /// moves a value by at most one level, so any channel moving by 2 or more is a real
+    /// change (a shading term, a light, a colour). The antialiasing exemption then applies
+    /// only to edge pixels: pixels with an 8-neighbour, in either image, more than
+    /// [`EDGE_CONTRAST`] away in YIQ distance. A uniform shading change on a smooth
+    /// surface is never "antialiasing".
+    #[must_use]
+    pub fn for_renders() -> Self {
+        Tolerance {
+            max_delta: Some(1),
+            ..Tolerance::default()
+        }
+    }
+
     /// How many of `total` pixels may differ: the smaller of the two limits (0 without any).
     #[must_use]
     pub fn allowed_pixels(&self, total: u64) -> u64 {
@@ -122,6 +151,8 @@ pub struct PixelDiff {
     /// The largest distance of any pixel, `√(|ΔE²| / 35215)` in `[0, 1]` (same scale as the
     /// threshold; 0 when the images are identical).
     pub max_distance: f64,
+    /// The largest difference of any channel of any pixel, in levels (0–255).
+    pub max_channel_delta: u8,
 }
 
 impl PixelDiff {
@@ -163,6 +194,7 @@ struct Counts {
     different: u64,
     antialiased: u64,
     max_delta: f64,
+    max_levels: u8,
 }
 
 impl Counts {
@@ -171,8 +203,19 @@ impl Counts {
             different: self.different + o.different,
             antialiased: self.antialiased + o.antialiased,
             max_delta: self.max_delta.max(o.max_delta),
+            max_levels: self.max_levels.max(o.max_levels),
         }
     }
+}
+
+/// The per-pixel rule derived from a [`Tolerance`].
+#[derive(Debug, Clone, Copy)]
+struct Rule {
+    /// Squared YIQ bound, `35215·threshold²`.
+    max_yiq: f64,
+    count_aa: bool,
+    max_levels: Option<u8>,
+    blend: Blend,
 }
 
 /// Compares `actual` with `expected` pixel by pixel (pixelmatch's algorithm, see
@@ -194,7 +237,12 @@ pub fn compare_images(
         });
     }
     let (w, h) = (expected.width as usize, expected.height as usize);
-    let max_delta = MAX_YIQ_DELTA * opts.threshold * opts.threshold;
+    let rule = Rule {
+        max_yiq: MAX_YIQ_DELTA * opts.threshold * opts.threshold,
+        count_aa: opts.count_aa,
+        max_levels: opts.max_delta,
+        blend: opts.blend,
+    };
     let mut out = diff_image.then(|| vec![0u8; w * h * 3]);
 
     let counts = if expected.format == actual.format {
@@ -204,8 +252,7 @@ pub fn compare_images(
                 &actual.pixels,
                 w,
                 h,
-                max_delta,
-                opts.count_aa,
+                rule,
                 out.as_deref_mut(),
             ),
             PixelFormat::Rgba8 => run::<4>(
@@ -213,15 +260,14 @@ pub fn compare_images(
                 &actual.pixels,
                 w,
                 h,
-                max_delta,
-                opts.count_aa,
+                rule,
                 out.as_deref_mut(),
             ),
         }
     } else {
         let a = to_rgba(expected);
         let b = to_rgba(actual);
-        run::<4>(&a, &b, w, h, max_delta, opts.count_aa, out.as_deref_mut())
+        run::<4>(&a, &b, w, h, rule, out.as_deref_mut())
     };
 
     let diff = PixelDiff {
@@ -230,6 +276,7 @@ pub fn compare_images(
         different: counts.different,
         antialiased: counts.antialiased,
         max_distance: (counts.max_delta / MAX_YIQ_DELTA).sqrt().min(1.0),
+        max_channel_delta: counts.max_levels,
     };
     let image = out.map(|pixels| Image {
         width: expected.width,
@@ -258,19 +305,20 @@ fn run<const B: usize>(
     b: &[u8],
     w: usize,
     h: usize,
-    max_delta: f64,
-    count_aa: bool,
+    rule: Rule,
     out: Option<&mut [u8]>,
 ) -> Counts {
     let va = View::<B> {
         px: a,
         width: w,
         height: h,
+        blend: rule.blend,
     };
     let vb = View::<B> {
         px: b,
         width: w,
         height: h,
+        blend: rule.blend,
     };
     if w == 0 || h == 0 {
         return Counts::default();
@@ -283,7 +331,7 @@ fn run<const B: usize>(
             let row_out = out
                 .as_deref_mut()
                 .map(|o| &mut o[(y - y0) * w * 3..(y - y0 + 1) * w * 3]);
-            total = total.merge(row::<B>(&va, &vb, y, max_delta, count_aa, row_out));
+            total = total.merge(row::<B>(&va, &vb, y, rule, row_out));
         }
         total
     };
@@ -306,8 +354,7 @@ fn row<const B: usize>(
     a: &View<'_, B>,
     b: &View<'_, B>,
     y: usize,
-    max_delta: f64,
-    count_aa: bool,
+    rule: Rule,
     out: Option<&mut [u8]>,
 ) -> Counts {
     let w = a.width;
@@ -326,12 +373,18 @@ fn row<const B: usize>(
         let x = byte / B;
         from = (x + 1) * B;
         let i = y * w + x;
-        let delta = color_delta(a.rgba(i), b.rgba(i)).abs();
+        let (pa, pb) = (a.rgba(i), b.rgba(i));
+        let delta = color_delta_on(pa, pb, rule.blend.background(i)).abs();
+        let levels = channel_gap(pa, pb);
         c.max_delta = c.max_delta.max(delta);
-        if delta <= max_delta {
+        c.max_levels = c.max_levels.max(levels);
+        let over_levels = rule.max_levels.is_some_and(|n| levels > n);
+        if delta <= rule.max_yiq && !over_levels {
             continue;
         }
-        let colour = if !count_aa && (antialiased(a, b, x, y) || antialiased(b, a, x, y)) {
+        // With a level tolerance, only edge pixels may be excused as antialiasing.
+        let may_be_aa = !rule.count_aa && (rule.max_levels.is_none() || is_edge(a, b, x, y));
+        let colour = if may_be_aa && (antialiased(a, b, x, y) || antialiased(b, a, x, y)) {
             c.antialiased += 1;
             AA_YELLOW
         } else {

@@ -123,6 +123,69 @@ fn threshold_is_the_normalised_yiq_distance() {
 }
 
 #[test]
+fn max_delta_counts_changes_the_yiq_threshold_lets_through() {
+    // A uniform +2 levels on a smooth gradient: YIQ distance ≈ 0.0076, far under 0.1.
+    let a = rgb(30, 20, gradient);
+    let b = rgb(30, 20, |x, y| gradient(x, y).map(|v| v + 2));
+    let at = |max_delta| {
+        let tol = Tolerance {
+            max_delta,
+            ..Tolerance::default()
+        };
+        compare_images(&a, &b, &tol, false).unwrap().0
+    };
+    let loose = at(None);
+    assert_eq!((loose.different, loose.antialiased), (0, 0));
+    assert_eq!(loose.max_channel_delta, 2);
+    assert_eq!(at(Some(1)).different, 600, "every pixel moved by 2 > 1");
+    assert_eq!(at(Some(2)).different, 0, "2 is within 2");
+    assert_eq!(Tolerance::for_renders().max_delta, Some(1));
+    // One channel suffices, and the YIQ test still applies on its own.
+    let c = rgb(30, 20, |x, y| {
+        let [r, g, b] = gradient(x, y);
+        if (x, y) == (5, 5) {
+            [r, g, b + 9]
+        } else {
+            [r, g, b]
+        }
+    });
+    let d = compare_images(&a, &c, &Tolerance::for_renders(), false)
+        .unwrap()
+        .0;
+    assert_eq!((d.different, d.max_channel_delta), (1, 9));
+}
+
+#[test]
+fn with_max_delta_antialiasing_is_excused_only_on_edges() {
+    // The sub-pixel edge shift stays antialiasing (black and white either side)...
+    let (a, b) = (edge(5.3), edge(5.7));
+    let (d, _) = diff(&a, &b, &Tolerance::for_renders());
+    assert_eq!((d.different, d.antialiased), (0, 6), "{d:?}");
+    // ...but a small-contrast ramp whose middle moves is a real change at max-delta 1,
+    // while pixelmatch's detector alone calls it antialiasing.
+    let ramp = |mid: u8| {
+        rgb(12, 6, move |x, _| match x {
+            0..=4 => [100; 3],
+            5 => [mid; 3],
+            _ => [110; 3],
+        })
+    };
+    let (a, b) = (ramp(103), ramp(107));
+    let plain = Tolerance {
+        threshold: 0.0,
+        ..Tolerance::default()
+    };
+    let (d, _) = diff(&a, &b, &plain);
+    assert_eq!((d.different, d.antialiased), (0, 6), "{d:?}");
+    let strict = Tolerance {
+        threshold: 0.0,
+        ..Tolerance::for_renders()
+    };
+    let (d, _) = diff(&a, &b, &strict);
+    assert_eq!((d.different, d.antialiased), (6, 0), "{d:?}");
+}
+
+#[test]
 fn limits_take_the_stricter_and_default_to_zero() {
     // 10×10 image, 10 isolated strongly changed pixels on a flat background.
     let a = rgb(10, 10, |_, _| [128; 3]);
@@ -202,19 +265,28 @@ fn reference(a: &Image, b: &Image, tol: &Tolerance) -> (u64, u64) {
         px: &a.pixels,
         width: w,
         height: h,
+        blend: tol.blend,
     };
     let vb = View::<3> {
         px: &b.pixels,
         width: w,
         height: h,
+        blend: tol.blend,
     };
     let max = MAX_YIQ_DELTA * tol.threshold * tol.threshold;
     let (mut diff, mut aa) = (0, 0);
     for y in 0..h {
         for x in 0..w {
             let i = y * w + x;
-            if color_delta(va.rgba(i), vb.rgba(i)).abs() > max {
-                if !tol.count_aa && (antialiased(&va, &vb, x, y) || antialiased(&vb, &va, x, y)) {
+            let (pa, pb) = (va.rgba(i), vb.rgba(i));
+            let levels = (0..4).map(|k| pa[k].abs_diff(pb[k])).max().unwrap();
+            let over_levels = tol.max_delta.is_some_and(|n| levels > n);
+            if color_delta_on(pa, pb, tol.blend.background(i)).abs() > max || over_levels {
+                let edge = tol.max_delta.is_none() || is_edge(&va, &vb, x, y);
+                if !tol.count_aa
+                    && edge
+                    && (antialiased(&va, &vb, x, y) || antialiased(&vb, &va, x, y))
+                {
                     aa += 1;
                 } else {
                     diff += 1;
@@ -231,13 +303,19 @@ fn arb_pair() -> impl Strategy<Value = (Image, Image)> {
     (1u32..24, 1u32..40).prop_flat_map(|(w, h)| {
         let n = (w * h) as usize;
         (
-            proptest::collection::vec(0u8..4, n),
-            proptest::collection::vec(0u8..4, n),
+            proptest::collection::vec(0u8..5, n),
+            proptest::collection::vec(0u8..5, n),
             proptest::collection::vec(proptest::bool::weighted(0.2), n),
         )
             .prop_map(move |(ca, cb, change)| {
                 let pal = |c: u8| -> [u8; 3] {
-                    [[0, 0, 0], [255, 255, 255], [128, 128, 128], [200, 40, 40]][c as usize]
+                    [
+                        [0, 0, 0],
+                        [255, 255, 255],
+                        [128, 128, 128],
+                        [200, 40, 40],
+                        [130, 127, 129],
+                    ][c as usize]
                 };
                 let a = rgb(w, h, |x, y| pal(ca[(y * w + x) as usize]));
                 let b = rgb(w, h, |x, y| {
@@ -257,8 +335,12 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
 
     #[test]
-    fn banded_parallel_compare_equals_the_plain_loop((a, b) in arb_pair(), count_aa: bool) {
-        let tol = Tolerance { count_aa, ..Tolerance::default() };
+    fn banded_parallel_compare_equals_the_plain_loop(
+        (a, b) in arb_pair(),
+        count_aa: bool,
+        max_delta in proptest::option::of(0u8..130),
+    ) {
+        let tol = Tolerance { count_aa, max_delta, ..Tolerance::default() };
         let (d, img) = compare_images(&a, &b, &tol, true).unwrap();
         prop_assert_eq!((d.different, d.antialiased), reference(&a, &b, &tol));
         // Without the diff image: same counts.

@@ -2,7 +2,8 @@
 //! PNG under a [`Tolerance`], leave what a person needs beside the reference when it fails,
 //! and rewrite the reference on request — the bless workflow of insta and Playwright.
 //!
-//! - On failure, `NAME.actual.png` (what was produced) and `NAME.diff.png` (red: differing
+//! - On failure, `NAME.new.png` (what was produced: the proposed new golden, which
+//!   `flipbook review` accepts or rejects) and `NAME.diff.png` (red: differing
 //!   pixels, yellow: antialiasing-only, over the faded golden) are written **beside the
 //!   golden** `NAME.png`, so they sit next to what they explain; `golden/.gitignore` keeps
 //!   them out of commits. A later passing check removes them again.
@@ -15,10 +16,12 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use super::compare::{compare_images, PixelDiff, SizeMismatch, Tolerance};
+use super::compare::{PixelDiff, SizeMismatch, Tolerance};
+use super::flip::FlipStats;
 use super::load::{read_png, DiffError};
 use super::pairs::encode;
 use super::report;
+use super::settings::{compare_resolved, Compared, GoldenSettings, Resolved};
 use crate::{write_atomic, Image, PngLevel};
 
 /// The environment variable that turns on updating goldens: `FLIPBOOK_UPDATE=1`.
@@ -39,6 +42,9 @@ pub struct GoldenCheck {
     pub tolerance: Tolerance,
     /// Rewrite goldens that fail (the run still fails).
     pub update: bool,
+    /// Where failure artifacts go: `DIR/NAME.new.png` and `DIR/NAME.diff.png` (the golden's
+    /// file name). None: beside the golden.
+    pub out_dir: Option<PathBuf>,
 }
 
 impl GoldenCheck {
@@ -48,6 +54,17 @@ impl GoldenCheck {
         GoldenCheck {
             tolerance,
             update: update_requested(),
+            out_dir: None,
+        }
+    }
+
+    /// The artifact `NAME.<suffix>.png` of `golden`: in `out_dir`, or beside the golden.
+    #[must_use]
+    pub fn artifact(&self, golden: &Path, suffix: &str) -> PathBuf {
+        let beside = artifact_path(golden, suffix);
+        match (&self.out_dir, beside.file_name()) {
+            (Some(dir), Some(name)) => dir.join(name),
+            _ => beside,
         }
     }
 }
@@ -78,10 +95,12 @@ pub struct GoldenOutcome {
     pub diff: Option<PixelDiff>,
     /// Pixels allowed to differ.
     pub allowed: u64,
-    /// `NAME.actual.png`, written on failure.
+    /// `NAME.new.png`, written on failure.
     pub actual_file: Option<PathBuf>,
     /// `NAME.diff.png`, written on failure when some pixel is over the threshold.
     pub diff_file: Option<PathBuf>,
+    /// FLIP statistics and the FLIP limits they break, when `golden.toml` sets FLIP limits.
+    pub flip: Option<(FlipStats, Vec<String>)>,
 }
 
 impl GoldenOutcome {
@@ -97,14 +116,25 @@ impl GoldenOutcome {
         let g = self.golden.display();
         let counts = |d: &PixelDiff| {
             let mut s = format!(
-                "{} pixels differ ({:.3} %, {} allowed), largest distance {:.3}",
+                "{} pixels differ ({:.3} %, {} allowed), largest distance {:.3}, largest channel difference {}",
                 d.different,
                 100.0 * d.ratio(),
                 self.allowed,
-                d.max_distance
+                d.max_distance,
+                d.max_channel_delta
             );
             if d.antialiased > 0 {
                 s.push_str(&format!(", {} antialiased ignored", d.antialiased));
+            }
+            if let Some((f, broken)) = &self.flip {
+                s.push_str(&format!(
+                    ", FLIP mean {:.6}, p99 {:.6}",
+                    f.mean,
+                    f.percentile(99.0)
+                ));
+                if !broken.is_empty() {
+                    s.push_str(&format!(" ({})", broken.join(", ")));
+                }
             }
             s
         };
@@ -154,8 +184,8 @@ impl GoldenCheck {
     /// Compares `actual` with the golden PNG at `golden` (see the module docs for what is
     /// written where). Errors: an unreadable golden (when not updating), unwritable files.
     pub fn check(&self, actual: &Image, golden: &Path) -> Result<GoldenOutcome, DiffError> {
-        let actual_path = artifact_path(golden, "actual");
-        let diff_path = artifact_path(golden, "diff");
+        let actual_path = self.artifact(golden, "new");
+        let diff_path = self.artifact(golden, "diff");
         let mut outcome = GoldenOutcome {
             golden: golden.to_path_buf(),
             status: GoldenStatus::Missing,
@@ -163,11 +193,17 @@ impl GoldenCheck {
             allowed: 0,
             actual_file: None,
             diff_file: None,
+            flip: None,
         };
         let write_err = |path: &Path| {
             let path = path.to_path_buf();
             move |source| DiffError::Write { path, source }
         };
+        let resolved = match GoldenSettings::discover(golden)? {
+            Some(s) => s.resolve(golden, self.tolerance),
+            None => Resolved::base(self.tolerance),
+        };
+        let tolerance = resolved.tolerance;
         let loaded = match read_png(golden) {
             Ok(g) => Some(g.image),
             Err(DiffError::Missing { .. }) => None,
@@ -176,18 +212,20 @@ impl GoldenCheck {
         };
         let mut diff_image = None;
         if let Some(expected) = &loaded {
-            match compare_images(expected, actual, &self.tolerance, true) {
-                Ok((diff, image)) => {
-                    outcome.allowed = self.tolerance.allowed_pixels(diff.total());
-                    outcome.status = if self.tolerance.accepts(&diff) {
+            match compare_resolved(expected, actual, &resolved)? {
+                Ok(Compared { diff, image, flip }) => {
+                    outcome.allowed = tolerance.allowed_pixels(diff.total());
+                    let flip_ok = flip.as_ref().is_none_or(|(_, broken)| broken.is_empty());
+                    outcome.status = if tolerance.accepts(&diff) && flip_ok {
                         GoldenStatus::Matched
                     } else {
                         GoldenStatus::Differs
                     };
-                    if diff.any_over_threshold() {
+                    if diff.any_over_threshold() || !flip_ok {
                         diff_image = image;
                     }
                     outcome.diff = Some(diff);
+                    outcome.flip = flip;
                 }
                 Err(m) => outcome.status = GoldenStatus::SizeMismatch(m),
             }
@@ -236,7 +274,7 @@ fn remove_stale(paths: &[&Path]) {
 }
 
 /// Asserts that `actual` matches the golden PNG at `golden` within `tolerance`, for cargo
-/// tests. On failure writes `NAME.actual.png` and `NAME.diff.png` beside the golden and
+/// tests. On failure writes `NAME.new.png` and `NAME.diff.png` beside the golden and
 /// panics with the counts and the paths; with `FLIPBOOK_UPDATE=1` rewrites the golden and
 /// still panics, so the new image is looked at before it is trusted.
 ///
@@ -349,6 +387,7 @@ mod tests {
         GoldenCheck {
             tolerance: Tolerance::default(),
             update,
+            out_dir: None,
         }
     }
 
@@ -368,16 +407,13 @@ mod tests {
         assert!(!g.exists());
         assert_eq!(
             o.actual_file.as_deref(),
-            Some(&*dir.path().join("sub/a.actual.png"))
+            Some(&*dir.path().join("sub/a.new.png"))
         );
         let o = check(true).check(&a, &g).unwrap();
         assert_eq!(o.status, GoldenStatus::Updated);
         assert!(!o.passed(), "an updated golden fails its run");
         assert_eq!(read_png(&g).unwrap().image, a);
-        assert!(
-            !artifact_path(&g, "actual").exists(),
-            "stale artifact removed"
-        );
+        assert!(!artifact_path(&g, "new").exists(), "stale artifact removed");
         // The next run passes, and updating a matching golden leaves its bytes alone.
         let before = fs::read(&g).unwrap();
         assert!(check(false).check(&a, &g).unwrap().passed());
@@ -419,10 +455,11 @@ mod tests {
                 ..Tolerance::default()
             },
             update: false,
+            out_dir: None,
         };
         assert!(lenient.check(&changed, &g).unwrap().passed());
         assert!(!artifact_path(&g, "diff").exists());
-        assert!(!artifact_path(&g, "actual").exists());
+        assert!(!artifact_path(&g, "new").exists());
     }
 
     #[test]

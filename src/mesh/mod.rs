@@ -1,25 +1,31 @@
-//! Triangle meshes in object space: the built-in shapes and imported files.
+//! Triangle meshes in object space: the built-in shapes, imported files and Bezier patches.
 //!
 //! ```text
 //! builtin.rs  BuiltinMesh and the one table of shapes: names, parameters, limits, defaults
 //! shapes.rs   the geometry of each built-in (centred on the origin, counter-clockwise
 //!             seen from outside)
 //! obj.rs      Wavefront OBJ files
+//! bpt.rs      the .bpt text format → Bezier patches (file, line and column in every error)
+//! patch.rs    Bezier patches → a welded, watertight, consistently oriented triangle mesh
 //! ```
 //!
 //! Adding a built-in shape touches `builtin.rs` (its variant, its row in [`SHAPES`] and its
 //! arm in [`Mesh::builtin`]) and `shapes.rs` (its geometry); the scene loader reads the table.
 
+mod bpt;
 mod builtin;
 mod obj;
+mod patch;
 mod shapes;
 #[cfg(test)]
 mod tests;
 
 use glam::Vec3;
 
+pub use bpt::{parse_bpt, MAX_PATCHES};
 pub use builtin::{BuiltinMesh, Param, ParamKind, Shape, SHAPES};
 pub use obj::MeshError;
+pub use patch::{patch_mesh, DEFAULT_SUBDIVISIONS, MAX_SUBDIVISIONS};
 
 /// An indexed triangle mesh in object space.
 #[derive(Debug, Clone, PartialEq)]

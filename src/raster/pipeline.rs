@@ -53,17 +53,34 @@ use super::tile::for_each_tile;
 use super::tile::{draw_tile, prepare, tile_rect, BACKGROUND, TILE};
 use crate::output::{Image, PixelFormat};
 
-fn rasterize_n<const S: usize>(draw: &mut DrawList, vp: &Viewport, sh: &Shading) -> Image {
+fn rasterize_n<const S: usize>(
+    draw: &mut DrawList,
+    vp: &Viewport,
+    sh: &Shading,
+    want_depth: bool,
+) -> (Image, Vec<f32>) {
     let p = prepare(draw, vp);
     let draw = &*draw;
     let width = vp.width as usize;
     let mut pixels = vec![0u8; width * vp.height as usize * 3];
+    let mut depth_out = if want_depth {
+        vec![f32::INFINITY; width * vp.height as usize]
+    } else {
+        Vec::new()
+    };
+    let bands = (vp.height as usize).div_ceil(TILE);
+    let mut depth_bands: Vec<&mut [f32]> = if want_depth {
+        depth_out.chunks_mut(TILE * width).collect()
+    } else {
+        (0..bands).map(|_| Default::default()).collect()
+    };
     // Rows of tiles in parallel (rayon): each band of TILE image rows is one task with its
     // own buffers. Every tile is computed the same way whichever thread takes it, so the
     // image does not depend on the thread count. Inside a frame-parallel job this only
     // helps when there are fewer frames than threads.
     pixels
         .par_chunks_mut(TILE * width * 3)
+        .zip(depth_bands.par_iter_mut())
         .enumerate()
         .for_each_init(
             || {
@@ -74,11 +91,14 @@ fn rasterize_n<const S: usize>(draw: &mut DrawList, vp: &Viewport, sh: &Shading)
                     Batch::new(),
                 )
             },
-            |(depth, ids, acc, batch), (ty, band)| {
+            |(depth, ids, acc, batch), (ty, (band, depth_band))| {
                 for tx in 0..p.tiles_x {
                     let tile = tile_rect(tx, ty, vp);
                     let bin = ty * p.tiles_x + tx;
                     draw_tile::<S>(&p.setups, &p.bins[bin], tile, vp, depth, ids, draw);
+                    if !depth_band.is_empty() {
+                        eye_depth::<S>(tile, ty, width, vp, depth, depth_band);
+                    }
                     let blend = &p.blend_bins[bin];
                     resolve_tile::<S>(
                         draw, &p.setups, tile, ids, depth, blend, vp, sh, band, acc, batch,
@@ -86,18 +106,55 @@ fn rasterize_n<const S: usize>(draw: &mut DrawList, vp: &Viewport, sh: &Shading)
                 }
             },
         );
-    Image {
+    let img = Image {
         width: vp.width,
         height: vp.height,
         format: PixelFormat::Rgb8,
         pixels,
+    };
+    (img, depth_out)
+}
+
+/// One tile's per-pixel eye depth: the nearest depth `z = max_k z_k` over the pixel's
+/// samples, turned back into a distance along the view axis: `w = 1/z` (perspective,
+/// `z = 1/w`) or `d = (2 − z)·far` (orthographic, `z = 2 − d/far`); `∞` where no sample is
+/// covered.
+fn eye_depth<const S: usize>(
+    tile: [i32; 4],
+    ty: usize,
+    width: usize,
+    vp: &Viewport,
+    depth: &[f32],
+    out: &mut [f32],
+) {
+    for py in tile[1]..tile[3] {
+        for px in tile[0]..tile[2] {
+            let base = ((py - tile[1]) as usize * TILE + (px - tile[0]) as usize) * S;
+            let nearest = depth[base..base + S].iter().fold(0f32, |a, &b| a.max(b));
+            let row = py as usize - ty * TILE;
+            out[row * width + px as usize] = if nearest <= 0.0 {
+                f32::INFINITY
+            } else if vp.orthographic {
+                (2.0 - nearest) * vp.far as f32
+            } else {
+                1.0 / nearest
+            };
+        }
     }
 }
 
 /// Rasterizes and shades a draw list. Clipping appends vertices to `draw.vertices`.
 #[must_use]
 pub fn rasterize(draw: &mut DrawList, vp: &Viewport, sh: &Shading) -> Image {
-    dispatch_samples!(vp.pattern.len(), rasterize_n, draw, vp, sh)
+    dispatch_samples!(vp.pattern.len(), rasterize_n, draw, vp, sh, false).0
+}
+
+/// [`rasterize`], and the eye depth `w` (distance along the view axis) of the nearest
+/// visible surface in each pixel, row-major, `f32::INFINITY` for the background: what the
+/// motion-path overlay is depth-tested against. The image is the same as [`rasterize`]'s.
+#[must_use]
+pub fn rasterize_with_depth(draw: &mut DrawList, vp: &Viewport, sh: &Shading) -> (Image, Vec<f32>) {
+    dispatch_samples!(vp.pattern.len(), rasterize_n, draw, vp, sh, true)
 }
 
 #[cfg(test)]

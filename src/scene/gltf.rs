@@ -184,6 +184,7 @@ fn fixed_camera(t: DVec3, r: glam::DQuat) -> Camera {
         },
         projection: CameraProjection::Perspective,
         node: None,
+        fov: None,
     }
 }
 

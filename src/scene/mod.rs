@@ -2,6 +2,7 @@
 //!
 //! The model in `model.rs` is what the renderer and the plots read.
 
+mod arcball;
 mod gltf;
 mod keys;
 mod load;
@@ -10,12 +11,16 @@ mod load_tests;
 mod mesh;
 mod model;
 mod objects;
+mod patches;
 mod raw;
 mod rows;
+#[cfg(test)]
+mod surface_tests;
 
 #[cfg(test)]
 mod fuzz;
 
+pub use arcball::{arcball_drag, arcball_key, arcball_point};
 pub use gltf::SceneOptions;
 pub use load::LoadError;
 pub use model::{

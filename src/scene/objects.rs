@@ -9,14 +9,22 @@ use toml::Spanned;
 use super::load::{Loader, Result};
 use super::raw;
 use super::{BuiltinMesh, MeshSpec, Object};
-use crate::anim::{Hierarchy, HierarchyError};
+use glam::DQuat;
+
+use super::keys::{ArcballFrame, KeyContext};
+use crate::anim::{Animation, Hierarchy, HierarchyError};
 
 impl Loader<'_> {
     /// Objects in file order, and their parent links.
+    ///
+    /// Objects are built parents first, so that an arcball key can use its parent's world
+    /// rotation at the key's time (`eye` is the camera's animation, `size` the render size).
     #[allow(clippy::type_complexity)]
     pub(super) fn objects(
         &self,
         raws: Vec<Spanned<raw::Object>>,
+        eye: &Animation,
+        size: (f64, f64),
     ) -> Result<(Vec<Object>, Hierarchy, Vec<super::ModelInstance>)> {
         let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
         for o in &raws {
@@ -71,19 +79,65 @@ impl Loader<'_> {
             parents.push(p);
         }
         let hierarchy = self.hierarchy(&raws, &parents, &names)?;
-        let mut objects = Vec::with_capacity(raws.len());
-        let mut models = Vec::new();
-        for (i, (o, parent)) in raws.into_iter().zip(parents).enumerate() {
-            let (object, model) = self.object(o.into_inner(), parent)?;
-            if let Some(m) = model {
-                models.push(super::ModelInstance {
-                    model: std::sync::Arc::new(m),
-                    parent: Some(i),
-                    prefix: format!("{}/", object.name),
-                });
+        let n = raws.len();
+        let mut raws: Vec<Option<raw::Object>> =
+            raws.into_iter().map(|o| Some(o.into_inner())).collect();
+        let mut built: Vec<Option<Object>> = (0..n).map(|_| None).collect();
+        let mut placed: Vec<Option<crate::gltf::Model>> = (0..n).map(|_| None).collect();
+        for i in 0..n {
+            // The chain of i's ancestors not built yet, built from the top down.
+            let mut chain = Vec::new();
+            let mut j = Some(i);
+            while let Some(k) = j {
+                if built[k].is_some() {
+                    break;
+                }
+                chain.push(k);
+                j = parents[k];
             }
-            objects.push(object);
+            for &k in chain.iter().rev() {
+                let Some(raw) = raws[k].take() else { continue };
+                let (object, model) = {
+                    let (built, parents) = (&built, &parents);
+                    // R_parent(t): the parent's world rotation, composed up its chain.
+                    let parent = move |t: f64| {
+                        let mut r = DQuat::IDENTITY;
+                        let mut p = parents[k];
+                        while let Some(q) = p {
+                            if let Some(o) = &built[q] {
+                                r = o.animation.pose_at(t).r * r;
+                            }
+                            p = parents[q];
+                        }
+                        r
+                    };
+                    let ctx = KeyContext {
+                        camera: false,
+                        arcball: Some(ArcballFrame {
+                            size,
+                            eye,
+                            parent: &parent,
+                        }),
+                    };
+                    self.object(raw, parents[k], &ctx)?
+                };
+                placed[k] = model;
+                built[k] = Some(object);
+            }
         }
+        let objects: Vec<Object> = built.into_iter().flatten().collect();
+        // Models in object order, each under its object.
+        let models = placed
+            .into_iter()
+            .enumerate()
+            .filter_map(|(i, m)| {
+                Some(super::ModelInstance {
+                    model: std::sync::Arc::new(m?),
+                    parent: Some(i),
+                    prefix: format!("{}/", objects[i].name),
+                })
+            })
+            .collect();
         Ok((objects, hierarchy, models))
     }
 
@@ -117,6 +171,7 @@ impl Loader<'_> {
         &self,
         o: raw::Object,
         parent: Option<usize>,
+        ctx: &KeyContext,
     ) -> Result<(Object, Option<crate::gltf::Model>)> {
         let name = o.name.clone().map(Spanned::into_inner).unwrap_or_default();
         let model = self.model(&o)?;
@@ -161,23 +216,34 @@ impl Loader<'_> {
             o.interpolation,
             o.ends,
             &o.keys,
+            ctx,
         )?;
-        Ok((
-            Object {
-                name,
-                mesh,
-                mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
-                color,
-                scale,
-                unlit: o.unlit.unwrap_or(false),
-                parent,
-                ks: ks as f32,
-                shininess: shininess as f32,
-                motion_path: o.motion_path.unwrap_or(false),
-                animation,
-            },
-            model,
-        ))
+        let (motion_path, motion_handles) =
+            match o.motion_path.as_ref().map(|m| (m.get_ref(), m.span())) {
+                None => (false, false),
+                Some((raw::MotionPath::Show(b), _)) => (*b, false),
+                Some((raw::MotionPath::Named(s), _)) if s == "keys" => (true, true),
+                Some((raw::MotionPath::Named(s), span)) => return Err(self.err(
+                    span,
+                    format!("motion_path = \"{s}\" is not an option"),
+                    "motion_path is true, false, or \"keys\" (the path with its Bezier controls)",
+                )),
+            };
+        let object = Object {
+            name,
+            mesh,
+            mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
+            color,
+            scale,
+            unlit: o.unlit.unwrap_or(false),
+            parent,
+            ks: ks as f32,
+            shininess: shininess as f32,
+            motion_path,
+            motion_handles,
+            animation,
+        };
+        Ok((object, model))
     }
 
     /// `model = "file.glb"` with its `animation` and `gltf_scene`, loaded.

@@ -23,15 +23,17 @@ mod bezier;
 mod channel;
 mod hermite;
 mod mode;
+mod patch;
 mod quat;
 mod value;
 
 #[cfg(test)]
 mod properties;
 
-pub use bezier::{CubicBezier, DeCasteljau, PreparedBezier};
+pub use bezier::{de_casteljau, de_casteljau_levels, CubicBezier, DeCasteljau, PreparedBezier};
 pub use channel::{Channel, ChannelError, Key, Segment};
 pub use hermite::{hermite_keys, HermiteKey};
 pub use mode::{Ends, Interpolation};
+pub use patch::{bernstein, BezierPatch, PatchSample, MAX_PATCH_DEGREE};
 pub use quat::{qpow, short, slerp};
 pub use value::{QuatArc, SplineValue};

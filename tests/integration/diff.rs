@@ -8,11 +8,17 @@ use flipbook::{read_png, write_png_atomic, PixelFormat, PngLevel};
 use crate::util::{assert_status, flipbook, run, stderr, stdout, tmp, write};
 
 /// A smooth 32×20 gradient (no two neighbours equal), with `changes` applied.
-fn png(dir: &Path, name: &str, changes: &[((u32, u32), [u8; 3])]) -> PathBuf {
+pub fn png(dir: &Path, name: &str, changes: &[((u32, u32), [u8; 3])]) -> PathBuf {
     png_sized(dir, name, 32, 20, changes)
 }
 
-fn png_sized(dir: &Path, name: &str, w: u32, h: u32, changes: &[((u32, u32), [u8; 3])]) -> PathBuf {
+pub fn png_sized(
+    dir: &Path,
+    name: &str,
+    w: u32,
+    h: u32,
+    changes: &[((u32, u32), [u8; 3])],
+) -> PathBuf {
     let mut px = Vec::new();
     for y in 0..h {
         for x in 0..w {
@@ -133,7 +139,7 @@ fn frame_dirs(t: &Path) {
     write(t, "actual/notes.txt", "not an image");
     // Artifacts of a failed golden check are not frames.
     png(t, "expected/frame_0000.diff.png", &[]);
-    png(t, "expected/frame_0000.actual.png", &[]);
+    png(t, "expected/frame_0000.new.png", &[]);
 }
 
 #[test]
@@ -161,6 +167,14 @@ fn directories_report_missing_extra_and_size_mismatch() {
     ] {
         assert!(s.contains(line), "no `{line}` in\n{s}");
     }
+    // Pairs are compared in parallel but reported in name order.
+    let at: Vec<usize> = (0..5)
+        .map(|k| s.find(&format!("frame_000{k}.png")).unwrap())
+        .collect();
+    assert!(
+        at.windows(2).all(|w| w[0] < w[1]),
+        "not in name order:\n{s}"
+    );
     assert!(!s.contains("notes.txt") && !s.contains(".diff.png"), "{s}");
     // One diff image, for the one pair with a pixel over the threshold.
     let mut made: Vec<_> = std::fs::read_dir(t.path().join("diffs"))

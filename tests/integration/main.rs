@@ -3,14 +3,22 @@
 
 mod util;
 
+mod ci;
 mod diff;
 mod encode;
 mod farm;
 mod farm_examples;
+mod flip;
 mod gltf;
 mod golden;
 mod materials;
+mod mutation;
 mod plot;
 mod poses;
 mod raycast;
 mod render;
+mod report;
+mod review;
+mod settings;
+mod surfaces;
+mod translucent;
