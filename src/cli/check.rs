@@ -56,14 +56,14 @@ pub struct Args {
     /// Print only the failures and the total.
     #[arg(short, long)]
     quiet: bool,
-    #[command(flatten)]
-    select: super::scene_args::SceneArgs,
     /// Write the failure artifacts (NAME.new.png, NAME.diff.png) into DIR instead of beside
     /// the goldens, e.g. to upload as a CI artifact for `flipbook review --from DIR`.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     #[command(flatten)]
     ci: CiArgs,
+    #[command(flatten)]
+    select: super::scene_args::SceneArgs,
 }
 
 /// `0,12,20..24` or `1-3,5` → the frames, sorted, without repeats, all below `total` (the

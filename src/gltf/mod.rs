@@ -10,6 +10,8 @@
 //! model.rs      the selected scene: nodes, names, local and world transforms, cameras
 //! material.rs   materials, textures, samplers, images → shading materials, decoded textures
 //! light.rs      KHR_lights_punctual → punctual lights placed by their nodes
+//! select.rs     picking animations, scenes and cameras by name or index; camera checks
+//! trs.rs        T, R, S and matrix decomposition
 //! ```
 
 mod accessor;
@@ -21,9 +23,13 @@ mod material;
 mod mesh;
 mod model;
 mod raw;
+mod select;
+mod trs;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_input;
 
 pub use accessor::{decode, Decoded};
 pub use animation::{RotationChannel, SamplerMode, VecChannel};

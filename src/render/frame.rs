@@ -105,11 +105,11 @@ impl Renderer {
                 None => {
                     let m = Arc::new(match &o.mesh {
                         MeshSpec::Builtin(b) => Mesh::builtin(*b),
-                        MeshSpec::Model(_) => Mesh::empty(false),
                         MeshSpec::Patches {
                             patches,
                             subdivisions,
                         } => patch_mesh(patches, *subdivisions),
+                        MeshSpec::Model(_) => Mesh::empty(false),
                         MeshSpec::Obj(path) => Mesh::load_obj(path).map_err(|source| {
                             let (line, column) = o.mesh_at.unwrap_or((1, 1));
                             RenderError::Mesh {

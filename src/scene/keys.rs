@@ -72,14 +72,14 @@ impl Loader<'_> {
             }
             if k.translation.is_none()
                 && k.rotation.is_none()
-                && k.fov.is_none()
                 && k.scale.is_none()
+                && k.fov.is_none()
             {
                 return Err(self.err(
                     key.span(),
                     format!("{owner}: keys[{i}] sets neither translation, rotation nor scale"),
                     if ctx.camera {
-                        "a camera key sets translation = [x, y, z], rotation = { … }, fov = degrees, or several of them"
+                        "a camera key sets translation = [x, y, z], rotation = { … }, fov = degrees, or several"
                     } else {
                         "a key sets translation = [x, y, z], rotation = { … }, scale = [x, y, z] (or a number), or several of them"
                     },

@@ -19,6 +19,7 @@ impl Loader<'_> {
     ///
     /// Objects are built parents first, so that an arcball key can use its parent's world
     /// rotation at the key's time (`eye` is the camera's animation, `size` the render size).
+    /// The glTF models that objects place (`model =`) come back in object order.
     #[allow(clippy::type_complexity)]
     pub(super) fn objects(
         &self,
@@ -121,18 +122,17 @@ impl Loader<'_> {
                     };
                     self.object(raw, parents[k], &ctx)?
                 };
-                placed[k] = model;
                 built[k] = Some(object);
+                placed[k] = model;
             }
         }
         let objects: Vec<Object> = built.into_iter().flatten().collect();
-        // Models in object order, each under its object.
         let models = placed
             .into_iter()
             .enumerate()
             .filter_map(|(i, m)| {
-                Some(super::ModelInstance {
-                    model: std::sync::Arc::new(m?),
+                m.map(|m| super::ModelInstance {
+                    model: std::sync::Arc::new(m),
                     parent: Some(i),
                     prefix: format!("{}/", objects[i].name),
                 })
@@ -229,21 +229,23 @@ impl Loader<'_> {
                     "motion_path is true, false, or \"keys\" (the path with its Bezier controls)",
                 )),
             };
-        let object = Object {
-            name,
-            mesh,
-            mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
-            color,
-            scale,
-            unlit: o.unlit.unwrap_or(false),
-            parent,
-            ks: ks as f32,
-            shininess: shininess as f32,
-            motion_path,
-            motion_handles,
-            animation,
-        };
-        Ok((object, model))
+        Ok((
+            Object {
+                name,
+                mesh,
+                mesh_at: (o.mesh.as_ref()).map(|m| crate::diag::line_col(self.src, m.span().start)),
+                color,
+                scale,
+                unlit: o.unlit.unwrap_or(false),
+                parent,
+                ks: ks as f32,
+                shininess: shininess as f32,
+                motion_path,
+                motion_handles,
+                animation,
+            },
+            model,
+        ))
     }
 
     /// `model = "file.glb"` with its `animation` and `gltf_scene`, loaded.
