@@ -430,3 +430,60 @@ fn srgb_texels_round_trip_through_linear_shading() {
     assert_eq!(px(&img, 1, 0), [188; 3]);
     assert!((srgb_to_linear(188.0 / 255.0) - 0.5).abs() < 0.01);
 }
+
+#[test]
+fn runs_of_textured_pixels_equal_the_per_pixel_surface_bit_for_bit() {
+    // The resolve stage shades runs of fully covered pixels through `Corners::surfaces`;
+    // with a trilinear base texture, an emissive texture and vertex colours on a quad in
+    // perspective, every lane must be the `Setup::surface` of its pixel centre, exactly.
+    let trilinear = Sampler {
+        mag: Filter::Linear,
+        min: Filter::Linear,
+        mip: Some(Filter::Linear),
+        ..NEAREST
+    };
+    let mut m = textured(0, trilinear);
+    m.vertex_color = true;
+    m.emissive_texture = m.base_texture;
+    let mut d = DrawList {
+        textures: Arc::new(vec![checker(16, 2)]),
+        materials: vec![m],
+        ..Default::default()
+    };
+    quad(
+        &mut d,
+        [3.0, 2.0, 60.0, 41.0],
+        [1.0, 3.0, 7.0, 2.0],
+        0,
+        64,
+        48,
+        false,
+    );
+    for (k, v) in d.vertices.iter_mut().enumerate() {
+        v.color = Vec4::new(0.2 + 0.2 * k as f32, 0.9, 0.5 / (k + 1) as f32, 1.0);
+    }
+    let vp = viewport(64, 48, 1);
+    let p = super::tile::prepare(&mut d, &vp);
+    assert_eq!(p.setups.len(), 2);
+    for (id, s) in p.setups.iter().enumerate() {
+        let mut corners = super::setup::Corners::new();
+        corners.load(id as u32, s, &d);
+        for py in (4..40).step_by(5) {
+            for px0 in (5..50).step_by(7) {
+                let mut seen = 0;
+                corners.surfaces(s, px0, py, super::setup::RUN, &d, |j, got| {
+                    let x = (px0 + j as i32) as f32 + 0.5;
+                    let want = s.surface(x, py as f32 + 0.5, &d);
+                    assert_eq!(
+                        *got,
+                        want,
+                        "triangle {id}, pixel ({}, {py})",
+                        px0 + j as i32
+                    );
+                    seen += 1;
+                });
+                assert_eq!(seen, super::setup::RUN);
+            }
+        }
+    }
+}
