@@ -11,6 +11,7 @@
 //! anim    RBTs, channels, parent chains (`Hierarchy`) → world pose of every object at t
 //! deform/ morph targets, then skins → deformed vertices of a frame
 //! mesh/   built-in meshes and OBJ files → triangles
+//! texture/ PNG / JPEG → mip chains → filtered, wrapped samples
 //! raster/ triangles → pixels (our own half-space rasterizer)
 //! render/ scene → frames on disk: farm frame lists, shards (`--shard auto`), threads,
 //!         preview, contact sheet, stale temporary files, video while rendering
@@ -56,6 +57,7 @@ mod raster;
 mod render;
 mod scene;
 mod spline;
+mod texture;
 
 // Scene files → the validated model.
 pub use scene::{
@@ -85,8 +87,15 @@ pub use deform::{
 
 // Triangles → pixels.
 pub use raster::{
-    blinn_phong, rasterize, rasterize_with_depth, DrawList, Material, SamplePattern, Shading,
-    Surface, Triangle, Vertex, Viewport, BACKGROUND, SUB_BITS, TILE,
+    blinn_phong, blinn_phong_terms, rasterize, rasterize_with_depth, AlphaMode, Attributes,
+    DrawList, LightKind, Material, PunctualLight, SamplePattern, Shading, Surface, TextureRef,
+    Triangle, Vertex, Viewport, BACKGROUND, SUB_BITS, TILE,
+};
+
+// Images → textures → samples.
+pub use texture::{
+    check_texture_size, encode_srgb8, linear_to_srgb, srgb_to_linear, ColorSpace, Filter, Sampler,
+    Texture, TextureError, UvTransform, Wrap,
 };
 
 // Scenes → frames on disk: `flipbook render`'s jobs.

@@ -12,6 +12,10 @@ pub const MAX_SIDE: u32 = 16384;
 /// The most pixels a rendered frame may have: 2²⁶ = 64 Mi (for example 8192 × 8192).
 pub const MAX_PIXELS: u64 = 1 << 26;
 
+/// The most pixels a texture image may have (as a frame: 2²⁶ = 64 Mi); each side is also at
+/// most [`MAX_SIDE`]. Larger images are refused from their header, before decoding.
+pub const MAX_TEXTURE_PIXELS: u64 = 1 << 26;
+
 /// The largest scene `fps`.
 pub const MAX_FPS: f64 = 10_000.0;
 

@@ -8,6 +8,8 @@
 //! animation.rs  samplers → spline channels (STEP, LINEAR, CUBICSPLINE)
 //! mesh.rs       primitives → triangles with their attributes
 //! model.rs      the selected scene: nodes, names, local and world transforms, cameras
+//! material.rs   materials, textures, samplers, images → shading materials, decoded textures
+//! light.rs      KHR_lights_punctual → punctual lights placed by their nodes
 //! select.rs     picking animations, scenes and cameras by name or index; camera checks
 //! trs.rs        T, R, S and matrix decomposition
 //! deform.rs     skins, JOINTS_n/WEIGHTS_n and morph targets, read and checked
@@ -21,6 +23,8 @@ mod deform;
 mod deformed;
 mod error;
 mod file;
+mod light;
+mod material;
 mod mesh;
 mod model;
 mod raw;
@@ -39,6 +43,8 @@ pub use deform::{MeshDeform, PrimitiveDeform};
 pub use deformed::{DeformScratch, Deformation, Space};
 pub use error::{GltfError, GltfErrorKind};
 pub use file::{is_gltf, Document, MAX_BYTES};
+pub use light::{node_light, place, read_lights, RawLight, RawSpot};
+pub use material::{MaterialError, MaterialSource, MaterialTable, RawImage};
 pub use mesh::{MeshData, Primitive};
 pub use model::{decompose, Local, Model, Node, Projection, Selection, Trs};
 pub use weights::WeightsTrack;

@@ -31,6 +31,8 @@ fn lerp_vertex(a: &Vertex, b: &Vertex, t: f64) -> Vertex {
         clip: a.clip + (b.clip - a.clip) * t,
         world: a.world + (b.world - a.world) * tf,
         normal: a.normal + (b.normal - a.normal) * tf,
+        uv: [0, 1].map(|k| a.uv[k] + (b.uv[k] - a.uv[k]) * tf),
+        color: a.color + (b.color - a.color) * tf,
     }
 }
 

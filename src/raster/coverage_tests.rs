@@ -9,15 +9,15 @@ use glam::{DVec4, Vec3};
 use proptest::prelude::*;
 
 use super::draw::{DrawList, Triangle, Vertex, Viewport};
+use super::material::Material;
 use super::pipeline::visibility;
 use super::samples::SamplePattern;
 use super::setup::ONE;
-use super::shade::Material;
 use super::tile::{prepare, BACKGROUND};
 
 /// The visibility buffer (triangle material per pixel and sample) by brute force.
 fn oracle(draw: &mut DrawList, vp: &Viewport) -> Vec<u32> {
-    let (setups, _, _, _) = prepare(draw, vp);
+    let setups = prepare(draw, vp).setups;
     let (w, h, n) = (vp.width as usize, vp.height as usize, vp.pattern.len());
     let mut depth = vec![0f32; w * h * n];
     let mut ids = vec![BACKGROUND; w * h * n];
@@ -59,23 +59,18 @@ fn draw_list(tris: &[[(f64, f64, f64); 3]], vw: u32, vh: u32) -> DrawList {
         let base = d.vertices.len() as u32;
         for &(x, y, w) in t {
             let (xn, yn) = (2.0 * x / f64::from(vw) - 1.0, 1.0 - 2.0 * y / f64::from(vh));
-            d.vertices.push(Vertex {
-                clip: DVec4::new(xn * w, yn * w, 0.0, w),
-                world: Vec3::ZERO,
-                normal: Vec3::Z,
-            });
+            d.vertices.push(Vertex::new(
+                DVec4::new(xn * w, yn * w, 0.0, w),
+                Vec3::ZERO,
+                Vec3::Z,
+            ));
         }
         d.triangles.push(Triangle {
             v: [base, base + 1, base + 2],
             material: i as u32,
             cull_back: false,
         });
-        d.materials.push(Material {
-            color: Vec3::ONE,
-            ks: 0.0,
-            shininess: 1.0,
-            unlit: true,
-        });
+        d.materials.push(Material::flat(Vec3::ONE, 0.0, 1.0, true));
     }
     d
 }

@@ -1,10 +1,15 @@
 //! What a frame hands the rasterizer: clip-space vertices, triangles, materials, and the
 //! viewport (image size, samples, clip distances).
 
-use glam::{DVec4, Vec3};
+#![warn(missing_docs)]
 
+use std::sync::Arc;
+
+use glam::{DVec4, Vec2, Vec3, Vec4};
+
+use super::material::Material;
 use super::samples::SamplePattern;
-use super::shade::Material;
+use crate::texture::Texture;
 
 /// A vertex after the vertex stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,6 +22,24 @@ pub struct Vertex {
     pub world: Vec3,
     /// World-space normal (need not be unit length; it is renormalised after interpolation).
     pub normal: Vec3,
+    /// Texture coordinates `TEXCOORD_0` and `TEXCOORD_1` (read only by textured materials).
+    pub uv: [Vec2; 2],
+    /// Vertex colour, linear RGBA (read only by materials with `vertex_color`).
+    pub color: Vec4,
+}
+
+impl Vertex {
+    /// A vertex without texture coordinates (zero) or colour (white).
+    #[must_use]
+    pub fn new(clip: DVec4, world: Vec3, normal: Vec3) -> Vertex {
+        Vertex {
+            clip,
+            world,
+            normal,
+            uv: [Vec2::ZERO; 2],
+            color: Vec4::ONE,
+        }
+    }
 }
 
 /// A triangle of a draw list: vertex indices (counter-clockwise seen from its front),
@@ -32,7 +55,11 @@ pub struct Triangle {
     pub cull_back: bool,
 }
 
-/// Everything one frame draws.
+/// Everything one frame draws. Triangles whose material blends ([`AlphaMode::Blend`]) are
+/// composited after all the others, in draw-list order: the vertex stage puts them last,
+/// sorted back to front.
+///
+/// [`AlphaMode::Blend`]: super::material::AlphaMode::Blend
 #[derive(Debug, Clone, Default)]
 pub struct DrawList {
     /// Vertices after the vertex stage; clipping appends to them.
@@ -41,6 +68,9 @@ pub struct DrawList {
     pub triangles: Vec<Triangle>,
     /// Materials the triangles index.
     pub materials: Vec<Material>,
+    /// The textures that materials' [`TextureRef`](super::material::TextureRef)s index
+    /// (shared between frames).
+    pub textures: Arc<Vec<Texture>>,
 }
 
 /// Image size, samples and clip distances of a frame.

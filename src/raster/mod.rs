@@ -25,6 +25,10 @@ mod clip;
 mod coverage_tests;
 mod dispatch;
 mod draw;
+mod light;
+mod material;
+#[cfg(test)]
+mod material_tests;
 pub(crate) mod overlay;
 mod pipeline;
 mod resolve;
@@ -36,10 +40,12 @@ mod tests;
 mod tile;
 
 pub use draw::{DrawList, Triangle, Vertex, Viewport};
+pub use light::{LightKind, PunctualLight};
+pub use material::{blinn_phong_terms, AlphaMode, Attributes, Material, TextureRef};
 pub use pipeline::{rasterize, rasterize_with_depth};
 #[cfg(test)]
 use pipeline::{visibility, world_at_centres};
 pub use samples::SamplePattern;
 pub use setup::SUB_BITS;
-pub use shade::{blinn_phong, Material, Shading, Surface};
+pub use shade::{blinn_phong, Shading, Surface};
 pub use tile::{BACKGROUND, TILE};

@@ -59,7 +59,7 @@ fn rasterize_n<const S: usize>(
     sh: &Shading,
     want_depth: bool,
 ) -> (Image, Vec<f32>) {
-    let (setups, bins, tiles_x, _) = prepare(draw, vp);
+    let p = prepare(draw, vp);
     let draw = &*draw;
     let width = vp.width as usize;
     let mut pixels = vec![0u8; width * vp.height as usize * 3];
@@ -92,13 +92,17 @@ fn rasterize_n<const S: usize>(
                 )
             },
             |(depth, ids, acc, batch), (ty, (band, depth_band))| {
-                for tx in 0..tiles_x {
+                for tx in 0..p.tiles_x {
                     let tile = tile_rect(tx, ty, vp);
-                    draw_tile::<S>(&setups, &bins[ty * tiles_x + tx], tile, vp, depth, ids);
+                    let bin = ty * p.tiles_x + tx;
+                    draw_tile::<S>(&p.setups, &p.bins[bin], tile, vp, depth, ids, draw);
                     if !depth_band.is_empty() {
-                        eye_depth::<S>(tile, ty, width, depth, depth_band);
+                        eye_depth::<S>(tile, ty, width, vp, depth, depth_band);
                     }
-                    resolve_tile::<S>(draw, &setups, tile, ids, vp, sh, band, acc, batch);
+                    let blend = &p.blend_bins[bin];
+                    resolve_tile::<S>(
+                        draw, &p.setups, tile, ids, depth, blend, vp, sh, band, acc, batch,
+                    );
                 }
             },
         );
@@ -111,12 +115,15 @@ fn rasterize_n<const S: usize>(
     (img, depth_out)
 }
 
-/// One tile's per-pixel eye depth: `w = 1 / max_k(1/w_k)` over the pixel's samples (the
-/// nearest surface in it), `∞` where no sample is covered.
+/// One tile's per-pixel eye depth: the nearest depth `z = max_k z_k` over the pixel's
+/// samples, turned back into a distance along the view axis: `w = 1/z` (perspective,
+/// `z = 1/w`) or `d = (2 − z)·far` (orthographic, `z = 2 − d/far`); `∞` where no sample is
+/// covered.
 fn eye_depth<const S: usize>(
     tile: [i32; 4],
     ty: usize,
     width: usize,
+    vp: &Viewport,
     depth: &[f32],
     out: &mut [f32],
 ) {
@@ -125,10 +132,12 @@ fn eye_depth<const S: usize>(
             let base = ((py - tile[1]) as usize * TILE + (px - tile[0]) as usize) * S;
             let nearest = depth[base..base + S].iter().fold(0f32, |a, &b| a.max(b));
             let row = py as usize - ty * TILE;
-            out[row * width + px as usize] = if nearest > 0.0 {
-                1.0 / nearest
-            } else {
+            out[row * width + px as usize] = if nearest <= 0.0 {
                 f32::INFINITY
+            } else if vp.orthographic {
+                (2.0 - nearest) * vp.far as f32
+            } else {
+                1.0 / nearest
             };
         }
     }

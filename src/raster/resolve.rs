@@ -1,11 +1,31 @@
 //! Resolve: per pixel, shade each distinct visible triangle once (at the pixel centre when
 //! it covers every sample, else at the centroid of its samples), average the colours in 0–1
-//! weighted by sample share, and round to 8 bits.
+//! weighted by sample share, composite the blended triangles over that, and round to 8 bits
+//! (as stored, or sRGB-encoded).
+//!
+//! # Blending and its limits
+//!
+//! Triangles of `BLEND` materials do not enter the visibility buffer. After a tile's opaque
+//! (and alpha-tested) surfaces are resolved, each blended triangle, in draw-list order, is
+//! composited onto the pixels where it covers samples in front of the opaque depth:
+//!
+//! ```text
+//! a = alpha · covered/S,   colour ← (1 − a) · colour + a · shade(surface)
+//! ```
+//!
+//! shaded once per pixel like an opaque triangle. The vertex stage orders blended
+//! primitives back to front (by the distance of their centres from the eye), so the result
+//! is right for primitives that do not interpenetrate. The limits: blended triangles do not
+//! write depth and are not sorted among themselves inside a primitive, so a primitive that
+//! folds over itself, or two that intersect, composite in draw order rather than depth
+//! order; at an edge inside a pixel the covered share scales alpha (as alpha-to-coverage
+//! would), instead of blending per sample.
 
 use super::draw::{DrawList, Viewport};
 use super::setup::{Corners, Setup, RUN};
-use super::shade::{Batch, Shading};
-use super::tile::{BACKGROUND, TILE};
+use super::shade::{blinn_phong, Batch, Shading};
+use super::tile::{covered, BACKGROUND, TILE};
+use crate::texture::encode_srgb8;
 
 /// `round(255 · c)` for `c` in [0, 1] (NaN as 0): `⌊x⌋` of `x = clamp(c, 0, 1)·255 + ½`,
 /// the definition, computed without a float-to-integer conversion so that it vectorises
@@ -41,6 +61,8 @@ pub(super) fn resolve_tile<const S: usize>(
     setups: &[Setup],
     tile: [i32; 4],
     ids: &[u32],
+    depth: &[f32],
+    blend_bin: &[u32],
     vp: &Viewport,
     sh: &Shading,
     pixels: &mut [u8],
@@ -80,7 +102,7 @@ pub(super) fn resolve_tile<const S: usize>(
                 }
                 let s = &setups[first as usize];
                 corners.load(first, s, draw);
-                corners.surfaces(s, px, py, n, |j, surface| {
+                corners.surfaces(s, px, py, n, draw, |j, surface| {
                     acc[target + j] = [0.0; 3];
                     batch.push(surface, target + j, 1.0);
                     if batch.is_full() {
@@ -132,12 +154,16 @@ pub(super) fn resolve_tile<const S: usize>(
         }
     }
     batch.flush(sh, acc);
-    store_tile(tile, vp, acc, pixels);
+    if !blend_bin.is_empty() {
+        blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
+    }
+    store_tile(tile, vp, sh.srgb, acc, pixels);
 }
 
-/// Rounds a tile's accumulated colours to 8 bits into its band of image rows.
+/// Rounds a tile's accumulated colours to 8 bits (as stored, or sRGB-encoded when `srgb`)
+/// into its band of image rows.
 #[inline(never)]
-fn store_tile(tile: [i32; 4], vp: &Viewport, acc: &[[f32; 3]], pixels: &mut [u8]) {
+fn store_tile(tile: [i32; 4], vp: &Viewport, srgb: bool, acc: &[[f32; 3]], pixels: &mut [u8]) {
     let tw = (tile[2] - tile[0]) as usize;
     for py in tile[1]..tile[3] {
         // `pixels` is the band of image rows that starts with the tile's first row.
@@ -145,8 +171,72 @@ fn store_tile(tile: [i32; 4], vp: &Viewport, acc: &[[f32; 3]], pixels: &mut [u8]
         let r0 = (py - tile[1]) as usize * tw;
         // Flat channel-by-channel, so that the conversion vectorizes without shuffles.
         let src = acc[r0..r0 + tw].as_flattened();
-        for (out, &c) in pixels[row..row + tw * 3].iter_mut().zip(src) {
-            *out = to8(c);
+        let out = pixels[row..row + tw * 3].iter_mut().zip(src);
+        if srgb {
+            for (out, &c) in out {
+                *out = encode_srgb8(c);
+            }
+        } else {
+            for (out, &c) in out {
+                *out = to8(c);
+            }
+        }
+    }
+}
+
+/// Composites the blended triangles of `bin` over the resolved tile `acc` (module docs).
+#[allow(clippy::too_many_arguments)]
+fn blend_tile<const S: usize>(
+    draw: &DrawList,
+    setups: &[Setup],
+    tile: [i32; 4],
+    depth: &[f32],
+    bin: &[u32],
+    vp: &Viewport,
+    sh: &Shading,
+    acc: &mut [[f32; 3]],
+) {
+    let offsets: [(f32, f32); S] = std::array::from_fn(|k| vp.pattern.offset(k));
+    let tw = (tile[2] - tile[0]) as usize;
+    for &i in bin {
+        let s = &setups[i as usize];
+        let (x0, y0) = (s.bbox[0].max(tile[0]), s.bbox[1].max(tile[1]));
+        let (x1, y1) = (s.bbox[2].min(tile[2]), s.bbox[3].min(tile[3]));
+        for py in y0..y1 {
+            for px in x0..x1 {
+                let local = (py - tile[1]) as usize * TILE + (px - tile[0]) as usize;
+                let mask = covered::<S>(
+                    s,
+                    &vp.pattern.fixed,
+                    px,
+                    py,
+                    &depth[local * S..local * S + S],
+                );
+                if mask == 0 {
+                    continue;
+                }
+                let count = mask.count_ones();
+                let (x, y) = if count as usize == S {
+                    (px as f32 + 0.5, py as f32 + 0.5)
+                } else {
+                    let (mut cx, mut cy) = (0.0f32, 0.0f32);
+                    for k in 0..S {
+                        if mask & (1 << k) != 0 {
+                            cx += offsets[k].0;
+                            cy += offsets[k].1;
+                        }
+                    }
+                    let n = count as f32;
+                    (px as f32 + cx / n, py as f32 + cy / n)
+                };
+                let surface = s.surface(x, y, draw);
+                let c = blinn_phong(&surface, sh);
+                let a = surface.alpha.clamp(0.0, 1.0) * count as f32 / S as f32;
+                let t = &mut acc[(py - tile[1]) as usize * tw + (px - tile[0]) as usize];
+                for ch in 0..3 {
+                    t[ch] += (c[ch] - t[ch]) * a;
+                }
+            }
         }
     }
 }

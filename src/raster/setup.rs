@@ -1,7 +1,10 @@
 //! Triangle setup: project to pixels, snap to 1/4096 px, orient, apply the top-left rule,
 //! and prepare the screen-space gradients of the barycentrics and of the depth `1/w`.
 
+use glam::Vec2;
+
 use super::draw::{DrawList, Vertex, Viewport};
+use super::material::{Attributes, Material};
 use super::shade::Surface;
 use crate::limits::MAX_SIDE;
 
@@ -44,6 +47,10 @@ pub(super) struct Setup {
     pub(super) v: [u32; 3],
     pub(super) material: u32,
     pub(super) flip: bool,
+    /// The material's alpha is tested per sample (`MASK`): its cutoff.
+    pub(super) cutoff: Option<f32>,
+    /// The material blends: composited after the opaque pass, not in the visibility buffer.
+    pub(super) blend: bool,
 }
 
 /// Projects and snaps one triangle (all vertices inside the clip volume).
@@ -136,6 +143,8 @@ pub(super) fn snap(
         v,
         material,
         flip,
+        cutoff: None,
+        blend: false,
     })
 }
 
@@ -155,10 +164,11 @@ pub(super) fn perspective_weights(s: &Setup, x: f32, y: f32) -> [f32; 3] {
 impl Setup {
     /// The surface of this triangle at pixel position `(x, y)`, with perspective-correct
     /// attributes `attribute = Σ μ_i a_i` (see [`perspective_weights`]); the normal is
-    /// flipped on a back face that is drawn.
+    /// flipped on a back face that is drawn. A material that reads UVs or colours gets them
+    /// with their per-pixel derivatives ([`Setup::attributes`]) and its textures sampled.
     #[inline]
     pub(super) fn surface(&self, x: f32, y: f32, draw: &DrawList) -> Surface {
-        let material = draw.materials[self.material as usize];
+        let m = &draw.materials[self.material as usize];
         let mu = perspective_weights(self, x, y);
         let vs = self.v.map(|k| &draw.vertices[k as usize]);
         let position = vs[0].world * mu[0] + vs[1].world * mu[1] + vs[2].world * mu[2];
@@ -166,10 +176,76 @@ impl Setup {
         if self.flip {
             normal = -normal;
         }
-        Surface {
-            position,
-            normal,
-            material,
+        if !m.reads_attributes() {
+            return Surface::flat(position, normal, m);
+        }
+        let a = self.attributes(x, y, mu, vs);
+        let (base, emit) = m.base_and_emit(&a, &draw.textures);
+        Surface::new(position, normal, m, base.truncate(), base.w, emit)
+    }
+
+    /// Whether the alpha test of a `MASK` material passes at sample position `(x, y)`:
+    /// `alpha ≥ cutoff` (true for other materials).
+    #[inline]
+    pub(super) fn alpha_passes(&self, x: f32, y: f32, draw: &DrawList) -> bool {
+        let Some(cutoff) = self.cutoff else {
+            return true;
+        };
+        let m: &Material = &draw.materials[self.material as usize];
+        let mu = perspective_weights(self, x, y);
+        let vs = self.v.map(|k| &draw.vertices[k as usize]);
+        let alpha = if m.reads_attributes() {
+            m.alpha_at(&self.attributes(x, y, mu, vs), &draw.textures)
+        } else {
+            m.alpha
+        };
+        alpha >= cutoff
+    }
+
+    /// UVs and colour at `(x, y)` (weights `mu`), and the UVs' screen-space derivatives.
+    ///
+    /// With `q_i = λ_i / w_i` (the screen-space barycentrics `λ_i` are affine in `x`, `y`),
+    /// `Q = Σ q_i` and `a = Σ q_i a_i / Q`, the quotient rule gives, exactly at the point,
+    ///
+    /// ```text
+    /// ∂a/∂x = (Σ ∂q_i/∂x · a_i − a · ∂Q/∂x) / Q,   ∂q_i/∂x = ∂λ_i/∂x / w_i
+    /// ```
+    ///
+    /// (and the same in `y`): the derivatives of a perspective-correct attribute, per pixel.
+    fn attributes(&self, x: f32, y: f32, mu: [f32; 3], vs: [&Vertex; 3]) -> Attributes {
+        let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
+        let l1 = self.l1[0] * dx + self.l1[1] * dy;
+        let l2 = self.l2[0] * dx + self.l2[1] * dy;
+        let l0 = 1.0 - l1 - l2;
+        let q = l0 * self.iw[0] + l1 * self.iw[1] + l2 * self.iw[2];
+        let gx = [
+            -(self.l1[0] + self.l2[0]) * self.iw[0],
+            self.l1[0] * self.iw[1],
+            self.l2[0] * self.iw[2],
+        ];
+        let gy = [
+            -(self.l1[1] + self.l2[1]) * self.iw[0],
+            self.l1[1] * self.iw[1],
+            self.l2[1] * self.iw[2],
+        ];
+        let (qx, qy) = (gx[0] + gx[1] + gx[2], gy[0] + gy[1] + gy[2]);
+        let inv_q = 1.0 / q;
+        let mut uv = [Vec2::ZERO; 2];
+        let mut duv_dx = [Vec2::ZERO; 2];
+        let mut duv_dy = [Vec2::ZERO; 2];
+        for k in 0..2 {
+            let t = vs.map(|v| v.uv[k]);
+            let a = t[0] * mu[0] + t[1] * mu[1] + t[2] * mu[2];
+            uv[k] = a;
+            duv_dx[k] = (t[0] * gx[0] + t[1] * gx[1] + t[2] * gx[2] - a * qx) * inv_q;
+            duv_dy[k] = (t[0] * gy[0] + t[1] * gy[1] + t[2] * gy[2] - a * qy) * inv_q;
+        }
+        let color = vs[0].color * mu[0] + vs[1].color * mu[1] + vs[2].color * mu[2];
+        Attributes {
+            uv,
+            duv_dx,
+            duv_dy,
+            color,
         }
     }
 }
@@ -182,7 +258,7 @@ pub(super) const RUN: usize = 8;
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Corners {
     id: u32,
-    material: super::shade::Material,
+    material: Material,
     world: [glam::Vec3; 3],
     normal: [glam::Vec3; 3],
 }
@@ -192,12 +268,7 @@ impl Corners {
     pub(super) fn new() -> Corners {
         Corners {
             id: u32::MAX,
-            material: super::shade::Material {
-                color: glam::Vec3::ZERO,
-                ks: 0.0,
-                shininess: 1.0,
-                unlit: false,
-            },
+            material: Material::flat(glam::Vec3::ZERO, 0.0, 1.0, false),
             world: [glam::Vec3::ZERO; 3],
             normal: [glam::Vec3::ZERO; 3],
         }
@@ -218,7 +289,9 @@ impl Corners {
     /// Calls `each(j, surface)` for `j < count ≤ RUN` with the surface of the loaded
     /// triangle `s` at the pixel centre `(px + j + ½, py + ½)`: the same IEEE operations, in
     /// the same order, as [`Setup::surface`] per pixel (so the same bits), computed lane by
-    /// lane in arrays the compiler vectorises.
+    /// lane in arrays the compiler vectorises. A material that reads attributes gets its
+    /// UVs, their derivatives and its colour per lane from [`Setup::attributes`] with the
+    /// lane's weights, and its textures sampled, exactly as [`Setup::surface`] does.
     #[inline(always)]
     pub(super) fn surfaces(
         &self,
@@ -226,6 +299,7 @@ impl Corners {
         px: i32,
         py: i32,
         count: usize,
+        draw: &DrawList,
         mut each: impl FnMut(usize, &Surface),
     ) {
         type L = [f32; RUN];
@@ -253,11 +327,19 @@ impl Corners {
                 n[c][j] = if s.flip { -nn } else { nn };
             }
         }
+        let m = &self.material;
+        let textured = m.reads_attributes();
+        let vs = s.v.map(|k| &draw.vertices[k as usize]);
         for j in 0..count.min(RUN) {
-            let surface = Surface {
-                position: glam::Vec3::new(p[0][j], p[1][j], p[2][j]),
-                normal: glam::Vec3::new(n[0][j], n[1][j], n[2][j]),
-                material: self.material,
+            let position = glam::Vec3::new(p[0][j], p[1][j], p[2][j]);
+            let normal = glam::Vec3::new(n[0][j], n[1][j], n[2][j]);
+            let surface = if textured {
+                let x = (px + j as i32) as f32 + 0.5;
+                let a = s.attributes(x, y, [mu[0][j], mu[1][j], mu[2][j]], vs);
+                let (base, emit) = m.base_and_emit(&a, &draw.textures);
+                Surface::new(position, normal, m, base.truncate(), base.w, emit)
+            } else {
+                Surface::flat(position, normal, m)
             };
             each(j, &surface);
         }

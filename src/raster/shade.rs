@@ -1,78 +1,143 @@
 //! Shading: Blinn-Phong, as a scalar formula and as eight-lane SIMD batches side by side.
 //!
-//! The interface is [`Surface`] (what is seen at a point: position, normal, [`Material`]) and
-//! [`Shading`] (what lights it: eye, ambient, lights). The resolve stage interpolates a
-//! `Surface` per pixel (or per sample group) and queues it in a [`Batch`]; a batch shades up
-//! to [`LANES`] surfaces at once and adds `weight · colour` to their pixels. The scalar
-//! [`blinn_phong`] is the reference the batch is tested against (per channel within one
-//! level of 255).
+//! # The interface
+//!
+//! ```text
+//! Material (material.rs)  per triangle: factors, Blinn-Phong terms, textures, alpha mode
+//! Vertex (draw.rs)        per vertex: clip position, world position, normal, 2 UV sets, colour
+//!      │  setup.rs interpolates (perspective-correct) and samples the textures:
+//!      ▼
+//! Surface                 per shading point: position, normal, albedo, alpha, emission, terms
+//! Shading                 per frame: eye, ambient, punctual lights, background, encoding
+//!      │  Batch (8 lanes) or blinn_phong (scalar, the reference)
+//!      ▼
+//! linear colour in 0–1, accumulated per pixel, then encoded (as stored, or sRGB)
+//! ```
+//!
+//! Everything a shading point needs is in [`Surface`]: the resolve stage builds one per pixel
+//! (or per sample group) with [`Setup::surface`](super::setup::Setup::surface) and queues it
+//! in a [`Batch`]; a batch shades up to [`LANES`] surfaces at once and adds
+//! `weight · colour` to their pixels. The formula (see [`material`](super::material) for
+//! the terms) is
+//!
+//! ```text
+//! colour = albedo · ambient
+//!        + Σ_lights kd · albedo · E · max(N·L, 0)
+//!        + Σ_lights (N·L > 0 ? (ks + km · albedo) · E · max(N·H, 0)^shininess · c : 0)
+//!        + emit,                     clamped to [0, 1]
+//! ```
+//!
+//! with `(L, E)` from each [`PunctualLight`] at the point, `V = normalize(eye − p)`,
+//! `H = normalize(L + V)`, `c = N·L` when `spec_cosine` else 1. An unlit surface is its albedo.
+//! For a TOML object (`kd = 1`, `km = 0`, no emission, `c = 1`, directional lights) this is
+//! the rendering spec's Blinn-Phong to the bit. The scalar [`blinn_phong`] is the reference
+//! the batch is tested against (per channel within one level of 255).
+
+#![warn(missing_docs)]
 
 use glam::Vec3;
 
-/// How a triangle is shaded.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Material {
-    /// Albedo, 0–1.
-    pub color: Vec3,
-    /// Specular factor `ks`, 0 or more.
-    pub ks: f32,
-    /// Specular exponent, above 0.
-    pub shininess: f32,
-    /// Write `color` unchanged.
-    pub unlit: bool,
-}
+use super::light::{LightKind, PunctualLight};
+use super::material::Material;
 
-/// Lights, eye and background of a frame.
+/// Lights, eye, background and output encoding of a frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Shading {
     /// Eye position in world space.
     pub eye: Vec3,
     /// `albedo · ambient`.
     pub ambient: f32,
-    /// Directional lights: (`L`, the unit direction toward the light; colour).
-    pub lights: Vec<(Vec3, Vec3)>,
-    /// Colour of pixels (or samples) no triangle covers, 0–1.
+    /// The lights, each adding its diffuse and specular terms.
+    pub lights: Vec<PunctualLight>,
+    /// In the same space as the shaded colours (linear when `srgb`).
     pub background: Vec3,
+    /// Colours are linear and the frame is sRGB-encoded (glTF; TOML with
+    /// `color = "srgb"`); otherwise colours are written as they are (TOML's convention).
+    pub srgb: bool,
 }
 
-/// What a pixel sees: the interpolated surface point and the material of its triangle.
+/// What a shading point sees: the interpolated surface and its material's terms.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Surface {
-    /// World-space position, for the view vector.
+    /// World-space position, for the view vector and point lights.
     pub position: Vec3,
     /// World-space normal, not necessarily unit length (shading renormalises it).
     pub normal: Vec3,
-    /// The material of the triangle seen.
-    pub material: Material,
+    /// Base colour after textures and vertex colour, 0–1.
+    pub albedo: Vec3,
+    /// Base alpha (used by blending).
+    pub alpha: f32,
+    /// Emitted light.
+    pub emit: Vec3,
+    /// Diffuse weight ([`Material::kd`]).
+    pub kd: f32,
+    /// White specular weight ([`Material::ks`]).
+    pub ks: f32,
+    /// Albedo-coloured specular weight ([`Material::km`]).
+    pub km: f32,
+    /// Blinn-Phong exponent.
+    pub shininess: f32,
+    /// Weight the specular term by `N·L`.
+    pub spec_cosine: bool,
+    /// Write the albedo unchanged.
+    pub unlit: bool,
 }
 
-/// Blinn-Phong, exactly as the spec's Lighting section:
-///
-/// ```text
-/// colour = albedo · ambient
-///        + Σ albedo · light · max(N·L, 0)
-///        + Σ (N·L > 0 ? ks · light · max(N·H, 0)^shininess : 0)
-/// ```
-///
-/// with `N` the surface normal renormalised, `V = normalize(eye − p)`, `H = normalize(L + V)`, clamped to [0, 1].
-/// An unlit material returns its colour unchanged.
+impl Surface {
+    /// The surface of an untextured material at `position` with `normal`.
+    #[must_use]
+    pub fn flat(position: Vec3, normal: Vec3, m: &Material) -> Surface {
+        Surface::new(position, normal, m, m.color, m.alpha, m.emissive)
+    }
+
+    /// The surface of material `m` with its textured albedo, alpha and emission.
+    #[inline]
+    #[must_use]
+    pub fn new(
+        position: Vec3,
+        normal: Vec3,
+        m: &Material,
+        albedo: Vec3,
+        alpha: f32,
+        emit: Vec3,
+    ) -> Surface {
+        Surface {
+            position,
+            normal,
+            albedo,
+            alpha,
+            emit,
+            kd: m.kd,
+            ks: m.ks,
+            km: m.km,
+            shininess: m.shininess,
+            spec_cosine: m.spec_cosine,
+            unlit: m.unlit,
+        }
+    }
+}
+
+/// Blinn-Phong with punctual lights and emission, as the module docs say: the scalar
+/// reference of the batch.
 #[must_use]
 pub fn blinn_phong(s: &Surface, sh: &Shading) -> Vec3 {
-    let m = &s.material;
-    if m.unlit {
-        return m.color;
+    if s.unlit {
+        return s.albedo;
     }
     let n = s.normal.normalize_or_zero();
     let v = (sh.eye - s.position).normalize_or_zero();
-    let mut c = m.color * sh.ambient;
-    for &(l, light) in &sh.lights {
+    let mut c = s.albedo * sh.ambient;
+    for light in &sh.lights {
+        let (l, e) = light.incident(s.position);
         let ndl = n.dot(l);
         if ndl > 0.0 {
-            c += m.color * light * ndl;
+            c += s.kd * s.albedo * e * ndl;
             let h = (l + v).normalize_or_zero();
-            c += m.ks * light * pow(n.dot(h).max(0.0), m.shininess);
+            let cos = if s.spec_cosine { ndl } else { 1.0 };
+            c += (s.ks + s.km * s.albedo) * e * pow(n.dot(h).max(0.0), s.shininess) * cos;
         }
     }
+    c += s.emit;
     c.clamp(Vec3::ZERO, Vec3::ONE)
 }
 
@@ -99,20 +164,26 @@ fn pow(x: f32, e: f32) -> f32 {
 /// Shading requests are processed in batches of this many lanes, structure of arrays, so
 /// that the normalisations and powers of eight pixels run side by side (the compiler turns
 /// the lane loops into SIMD; each lane does the same IEEE operations as the scalar formula).
-const LANES: usize = 8;
+pub(super) const LANES: usize = 8;
+
+type L = [f32; LANES];
 
 /// Pending shading requests of one tile: for each lane the target pixel (index into the
-/// tile's accumulator), its weight (share of the pixel's samples), and the interpolated
-/// surface point, normal and material.
+/// tile's accumulator), its weight (share of the pixel's samples), and the surface.
 pub(super) struct Batch {
     n: usize,
     target: [usize; LANES],
-    weight: [f32; LANES],
-    p: [[f32; LANES]; 3],
-    nrm: [[f32; LANES]; 3],
-    albedo: [[f32; LANES]; 3],
-    ks: [f32; LANES],
-    shininess: [f32; LANES],
+    weight: L,
+    p: [L; 3],
+    nrm: [L; 3],
+    albedo: [L; 3],
+    emit: [L; 3],
+    kd: L,
+    ks: L,
+    km: L,
+    shininess: L,
+    /// 1 where the specular term is weighted by `N·L`, else 0.
+    spec_cosine: L,
     unlit: [bool; LANES],
 }
 
@@ -125,8 +196,12 @@ impl Batch {
             p: [[0.0; LANES]; 3],
             nrm: [[0.0; LANES]; 3],
             albedo: [[0.0; LANES]; 3],
+            emit: [[0.0; LANES]; 3],
+            kd: [0.0; LANES],
             ks: [0.0; LANES],
+            km: [0.0; LANES],
             shininess: [1.0; LANES],
+            spec_cosine: [0.0; LANES],
             unlit: [false; LANES],
         }
     }
@@ -142,24 +217,26 @@ impl Batch {
     #[inline]
     pub(super) fn push(&mut self, s: &Surface, target: usize, weight: f32) {
         let i = self.n;
-        let m = &s.material;
         for c in 0..3 {
             self.p[c][i] = s.position[c];
             self.nrm[c][i] = s.normal[c];
-            self.albedo[c][i] = m.color[c];
+            self.albedo[c][i] = s.albedo[c];
+            self.emit[c][i] = s.emit[c];
         }
-        self.ks[i] = m.ks;
-        self.shininess[i] = m.shininess;
-        self.unlit[i] = m.unlit;
+        self.kd[i] = s.kd;
+        self.ks[i] = s.ks;
+        self.km[i] = s.km;
+        self.shininess[i] = s.shininess;
+        self.spec_cosine[i] = if s.spec_cosine { 1.0 } else { 0.0 };
+        self.unlit[i] = s.unlit;
         self.target[i] = target;
         self.weight[i] = weight;
         self.n += 1;
     }
 
-    /// Shades the queued lanes (Blinn-Phong, as [`blinn_phong`]) and adds `weight · colour`
-    /// to their pixels in `acc`.
+    /// Shades the queued lanes (as [`blinn_phong`]) and adds `weight · colour` to their
+    /// pixels in `acc`.
     pub(super) fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]]) {
-        type L = [f32; LANES];
         let normalize = |v: &mut [L; 3]| {
             for i in 0..LANES {
                 let len = (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt();
@@ -189,13 +266,32 @@ impl Batch {
         let same_int_exponent = (0.0..=1024.0).contains(&shin0)
             && (shin0 as u32) as f32 == shin0
             && self.shininess[..self.n].iter().all(|&e| e == shin0);
-        for &(l, light) in &sh.lights {
+        for light in &sh.lights {
+            // L and E per lane: the same numbers in every lane for a directional light.
+            let mut l = [[0.0; LANES]; 3];
+            let mut e = [[0.0; LANES]; 3];
+            if light.kind == LightKind::Directional {
+                let (ld, ed) = light.incident(Vec3::ZERO);
+                for c in 0..3 {
+                    l[c] = [ld[c]; LANES];
+                    e[c] = [ed[c]; LANES];
+                }
+            } else {
+                for i in 0..self.n {
+                    let p = Vec3::new(self.p[0][i], self.p[1][i], self.p[2][i]);
+                    let (li, ei) = light.incident(p);
+                    for c in 0..3 {
+                        l[c][i] = li[c];
+                        e[c][i] = ei[c];
+                    }
+                }
+            }
             let mut ndl: L = [0.0; LANES];
             let mut h = [[0.0; LANES]; 3];
             for i in 0..LANES {
-                ndl[i] = n[0][i] * l.x + n[1][i] * l.y + n[2][i] * l.z;
+                ndl[i] = n[0][i] * l[0][i] + n[1][i] * l[1][i] + n[2][i] * l[2][i];
                 for c in 0..3 {
-                    h[c][i] = l[c] + v[c][i];
+                    h[c][i] = l[c][i] + v[c][i];
                 }
             }
             normalize(&mut h);
@@ -203,12 +299,12 @@ impl Batch {
             for i in 0..LANES {
                 nh[i] = (n[0][i] * h[0][i] + n[1][i] * h[1][i] + n[2][i] * h[2][i]).max(0.0);
             }
-            let spec: L = if same_int_exponent {
+            let mut spec: L = if same_int_exponent {
                 // x^e by squaring, lane-parallel.
-                let mut e = shin0 as u32;
+                let mut k = shin0 as u32;
                 let (mut base, mut out) = (nh, [1.0f32; LANES]);
-                while e > 0 {
-                    if e & 1 == 1 {
+                while k > 0 {
+                    if k & 1 == 1 {
                         for i in 0..LANES {
                             out[i] *= base[i];
                         }
@@ -216,22 +312,31 @@ impl Batch {
                     for b in base.iter_mut() {
                         *b *= *b;
                     }
-                    e >>= 1;
+                    k >>= 1;
                 }
                 out
             } else {
                 std::array::from_fn(|i| pow(nh[i], self.shininess[i]))
             };
+            for i in 0..LANES {
+                // ×1 (exact) unless the lane weights its highlight by N·L.
+                let cos = if self.spec_cosine[i] != 0.0 {
+                    ndl[i]
+                } else {
+                    1.0
+                };
+                spec[i] *= cos;
+            }
             for c in 0..3 {
                 for i in 0..LANES {
                     let lit = ndl[i] > 0.0;
                     let d = if lit {
-                        self.albedo[c][i] * light[c] * ndl[i]
+                        self.kd[i] * self.albedo[c][i] * e[c][i] * ndl[i]
                     } else {
                         0.0
                     };
                     let s = if lit {
-                        self.ks[i] * light[c] * spec[i]
+                        (self.ks[i] + self.km[i] * self.albedo[c][i]) * e[c][i] * spec[i]
                     } else {
                         0.0
                     };
@@ -245,7 +350,7 @@ impl Batch {
                 let v = if self.unlit[i] {
                     self.albedo[c][i]
                 } else {
-                    col[c][i].clamp(0.0, 1.0)
+                    (col[c][i] + self.emit[c][i]).clamp(0.0, 1.0)
                 };
                 t[c] += v * self.weight[i];
             }

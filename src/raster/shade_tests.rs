@@ -5,6 +5,7 @@ use glam::Vec3;
 use proptest::prelude::*;
 
 use super::*;
+use crate::raster::{Material, PunctualLight};
 
 fn vec3(r: f32) -> impl Strategy<Value = Vec3> {
     [-r..r, -r..r, -r..r].prop_map(Vec3::from)
@@ -26,43 +27,52 @@ fn shininess() -> impl Strategy<Value = f32> {
     prop_oneof![(1u32..=256).prop_map(|e| e as f32), 0.5f32..300.0]
 }
 
-fn material() -> impl Strategy<Value = Material> {
+/// TOML-like surfaces (`kd = 1`, `km = 0`) and glTF-like ones (metallic terms, emission,
+/// the `N·L` weight).
+fn surface() -> impl Strategy<Value = Surface> {
     (
-        colour(),
-        0.0f32..1.0,
-        shininess(),
-        prop::bool::weighted(0.1),
+        (vec3(5.0), direction(), colour()),
+        (0.0f32..1.0, shininess(), prop::bool::weighted(0.1)),
+        prop::option::weighted(0.5, (0.0f32..1.0, 0.0f32..2.0, colour())),
     )
-        .prop_map(|(color, ks, shininess, unlit)| Material {
-            color,
-            ks,
-            shininess,
-            unlit,
-        })
+        .prop_map(
+            |((position, normal, color), (ks, shininess, unlit), gltf)| {
+                let m = Material::flat(color, ks, shininess, unlit);
+                let mut s = Surface::flat(position, normal, &m);
+                if let Some((kd, km, emit)) = gltf {
+                    s.kd = kd;
+                    s.km = km;
+                    s.emit = emit * 0.3;
+                    s.spec_cosine = true;
+                }
+                s
+            },
+        )
 }
 
-fn surface() -> impl Strategy<Value = Surface> {
-    (vec3(5.0), direction(), material()).prop_map(|(position, normal, material)| Surface {
-        position,
-        normal,
-        material,
-    })
+fn light() -> impl Strategy<Value = PunctualLight> {
+    prop_oneof![
+        (direction(), colour()).prop_map(|(d, c)| PunctualLight::directional(d, c)),
+        (vec3(6.0), colour(), prop::option::of(1.0f32..20.0))
+            .prop_map(|(p, c, r)| PunctualLight::point(p, c * 10.0, r)),
+        (vec3(6.0), direction(), colour(), 0.0f32..0.5, 0.6f32..1.5).prop_map(
+            |(p, d, c, inner, outer)| PunctualLight::spot(p, d, c * 10.0, None, inner, outer)
+        ),
+    ]
 }
 
 fn shading() -> impl Strategy<Value = Shading> {
     (
         vec3(10.0),
         0.0f32..1.0,
-        prop::collection::vec((direction(), colour()), 0..=3),
+        prop::collection::vec(light(), 0..=3),
     )
         .prop_map(|(eye, ambient, lights)| Shading {
             eye,
             ambient,
-            lights: lights
-                .into_iter()
-                .map(|(l, c)| (l.normalize(), c))
-                .collect(),
+            lights,
             background: Vec3::ZERO,
+            srgb: false,
         })
 }
 
@@ -80,9 +90,9 @@ proptest! {
     ) {
         // Half the batches share one whole exponent: the lane-parallel squaring path.
         if same_exponent {
-            let e = surfaces[0].material.shininess.round().max(1.0);
+            let e = surfaces[0].shininess.round().max(1.0);
             for s in &mut surfaces {
-                s.material.shininess = e;
+                s.shininess = e;
             }
         }
         let mut batch = Batch::new();
@@ -107,22 +117,14 @@ proptest! {
 #[test]
 fn weights_scale_the_shaded_colour_into_the_accumulator() {
     // An unlit surface adds exactly weight · colour; two pushes to one pixel add up.
-    let m = Material {
-        color: Vec3::new(0.2, 0.4, 0.8),
-        ks: 0.5,
-        shininess: 32.0,
-        unlit: true,
-    };
-    let s = Surface {
-        position: Vec3::ZERO,
-        normal: Vec3::Z,
-        material: m,
-    };
+    let m = Material::flat(Vec3::new(0.2, 0.4, 0.8), 0.5, 32.0, true);
+    let s = Surface::flat(Vec3::ZERO, Vec3::Z, &m);
     let sh = Shading {
         eye: Vec3::Z,
         ambient: 0.1,
         lights: vec![],
         background: Vec3::ZERO,
+        srgb: false,
     };
     let mut batch = Batch::new();
     batch.push(&s, 0, 0.25);

@@ -24,20 +24,11 @@ fn viewport(w: u32, h: u32, samples: u32) -> Viewport {
 fn px_vertex(x: f64, y: f64, w: f64, vw: u32, vh: u32) -> Vertex {
     let xn = 2.0 * x / f64::from(vw) - 1.0;
     let yn = 1.0 - 2.0 * y / f64::from(vh);
-    Vertex {
-        clip: DVec4::new(xn * w, yn * w, 0.0, w),
-        world: Vec3::ZERO,
-        normal: Vec3::Z,
-    }
+    Vertex::new(DVec4::new(xn * w, yn * w, 0.0, w), Vec3::ZERO, Vec3::Z)
 }
 
 fn unlit(color: Vec3) -> Material {
-    Material {
-        color,
-        ks: 0.5,
-        shininess: 32.0,
-        unlit: true,
-    }
+    Material::flat(color, 0.5, 32.0, true)
 }
 
 /// A draw list of pixel-space triangles `(points, w)`, triangle `i` with material `i`,
@@ -247,11 +238,8 @@ fn eye_list(tris: &[[DVec3; 3]], vp: &Viewport, fov: f64, cull: bool) -> DrawLis
     for (i, t) in tris.iter().enumerate() {
         let base = d.vertices.len() as u32;
         for p in t {
-            d.vertices.push(Vertex {
-                clip: proj * p.extend(1.0),
-                world: p.as_vec3(),
-                normal: Vec3::Y,
-            });
+            d.vertices
+                .push(Vertex::new(proj * p.extend(1.0), p.as_vec3(), Vec3::Y));
         }
         d.triangles.push(Triangle {
             v: [base, base + 1, base + 2],
@@ -377,6 +365,7 @@ fn unlit_colour_is_written_unchanged() {
             ambient: 0.15,
             lights: vec![],
             background: Vec3::ZERO,
+            srgb: false,
         };
         let img = rasterize(&mut d, &viewport(W, H, samples), &sh);
         assert!(
@@ -400,6 +389,7 @@ fn half_covered_pixels_average_their_samples() {
         ambient: 0.15,
         lights: vec![],
         background: Vec3::splat(0.2),
+        srgb: false,
     };
     let img = rasterize(&mut d, &viewport(W, H, 4), &sh);
     let px = |x: usize| img.pixels[3 * x];
@@ -424,20 +414,16 @@ fn lit_pixel_matches_blinn_phong_by_hand() {
     }
     let albedo = Vec3::new(0.85, 0.35, 0.25);
     for m in &mut d.materials {
-        *m = Material {
-            color: albedo,
-            ks: 0.5,
-            shininess: 32.0,
-            unlit: false,
-        };
+        *m = Material::flat(albedo, 0.5, 32.0, false);
     }
     // A light from behind the eye, so that the highlight falls on the wall.
     let l = -DVec3::new(-0.2, -0.3, -1.0).normalize();
     let sh = Shading {
         eye: Vec3::ZERO,
         ambient: 0.15,
-        lights: vec![(l.as_vec3(), Vec3::ONE)],
+        lights: vec![PunctualLight::directional(-l.as_vec3(), Vec3::ONE)],
         background: Vec3::ZERO,
+        srgb: false,
     };
     let img = rasterize(&mut d, &vp, &sh);
     let mut specular_seen = false;

@@ -4,6 +4,7 @@
 
 use super::clip::setup_all;
 use super::draw::{DrawList, Viewport};
+use super::material::AlphaMode;
 use super::setup::{Setup, ONE, SUB_BITS};
 
 /// Tile side in pixels.
@@ -16,15 +17,19 @@ pub const BACKGROUND: u32 = u32::MAX;
 /// Rasterizes triangle `s` (id `id`) into one tile's visibility buffer.
 ///
 /// `tile` is the tile's pixel rectangle `[x0, x1) × [y0, y1)`; buffers are `TILE × TILE × S`,
-/// sample-major inside a pixel.
+/// sample-major inside a pixel. With `MASK`, a covered sample that wins the depth test is
+/// also alpha-tested ([`Setup::alpha_passes`] at the sample's position) and dropped when it
+/// fails, so a `MASK` material is cut per sample; without it the test is compiled out.
 #[inline]
-fn raster_tile<const S: usize>(
+#[allow(clippy::too_many_arguments)]
+fn raster_tile<const S: usize, const MASK: bool>(
     s: &Setup,
     pattern: &[(i64, i64)],
     tile: [i32; 4],
     id: u32,
     depth: &mut [f32],
     ids: &mut [u32],
+    draw: &DrawList,
 ) {
     let x0 = s.bbox[0].max(tile[0]);
     let y0 = s.bbox[1].max(tile[1]);
@@ -63,6 +68,11 @@ fn raster_tile<const S: usize>(
         zcol[(px - x0) as usize] = s.z[0] + s.dz[0] * (px as f32 - s.origin[0]);
     }
     let z_row = |py: i32| s.dz[1] * (py as f32 - s.origin[1]);
+    let pass = |px: i32, py: i32, k: usize| {
+        let (sx, sy) = pattern[k];
+        let (fx, fy) = (sx as f32 / ONE as f32, sy as f32 / ONE as f32);
+        s.alpha_passes(px as f32 + fx, py as f32 + fy, draw)
+    };
     // Blocks of BLOCK × BLOCK pixels on the tile's grid: a block whose box is outside an
     // edge is skipped, one inside all three needs depth tests only. (An edge function is
     // linear, so its extremes over a box are at the corners; samples lie inside the box.)
@@ -95,7 +105,7 @@ fn raster_tile<const S: usize>(
             if outside {
                 continue;
             }
-            let mut block = Block {
+            let mut block = Block::<S, MASK, _, _> {
                 x: [cx0, cx1],
                 y: [cy0, cy1],
                 x0,
@@ -106,6 +116,7 @@ fn raster_tile<const S: usize>(
                 id,
                 depth: &mut *depth,
                 ids: &mut *ids,
+                pass: &pass,
             };
             if full {
                 block.fill(|_, _| [u32::MAX; S]);
@@ -149,7 +160,13 @@ fn raster_tile<const S: usize>(
 }
 
 /// One block of one triangle's pass over a tile: pixels `x[0]..x[1]` × `y[0]..y[1]`.
-struct Block<'a, const S: usize, Z: Fn(i32) -> f32> {
+struct Block<
+    'a,
+    const S: usize,
+    const MASK: bool,
+    Z: Fn(i32) -> f32,
+    P: Fn(i32, i32, usize) -> bool,
+> {
     x: [i32; 2],
     y: [i32; 2],
     /// The triangle's first column in the tile, which `zcol` starts at.
@@ -161,12 +178,17 @@ struct Block<'a, const S: usize, Z: Fn(i32) -> f32> {
     id: u32,
     depth: &'a mut [f32],
     ids: &'a mut [u32],
+    /// With `MASK`: whether the alpha test passes at sample `k` of pixel `(px, py)`.
+    pass: &'a P,
 }
 
-impl<const S: usize, Z: Fn(i32) -> f32> Block<'_, S, Z> {
+impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize) -> bool>
+    Block<'_, S, MASK, Z, P>
+{
     /// Depth-tests the samples that `inside(dx, dy)` (pixel offsets from the block's
     /// corner) marks as covered (all ones), keeping the nearer (larger `1/w`; ties keep the
-    /// earlier triangle). Bit-mask selects on whole pixels, so that the sample loop is a
+    /// earlier triangle); with `MASK`, a sample that wins is kept only where the alpha test
+    /// passes (tested per sample, after the depth test). Bit-mask selects on whole pixels, so that the sample loop is a
     /// few SIMD instructions.
     #[inline(always)]
     fn fill(&mut self, mut inside: impl FnMut(i32, i32) -> [u32; S]) {
@@ -184,7 +206,10 @@ impl<const S: usize, Z: Fn(i32) -> f32> Block<'_, S, Z> {
                 let mut ni = [0u32; S];
                 for k in 0..S {
                     let d = z + self.sz[k];
-                    let win = cover[k] & u32::from(d > od[k]).wrapping_neg();
+                    let mut win = cover[k] & u32::from(d > od[k]).wrapping_neg();
+                    if MASK && win != 0 && !(self.pass)(px, py, k) {
+                        win = 0;
+                    }
                     nd[k] = f32::from_bits((d.to_bits() & win) | (od[k].to_bits() & !win));
                     ni[k] = (self.id & win) | (oi[k] & !win);
                 }
@@ -202,49 +227,68 @@ pub(super) fn for_each_tile<const S: usize>(
     vp: &Viewport,
     mut resolve: impl FnMut(&DrawList, &[Setup], [i32; 4], &[u32]),
 ) {
-    let (setups, bins, tiles_x, tiles_y) = prepare(draw, vp);
+    let p = prepare(draw, vp);
     let mut depth = vec![0f32; TILE * TILE * S];
     let mut ids = vec![BACKGROUND; TILE * TILE * S];
-    for ty in 0..tiles_y {
-        for tx in 0..tiles_x {
+    for ty in 0..p.tiles_y {
+        for tx in 0..p.tiles_x {
             let tile = tile_rect(tx, ty, vp);
-            draw_tile::<S>(
-                &setups,
-                &bins[ty * tiles_x + tx],
-                tile,
-                vp,
-                &mut depth,
-                &mut ids,
-            );
-            resolve(draw, &setups, tile, &ids);
+            let bin = &p.bins[ty * p.tiles_x + tx];
+            draw_tile::<S>(&p.setups, bin, tile, vp, &mut depth, &mut ids, draw);
+            resolve(draw, &p.setups, tile, &ids);
         }
     }
 }
 
-/// Clips and sets up every triangle and bins it into the tiles its bounding box touches.
-/// Returns the setups, the bins (row-major), and the number of tiles across and down.
-pub(super) fn prepare(
-    draw: &mut DrawList,
-    vp: &Viewport,
-) -> (Vec<Setup>, Vec<Vec<u32>>, usize, usize) {
+/// A frame's triangles, set up and binned.
+pub(super) struct Prepared {
+    pub(super) setups: Vec<Setup>,
+    /// Per tile (row-major), the opaque and alpha-tested triangles touching it, in draw-list
+    /// order.
+    pub(super) bins: Vec<Vec<u32>>,
+    /// Per tile, the blended triangles touching it, in draw-list order.
+    pub(super) blend_bins: Vec<Vec<u32>>,
+    pub(super) tiles_x: usize,
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub(super) tiles_y: usize,
+}
+
+/// Clips and sets up every triangle, marks the alpha-tested and blended ones from their
+/// materials, and bins each into the tiles its bounding box touches.
+pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
     let triangles = std::mem::take(&mut draw.triangles);
-    let setups = setup_all(&triangles, &mut draw.vertices, vp);
+    let mut setups = setup_all(&triangles, &mut draw.vertices, vp);
     draw.triangles = triangles;
+    for s in &mut setups {
+        match draw.materials[s.material as usize].alpha_mode {
+            AlphaMode::Opaque => {}
+            AlphaMode::Mask(c) => s.cutoff = Some(c),
+            AlphaMode::Blend => s.blend = true,
+        }
+    }
     let tiles_x = (vp.width as usize).div_ceil(TILE);
     let tiles_y = (vp.height as usize).div_ceil(TILE);
     let mut bins: Vec<Vec<u32>> = vec![Vec::new(); tiles_x * tiles_y];
+    let mut blend_bins: Vec<Vec<u32>> = vec![Vec::new(); tiles_x * tiles_y];
     for (i, s) in setups.iter().enumerate() {
         let tx0 = s.bbox[0] as usize / TILE;
         let ty0 = s.bbox[1] as usize / TILE;
         let tx1 = (s.bbox[2] as usize - 1) / TILE;
         let ty1 = (s.bbox[3] as usize - 1) / TILE;
+        let target = if s.blend { &mut blend_bins } else { &mut bins };
         for ty in ty0..=ty1 {
             for tx in tx0..=tx1 {
-                bins[ty * tiles_x + tx].push(i as u32);
+                target[ty * tiles_x + tx].push(i as u32);
             }
         }
     }
-    (setups, bins, tiles_x, tiles_y)
+    Prepared {
+        setups,
+        bins,
+        blend_bins,
+        tiles_x,
+        tiles_y,
+    }
 }
 
 /// Pixel rectangle `[x0, x1) × [y0, y1)` of tile `(tx, ty)`.
@@ -266,10 +310,50 @@ pub(super) fn draw_tile<const S: usize>(
     vp: &Viewport,
     depth: &mut [f32],
     ids: &mut [u32],
+    draw: &DrawList,
 ) {
     depth.fill(0.0);
     ids.fill(BACKGROUND);
+    let pattern = &vp.pattern.fixed;
     for &i in bin {
-        raster_tile::<S>(&setups[i as usize], &vp.pattern.fixed, tile, i, depth, ids);
+        let s = &setups[i as usize];
+        if s.cutoff.is_some() {
+            raster_tile::<S, true>(s, pattern, tile, i, depth, ids, draw);
+        } else {
+            raster_tile::<S, false>(s, pattern, tile, i, depth, ids, draw);
+        }
     }
+}
+
+/// The samples of pixel `(px, py)` that blended triangle `s` covers in front of the opaque
+/// depth `depth` (the pixel's `S` entries), as a bit mask; the same edge functions, top-left
+/// rule and depth as [`raster_tile`].
+#[inline]
+pub(super) fn covered<const S: usize>(
+    s: &Setup,
+    pattern: &[(i64, i64)],
+    px: i32,
+    py: i32,
+    depth: &[f32],
+) -> u32 {
+    let (ox, oy) = (i64::from(px) << SUB_BITS, i64::from(py) << SUB_BITS);
+    let z = s.z[0] + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1]);
+    let mut mask = 0u32;
+    for k in 0..S {
+        let (sx, sy) = pattern[k];
+        let (x, y) = (ox + sx, oy + sy);
+        let mut inside = true;
+        for i in 0..3 {
+            let (a, b) = ((i + 1) % 3, (i + 2) % 3);
+            let e =
+                -(s.y[b] - s.y[a]) * (x - s.x[a]) + (s.x[b] - s.x[a]) * (y - s.y[a]) + s.bias[i];
+            inside &= e >= 0;
+        }
+        let sz = s.dz[0] * (sx as f32 / ONE as f32) + s.dz[1] * (sy as f32 / ONE as f32);
+        let d = z + sz;
+        if inside && d > depth[k] {
+            mask |= 1 << k;
+        }
+    }
+    mask
 }

@@ -12,10 +12,11 @@ use crate::mesh::{patch_mesh, Mesh};
 use crate::output::Image;
 use crate::raster::overlay::{draw_path, PathDrawing};
 use crate::raster::{
-    rasterize, rasterize_with_depth, DrawList, Material, SamplePattern, Shading, Triangle, Vertex,
-    Viewport,
+    rasterize, rasterize_with_depth, DrawList, Material, PunctualLight, SamplePattern, Shading,
+    Triangle, Vertex, Viewport,
 };
 use crate::scene::{CameraProjection, MeshSpec, Scene};
+use crate::texture::{srgb_to_linear, Texture};
 
 /// Overrides of the scene's `[render]` table (command-line options).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -43,10 +44,14 @@ pub struct Renderer {
     viewport: Viewport,
     objects: Vec<DrawObject>,
     materials: Vec<Material>,
-    lights: Vec<(Vec3, Vec3)>,
+    lights: Vec<PunctualLight>,
     paths: Vec<PathDrawing>,
+    /// The background in the shading's colour space.
+    background: Vec3,
     /// Per glTF model of the scene, the material of each mesh's primitives.
     models: Vec<super::gltf_draw::ModelDraw>,
+    /// The glTF models' decoded textures.
+    textures: Arc<Vec<Texture>>,
 }
 
 impl Renderer {
@@ -80,6 +85,20 @@ impl Renderer {
         let mut cache: Vec<(MeshSpec, Arc<Mesh>)> = Vec::new();
         let mut objects = Vec::with_capacity(scene.objects().len());
         let mut materials = Vec::new();
+        // `color = "srgb"`: the scene's colours are decoded for linear shading (and the
+        // frame encoded); by default they are used as stored.
+        let srgb = scene.render.srgb;
+        let lin = |c: Vec3| {
+            if srgb {
+                Vec3::new(
+                    srgb_to_linear(c.x),
+                    srgb_to_linear(c.y),
+                    srgb_to_linear(c.z),
+                )
+            } else {
+                c
+            }
+        };
         for o in scene.objects() {
             let mesh = match cache.iter().find(|(s, _)| *s == o.mesh) {
                 Some((_, m)) => m.clone(),
@@ -107,16 +126,14 @@ impl Renderer {
                 }
             };
             let material = materials.len() as u32;
-            let base = Material {
-                color: o.color,
-                ks: o.ks,
-                shininess: o.shininess,
-                unlit: o.unlit,
-            };
+            let base = Material::flat(lin(o.color), o.ks, o.shininess, o.unlit);
             if mesh.palette.is_empty() {
                 materials.push(base);
             } else {
-                materials.extend(mesh.palette.iter().map(|&color| Material { color, ..base }));
+                materials.extend(mesh.palette.iter().map(|&color| Material {
+                    color: lin(color),
+                    ..base
+                }));
             }
             objects.push(DrawObject {
                 mesh,
@@ -127,7 +144,7 @@ impl Renderer {
         let lights = scene
             .lights
             .iter()
-            .map(|l| (-l.direction.normalize_or_zero(), l.color))
+            .map(|l| PunctualLight::directional(l.direction, lin(l.color)))
             .collect();
         let mut r = Renderer {
             scene: scene.clone(),
@@ -143,9 +160,13 @@ impl Renderer {
             materials,
             lights,
             paths: Vec::new(),
+            background: lin(scene.render.background),
             models: Vec::new(),
+            textures: Default::default(),
         };
-        r.models = super::gltf_draw::prepare(scene, &mut r.materials);
+        let mut textures = Vec::new();
+        r.models = super::gltf_draw::prepare(scene, &mut r.materials, &mut textures)?;
+        r.textures = Arc::new(textures);
         r.paths = super::paths::motion_paths(&r.scene, opts.motion_paths, |i| {
             scene.objects()[i].motion_handles
         });
@@ -221,6 +242,7 @@ impl Renderer {
             vertices: Vec::with_capacity(vcount + vcount / 8),
             triangles: Vec::with_capacity(tcount),
             materials: self.materials.clone(),
+            textures: self.textures.clone(),
         };
         for (i, (o, pose)) in self.objects.iter().zip(poses).enumerate() {
             // p ↦ t + r·(s ⊙ p); normals by the inverse transpose: r·(n / s), renormalised.
@@ -233,11 +255,11 @@ impl Renderer {
             let m = &o.mesh;
             for (p, n) in m.positions.iter().zip(&m.normals) {
                 let p4 = DVec4::new(f64::from(p.x), f64::from(p.y), f64::from(p.z), 1.0);
-                draw.vertices.push(Vertex {
-                    clip: clip * p4,
-                    world: (model * p4).truncate().as_vec3(),
-                    normal: (rot * (*n * inv_s)).normalize_or_zero(),
-                });
+                draw.vertices.push(Vertex::new(
+                    clip * p4,
+                    (model * p4).truncate().as_vec3(),
+                    (rot * (*n * inv_s)).normalize_or_zero(),
+                ));
             }
             let cull_back = m.closed;
             for (k, t) in m.triangles.iter().enumerate() {
@@ -267,7 +289,8 @@ impl Renderer {
             eye: eye.as_vec3(),
             ambient: self.scene.render.ambient,
             lights: self.lights.clone(),
-            background: self.scene.render.background,
+            background: self.background,
+            srgb: self.scene.render.srgb,
         };
         if self.paths.is_empty() {
             return rasterize(&mut draw, &self.viewport, &shading);

@@ -64,6 +64,8 @@ impl Scene {
             background: Vec3::new(0x1d as f32, 0x1f as f32, 0x27 as f32) / 255.0,
             antialias: 4,
             ambient: 0.15,
+            // glTF's colour handling: linear factors and lighting, sRGB textures and frames.
+            srgb: true,
         };
         let no_objects = crate::anim::Hierarchy::new(Vec::new())
             .map_err(|e| LoadError::Option(e.to_string()))?;
@@ -199,9 +201,9 @@ fn fixed_camera(t: DVec3, r: glam::DQuat) -> Camera {
             rotation: constant(Some(r)),
             scale: constant(None),
         },
-        fov: None,
         projection: CameraProjection::Perspective,
         node: None,
+        fov: None,
     }
 }
 

@@ -101,10 +101,6 @@ impl Loader<'_> {
             .map(|o| &o.animation)
             .chain(std::iter::once(&camera.animation))
             .filter_map(Animation::time_range)
-            .chain(camera.fov.as_ref().and_then(|f| {
-                let k = f.keys();
-                Some((k.first()?.t, k.last()?.t))
-            }))
             // A placed glTF model's animations run from the scene's time 0 to their end.
             .chain(
                 models
@@ -112,6 +108,10 @@ impl Loader<'_> {
                     .filter(|m| m.model.end > 0.0)
                     .map(|m| (0.0, m.model.end)),
             )
+            .chain(camera.fov.as_ref().and_then(|f| {
+                let k = f.keys();
+                Some((k.first()?.t, k.last()?.t))
+            }))
             .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)));
         let render = self.render(file.render, key_range)?;
         Ok(Scene::new(
@@ -248,6 +248,7 @@ impl Loader<'_> {
             background: None,
             antialias: None,
             ambient: None,
+            color: None,
         });
         let width = match &r.width {
             Some(v) => self.int_in(v, "width", 1, i64::from(MAX_SIDE))?,
@@ -286,6 +287,20 @@ impl Loader<'_> {
             Some(v) => self.number(v, "ambient", |x| (0.0..=1.0).contains(&x), "from 0 to 1")?,
             None => 0.15,
         };
+        let srgb =
+            match &r.color {
+                None => false,
+                Some(c) => match c.get_ref().as_str() {
+                    "stored" => false,
+                    "srgb" => true,
+                    other => return Err(self.err(
+                        c.span(),
+                        format!("color = \"{other}\" is not a colour handling"),
+                        "use \"stored\" (colours written as they are, the default) or \"srgb\" \
+                         (colours decoded from sRGB, lit linearly, frames sRGB-encoded)",
+                    )),
+                },
+            };
         let background = match &r.background {
             Some(c) => self.color(c, "background")?,
             None => Vec3::new(0x1d as f32, 0x1f as f32, 0x27 as f32) / 255.0,
@@ -336,6 +351,7 @@ impl Loader<'_> {
             background,
             antialias: antialias as u32,
             ambient: ambient as f32,
+            srgb,
         })
     }
 
@@ -355,9 +371,9 @@ impl Loader<'_> {
                         arcball: None,
                     },
                 )?,
-                fov: None,
                 projection: CameraProjection::Perspective,
                 node: None,
+                fov: None,
             });
         };
         let c = c.into_inner();
@@ -436,9 +452,9 @@ impl Loader<'_> {
             near,
             far,
             animation,
-            fov,
             projection,
             node: None,
+            fov,
         })
     }
 

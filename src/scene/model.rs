@@ -84,6 +84,10 @@ pub struct RenderSettings {
     pub antialias: u32,
     /// Ambient factor: `albedo · ambient` (default 0.15).
     pub ambient: f32,
+    /// `color = "srgb"`: the scene's colours are sRGB-encoded, decoded for linear lighting,
+    /// and frames are sRGB-encoded (glTF's colour handling). Default `false`: colours are
+    /// used as stored, no gamma step.
+    pub srgb: bool,
 }
 
 /// `[camera]`: the eye's RBT looks along its local −z, local +y up.
@@ -98,14 +102,14 @@ pub struct Camera {
     pub far: f64,
     /// The eye's animated pose (world frame).
     pub animation: Animation,
-    /// The field of view keyed by `fov` in camera keys (degrees), a scalar channel in the
-    /// camera's interpolation and ends; `None` without `fov` keys (then `fov_degrees` holds).
-    pub fov: Option<Channel<f64>>,
     /// Perspective or orthographic.
     pub projection: CameraProjection,
     /// A glTF camera node `(models index, node index)`: the eye is that node's world
     /// transform (its scale dropped) instead of `animation`.
     pub node: Option<(usize, usize)>,
+    /// The field of view keyed by `fov` in camera keys (degrees), a scalar channel in the
+    /// camera's interpolation and ends; `None` without `fov` keys (then `fov_degrees` holds).
+    pub fov: Option<Channel<f64>>,
 }
 
 /// The interpolated field of view is kept inside `[MIN_FOV, MAX_FOV]` degrees: a
@@ -164,6 +168,9 @@ pub enum MeshSpec {
     Builtin(BuiltinMesh),
     /// A Wavefront OBJ file, already resolved against the scene's directory.
     Obj(PathBuf),
+    /// No mesh of its own: the object places a glTF file's scene (`model =`), whose nodes
+    /// are drawn from [`Scene::models`].
+    Model(PathBuf),
     /// Bezier patches (read from a `.bpt` file or given inline), tessellated to
     /// `subdivisions` steps along each side of each patch.
     Patches {
@@ -172,9 +179,6 @@ pub enum MeshSpec {
         /// Steps a patch side, 1 to 256.
         subdivisions: u32,
     },
-    /// No mesh of its own: the object places a glTF file's scene (`model =`), whose nodes
-    /// are drawn from [`Scene::models`].
-    Model(PathBuf),
 }
 
 /// `[[light]]`: a directional light.

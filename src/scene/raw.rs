@@ -38,6 +38,7 @@ pub struct Render {
     pub background: Option<Spanned<Color>>,
     pub antialias: Option<Spanned<i64>>,
     pub ambient: Option<Spanned<f64>>,
+    pub color: Option<Spanned<String>>,
 }
 
 /// `[camera]`.
@@ -136,10 +137,10 @@ pub struct Key {
     pub t: Spanned<f64>,
     pub translation: Option<Spanned<V3>>,
     pub rotation: Option<Spanned<Rotation>>,
-    /// Camera keys only: the vertical field of view in degrees.
-    pub fov: Option<Spanned<f64>>,
     /// Keyed scale, `[x, y, z]` or one number; multiplies the static `scale`.
     pub scale: Option<Spanned<Scale>>,
+    /// Camera keys only: the vertical field of view in degrees.
+    pub fov: Option<Spanned<f64>>,
     #[serde(rename = "in")]
     pub inn: Option<Spanned<Controls>>,
     pub out: Option<Spanned<Controls>>,
