@@ -228,8 +228,9 @@ pub(crate) fn describe(pair: &PairResult) -> String {
     }
 }
 
-/// `&`, `<`, `>`, `"` escaped.
-fn escape(s: &str) -> String {
+/// Escapes text and attribute values for HTML and XML (the report and JUnit files) (`& < > " '`, and control characters that XML
+/// 1.0 cannot hold become `?`).
+pub(crate) fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
@@ -237,7 +238,10 @@ fn escape(s: &str) -> String {
             '<' => out.push_str("&lt;"),
             '>' => out.push_str("&gt;"),
             '"' => out.push_str("&quot;"),
-            _ => out.push(c),
+            '\'' => out.push_str("&apos;"),
+            '\n' | '\t' | '\r' => out.push(c),
+            c if (c as u32) < 0x20 => out.push('?'),
+            c => out.push(c),
         }
     }
     out

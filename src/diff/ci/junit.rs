@@ -8,25 +8,7 @@ use std::path::Path;
 
 use super::{write_text, Case, Suite};
 use crate::diff::load::DiffError;
-
-/// XML-escapes text and attribute values (`& < > " '`, and control characters that XML
-/// 1.0 cannot hold become `?`).
-fn esc(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            '\n' | '\t' | '\r' => out.push(c),
-            c if (c as u32) < 0x20 => out.push('?'),
-            c => out.push(c),
-        }
-    }
-    out
-}
+use crate::diff::report::escape as esc;
 
 fn body(c: &Case) -> String {
     let mut s = String::new();

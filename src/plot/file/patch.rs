@@ -183,23 +183,21 @@ pub(super) fn patch_series(
     dims: &mut Option<usize>,
 ) -> Result<Vec<Series>, SourceError> {
     let r = s.get_ref();
-    let unsupported = [
-        ("scene", r.scene.is_some()),
-        ("channel", r.channel.is_some()),
-        ("ends", r.ends.is_some()),
-        ("times", r.times.is_some()),
-        ("labels", r.labels.is_some()),
-        ("tangents", r.tangents.is_some()),
-        ("construction", r.construction.is_some()),
-    ];
-    if let Some((name, _)) = unsupported.iter().find(|(_, set)| *set) {
-        return Err(cx
-            .at(
-                s.span(),
-                format!("`{name}` does not apply to kind = \"patch\""),
-            )
-            .with_help(format!("remove `{name}`")));
-    }
+    super::series::refuse_options(
+        cx,
+        s.span(),
+        "patch",
+        &[
+            ("scene", r.scene.is_some()),
+            ("channel", r.channel.is_some()),
+            ("ends", r.ends.is_some()),
+            ("times", r.times.is_some()),
+            ("labels", r.labels.is_some()),
+            ("tangents", r.tangents.is_some()),
+            ("construction", r.construction.is_some()),
+        ],
+        "",
+    )?;
     if let Some(d) = *dims {
         if d != 3 {
             return Err(cx

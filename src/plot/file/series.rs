@@ -343,25 +343,21 @@ fn channel_series(cx: &Ctx, s: &Spanned<RawSeries>, index: usize) -> Result<Seri
             .at(s.span(), "kind = \"channel\" needs `scene` and `channel`")
             .with_help("add scene = \"../robot-arm.toml\" and channel = \"arm.translation.x\""));
     };
-    let unsupported = [
-        ("points", r.points.is_some()),
-        ("ends", r.ends.is_some()),
-        ("times", r.times.is_some()),
-        ("samples", r.samples.is_some()),
-        ("labels", r.labels.is_some()),
-        ("tangents", r.tangents.is_some()),
-        ("construction", r.construction.is_some()),
-    ];
-    if let Some((name, _)) = unsupported.iter().find(|(_, set)| *set) {
-        return Err(cx
-            .at(
-                s.span(),
-                format!("`{name}` does not apply to kind = \"channel\""),
-            )
-            .with_help(format!(
-                "remove `{name}`: the scene's keys and interpolation define the curve"
-            )));
-    }
+    refuse_options(
+        cx,
+        s.span(),
+        "channel",
+        &[
+            ("points", r.points.is_some()),
+            ("ends", r.ends.is_some()),
+            ("times", r.times.is_some()),
+            ("samples", r.samples.is_some()),
+            ("labels", r.labels.is_some()),
+            ("tangents", r.tangents.is_some()),
+            ("construction", r.construction.is_some()),
+        ],
+        ": the scene's keys and interpolation define the curve",
+    )?;
     let dir = cx.file.parent().unwrap_or(Path::new(""));
     let scene_path = dir.join(scene_rel.get_ref());
     let scene = crate::scene::Scene::load(&scene_path).map_err(|e| match e {
@@ -420,4 +416,24 @@ fn channel_series(cx: &Ctx, s: &Spanned<RawSeries>, index: usize) -> Result<Seri
         _ => {}
     }
     Ok(series)
+}
+
+/// Refuses the first option set in `options` that a series of `kind` does not take, at the
+/// series' span, with "remove `name`" and `why` as the help.
+pub(super) fn refuse_options(
+    cx: &Ctx,
+    span: std::ops::Range<usize>,
+    kind: &str,
+    options: &[(&str, bool)],
+    why: &str,
+) -> Result<(), SourceError> {
+    match options.iter().find(|(_, set)| *set) {
+        Some((name, _)) => Err(cx
+            .at(
+                span,
+                format!("`{name}` does not apply to kind = \"{kind}\""),
+            )
+            .with_help(format!("remove `{name}`{why}"))),
+        None => Ok(()),
+    }
 }
