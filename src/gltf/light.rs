@@ -5,14 +5,15 @@
 //! for point and spot lights) is the light's strength, used as the number it is (see
 //! [`crate::PunctualLight`] for the falloffs and the units). `range` (default infinite) and
 //! the spot cone (`innerConeAngle` default 0, `outerConeAngle` default π/4) are the
-//! extension's. When the scene has at least one light, the file's lights replace the
-//! default light.
+//! extension's. The renderer places every light node of the selected scene at each frame
+//! ([`crate::gltf::Model::lights_at`]); when there is at least one, the file's lights
+//! replace the default light.
 
 use glam::{DMat4, DVec3, DVec4, Vec3};
 use serde::Deserialize;
 use serde_json::Value;
 
-use super::material::MaterialError;
+use super::error::GltfErrorKind;
 use crate::raster::PunctualLight;
 
 /// One entry of the extension's `lights` array.
@@ -49,16 +50,13 @@ pub struct RawSpot {
     pub outer_cone_angle: Option<f32>,
 }
 
-fn prop(path: String, message: impl Into<String>) -> MaterialError {
-    MaterialError::Property {
-        path,
-        message: message.into(),
-    }
+fn prop(path: String, message: impl Into<String>) -> GltfErrorKind {
+    GltfErrorKind::at(path, message)
 }
 
 /// The lights of the file-level `extensions` object (empty without the extension), each
 /// checked: a known `type`, finite non-negative numbers, `0 ≤ inner < outer ≤ π/2`.
-pub fn read_lights(root_extensions: Option<&Value>) -> Result<Vec<RawLight>, MaterialError> {
+pub fn read_lights(root_extensions: Option<&Value>) -> Result<Vec<RawLight>, GltfErrorKind> {
     let Some(lights) = root_extensions
         .and_then(|e| e.get("KHR_lights_punctual"))
         .and_then(|e| e.get("lights"))
@@ -106,14 +104,25 @@ pub fn read_lights(root_extensions: Option<&Value>) -> Result<Vec<RawLight>, Mat
     Ok(lights)
 }
 
-/// The light index a node's `extensions.KHR_lights_punctual.light` names, if any.
-#[must_use]
-pub fn node_light(node_extensions: Option<&Value>) -> Option<usize> {
-    node_extensions?
-        .get("KHR_lights_punctual")?
-        .get("light")?
-        .as_u64()
-        .map(|i| i as usize)
+/// The light that node `node` holds (`extensions.KHR_lights_punctual.light`), if any,
+/// checked against the `count` lights of the file.
+pub fn node_light(
+    node: usize,
+    node_extensions: Option<&Value>,
+    count: usize,
+) -> Result<Option<usize>, GltfErrorKind> {
+    let Some(ext) = node_extensions.and_then(|e| e.get("KHR_lights_punctual")) else {
+        return Ok(None);
+    };
+    let at = format!("nodes[{node}].extensions.KHR_lights_punctual.light");
+    match ext.get("light").and_then(Value::as_u64) {
+        Some(i) if (i as usize) < count && i < u64::from(u32::MAX) => Ok(Some(i as usize)),
+        Some(i) => Err(prop(
+            at,
+            format!("light {i} does not exist (the file has {count})"),
+        )),
+        None => Err(prop(at, "must be the index of a light (an integer ≥ 0)")),
+    }
 }
 
 /// Light `l` held by a node whose world matrix is `world`.
@@ -184,11 +193,23 @@ mod tests {
         assert!((l - Vec3::Y).length() < 1e-6);
         assert!((e - Vec3::splat(0.25)).length() < 1e-6);
         assert_eq!(read_lights(None).unwrap(), Vec::new());
+        let ext = |v: Value| json!({ "KHR_lights_punctual": { "light": v } });
+        assert_eq!(node_light(4, Some(&ext(json!(2))), 3).unwrap(), Some(2));
+        assert_eq!(node_light(4, None, 3).unwrap(), None);
         assert_eq!(
-            node_light(Some(&json!({ "KHR_lights_punctual": { "light": 2 } }))),
-            Some(2)
+            node_light(4, Some(&json!({ "other": 1 })), 3).unwrap(),
+            None
         );
-        assert_eq!(node_light(None), None);
+        let e = node_light(4, Some(&ext(json!(3))), 3)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("nodes[4].extensions.KHR_lights_punctual.light: light 3 does not exist"),
+            "{e}"
+        );
+        for bad in [json!(-1), json!(1.5), json!("0"), json!(null)] {
+            assert!(node_light(0, Some(&ext(bad)), 3).is_err());
+        }
     }
 
     #[test]

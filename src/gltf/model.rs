@@ -5,10 +5,13 @@ use std::sync::Arc;
 
 use glam::{DMat4, DQuat, DVec3};
 
+use crate::raster::PunctualLight;
+
 use super::animation::{read_sampler, rotation_channel, vec_channel, RotationChannel, VecChannel};
 use super::deformed::Deformation;
 use super::error::{GltfError, GltfErrorKind, Result};
 use super::file::Document;
+use super::light::{node_light, place, read_lights, RawLight};
 use super::mesh::{read_mesh, MeshData};
 use super::select::{camera, pick, select_animations, select_camera};
 pub use super::trs::{decompose, Trs};
@@ -81,6 +84,8 @@ pub struct Node {
     pub mesh: Option<usize>,
     /// Index into [`Model::cameras`].
     pub camera: Option<usize>,
+    /// Index into [`Model::lights`] (`KHR_lights_punctual`).
+    pub light: Option<usize>,
     /// Animated translation (the selected animations), if any.
     pub translation: Option<VecChannel>,
     /// Animated rotation, if any.
@@ -104,6 +109,9 @@ pub struct Model {
     pub meshes: Vec<Arc<MeshData>>,
     /// The file's cameras.
     pub cameras: Vec<Projection>,
+    /// The file's `KHR_lights_punctual` lights, checked (placed by the nodes that hold
+    /// them, see [`Model::lights_at`]).
+    pub lights: Vec<RawLight>,
     /// The camera node chosen (`--camera`, else the first node with a camera), if any.
     pub camera_node: Option<usize>,
     /// One line per thing ignored (skins, morph targets, point and line primitives).
@@ -221,6 +229,7 @@ impl Model {
         }
         let objects: Vec<usize> = (0..n).filter(|&i| in_scene[i]).collect();
 
+        let lights = read_lights(root.extensions.as_ref())?;
         // Nodes: static transforms.
         let mut nodes = Vec::with_capacity(n);
         for (i, raw) in root.nodes.iter().enumerate() {
@@ -289,6 +298,7 @@ impl Model {
                 local,
                 mesh: raw.mesh,
                 camera: raw.camera,
+                light: node_light(i, raw.extensions.as_ref(), lights.len())?,
                 translation: None,
                 rotation: None,
                 scale: None,
@@ -421,6 +431,7 @@ impl Model {
             end,
             meshes,
             cameras,
+            lights,
             camera_node,
             warnings,
             document: Arc::new(doc),
@@ -475,6 +486,23 @@ impl Model {
                 Some(p) => out[p] * local,
                 None => *root * local,
             };
+        }
+    }
+
+    /// Whether a node of the selected scene holds a light.
+    #[must_use]
+    pub fn has_lights(&self) -> bool {
+        self.objects.iter().any(|&i| self.nodes[i].light.is_some())
+    }
+
+    /// Appends the light of every node of the selected scene that holds one, in node
+    /// order, placed by `world` (the nodes' world matrices at the frame, as
+    /// [`Model::world_matrices`] gives them).
+    pub fn lights_at(&self, world: &[DMat4], out: &mut Vec<PunctualLight>) {
+        for &i in &self.objects {
+            if let Some(l) = self.nodes[i].light {
+                out.push(place(&self.lights[l], &world[i]));
+            }
         }
     }
 

@@ -195,6 +195,8 @@ pub struct Node {
     pub rotation: Option<[f64; 4]>,
     pub scale: Option<[f64; 3]>,
     pub weights: Option<Vec<f64>>,
+    /// `KHR_lights_punctual`'s `light` index is read from here.
+    pub extensions: Option<Value>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -275,6 +275,24 @@ impl Renderer {
         draw
     }
 
+    /// The lights at time `t`: the glTF models' light nodes placed by their world matrices
+    /// at `t` (see [`crate::scene::ModelInstance::lights`]). They replace the default light,
+    /// or are added after the scene's own `[[light]]`s; without any, the scene's lights.
+    #[must_use]
+    pub fn lights_at(&self, t: f64) -> Vec<PunctualLight> {
+        let mut file = Vec::new();
+        super::gltf_draw::lights(&self.scene, t, &mut file);
+        if file.is_empty() {
+            return self.lights.clone();
+        }
+        if self.scene.default_light {
+            return file;
+        }
+        let mut all = self.lights.clone();
+        all.append(&mut file);
+        all
+    }
+
     /// Renders frame `k` (time `start + k/fps`). Pure: the same `k` gives the same image.
     #[must_use]
     pub fn render_frame(&self, k: u64) -> Image {
@@ -288,7 +306,7 @@ impl Renderer {
         let shading = Shading {
             eye: eye.as_vec3(),
             ambient: self.scene.render.ambient,
-            lights: self.lights.clone(),
+            lights: self.lights_at(t),
             background: self.background,
             srgb: self.scene.render.srgb,
         };

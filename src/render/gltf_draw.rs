@@ -14,7 +14,7 @@ use glam::{DMat3, DMat4, DVec3, DVec4, Vec2, Vec3, Vec4};
 
 use super::RenderError;
 use crate::gltf::{DeformScratch, MaterialError, MaterialSource, MaterialTable, RawImage, Space};
-use crate::raster::{AlphaMode, DrawList, Material, Triangle, Vertex};
+use crate::raster::{AlphaMode, DrawList, Material, PunctualLight, Triangle, Vertex};
 use crate::scene::Scene;
 use crate::texture::Texture;
 
@@ -181,6 +181,24 @@ pub fn append(scene: &Scene, models: &[ModelDraw], t: f64, view_proj: &DMat4, dr
     blended.sort_by(|a, b| b.0.total_cmp(&a.0));
     for (_, tris) in blended {
         draw.triangles.extend(tris);
+    }
+}
+
+/// Appends the lights of the models whose lights are used ([`ModelInstance::lights`]) at
+/// time `t`: every light node of the selected scene, placed by its world matrix at `t`
+/// (so animated lights and lights under animated nodes move). glTF light colours are
+/// linear and used as they are, like the file's material factors.
+///
+/// [`ModelInstance::lights`]: crate::scene::ModelInstance::lights
+pub fn lights(scene: &Scene, t: f64, out: &mut Vec<PunctualLight>) {
+    let mut world = Vec::new();
+    for (mi, inst) in scene.models.iter().enumerate() {
+        if !(inst.lights && inst.model.has_lights()) {
+            continue;
+        }
+        inst.model
+            .world_matrices(t, &scene.model_root(mi, t), &mut world);
+        inst.model.lights_at(&world, out);
     }
 }
 

@@ -74,13 +74,11 @@ impl Scene {
             render,
             fixed_camera(DVec3::new(0.0, 0.0, 5.0), glam::DQuat::IDENTITY),
             Vec::new(),
-            vec![Light {
-                direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
-                color: Vec3::ONE,
-            }],
+            (vec![Light::default_light()], true),
             no_objects,
             vec![ModelInstance {
                 model: model.clone(),
+                lights: true,
                 parent: None,
                 prefix: String::new(),
             }],

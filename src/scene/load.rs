@@ -85,11 +85,9 @@ impl Loader<'_> {
         let camera = self.camera(file.camera)?;
         let size = self.render_size(file.render.as_ref())?;
         let (objects, hierarchy, models) = self.objects(file.object, &camera.animation, size)?;
-        let lights = if file.light.is_empty() {
-            vec![Light {
-                direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
-                color: Vec3::ONE,
-            }]
+        let default_light = file.light.is_empty();
+        let lights = if default_light {
+            vec![Light::default_light()]
         } else {
             file.light
                 .into_iter()
@@ -119,7 +117,7 @@ impl Loader<'_> {
             render,
             camera,
             objects,
-            lights,
+            (lights, default_light),
             hierarchy,
             models,
         ))

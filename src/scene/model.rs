@@ -33,6 +33,10 @@ pub struct Scene {
     objects: Vec<Object>,
     /// Directional lights; the default is one white light along `normalize(−0.5, −1, −0.3)`.
     pub lights: Vec<Light>,
+    /// `lights` is the default light (a TOML scene without `[[light]]`, or a glTF file):
+    /// the lights of the models (see [`ModelInstance::lights`]) replace it when there are
+    /// any; explicit `[[light]]`s are kept and the models' lights added to them.
+    pub default_light: bool,
     /// The parent links of `objects`, checked acyclic by the loader.
     hierarchy: Hierarchy,
     /// glTF scenes placed in this scene: a glTF file itself (no parent), or `model =`.
@@ -48,6 +52,10 @@ pub struct ModelInstance {
     pub parent: Option<usize>,
     /// Object names are `prefix` + the node's name (`"truck/"` inside a TOML scene).
     pub prefix: String,
+    /// The file's `KHR_lights_punctual` lights light the scene: always for a glTF file
+    /// rendered as a scene, with `model_lights = true` for a `model =` (placed by the
+    /// nodes' world matrices, so under the object's transform).
+    pub lights: bool,
 }
 
 /// How the camera projects.
@@ -190,6 +198,17 @@ pub struct Light {
     pub color: Color,
 }
 
+impl Light {
+    /// The default light: white, travelling along `normalize(−0.5, −1, −0.3)`.
+    #[must_use]
+    pub fn default_light() -> Light {
+        Light {
+            direction: Vec3::new(-0.5, -1.0, -0.3).normalize(),
+            color: Vec3::ONE,
+        }
+    }
+}
+
 impl Scene {
     /// The model from validated parts; `hierarchy` holds `objects`' parent links.
     pub(crate) fn new(
@@ -197,7 +216,7 @@ impl Scene {
         render: RenderSettings,
         camera: Camera,
         objects: Vec<Object>,
-        lights: Vec<Light>,
+        (lights, default_light): (Vec<Light>, bool),
         hierarchy: Hierarchy,
         models: Vec<ModelInstance>,
     ) -> Scene {
@@ -208,6 +227,7 @@ impl Scene {
             camera,
             objects,
             lights,
+            default_light,
             hierarchy,
             models,
         }

@@ -84,7 +84,7 @@ impl Loader<'_> {
         let mut raws: Vec<Option<raw::Object>> =
             raws.into_iter().map(|o| Some(o.into_inner())).collect();
         let mut built: Vec<Option<Object>> = (0..n).map(|_| None).collect();
-        let mut placed: Vec<Option<crate::gltf::Model>> = (0..n).map(|_| None).collect();
+        let mut placed: Vec<Option<(crate::gltf::Model, bool)>> = (0..n).map(|_| None).collect();
         for i in 0..n {
             // The chain of i's ancestors not built yet, built from the top down.
             let mut chain = Vec::new();
@@ -131,8 +131,9 @@ impl Loader<'_> {
             .into_iter()
             .enumerate()
             .filter_map(|(i, m)| {
-                m.map(|m| super::ModelInstance {
+                m.map(|(m, lights)| super::ModelInstance {
                     model: std::sync::Arc::new(m),
+                    lights,
                     parent: Some(i),
                     prefix: format!("{}/", objects[i].name),
                 })
@@ -172,7 +173,7 @@ impl Loader<'_> {
         o: raw::Object,
         parent: Option<usize>,
         ctx: &KeyContext,
-    ) -> Result<(Object, Option<crate::gltf::Model>)> {
+    ) -> Result<(Object, Option<(crate::gltf::Model, bool)>)> {
         let name = o.name.clone().map(Spanned::into_inner).unwrap_or_default();
         let model = self.model(&o)?;
         let mesh = match (&o.mesh, &model) {
@@ -180,7 +181,8 @@ impl Loader<'_> {
             (None, None) => MeshSpec::Builtin(BuiltinMesh::Cube),
             (_, Some((path, _))) => MeshSpec::Model(path.clone()),
         };
-        let model = model.map(|(_, m)| m);
+        let lights = o.model_lights.as_ref().is_some_and(|l| *l.get_ref());
+        let model = model.map(|(_, m)| (m, lights));
         let color = match &o.color {
             Some(c) => self.color(c, "color")?,
             None => Vec3::splat(0xcc as f32 / 255.0),
@@ -254,6 +256,7 @@ impl Loader<'_> {
             for (key, span) in [
                 ("animation", o.animation.as_ref().map(|a| a.span())),
                 ("gltf_scene", o.gltf_scene.as_ref().map(|a| a.span())),
+                ("model_lights", o.model_lights.as_ref().map(|a| a.span())),
             ] {
                 if let Some(span) = span {
                     return Err(self.err(

@@ -81,6 +81,8 @@ pub struct Object {
     pub animation: Option<Spanned<String>>,
     /// The model's scene: a name or an index.
     pub gltf_scene: Option<Spanned<NameOrIndex>>,
+    /// With `model`: light the scene with the model's `KHR_lights_punctual` lights too.
+    pub model_lights: Option<Spanned<bool>>,
 }
 
 /// A name or an index (`gltf_scene = "Scene"` or `gltf_scene = 1`).

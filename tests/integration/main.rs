@@ -13,6 +13,7 @@ mod farm_examples;
 mod flip;
 mod gltf;
 mod golden;
+mod lights;
 mod materials;
 mod mutation;
 mod plot;
