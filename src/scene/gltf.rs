@@ -126,12 +126,40 @@ impl Scene {
     /// gives `d = r / sin α`.
     #[must_use]
     pub fn auto_camera(&self) -> Camera {
-        let frames = self.frame_count();
-        let mut world = Vec::new();
-        let mut points: Vec<DVec3> = Vec::new();
-        let mut scratch = DeformScratch::default();
+        // Two passes over the vertices instead of keeping them (a file's vertices times its
+        // frames can be hundreds of MiB): the box, then the farthest vertex from its centre.
         let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        for k in 0..frames {
+        self.each_world_vertex(|w| {
+            lo = lo.min(w);
+            hi = hi.max(w);
+        });
+        let (centre, radius) = if lo.x > hi.x {
+            (DVec3::ZERO, 1.0)
+        } else {
+            let c = (lo + hi) * 0.5;
+            let mut r: f64 = 0.0;
+            self.each_world_vertex(|w| r = f64::max(r, w.distance(c)));
+            (c, if r > 0.0 && r.is_finite() { r } else { 1.0 })
+        };
+        let aspect = f64::from(self.render.width) / f64::from(self.render.height);
+        let half = (AUTO_FOV_DEGREES.to_radians() / 2.0).tan() * AUTO_FILL * aspect.min(1.0);
+        let alpha = half.atan();
+        let d = radius / alpha.sin();
+        let dir = AUTO_DIRECTION.normalize();
+        let eye = centre + dir * d;
+        let mut c = fixed_camera(eye, look_rotation(-dir, DVec3::Y));
+        c.fov_degrees = AUTO_FOV_DEGREES;
+        c.near = (d - radius * 1.01).max(d * 1e-3);
+        c.far = d + radius * 1.01;
+        c
+    }
+
+    /// Calls `f` with the world position of every mesh vertex of every model at every
+    /// frame (deformed vertices where a node deforms its mesh).
+    fn each_world_vertex(&self, mut f: impl FnMut(DVec3)) {
+        let mut world = Vec::new();
+        let mut scratch = DeformScratch::default();
+        for k in 0..self.frame_count() {
             let t = self.frame_time(k);
             for (m, inst) in self.models.iter().enumerate() {
                 inst.model
@@ -150,41 +178,17 @@ impl Scene {
                                 Space::Object => world[i],
                             };
                             for p in pos {
-                                let w = m.transform_point3(p.as_dvec3());
-                                lo = lo.min(w);
-                                hi = hi.max(w);
-                                points.push(w);
+                                f(m.transform_point3(p.as_dvec3()));
                             }
                         });
                         continue;
                     }
                     for p in inst.model.meshes[mesh].positions() {
-                        let w = world[i].transform_point3(p.as_dvec3());
-                        lo = lo.min(w);
-                        hi = hi.max(w);
-                        points.push(w);
+                        f(world[i].transform_point3(p.as_dvec3()));
                     }
                 }
             }
         }
-        let (centre, radius) = if points.is_empty() {
-            (DVec3::ZERO, 1.0)
-        } else {
-            let c = (lo + hi) * 0.5;
-            let r = points.iter().map(|p| p.distance(c)).fold(0.0, f64::max);
-            (c, if r > 0.0 && r.is_finite() { r } else { 1.0 })
-        };
-        let aspect = f64::from(self.render.width) / f64::from(self.render.height);
-        let half = (AUTO_FOV_DEGREES.to_radians() / 2.0).tan() * AUTO_FILL * aspect.min(1.0);
-        let alpha = half.atan();
-        let d = radius / alpha.sin();
-        let dir = AUTO_DIRECTION.normalize();
-        let eye = centre + dir * d;
-        let mut c = fixed_camera(eye, look_rotation(-dir, DVec3::Y));
-        c.fov_degrees = AUTO_FOV_DEGREES;
-        c.near = (d - radius * 1.01).max(d * 1e-3);
-        c.far = d + radius * 1.01;
-        c
     }
 }
 
