@@ -155,15 +155,19 @@ impl Scene {
     }
 
     /// Calls `f` with the world position of every mesh vertex of every model at every
-    /// frame (deformed vertices where a node deforms its mesh).
+    /// frame (deformed vertices where a node deforms its mesh), except that a rigid node
+    /// whose world matrix is the one it had at the previous frame is skipped: its vertices
+    /// are the ones `f` has already seen, and the callers only take minima and maxima.
     fn each_world_vertex(&self, mut f: impl FnMut(DVec3)) {
         let mut world = Vec::new();
         let mut scratch = DeformScratch::default();
+        let mut previous: Vec<Vec<DMat4>> = vec![Vec::new(); self.models.len()];
         for k in 0..self.frame_count() {
             let t = self.frame_time(k);
             for (m, inst) in self.models.iter().enumerate() {
                 inst.model
                     .world_matrices(t, &self.model_root(m, t), &mut world);
+                let seen = std::mem::replace(&mut previous[m], world.clone());
                 for &i in &inst.model.objects {
                     let Some(mesh) = inst.model.nodes[i].mesh else {
                         continue;
@@ -181,6 +185,9 @@ impl Scene {
                                 f(m.transform_point3(p.as_dvec3()));
                             }
                         });
+                        continue;
+                    }
+                    if seen.get(i) == Some(&world[i]) {
                         continue;
                     }
                     for p in inst.model.meshes[mesh].positions() {

@@ -475,3 +475,49 @@ fn gltf_goldens() {
         failed.join("\n")
     );
 }
+
+/// The automatic camera by hand (README): a triangle that stays put and a copy of it that
+/// sits on it for two frames, then moves 4 along x. The sphere is centred on the box of
+/// every vertex of every frame, with the farthest vertex as radius.
+#[test]
+fn the_automatic_camera_bounds_every_vertex_of_every_frame() {
+    use flipbook::{Scene, SceneOptions};
+    let t = tmp();
+    let mut b = crate::gltf_build::GltfBuild::default();
+    let pos = b.f32s("VEC3", &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    let times = b.f32s("SCALAR", &[0.0, 1.0, 2.0]);
+    let moves = b.f32s("VEC3", &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 4.0, 0.0, 0.0]);
+    let text = b.finish(serde_json::json!({
+        "scenes": [{ "nodes": [0, 1] }],
+        "nodes": [{ "mesh": 0 }, { "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": pos } }] }],
+        "animations": [{
+            "channels": [{ "sampler": 0, "target": { "node": 1, "path": "translation" } }],
+            "samplers": [{ "input": times, "output": moves }] }],
+    }));
+    let path = crate::util::write(t.path(), "two.gltf", &text);
+    let opts = SceneOptions {
+        fps: Some(1.0),
+        ..SceneOptions::default()
+    };
+    let scene = Scene::load_with(&path, &opts).unwrap();
+    assert_eq!(scene.frame_count(), 3);
+    // Box x ∈ [0, 5], y ∈ [0, 1]: centre (2.5, 0.5, 0); farthest: (0, 0, 0), (5, 0, 0)
+    // and (0, 1, 0), all at √6.5.
+    let (c, r) = ([2.5, 0.5, 0.0], 6.5f64.sqrt());
+    let alpha = (22.5f64.to_radians().tan() * 0.9).atan(); // 640 × 360: min(1, aspect) = 1
+    let d = r / alpha.sin();
+    let n = (1.0f64 + 0.36 + 2.56).sqrt();
+    let dir = [1.0 / n, 0.6 / n, 1.6 / n];
+    let cam = &scene.camera;
+    let eye = cam.animation.pose_at(0.0).t;
+    for (k, got) in [eye.x, eye.y, eye.z].into_iter().enumerate() {
+        near(got, c[k] + dir[k] * d, "eye");
+    }
+    near(cam.fov_degrees, 45.0, "fov");
+    near(cam.near, d - 1.01 * r, "near");
+    near(cam.far, d + 1.01 * r, "far");
+    // It does not move.
+    let later = cam.animation.pose_at(2.0).t;
+    near((later - eye).length(), 0.0, "eye at t = 2");
+}
