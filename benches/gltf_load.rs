@@ -10,6 +10,8 @@
 //!   build nodes, channels and meshes (`gltf::Model::load`).
 //! - `scene_load`: the same as a scene, plus the automatic camera (every vertex of every
 //!   frame) (`Scene::load_with`).
+//! - `scene_load_static_meshes`: the same file with the channels on leaf nodes without
+//!   meshes, so no mesh moves (the automatic camera walks each mesh once).
 //! - `renderer_new`: materials, texture decode (PNG → linear texels) and mipmaps
 //!   (`Renderer::new`).
 //! - `texture_decode`: the 30 PNGs decoded alone (`Texture::decode`).
@@ -26,7 +28,7 @@ use serde_json::{json, Value};
 
 fn main() {
     if let Some(path) = std::env::var_os("GLTF_BENCH_GLB") {
-        let bytes = glb();
+        let bytes = glb(false);
         std::fs::write(&path, &bytes).expect("write the .glb");
         eprintln!(
             "wrote {} ({} bytes)",
@@ -155,8 +157,9 @@ fn patch(bin: &mut Bin, k: usize, material: usize) -> Value {
     })
 }
 
-/// The whole `.glb`: header, JSON chunk, BIN chunk.
-fn glb() -> Vec<u8> {
+/// The whole `.glb`: header, JSON chunk, BIN chunk. `static_meshes`: the same file with
+/// the channels moved to leaf nodes without meshes, so that no mesh moves.
+fn glb(static_meshes: bool) -> Vec<u8> {
     let mut bin = Bin::default();
     let mut noise = Noise(0x9e37_79b9_7f4a_7c15);
     let mut images = Vec::new();
@@ -211,7 +214,15 @@ fn glb() -> Vec<u8> {
     let times: Vec<f32> = (0..FRAMES).map(|k| k as f32 / 24.0).collect();
     let t_in = bin.f32s("SCALAR", 1, &times);
     let (mut channels, mut samplers) = (Vec::new(), Vec::new());
-    for c in 0..60 {
+    let targets: Vec<usize> = if static_meshes {
+        (NODES / 3..NODES).filter(|i| i % 5 != 0).take(80).collect()
+    } else {
+        (0..60)
+            .map(|c| 1 + c * 7)
+            .chain((0..20).map(|c| 2 + c * 11))
+            .collect()
+    };
+    for (c, &node) in targets[..60].iter().enumerate() {
         let q: Vec<f32> = (0..FRAMES)
             .flat_map(|k| {
                 let h = (k as f32 * 0.1 + c as f32) * 0.5;
@@ -220,11 +231,11 @@ fn glb() -> Vec<u8> {
             .collect();
         samplers.push(json!({ "input": t_in, "output": bin.f32s("VEC4", 4, &q) }));
         channels.push(json!({ "sampler": samplers.len() - 1,
-            "target": { "node": 1 + c * 7, "path": "rotation" } }));
+            "target": { "node": node, "path": "rotation" } }));
     }
     let t10: Vec<f32> = (0..10).map(|k| k as f32 * 2.0 / 9.0).collect();
     let t10 = bin.f32s("SCALAR", 1, &t10);
-    for c in 0..20 {
+    for (c, &node) in targets[60..].iter().enumerate() {
         // In-tangent, value, out-tangent per key.
         let v: Vec<f32> = (0..10)
             .flat_map(|k| {
@@ -235,7 +246,7 @@ fn glb() -> Vec<u8> {
         samplers.push(json!({ "input": t10, "output": bin.f32s("VEC3", 3, &v),
             "interpolation": "CUBICSPLINE" }));
         channels.push(json!({ "sampler": samplers.len() - 1,
-            "target": { "node": 2 + c * 11, "path": "translation" } }));
+            "target": { "node": node, "path": "translation" } }));
     }
     let root = json!({
         "asset": { "version": "2.0", "generator": "flipbook benches/gltf_load.rs" },
@@ -278,16 +289,22 @@ fn glb() -> Vec<u8> {
     out
 }
 
-/// The file, written once per process into a temporary directory.
-fn file() -> &'static Path {
-    static FILE: std::sync::OnceLock<(tempfile::TempDir, PathBuf)> = std::sync::OnceLock::new();
-    let (_, p) = FILE.get_or_init(|| {
+/// The file (`static_meshes`: its variant), written once per process into a temporary
+/// directory.
+fn file_of(static_meshes: bool) -> &'static Path {
+    type Once = std::sync::OnceLock<(tempfile::TempDir, PathBuf)>;
+    static FILES: [Once; 2] = [Once::new(), Once::new()];
+    let (_, p) = FILES[usize::from(static_meshes)].get_or_init(|| {
         let dir = tempfile::tempdir().expect("temporary directory");
         let p = dir.path().join("load.glb");
-        std::fs::write(&p, glb()).expect("write the .glb");
+        std::fs::write(&p, glb(static_meshes)).expect("write the .glb");
         (dir, p)
     });
     p
+}
+
+fn file() -> &'static Path {
+    file_of(false)
 }
 
 #[divan::bench(sample_count = 10)]
@@ -299,6 +316,13 @@ fn model_load(b: Bencher) {
 #[divan::bench(sample_count = 10)]
 fn scene_load(b: Bencher) {
     let path = file();
+    b.bench(|| Scene::load_with(black_box(path), &SceneOptions::default()).unwrap());
+}
+
+/// The same with no mesh moving: the automatic camera walks the meshes at one frame.
+#[divan::bench(sample_count = 10)]
+fn scene_load_static_meshes(b: Bencher) {
+    let path = file_of(true);
     b.bench(|| Scene::load_with(black_box(path), &SceneOptions::default()).unwrap());
 }
 
