@@ -25,6 +25,7 @@ mod hermite;
 mod mode;
 mod patch;
 mod quat;
+mod trig;
 mod value;
 
 #[cfg(test)]

@@ -422,3 +422,93 @@ fn qpow_and_slerp_are_finite_and_exact_at_the_degenerate_points() {
     );
     assert!(SplineValue::distance(slerp(a, -a, 0.3), a) < 1e-15);
 }
+
+/// The spec's `short(q1 q0⁻¹)^α q0` written out plainly, with std's trigonometry and the
+/// quaternion product: the reference for the channel's faster evaluation.
+fn plain_slerp(q0: DQuat, q1: DQuat, alpha: f64) -> DQuat {
+    plain_pow(q1 * q0.conjugate(), alpha) * q0
+}
+
+/// `short(q)^α = [cos αθ; sin αθ k]` for `short(q) = [cos θ; sin θ k]`, plainly.
+fn plain_pow(q: DQuat, alpha: f64) -> DQuat {
+    let q = if q.w < 0.0 { -q } else { q };
+    let v = DVec3::new(q.x, q.y, q.z);
+    let s = v.length();
+    if s == 0.0 {
+        return DQuat::IDENTITY;
+    }
+    let theta = s.atan2(q.w);
+    let (sin, cos) = (alpha * theta).sin_cos();
+    let k = v / s;
+    DQuat::from_xyzw(k.x * sin, k.y * sin, k.z * sin, cos)
+}
+
+/// A catmull-rom rotation channel with reflect ends at time `t`, straight from the spec:
+/// keys on one hemisphere, the controls `d_i = short(c_{i+1} c_{i−1}⁻¹)^{a_i} c_i` and
+/// `e_i = short(c_{i+2} c_i⁻¹)^{−b_i} c_{i+1}` (reflect: the thirds), and de Casteljau's six
+/// slerps.
+fn plain_catmull_rom(ts: &[f64], keys: &[DQuat], t: f64) -> DQuat {
+    let mut c = keys.to_vec();
+    for i in 1..c.len() {
+        if c[i].dot(c[i - 1]) < 0.0 {
+            c[i] = -c[i];
+        }
+    }
+    let n = c.len() - 1;
+    let i = (0..n).rev().find(|&i| ts[i] <= t).unwrap_or(0);
+    let h = ts[i + 1] - ts[i];
+    let d = if i == 0 {
+        plain_pow(c[1] * c[0].conjugate(), 1.0 / 3.0) * c[0]
+    } else {
+        let a = h / (3.0 * (ts[i + 1] - ts[i - 1]));
+        plain_pow(c[i + 1] * c[i - 1].conjugate(), a) * c[i]
+    };
+    let e = if i + 1 == n {
+        plain_pow(c[n] * c[n - 1].conjugate(), -1.0 / 3.0) * c[n]
+    } else {
+        let b = h / (3.0 * (ts[i + 2] - ts[i]));
+        plain_pow(c[i + 2] * c[i].conjugate(), -b) * c[i + 1]
+    };
+    let u = (t - ts[i]) / h;
+    let f = plain_slerp(c[i], d, u);
+    let g = plain_slerp(d, e, u);
+    let hh = plain_slerp(e, c[i + 1], u);
+    let m = plain_slerp(f, g, u);
+    let nn = plain_slerp(g, hh, u);
+    plain_slerp(m, nn, u)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// One slerp (the fast trigonometry, no quaternion product) against the plain formula.
+    #[test]
+    fn slerp_is_the_plain_formula(q0 in rotation(), q1 in rotation(), u in 0.0..=1.0f64) {
+        let (got, want) = (slerp(q0, q1, u), plain_slerp(q0, q1, u));
+        prop_assert!((got - want).length() < 2e-15, "{got} vs {want}");
+    }
+
+    /// A whole catmull-rom rotation channel (prepared first level, fast slerps) against the
+    /// plain spec chain, for arbitrary keys (any angle between neighbours), uneven times and
+    /// any time over the keys: within 1e-12, up to sign.
+    #[test]
+    fn rotation_channel_is_the_plain_spec_chain(
+        keys in prop::collection::vec(rotation(), 2..9),
+        gaps in prop::collection::vec(0.05..3.0f64, 8),
+        at in prop::collection::vec(0.0..=1.0f64, 16),
+    ) {
+        let ts = times(&gaps[..keys.len() - 1]);
+        let c = Channel::new(
+            ts.iter().zip(&keys).map(|(&t, &q)| key(t, q)).collect(),
+            Interpolation::CatmullRom,
+            Ends::Reflect,
+        )
+        .unwrap();
+        let (t0, t1) = (ts[0], ts[ts.len() - 1]);
+        for s in at {
+            let t = t0 + s * (t1 - t0);
+            let (got, want) = (c.eval(t).unwrap(), plain_catmull_rom(&ts, &keys, t));
+            prop_assert!(DQuat::distance(got, want) < 1e-12, "t = {t}: {got} vs {want}");
+        }
+    }
+}

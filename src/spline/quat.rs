@@ -1,6 +1,6 @@
 //! Quaternion operations of the spec: `short`, power, `slerp`.
 
-use glam::DQuat;
+use glam::{DQuat, DVec4};
 
 /// `short(q)`: `q` when `q.w ≥ 0`, else `−q` (the same rotation, the short way).
 #[must_use]
@@ -45,8 +45,47 @@ pub fn qpow(q: DQuat, alpha: f64) -> DQuat {
 }
 
 /// `slerp(q0, q1, α) = short(q1 q0⁻¹)^α q0`: always the short way; exactly `q0` at `α = 0`.
+///
+/// For unit quaternions this is evaluated as the equal expression
+///
+/// ```text
+/// q1' = ±q1 with c = q0 · q1' ≥ 0        (short(q1 q0⁻¹) = [c; …]: its w is q0 · q1)
+/// r = q1' − c q0,  s = |r|,  θ = atan2(s, c) ∈ [0, π/2]
+/// slerp = cos(αθ) q0 + sin(αθ) r / s
+/// ```
+///
+/// (`short(q1 q0⁻¹) = [cos θ; sin θ k]` and `[cos αθ; sin αθ k] q0 = cos αθ q0 + sin αθ (k q0)`,
+/// where `k q0 = r / s` is the unit 4-vector orthogonal to `q0` in the plane of `q0, q1'`).
+/// It needs no quaternion product, and its trigonometry is [`super::trig`]'s: fast on
+/// `αθ ∈ [−π, π]`, std's beyond, and std's `atan2` for input more than 1e-12 off the unit
+/// sphere. `θ` is well conditioned from `(s, c)` at every angle; near `q0 = ±q1`
+/// `sin(αθ) / s → α`, and for `s = 0` (`q1 = ±q0` exactly) the result is `q0`, as the power
+/// of the identity is the identity.
 #[must_use]
-#[inline]
+#[inline(always)]
 pub fn slerp(q0: DQuat, q1: DQuat, alpha: f64) -> DQuat {
-    qpow(short(q1 * q0.conjugate()), alpha) * q0
+    let a = DVec4::from(q0);
+    let b = DVec4::from(q1);
+    let dot = a.dot(b);
+    // A select, not a branch: the sign is data.
+    let sign = if dot < 0.0 { -1.0 } else { 1.0 };
+    let b = b * sign;
+    let c = dot * sign;
+    let r = b - a * c;
+    let s2 = r.length_squared();
+    if !(s2 > 0.0) {
+        return q0;
+    }
+    let s = s2.sqrt();
+    // 1/s beside the trigonometry, off its critical path.
+    let inv_s = 1.0 / s;
+    // s² + c² = |q1|² for unit q0: on the unit circle (to rounding) for unit input, where
+    // `unit_angle` applies; elsewhere std's `atan2`, which does not care about the scale.
+    let theta = if (s2 + c * c - 1.0).abs() <= 1e-12 {
+        super::trig::unit_angle(s, s2, c)
+    } else {
+        s.atan2(c)
+    };
+    let (sin_a, cos_a) = super::trig::sin_cos(alpha * theta);
+    DQuat::from_vec4(a * cos_a + r * (sin_a * inv_s))
 }

@@ -125,7 +125,7 @@ impl SplineValue for DQuat {
     fn offset(self, delta: Self) -> Self {
         delta * self
     }
-    #[inline]
+    #[inline(always)]
     fn lerp(a: Self, b: Self, u: f64) -> Self {
         super::slerp(a, b, u)
     }
@@ -155,41 +155,53 @@ impl SplineValue for DQuat {
     fn arc(a: Self, b: Self) -> QuatArc {
         QuatArc::new(a, b)
     }
-    #[inline]
+    #[inline(always)]
     fn arc_at(arc: &QuatArc, u: f64) -> Self {
         arc.at(u)
     }
 }
 
-/// `slerp(a, b, ·)` with its `u`-independent part done: `short(b a⁻¹) = [cos θ; sin θ k]`
-/// stored as the unit axis `k` and the angle `θ ∈ [0, π/2]`, so that
-/// `slerp(a, b, u) = [cos uθ; sin uθ k] a` costs one `sin_cos` and one product.
+/// `slerp(a, b, ·)` with its `u`-independent part done: with [`super::slerp`]'s notation,
+/// `a`, the unit 4-vector `r / s` orthogonal to `a` and the angle `θ ∈ [0, π/2]` (`short(b a⁻¹)
+/// = [cos θ; sin θ k]`, `r / s = k a`), so that `slerp(a, b, u) = cos uθ a + sin uθ (r / s)`
+/// costs one `sin_cos` and eight multiplications.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QuatArc {
-    a: DQuat,
-    k: DVec3,
+    a: DVec4,
+    r: DVec4,
     theta: f64,
 }
 
 impl QuatArc {
-    /// Prepares `slerp(a, b, ·)`. Near the identity (`sin θ ≤ 1e-12`) it keeps `θ = sin θ`
-    /// and `k = v / sin θ`, so that `sin(uθ) k = u v` to rounding, as [`super::qpow`] does.
+    /// Prepares `slerp(a, b, ·)`. For `b = ±a` exactly (`s = 0`) the arc is the point `a`.
     #[must_use]
     pub fn new(a: DQuat, b: DQuat) -> Self {
-        let d = super::short(b * a.conjugate());
-        let v = DVec3::new(d.x, d.y, d.z);
-        let s = v.length();
-        let theta = if s > 1e-12 { s.atan2(d.w) } else { s };
-        let k = if s > 0.0 { v / s } else { DVec3::ZERO };
-        QuatArc { a, k, theta }
+        let (a, b) = (DVec4::from(a), DVec4::from(b));
+        let dot = a.dot(b);
+        let (b, c) = if dot < 0.0 { (-b, -dot) } else { (b, dot) };
+        let r = b - a * c;
+        let s = r.length();
+        if s > 0.0 {
+            QuatArc {
+                a,
+                r: r / s,
+                theta: s.atan2(c),
+            }
+        } else {
+            QuatArc {
+                a,
+                r: DVec4::ZERO,
+                theta: 0.0,
+            }
+        }
     }
 
     /// `slerp(a, b, u)`; exactly `a` at `u = 0`.
     #[must_use]
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, u: f64) -> DQuat {
-        let (s, c) = (u * self.theta).sin_cos();
-        DQuat::from_xyzw(self.k.x * s, self.k.y * s, self.k.z * s, c) * self.a
+        let (s, c) = super::trig::sin_cos(u * self.theta);
+        DQuat::from_vec4(self.a * c + self.r * s)
     }
 }
 
