@@ -44,6 +44,13 @@ pub fn qpow(q: DQuat, alpha: f64) -> DQuat {
     DQuat::from_xyzw(k.x * sin_a, k.y * sin_a, k.z * sin_a, cos_a)
 }
 
+/// `a · b` summed as a tree, `(a.x b.x + a.y b.y) + (a.z b.z + a.w b.w)`: one addition less
+/// on the critical path than the running sum.
+#[inline(always)]
+fn dot4(a: DVec4, b: DVec4) -> f64 {
+    (a.x * b.x + a.y * b.y) + (a.z * b.z + a.w * b.w)
+}
+
 /// `slerp(q0, q1, α) = short(q1 q0⁻¹)^α q0`: always the short way; exactly `q0` at `α = 0`.
 ///
 /// For unit quaternions this is evaluated as the equal expression
@@ -66,13 +73,12 @@ pub fn qpow(q: DQuat, alpha: f64) -> DQuat {
 pub fn slerp(q0: DQuat, q1: DQuat, alpha: f64) -> DQuat {
     let a = DVec4::from(q0);
     let b = DVec4::from(q1);
-    let dot = a.dot(b);
-    // A select, not a branch: the sign is data.
-    let sign = if dot < 0.0 { -1.0 } else { 1.0 };
-    let b = b * sign;
-    let c = dot * sign;
+    let dot = dot4(a, b);
+    // A select, not a branch: the sign is data. c = |dot| does not wait for it.
+    let b = b * if dot < 0.0 { -1.0 } else { 1.0 };
+    let c = dot.abs();
     let r = b - a * c;
-    let s2 = r.length_squared();
+    let s2 = dot4(r, r);
     if !(s2 > 0.0) {
         return q0;
     }
