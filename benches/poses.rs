@@ -8,11 +8,15 @@
 //!   P_k = (k, 2 sin 0.9k, 3 cos 0.6k), times 1 + 7i/N), comparable with the `splines` crate.
 //! - `world_poses_robot_arm`: every object of `scenes/robot-arm.toml` at one time, parent
 //!   chains included.
+//! - `slerp_one` / `slerp_plain_std` / `quat_arc_at` / `std_sin_cos` / `std_atan2`: the
+//!   per-call costs inside a rotation: one `slerp` (ours), the same slerp written plainly
+//!   with std's trigonometry and two quaternion products, one prepared first-level arc, and
+//!   the two libm calls the plain form makes; pairs of S2-like rotations 0–40° apart.
 
 use std::hint::black_box;
 
 use divan::Bencher;
-use flipbook::{Animation, Channel, Ends, Interpolation, Key, Rbt, Scene};
+use flipbook::{slerp, Animation, Channel, Ends, Interpolation, Key, QuatArc, Rbt, Scene};
 use glam::{DQuat, DVec3};
 
 fn main() {
@@ -137,5 +141,89 @@ fn world_poses_robot_arm(b: Bencher) {
         i = (i + 1) % N;
         scene.world_poses(black_box(ts[i]), &mut out);
         black_box(&out);
+    });
+}
+
+/// `N` pairs of rotations 0–40° apart and a `u` for each (a level-2/3 slerp's inputs).
+fn slerp_inputs() -> Vec<(DQuat, DQuat, f64)> {
+    let ts = times(0.0, 1.0);
+    (0..N)
+        .map(|i| {
+            let t = ts[i];
+            let a = DQuat::from_euler(glam::EulerRot::ZYX, 3.0 * t, 2.0 * t + 0.3, 5.0 * t);
+            let d = DQuat::from_axis_angle(DVec3::new(1.0, t, 0.5).normalize(), 0.7 * t);
+            (a, d * a, ts[(i * 7 + 3) % N])
+        })
+        .collect()
+}
+
+/// The spec's slerp written plainly: `short(q1 q0⁻¹)^u q0` with std's `atan2` and `sin_cos`.
+fn plain_slerp(q0: DQuat, q1: DQuat, u: f64) -> DQuat {
+    let d = q1 * q0.conjugate();
+    let d = if d.w < 0.0 { -d } else { d };
+    let v = DVec3::new(d.x, d.y, d.z);
+    let s = v.length();
+    if s == 0.0 {
+        return q0;
+    }
+    let k = v / s;
+    let (sin, cos) = (u * s.atan2(d.w)).sin_cos();
+    DQuat::from_xyzw(k.x * sin, k.y * sin, k.z * sin, cos) * q0
+}
+
+#[divan::bench(sample_count = 200, sample_size = 1000)]
+fn slerp_one(b: Bencher) {
+    let xs = slerp_inputs();
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) % N;
+        let (a, c, u) = black_box(xs[i]);
+        black_box(slerp(a, c, u))
+    });
+}
+
+#[divan::bench(sample_count = 200, sample_size = 1000)]
+fn slerp_plain_std(b: Bencher) {
+    let xs = slerp_inputs();
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) % N;
+        let (a, c, u) = black_box(xs[i]);
+        black_box(plain_slerp(a, c, u))
+    });
+}
+
+#[divan::bench(sample_count = 200, sample_size = 1000)]
+fn quat_arc_at(b: Bencher) {
+    let arcs: Vec<(QuatArc, f64)> = slerp_inputs()
+        .into_iter()
+        .map(|(a, c, u)| (QuatArc::new(a, c), u))
+        .collect();
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) % N;
+        let (arc, u) = black_box(&arcs[i]);
+        black_box(arc.at(*u))
+    });
+}
+
+#[divan::bench(sample_count = 200, sample_size = 1000)]
+fn std_sin_cos(b: Bencher) {
+    let ts = times(0.0, 1.5);
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) % N;
+        black_box(black_box(ts[i]).sin_cos())
+    });
+}
+
+#[divan::bench(sample_count = 200, sample_size = 1000)]
+fn std_atan2(b: Bencher) {
+    let sc: Vec<(f64, f64)> = times(0.0, 1.5).iter().map(|t| t.sin_cos()).collect();
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) % N;
+        let (s, c) = black_box(sc[i]);
+        black_box(s.atan2(c))
     });
 }

@@ -112,8 +112,8 @@ pub fn de_casteljau_levels<T: SplineValue>(points: &mut [T], u: f64, keep: usize
 /// de Casteljau's construction run between fixed control pairs (`c0→d`, `d→e`, `e→c1`), so
 /// their `u`-independent part is computed once ([`SplineValue::arc`]). For quaternions this
 /// leaves, per evaluation, three `sin_cos` for the first level and three full slerps for the
-/// second and third, instead of six full slerps (each a product, a square root, an `atan2`,
-/// a `sin_cos` and a product): the same formula, equal up to rounding (`benches/poses.rs`
+/// second and third (each a dot product, a square root, an arctangent and a `sin_cos`),
+/// instead of six full slerps: the same formula, equal up to rounding (`benches/poses.rs`
 /// measures the difference). For vectors it is the same arithmetic as [`CubicBezier::eval`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PreparedBezier<T: SplineValue> {

@@ -15,9 +15,15 @@
 //! and one de Casteljau evaluation. The simpler design — [`CubicBezier::eval`] on the stored
 //! controls, six full slerps per quaternion value — measured 281 ns per rotation and 337 ns
 //! per pose (`benches/poses.rs`, 2-core Xeon). Its three first-level slerps run between fixed
-//! controls, so preparing them as axis and angle ([`QuatArc`]) leaves one `sin_cos` and one
-//! product each: 196 ns per rotation, 212 ns per pose, the same formula to rounding. Vectors
-//! keep exactly the same arithmetic (14.5 ns per S1 translation).
+//! controls, so preparing them as an arc ([`QuatArc`]) leaves one `sin_cos` each: 196 ns per
+//! rotation, 212 ns per pose, the same formula to rounding. Vectors keep exactly the same
+//! arithmetic (14.5 ns per S1 translation).
+//!
+//! The slerps themselves ([`slerp`], [`QuatArc::at`]) are `cos(uθ) q0 + sin(uθ) r/s`, the
+//! spec's `short(q1 q0⁻¹)^u q0` expanded (no quaternion product), with a `sin_cos` and an
+//! `atan2` of our own (`trig.rs`: polynomials on the slerp's angles, within 1e-15 of the
+//! exact functions) instead of libm's: a whole pose costs about two thirds of the time it
+//! took with libm (`benches/README.md`, "Poses").
 
 mod bezier;
 mod channel;

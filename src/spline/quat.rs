@@ -63,9 +63,10 @@ fn dot4(a: DVec4, b: DVec4) -> f64 {
 ///
 /// (`short(q1 q0⁻¹) = [cos θ; sin θ k]` and `[cos αθ; sin αθ k] q0 = cos αθ q0 + sin αθ (k q0)`,
 /// where `k q0 = r / s` is the unit 4-vector orthogonal to `q0` in the plane of `q0, q1'`).
-/// It needs no quaternion product, and its trigonometry is [`super::trig`]'s: fast on
-/// `αθ ∈ [−π, π]`, std's beyond, and std's `atan2` for input more than 1e-12 off the unit
-/// sphere. `θ` is well conditioned from `(s, c)` at every angle; near `q0 = ±q1`
+/// It needs no quaternion product, and its trigonometry is [`super::trig`]'s: for the usual
+/// short arc (`θ ≤ π/4`, `α ∈ [0, 1]`) both weights straight from `s²` and `c`, without a
+/// square root; otherwise `θ` and then `sin_cos(αθ)` (std's beyond `|αθ| ≤ π`, and std's
+/// `atan2` for input more than 1e-12 off the unit sphere). `θ` is well conditioned from `(s, c)` at every angle; near `q0 = ±q1`
 /// `sin(αθ) / s → α`, and for `s = 0` (`q1 = ±q0` exactly) the result is `q0`, as the power
 /// of the identity is the identity.
 #[must_use]
@@ -82,16 +83,20 @@ pub fn slerp(q0: DQuat, q1: DQuat, alpha: f64) -> DQuat {
     if !(s2 > 0.0) {
         return q0;
     }
-    let s = s2.sqrt();
-    // 1/s beside the trigonometry, off its critical path.
-    let inv_s = 1.0 / s;
     // s² + c² = |q1|² for unit q0: on the unit circle (to rounding) for unit input, where
-    // `unit_angle` applies; elsewhere std's `atan2`, which does not care about the scale.
-    let theta = if (s2 + c * c - 1.0).abs() <= 1e-12 {
+    // `trig` applies; elsewhere std's `atan2`, which does not care about the scale.
+    let unit = (s2 + c * c - 1.0).abs() <= 1e-12;
+    if unit && s2 <= c * c && (0.0..=1.0).contains(&alpha) {
+        // θ ≤ π/4 (a rotation of at most 90°), the usual case: no square root on the way.
+        let (cos_a, sin_over_s) = super::trig::short_arc_weights(s2, c, alpha);
+        return DQuat::from_vec4(a * cos_a + r * sin_over_s);
+    }
+    let s = s2.sqrt();
+    let theta = if unit {
         super::trig::unit_angle(s, s2, c)
     } else {
         s.atan2(c)
     };
     let (sin_a, cos_a) = super::trig::sin_cos(alpha * theta);
-    DQuat::from_vec4(a * cos_a + r * (sin_a * inv_s))
+    DQuat::from_vec4(a * cos_a + r * (sin_a / s))
 }

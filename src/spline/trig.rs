@@ -108,6 +108,40 @@ fn atan_ratio(w: f64) -> f64 {
     1.0 + w * ((q0 + q1 * w4) + q2 * (w4 * w4))
 }
 
+/// `(sin x / x, cos x)` from `y = x²` for `|x| ≤ π/4`: the kernels without `x` itself.
+#[inline(always)]
+fn kernel_ratio(y: f64) -> (f64, f64) {
+    let y2 = y * y;
+    let s = 1.0 + y * poly6(&S, y, y2);
+    let c = 1.0 + y * (-0.5 + y * poly6(&C, y, y2));
+    (s, c)
+}
+
+/// A slerp's two weights for a short arc: for a point `(c, s)` of the unit circle (as in
+/// [`unit_angle`]) with `θ = atan2(s, c) ≤ π/4` (`s² ≤ c²`) and `α ∈ [0, 1]`,
+/// `(cos αθ, sin(αθ) / s)` from `s²` alone. With `z = tan(θ/2) = s / (1 + c)` and
+/// `atan z = z P(z²)`, `θ = 2 s P / (1 + c)`, so
+///
+/// ```text
+/// (αθ)² = 4α² z² P²,   sin(αθ) / s = (αθ / s) · sin(αθ)/(αθ) = (2α P / (1 + c)) · sin(αθ)/(αθ)
+/// ```
+///
+/// need neither the square root `s` nor a range reduction (`αθ ≤ π/4` is the kernels'
+/// interval). The caller checks the conditions (elsewhere the result is wrong, never a
+/// panic). Each weight is within 1e-15 (relative) of its exact value, like [`unit_angle`]
+/// followed by [`sin_cos`].
+#[must_use]
+#[inline(always)]
+pub(super) fn short_arc_weights(s2: f64, c: f64, alpha: f64) -> (f64, f64) {
+    let inv = 1.0 / (1.0 + c);
+    let w = s2 * (inv * inv);
+    let p = atan_ratio(w);
+    let two_alpha = alpha + alpha;
+    let y = (two_alpha * two_alpha * w) * (p * p);
+    let (sin_ratio, cos) = kernel_ratio(y);
+    (cos, (two_alpha * inv * p) * sin_ratio)
+}
+
 /// `sin x` and `cos x` (like [`f64::sin_cos`]); fast for `|x| ≤ π`, see the module.
 #[must_use]
 #[inline(always)]
@@ -192,8 +226,37 @@ mod tests {
         );
     }
 
+    /// `short_arc_weights` against std: `cos(αθ)` and `sin(αθ) / s` with `θ = atan2(s, c)`.
+    fn check_weights(theta: f64, alpha: f64) {
+        let (s, c) = theta.sin_cos();
+        let (cos, ratio) = short_arc_weights(s * s, c, alpha);
+        let t = s.atan2(c);
+        let (ws, wc) = (alpha * t).sin_cos();
+        assert!(
+            close(cos, wc, BOUND),
+            "cos({alpha} θ), θ = {theta:e}: {cos:e} vs {wc:e}"
+        );
+        if s > 0.0 {
+            let want = ws / s;
+            assert!(
+                close(ratio, want, 2.0 * BOUND),
+                "sin({alpha} θ)/s, θ = {theta:e}: {ratio:e} vs {want:e}"
+            );
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+        #[test]
+        fn short_arc_weights_match_std(theta in 0.0..=FRAC_PI_4, alpha in 0.0..=1.0f64) {
+            check_weights(theta, alpha);
+        }
+
+        #[test]
+        fn short_arc_weights_of_tiny_arcs(m in 1.0..2.0f64, e in -1000i32..-1, alpha in 0.0..=1.0f64) {
+            check_weights(m * 2f64.powi(e), alpha);
+        }
 
         #[test]
         fn sin_cos_matches_std_over_the_domain(x in -PI..=PI) {
@@ -265,5 +328,14 @@ mod tests {
         }
         let h = std::f64::consts::FRAC_1_SQRT_2;
         check_angle(h, h, 0.0);
+
+        // The short-arc weights at their ends: α = 0 and 1, θ = 0 and π/4.
+        assert_eq!(short_arc_weights(0.0, 1.0, 0.3), (1.0, 0.3));
+        assert_eq!(short_arc_weights(0.25, 0.75f64.sqrt(), 0.0), (1.0, 0.0));
+        for theta in [1e-300, 1e-8, 0.5, ulps(FRAC_PI_4, -1), FRAC_PI_4] {
+            for alpha in [0.0, 1e-9, 0.5, 1.0] {
+                check_weights(theta, alpha);
+            }
+        }
     }
 }
