@@ -80,7 +80,7 @@ pub fn slerp(q0: DQuat, q1: DQuat, alpha: f64) -> DQuat {
     let c = dot.abs();
     let r = b - a * c;
     let s2 = dot4(r, r);
-    if !(s2 > 0.0) {
+    if s2.is_nan() || s2 <= 0.0 {
         return q0;
     }
     // s² + c² = |q1|² for unit q0: on the unit circle (to rounding) for unit input, where

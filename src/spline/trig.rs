@@ -26,10 +26,10 @@
 //! `ε/2`. `tests` checks the bound against std (itself within 1 ulp) at random points and at
 //! the edges (0, tiny and subnormal angles, the reduction boundaries, `π/2`, `π`).
 
-use std::f64::consts::{FRAC_PI_4, PI};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// `π/2 = PI_2_HI + PI_2_LO` to about 1e-33 (`PI_2_HI` is the `f64` nearest `π/2`).
-const PI_2_HI: f64 = 1.570_796_326_794_896_6;
+const PI_2_HI: f64 = FRAC_PI_2;
 const PI_2_LO: f64 = 6.123_233_995_736_766e-17;
 /// `π` in two parts, as `π/2`.
 const PI_HI: f64 = PI;
@@ -147,7 +147,7 @@ pub(super) fn short_arc_weights(s2: f64, c: f64, alpha: f64) -> (f64, f64) {
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     let ax = x.abs();
-    if !(ax <= PI) {
+    if ax.is_nan() || ax > PI {
         return x.sin_cos();
     }
     // r = |x| − jπ/2 ∈ [−π/4, π/4] for j = 0, 1, 2, chosen by comparisons (a slerp's uθ is
@@ -197,7 +197,7 @@ pub(super) fn unit_angle(s: f64, s2: f64, c: f64) -> f64 {
 mod tests {
     use super::*;
     use proptest::prelude::*;
-    use std::f64::consts::{FRAC_PI_2, FRAC_PI_8};
+    use std::f64::consts::FRAC_PI_8;
 
     /// The documented bound, relative; checked against std, which is within 1 ulp
     /// (1.1e-16) of the exact value, so the exact-value bound 1e-15 becomes this.
