@@ -1,6 +1,6 @@
 //! Quaternion operations of the spec: `short`, power, `slerp`.
 
-use glam::DQuat;
+use glam::{DQuat, DVec4};
 
 /// `short(q)`: `q` when `q.w ≥ 0`, else `−q` (the same rotation, the short way).
 #[must_use]
@@ -44,9 +44,59 @@ pub fn qpow(q: DQuat, alpha: f64) -> DQuat {
     DQuat::from_xyzw(k.x * sin_a, k.y * sin_a, k.z * sin_a, cos_a)
 }
 
+/// `a · b` summed as a tree, `(a.x b.x + a.y b.y) + (a.z b.z + a.w b.w)`: one addition less
+/// on the critical path than the running sum.
+#[inline(always)]
+fn dot4(a: DVec4, b: DVec4) -> f64 {
+    (a.x * b.x + a.y * b.y) + (a.z * b.z + a.w * b.w)
+}
+
 /// `slerp(q0, q1, α) = short(q1 q0⁻¹)^α q0`: always the short way; exactly `q0` at `α = 0`.
+///
+/// For unit quaternions this is evaluated as the equal expression
+///
+/// ```text
+/// q1' = ±q1 with c = q0 · q1' ≥ 0        (short(q1 q0⁻¹) = [c; …]: its w is q0 · q1)
+/// r = q1' − c q0,  s = |r|,  θ = atan2(s, c) ∈ [0, π/2]
+/// slerp = cos(αθ) q0 + sin(αθ) r / s
+/// ```
+///
+/// (`short(q1 q0⁻¹) = [cos θ; sin θ k]` and `[cos αθ; sin αθ k] q0 = cos αθ q0 + sin αθ (k q0)`,
+/// where `k q0 = r / s` is the unit 4-vector orthogonal to `q0` in the plane of `q0, q1'`).
+/// It needs no quaternion product, and its trigonometry is [`super::trig`]'s: for the usual
+/// short arc (`θ ≤ π/4`, `α ∈ [0, 1]`) both weights straight from `s²` and `c`, without a
+/// square root; otherwise `θ` and then `sin_cos(αθ)` (std's beyond `|αθ| ≤ π`, and std's
+/// `atan2` for input more than 1e-12 off the unit sphere). `θ` is well conditioned from `(s, c)` at every angle; near `q0 = ±q1`
+/// `sin(αθ) / s → α`, and for `s = 0` (`q1 = ±q0` exactly) the result is `q0`, as the power
+/// of the identity is the identity.
 #[must_use]
-#[inline]
+#[inline(always)]
 pub fn slerp(q0: DQuat, q1: DQuat, alpha: f64) -> DQuat {
-    qpow(short(q1 * q0.conjugate()), alpha) * q0
+    let a = DVec4::from(q0);
+    let b = DVec4::from(q1);
+    let dot = dot4(a, b);
+    // A select, not a branch: the sign is data. c = |dot| does not wait for it.
+    let b = b * if dot < 0.0 { -1.0 } else { 1.0 };
+    let c = dot.abs();
+    let r = b - a * c;
+    let s2 = dot4(r, r);
+    if s2.is_nan() || s2 <= 0.0 {
+        return q0;
+    }
+    // s² + c² = |q1|² for unit q0: on the unit circle (to rounding) for unit input, where
+    // `trig` applies; elsewhere std's `atan2`, which does not care about the scale.
+    let unit = (s2 + c * c - 1.0).abs() <= 1e-12;
+    if unit && s2 <= c * c && (0.0..=1.0).contains(&alpha) {
+        // θ ≤ π/4 (a rotation of at most 90°), the usual case: no square root on the way.
+        let (cos_a, sin_over_s) = super::trig::short_arc_weights(s2, c, alpha);
+        return DQuat::from_vec4(a * cos_a + r * sin_over_s);
+    }
+    let s = s2.sqrt();
+    let theta = if unit {
+        super::trig::unit_angle(s, s2, c)
+    } else {
+        s.atan2(c)
+    };
+    let (sin_a, cos_a) = super::trig::sin_cos(alpha * theta);
+    DQuat::from_vec4(a * cos_a + r * (sin_a / s))
 }
