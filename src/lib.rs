@@ -39,7 +39,9 @@
 //! Source of the interpolation method: S. Gortler, *Foundations of 3D Computer Graphics*
 //! (MIT Press, 2012), chapter 9.
 
-#![forbid(unsafe_code)]
+// One exception, in `raster::cpu`: calling the AVX2 instance of the tile loop after
+// checking at run time that the CPU has AVX2.
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 mod anim;

@@ -433,7 +433,7 @@ fn srgb_texels_round_trip_through_linear_shading() {
 
 #[test]
 fn runs_of_textured_pixels_equal_the_per_pixel_surface_bit_for_bit() {
-    // The resolve stage shades runs of fully covered pixels through `Corners::surfaces`;
+    // The resolve stage shades runs of fully covered pixels through `Corners::lanes`;
     // with a trilinear base texture, an emissive texture and vertex colours on a quad in
     // perspective, every lane must be the `Setup::surface` of its pixel centre, exactly.
     let trilinear = Sampler {
@@ -470,19 +470,36 @@ fn runs_of_textured_pixels_equal_the_per_pixel_surface_bit_for_bit() {
         corners.load(id as u32, s, &d);
         for py in (4..40).step_by(5) {
             for px0 in (5..50).step_by(7) {
-                let mut seen = 0;
-                corners.surfaces(s, px0, py, super::setup::RUN, &d, |j, got| {
+                let run = super::setup::RUN;
+                let got = *corners.lanes(s, px0, py, run, &d);
+                for j in 0..run {
                     let x = (px0 + j as i32) as f32 + 0.5;
                     let want = s.surface(x, py as f32 + 0.5, &d);
+                    let lane = Surface {
+                        position: Vec3::from(std::array::from_fn(|c| got.p[c][j])),
+                        normal: Vec3::from(std::array::from_fn(|c| got.nrm[c][j])),
+                        albedo: Vec3::from(std::array::from_fn(|c| got.albedo[c][j])),
+                        alpha: want.alpha,
+                        emit: Vec3::from(std::array::from_fn(|c| got.emit[c][j])),
+                        kd: got.kd[j],
+                        ks: got.ks[j],
+                        km: got.km[j],
+                        shininess: got.shininess[j],
+                        spec_cosine: got.spec_cosine[j] != 0.0,
+                        unlit: got.unlit[j] != 0.0,
+                    };
+                    // Bit for bit, not within a tolerance.
+                    let bits = |s: &Surface| {
+                        [s.position, s.normal, s.albedo, s.emit]
+                            .map(|v| v.to_array().map(f32::to_bits))
+                    };
                     assert_eq!(
-                        *got,
-                        want,
+                        (bits(&lane), lane),
+                        (bits(&want), want),
                         "triangle {id}, pixel ({}, {py})",
                         px0 + j as i32
                     );
-                    seen += 1;
-                });
-                assert_eq!(seen, super::setup::RUN);
+                }
             }
         }
     }

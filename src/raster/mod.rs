@@ -10,6 +10,7 @@
 //!   shade.rs     Blinn-Phong, scalar and eight-lane SIMD side by side
 //!   resolve.rs   per-pixel shading of distinct triangles, averaging, rounding
 //!   dispatch.rs  runtime sample count → const-generic instance
+//!   cpu.rs       runtime instruction set: the tile loop's AVX2 instance
 //! overlay.rs   motion paths over the frame: depth-tested, antialiased, a dot per frame, keys
 //! ```
 //!
@@ -23,6 +24,7 @@
 mod clip;
 #[cfg(test)]
 mod coverage_tests;
+mod cpu;
 mod dispatch;
 mod draw;
 mod light;

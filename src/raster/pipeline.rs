@@ -42,6 +42,7 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
+use super::cpu;
 use super::dispatch::dispatch_samples;
 use super::draw::{DrawList, Viewport};
 use super::resolve::resolve_tile;
@@ -50,7 +51,7 @@ use super::setup::perspective_weights;
 use super::shade::{Batch, Shading};
 #[cfg(test)]
 use super::tile::for_each_tile;
-use super::tile::{draw_tile, prepare, tile_rect, BACKGROUND, TILE};
+use super::tile::{draw_tile, prepare, tile_rect, Prepared, BACKGROUND, TILE};
 use crate::output::{Image, PixelFormat};
 
 fn rasterize_n<const S: usize>(
@@ -92,18 +93,29 @@ fn rasterize_n<const S: usize>(
                 )
             },
             |(depth, ids, acc, batch), (ty, (band, depth_band))| {
-                for tx in 0..p.tiles_x {
-                    let tile = tile_rect(tx, ty, vp);
-                    let bin = ty * p.tiles_x + tx;
-                    draw_tile::<S>(&p.setups, &p.bins[bin], tile, vp, depth, ids, draw);
-                    if !depth_band.is_empty() {
-                        eye_depth::<S>(tile, ty, width, vp, depth, depth_band);
+                let mut bufs = TileBuffers {
+                    depth,
+                    ids,
+                    acc,
+                    batch,
+                };
+                let band = Band {
+                    ty,
+                    pixels: band,
+                    depth_out: depth_band,
+                };
+                #[cfg(target_arch = "x86_64")]
+                if matches!(S, 1 | 2 | 4 | 8) && cpu::isa() == cpu::Isa::Avx2 {
+                    #[allow(unsafe_code)]
+                    // SAFETY: a `target_feature` function needs only the CPU to have the
+                    // feature, and `cpu::isa()` is `Avx2` only after
+                    // `is_x86_feature_detected!("avx2")`.
+                    unsafe {
+                        band_tiles_avx2::<S>(draw, &p, vp, sh, band, &mut bufs);
                     }
-                    let blend = &p.blend_bins[bin];
-                    resolve_tile::<S>(
-                        draw, &p.setups, tile, ids, depth, blend, vp, sh, band, acc, batch,
-                    );
+                    return;
                 }
+                band_tiles::<S>(draw, &p, vp, sh, band, &mut bufs);
             },
         );
     let img = Image {
@@ -113,6 +125,73 @@ fn rasterize_n<const S: usize>(
         pixels,
     };
     (img, depth_out)
+}
+
+/// A band of `TILE` image rows: its index, its rows of RGB pixels and of eye depth (empty
+/// unless wanted).
+struct Band<'a> {
+    ty: usize,
+    pixels: &'a mut [u8],
+    depth_out: &'a mut [f32],
+}
+
+/// A worker's tile buffers: the visibility buffer, the colour accumulator, the shading batch.
+struct TileBuffers<'a> {
+    depth: &'a mut Vec<f32>,
+    ids: &'a mut Vec<u32>,
+    acc: &'a mut Vec<[f32; 3]>,
+    batch: &'a mut Batch,
+}
+
+/// Rasterizes, shades and resolves the tiles of one band, left to right. Inlined whole into
+/// its caller, so that its AVX2 instance ([`band_tiles_avx2`]) compiles all of it for
+/// AVX2.
+#[inline(always)]
+fn band_tiles<const S: usize>(
+    draw: &DrawList,
+    p: &Prepared,
+    vp: &Viewport,
+    sh: &Shading,
+    band: Band<'_>,
+    b: &mut TileBuffers<'_>,
+) {
+    let width = vp.width as usize;
+    for tx in 0..p.tiles_x {
+        let tile = tile_rect(tx, band.ty, vp);
+        let bin = band.ty * p.tiles_x + tx;
+        draw_tile::<S>(&p.setups, &p.bins[bin], tile, vp, b.depth, b.ids, draw);
+        if !band.depth_out.is_empty() {
+            eye_depth::<S>(tile, band.ty, width, vp, b.depth, band.depth_out);
+        }
+        let blend = &p.blend_bins[bin];
+        resolve_tile::<S>(
+            draw,
+            &p.setups,
+            tile,
+            b.ids,
+            b.depth,
+            blend,
+            vp,
+            sh,
+            band.pixels,
+            b.acc,
+            b.batch,
+        );
+    }
+}
+
+/// [`band_tiles`] compiled for AVX2 (module [`cpu`]): the same code, inlined whole.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn band_tiles_avx2<const S: usize>(
+    draw: &DrawList,
+    p: &Prepared,
+    vp: &Viewport,
+    sh: &Shading,
+    band: Band<'_>,
+    b: &mut TileBuffers<'_>,
+) {
+    band_tiles::<S>(draw, p, vp, sh, band, b);
 }
 
 /// One tile's per-pixel eye depth: the nearest depth `z = max_k z_k` over the pixel's

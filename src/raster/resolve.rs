@@ -23,9 +23,9 @@
 
 use super::draw::{DrawList, Viewport};
 use super::setup::{Corners, Setup, RUN};
-use super::shade::{blinn_phong, Batch, Shading};
+use super::shade::{blinn_phong, shade_lanes, Batch, Shading};
 use super::tile::{covered, BACKGROUND, TILE};
-use crate::texture::encode_srgb8;
+use crate::texture::ENCODE8;
 
 /// `round(255 · c)` for `c` in [0, 1] (NaN as 0): `⌊x⌋` of `x = clamp(c, 0, 1)·255 + ½`,
 /// the definition, computed without a float-to-integer conversion so that it vectorises
@@ -54,7 +54,8 @@ fn to8_reference(c: f32) -> u8 {
 }
 
 /// Shades and resolves one tile into `pixels` (RGB8, the band of image rows the tile is in).
-#[inline(never)]
+/// (Inlined into the band loop, for its AVX2 instance.)
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn resolve_tile<const S: usize>(
     draw: &DrawList,
@@ -75,7 +76,12 @@ pub(super) fn resolve_tile<const S: usize>(
     let mut corners = Corners::new();
     let full = |local: usize| {
         let samples = &ids[local * S..local * S + S];
-        samples.iter().all(|&i| i == samples[0])
+        // Branch-free over the samples (an early exit costs more than the compares).
+        let mut same = true;
+        for &i in &samples[1..] {
+            same &= i == samples[0];
+        }
+        same
     };
     for py in tile[1]..tile[3] {
         let mut px = tile[0];
@@ -102,13 +108,10 @@ pub(super) fn resolve_tile<const S: usize>(
                 }
                 let s = &setups[first as usize];
                 corners.load(first, s, draw);
-                corners.surfaces(s, px, py, n, draw, |j, surface| {
-                    acc[target + j] = [0.0; 3];
-                    batch.push(surface, target + j, 1.0);
-                    if batch.is_full() {
-                        batch.flush(sh, acc);
-                    }
-                });
+                let col = shade_lanes(corners.lanes(s, px, py, n, draw), n, sh);
+                for j in 0..n {
+                    acc[target + j] = [col[0][j], col[1][j], col[2][j]];
+                }
                 px += n as i32;
                 continue;
             }
@@ -162,7 +165,7 @@ pub(super) fn resolve_tile<const S: usize>(
 
 /// Rounds a tile's accumulated colours to 8 bits (as stored, or sRGB-encoded when `srgb`)
 /// into its band of image rows.
-#[inline(never)]
+#[inline(always)]
 fn store_tile(tile: [i32; 4], vp: &Viewport, srgb: bool, acc: &[[f32; 3]], pixels: &mut [u8]) {
     let tw = (tile[2] - tile[0]) as usize;
     for py in tile[1]..tile[3] {
@@ -173,8 +176,9 @@ fn store_tile(tile: [i32; 4], vp: &Viewport, srgb: bool, acc: &[[f32; 3]], pixel
         let src = acc[r0..r0 + tw].as_flattened();
         let out = pixels[row..row + tw * 3].iter_mut().zip(src);
         if srgb {
+            let enc = &*ENCODE8;
             for (out, &c) in out {
-                *out = encode_srgb8(c);
+                *out = enc.encode(c);
             }
         } else {
             for (out, &c) in out {

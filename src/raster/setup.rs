@@ -5,7 +5,7 @@ use glam::Vec2;
 
 use super::draw::{DrawList, Vertex, Viewport};
 use super::material::{Attributes, Material};
-use super::shade::Surface;
+use super::shade::{Lanes, Surface, L, LANES};
 use crate::limits::MAX_SIDE;
 
 /// Sub-pixel bits of the fixed-point vertex positions: a vertex snaps to 1/4096 px.
@@ -251,16 +251,23 @@ impl Setup {
 }
 
 /// Lanes of [`Corners::surfaces`]: a run of pixels of one triangle interpolated side by side.
-pub(super) const RUN: usize = 8;
+pub(super) const RUN: usize = LANES;
 
-/// The shading inputs of one triangle, fetched once for a run of pixels that it covers: its
-/// material and its vertices' world positions and normals (in [`Setup::v`] order).
-#[derive(Debug, Clone, Copy)]
+/// The shading inputs of one triangle, fetched once for a run of pixels that it covers (its
+/// material and its vertices' world positions and normals, in [`Setup::v`] order), and the
+/// lanes of the run being shaded. The lanes keep the material's terms (and a flat
+/// material's colours) between runs of triangles of the same material.
+#[derive(Clone, Copy)]
 pub(super) struct Corners {
     id: u32,
-    material: Material,
+    material: u32,
     world: [glam::Vec3; 3],
     normal: [glam::Vec3; 3],
+    /// The material whose terms `lanes` holds in every lane, and whether its flat colours
+    /// are there too.
+    terms: u32,
+    flat: bool,
+    lanes: Lanes,
 }
 
 impl Corners {
@@ -268,9 +275,12 @@ impl Corners {
     pub(super) fn new() -> Corners {
         Corners {
             id: u32::MAX,
-            material: Material::flat(glam::Vec3::ZERO, 0.0, 1.0, false),
+            material: u32::MAX,
             world: [glam::Vec3::ZERO; 3],
             normal: [glam::Vec3::ZERO; 3],
+            terms: u32::MAX,
+            flat: false,
+            lanes: Lanes::new(),
         }
     }
 
@@ -279,35 +289,37 @@ impl Corners {
     pub(super) fn load(&mut self, id: u32, s: &Setup, draw: &DrawList) {
         if self.id != id {
             self.id = id;
-            self.material = draw.materials[s.material as usize];
+            self.material = s.material;
             let vs = s.v.map(|k| &draw.vertices[k as usize]);
             self.world = vs.map(|v| v.world);
             self.normal = vs.map(|v| v.normal);
         }
     }
 
-    /// Calls `each(j, surface)` for `j < count ≤ RUN` with the surface of the loaded
-    /// triangle `s` at the pixel centre `(px + j + ½, py + ½)`: the same IEEE operations, in
-    /// the same order, as [`Setup::surface`] per pixel (so the same bits), computed lane by
-    /// lane in arrays the compiler vectorises. A material that reads attributes gets its
-    /// UVs, their derivatives and its colour per lane from [`Setup::attributes`] with the
-    /// lane's weights, and its textures sampled, exactly as [`Setup::surface`] does.
+    /// The surfaces of the loaded triangle `s` at the pixel centres `(px + j + ½, py + ½)`,
+    /// `j < count ≤ RUN`, as lanes: the same IEEE operations, in the same order, as
+    /// [`Setup::surface`] per pixel (so the same bits), computed lane by lane in arrays the
+    /// compiler vectorises. A material that reads attributes gets its UVs, their
+    /// derivatives and its colour per lane from [`Setup::attributes`] with the lane's weights,
+    /// and its textures sampled, exactly as [`Setup::surface`] does.
     #[inline(always)]
-    pub(super) fn surfaces(
-        &self,
+    pub(super) fn lanes(
+        &mut self,
         s: &Setup,
         px: i32,
         py: i32,
         count: usize,
         draw: &DrawList,
-        mut each: impl FnMut(usize, &Surface),
-    ) {
-        type L = [f32; RUN];
+    ) -> &Lanes {
+        let out = &mut self.lanes;
         let y = py as f32 + 0.5;
         let dy = y - s.origin[1];
         let mut mu: [L; 3] = [[0.0; RUN]; 3];
+        // `(px + j) as f32`, exactly (both are integers below 2^24), without a conversion
+        // per lane.
+        let x0 = px as f32;
         for j in 0..RUN {
-            let dx = (px + j as i32) as f32 + 0.5 - s.origin[0];
+            let dx = (x0 + j as f32) + 0.5 - s.origin[0];
             let l1 = s.l1[0] * dx + s.l1[1] * dy;
             let l2 = s.l2[0] * dx + s.l2[1] * dy;
             let l0 = 1.0 - l1 - l2;
@@ -317,31 +329,40 @@ impl Corners {
                 mu[k][j] = q[k] * inv;
             }
         }
-        let mut p: [L; 3] = [[0.0; RUN]; 3];
-        let mut n: [L; 3] = [[0.0; RUN]; 3];
+        let flip = if s.flip { -1.0 } else { 1.0 };
         for c in 0..3 {
             let (w, nv) = (self.world.map(|v| v[c]), self.normal.map(|v| v[c]));
             for j in 0..RUN {
-                p[c][j] = w[0] * mu[0][j] + w[1] * mu[1][j] + w[2] * mu[2][j];
-                let nn = nv[0] * mu[0][j] + nv[1] * mu[1][j] + nv[2] * mu[2][j];
-                n[c][j] = if s.flip { -nn } else { nn };
+                out.p[c][j] = w[0] * mu[0][j] + w[1] * mu[1][j] + w[2] * mu[2][j];
+                // Negation is exact: × −1 is the same bits as `−nn`.
+                out.nrm[c][j] = (nv[0] * mu[0][j] + nv[1] * mu[1][j] + nv[2] * mu[2][j]) * flip;
             }
         }
-        let m = &self.material;
-        let textured = m.reads_attributes();
-        let vs = s.v.map(|k| &draw.vertices[k as usize]);
-        for j in 0..count.min(RUN) {
-            let position = glam::Vec3::new(p[0][j], p[1][j], p[2][j]);
-            let normal = glam::Vec3::new(n[0][j], n[1][j], n[2][j]);
-            let surface = if textured {
-                let x = (px + j as i32) as f32 + 0.5;
+        let m = &draw.materials[self.material as usize];
+        if self.terms != self.material {
+            self.terms = self.material;
+            self.flat = false;
+            out.set_terms(m, 0, RUN);
+        }
+        if m.reads_attributes() {
+            self.flat = false;
+            let vs = s.v.map(|k| &draw.vertices[k as usize]);
+            for j in 0..count.min(RUN) {
+                let x = (x0 + j as f32) + 0.5;
                 let a = s.attributes(x, y, [mu[0][j], mu[1][j], mu[2][j]], vs);
                 let (base, emit) = m.base_and_emit(&a, &draw.textures);
-                Surface::new(position, normal, m, base.truncate(), base.w, emit)
-            } else {
-                Surface::flat(position, normal, m)
-            };
-            each(j, &surface);
+                for c in 0..3 {
+                    out.albedo[c][j] = base[c];
+                    out.emit[c][j] = emit[c];
+                }
+            }
+        } else if !self.flat {
+            self.flat = true;
+            for c in 0..3 {
+                out.albedo[c] = [m.color[c]; RUN];
+                out.emit[c] = [m.emissive[c]; RUN];
+            }
         }
+        &self.lanes
     }
 }

@@ -166,33 +166,32 @@ fn pow(x: f32, e: f32) -> f32 {
 /// the lane loops into SIMD; each lane does the same IEEE operations as the scalar formula).
 pub(super) const LANES: usize = 8;
 
-type L = [f32; LANES];
+/// One value per lane.
+pub(super) type L = [f32; LANES];
 
-/// Pending shading requests of one tile: for each lane the target pixel (index into the
-/// tile's accumulator), its weight (share of the pixel's samples), and the surface.
-pub(super) struct Batch {
-    n: usize,
-    target: [usize; LANES],
-    weight: L,
-    p: [L; 3],
-    nrm: [L; 3],
-    albedo: [L; 3],
-    emit: [L; 3],
-    kd: L,
-    ks: L,
-    km: L,
-    shininess: L,
+/// The inputs of [`shade_lanes`]: up to [`LANES`] shading points, structure of arrays.
+#[derive(Clone, Copy)]
+pub(super) struct Lanes {
+    /// World position and (unnormalised) normal.
+    pub(super) p: [L; 3],
+    pub(super) nrm: [L; 3],
+    /// Albedo and emission after textures.
+    pub(super) albedo: [L; 3],
+    pub(super) emit: [L; 3],
+    /// The material's terms per lane.
+    pub(super) kd: L,
+    pub(super) ks: L,
+    pub(super) km: L,
+    pub(super) shininess: L,
     /// 1 where the specular term is weighted by `N·L`, else 0.
-    spec_cosine: L,
-    unlit: [bool; LANES],
+    pub(super) spec_cosine: L,
+    /// 1 where the albedo is written unchanged (unlit), else 0.
+    pub(super) unlit: L,
 }
 
-impl Batch {
-    pub(super) fn new() -> Batch {
-        Batch {
-            n: 0,
-            target: [0; LANES],
-            weight: [0.0; LANES],
+impl Lanes {
+    pub(super) const fn new() -> Lanes {
+        Lanes {
             p: [[0.0; LANES]; 3],
             nrm: [[0.0; LANES]; 3],
             albedo: [[0.0; LANES]; 3],
@@ -202,7 +201,174 @@ impl Batch {
             km: [0.0; LANES],
             shininess: [1.0; LANES],
             spec_cosine: [0.0; LANES],
-            unlit: [false; LANES],
+            unlit: [0.0; LANES],
+        }
+    }
+
+    /// Sets lanes `from..to` to material `m`'s terms (what [`Surface::new`] copies).
+    #[inline(always)]
+    pub(super) fn set_terms(&mut self, m: &Material, from: usize, to: usize) {
+        let cosine = if m.spec_cosine { 1.0 } else { 0.0 };
+        let unlit = if m.unlit { 1.0 } else { 0.0 };
+        for i in from..to {
+            self.kd[i] = m.kd;
+            self.ks[i] = m.ks;
+            self.km[i] = m.km;
+            self.shininess[i] = m.shininess;
+            self.spec_cosine[i] = cosine;
+            self.unlit[i] = unlit;
+        }
+    }
+}
+
+/// `v / |v|` per lane, 0 where the length is 0 or not finite; `|v| = √((x² + y²) + z²)`.
+#[inline(always)]
+fn normalize(v: &mut [L; 3]) {
+    let mut r: L = [0.0; LANES];
+    for i in 0..LANES {
+        let len = (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt();
+        let inv = 1.0 / len;
+        // Finite and positive: `inv` is not negative (a sum of squares has no −0), so that is
+        // its bits in [1, 0x7f7f_ffff] (NaN and +∞ are above, +0 wraps to the top). An
+        // integer compare, which vectorises; the float compares `0 < inv < ∞` are folded by
+        // the compiler into a bit classification that does not.
+        let keep = u32::from(inv.to_bits().wrapping_sub(1) < 0x7f7f_ffff).wrapping_neg();
+        r[i] = f32::from_bits(inv.to_bits() & keep);
+    }
+    for c in v.iter_mut() {
+        for i in 0..LANES {
+            c[i] *= r[i];
+        }
+    }
+}
+
+/// Shades the first `used` lanes of `s` as [`blinn_phong`] does (module docs), all
+/// [`LANES`] side by side (lanes past `used` are computed and ignored): the linear colour
+/// of each lane, clamped to [0, 1] (the albedo where the lane is unlit).
+///
+/// This is the one shading kernel: the resolve stage's runs of pixels of one triangle and
+/// the [`Batch`] of mixed requests both call it. Every lane loop is branch-free, so that it
+/// compiles to SIMD.
+#[inline(always)]
+pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
+    let mut n = s.nrm;
+    normalize(&mut n);
+    let mut v = [[0.0; LANES]; 3];
+    for c in 0..3 {
+        for i in 0..LANES {
+            v[c][i] = sh.eye[c] - s.p[c][i];
+        }
+    }
+    normalize(&mut v);
+    let mut col = [[0.0; LANES]; 3];
+    for c in 0..3 {
+        for i in 0..LANES {
+            col[c][i] = s.albedo[c][i] * sh.ambient;
+        }
+    }
+    let shin0 = s.shininess[0];
+    let same_int_exponent = (0.0..=1024.0).contains(&shin0)
+        && (shin0 as u32) as f32 == shin0
+        && s.shininess[..used].iter().all(|&e| e == shin0);
+    for light in &sh.lights {
+        // L and E per lane: the same numbers in every lane for a directional light.
+        let mut l = [[0.0; LANES]; 3];
+        let mut e = [[0.0; LANES]; 3];
+        if light.kind == LightKind::Directional {
+            // `light.incident` for a directional light, inline: a call here would spill
+            // every lane array.
+            let (ld, ed) = (-light.direction, light.color);
+            for c in 0..3 {
+                l[c] = [ld[c]; LANES];
+                e[c] = [ed[c]; LANES];
+            }
+        } else {
+            for i in 0..used {
+                let p = Vec3::new(s.p[0][i], s.p[1][i], s.p[2][i]);
+                let (li, ei) = light.incident(p);
+                for c in 0..3 {
+                    l[c][i] = li[c];
+                    e[c][i] = ei[c];
+                }
+            }
+        }
+        let mut ndl: L = [0.0; LANES];
+        let mut h = [[0.0; LANES]; 3];
+        for i in 0..LANES {
+            ndl[i] = n[0][i] * l[0][i] + n[1][i] * l[1][i] + n[2][i] * l[2][i];
+            for c in 0..3 {
+                h[c][i] = l[c][i] + v[c][i];
+            }
+        }
+        normalize(&mut h);
+        let mut nh: L = [0.0; LANES];
+        for i in 0..LANES {
+            nh[i] = (n[0][i] * h[0][i] + n[1][i] * h[1][i] + n[2][i] * h[2][i]).max(0.0);
+        }
+        let mut spec: L = if same_int_exponent {
+            // x^e by squaring, lane-parallel.
+            let mut k = shin0 as u32;
+            let (mut base, mut out) = (nh, [1.0f32; LANES]);
+            while k > 0 {
+                if k & 1 == 1 {
+                    for i in 0..LANES {
+                        out[i] *= base[i];
+                    }
+                }
+                for b in base.iter_mut() {
+                    *b *= *b;
+                }
+                k >>= 1;
+            }
+            out
+        } else {
+            std::array::from_fn(|i| pow(nh[i], s.shininess[i]))
+        };
+        for i in 0..LANES {
+            // ×1 (exact) unless the lane weights its highlight by N·L.
+            let cos = if s.spec_cosine[i] != 0.0 { ndl[i] } else { 1.0 };
+            spec[i] *= cos;
+        }
+        for c in 0..3 {
+            for i in 0..LANES {
+                let lit = ndl[i] > 0.0;
+                let d = s.kd[i] * s.albedo[c][i] * e[c][i] * ndl[i];
+                let sp = (s.ks[i] + s.km[i] * s.albedo[c][i]) * e[c][i] * spec[i];
+                let d = if lit { d } else { 0.0 };
+                let sp = if lit { sp } else { 0.0 };
+                col[c][i] = col[c][i] + d + sp;
+            }
+        }
+    }
+    for c in 0..3 {
+        for i in 0..LANES {
+            let lit = (col[c][i] + s.emit[c][i]).clamp(0.0, 1.0);
+            col[c][i] = if s.unlit[i] != 0.0 {
+                s.albedo[c][i]
+            } else {
+                lit
+            };
+        }
+    }
+    col
+}
+
+/// Pending shading requests of one tile: for each lane the target pixel (index into the
+/// tile's accumulator), its weight (share of the pixel's samples), and the surface.
+pub(super) struct Batch {
+    n: usize,
+    target: [usize; LANES],
+    weight: L,
+    lanes: Lanes,
+}
+
+impl Batch {
+    pub(super) fn new() -> Batch {
+        Batch {
+            n: 0,
+            target: [0; LANES],
+            weight: [0.0; LANES],
+            lanes: Lanes::new(),
         }
     }
 
@@ -217,142 +383,35 @@ impl Batch {
     #[inline]
     pub(super) fn push(&mut self, s: &Surface, target: usize, weight: f32) {
         let i = self.n;
+        let l = &mut self.lanes;
         for c in 0..3 {
-            self.p[c][i] = s.position[c];
-            self.nrm[c][i] = s.normal[c];
-            self.albedo[c][i] = s.albedo[c];
-            self.emit[c][i] = s.emit[c];
+            l.p[c][i] = s.position[c];
+            l.nrm[c][i] = s.normal[c];
+            l.albedo[c][i] = s.albedo[c];
+            l.emit[c][i] = s.emit[c];
         }
-        self.kd[i] = s.kd;
-        self.ks[i] = s.ks;
-        self.km[i] = s.km;
-        self.shininess[i] = s.shininess;
-        self.spec_cosine[i] = if s.spec_cosine { 1.0 } else { 0.0 };
-        self.unlit[i] = s.unlit;
+        l.kd[i] = s.kd;
+        l.ks[i] = s.ks;
+        l.km[i] = s.km;
+        l.shininess[i] = s.shininess;
+        l.spec_cosine[i] = if s.spec_cosine { 1.0 } else { 0.0 };
+        l.unlit[i] = if s.unlit { 1.0 } else { 0.0 };
         self.target[i] = target;
         self.weight[i] = weight;
         self.n += 1;
     }
 
-    /// Shades the queued lanes (as [`blinn_phong`]) and adds `weight · colour` to their
-    /// pixels in `acc`.
+    /// Shades the queued lanes ([`shade_lanes`]) and adds `weight · colour` to their pixels
+    /// in `acc`.
     pub(super) fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]]) {
-        let normalize = |v: &mut [L; 3]| {
-            for i in 0..LANES {
-                let len = (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]).sqrt();
-                let r = 1.0 / len;
-                let r = if r.is_finite() && r > 0.0 { r } else { 0.0 };
-                for c in v.iter_mut() {
-                    c[i] *= r;
-                }
-            }
-        };
-        let mut n = self.nrm;
-        normalize(&mut n);
-        let mut v = [[0.0; LANES]; 3];
-        for c in 0..3 {
-            for i in 0..LANES {
-                v[c][i] = sh.eye[c] - self.p[c][i];
-            }
+        if self.n == 0 {
+            return;
         }
-        normalize(&mut v);
-        let mut col = [[0.0; LANES]; 3];
-        for c in 0..3 {
-            for i in 0..LANES {
-                col[c][i] = self.albedo[c][i] * sh.ambient;
-            }
-        }
-        let shin0 = self.shininess[0];
-        let same_int_exponent = (0.0..=1024.0).contains(&shin0)
-            && (shin0 as u32) as f32 == shin0
-            && self.shininess[..self.n].iter().all(|&e| e == shin0);
-        for light in &sh.lights {
-            // L and E per lane: the same numbers in every lane for a directional light.
-            let mut l = [[0.0; LANES]; 3];
-            let mut e = [[0.0; LANES]; 3];
-            if light.kind == LightKind::Directional {
-                let (ld, ed) = light.incident(Vec3::ZERO);
-                for c in 0..3 {
-                    l[c] = [ld[c]; LANES];
-                    e[c] = [ed[c]; LANES];
-                }
-            } else {
-                for i in 0..self.n {
-                    let p = Vec3::new(self.p[0][i], self.p[1][i], self.p[2][i]);
-                    let (li, ei) = light.incident(p);
-                    for c in 0..3 {
-                        l[c][i] = li[c];
-                        e[c][i] = ei[c];
-                    }
-                }
-            }
-            let mut ndl: L = [0.0; LANES];
-            let mut h = [[0.0; LANES]; 3];
-            for i in 0..LANES {
-                ndl[i] = n[0][i] * l[0][i] + n[1][i] * l[1][i] + n[2][i] * l[2][i];
-                for c in 0..3 {
-                    h[c][i] = l[c][i] + v[c][i];
-                }
-            }
-            normalize(&mut h);
-            let mut nh: L = [0.0; LANES];
-            for i in 0..LANES {
-                nh[i] = (n[0][i] * h[0][i] + n[1][i] * h[1][i] + n[2][i] * h[2][i]).max(0.0);
-            }
-            let mut spec: L = if same_int_exponent {
-                // x^e by squaring, lane-parallel.
-                let mut k = shin0 as u32;
-                let (mut base, mut out) = (nh, [1.0f32; LANES]);
-                while k > 0 {
-                    if k & 1 == 1 {
-                        for i in 0..LANES {
-                            out[i] *= base[i];
-                        }
-                    }
-                    for b in base.iter_mut() {
-                        *b *= *b;
-                    }
-                    k >>= 1;
-                }
-                out
-            } else {
-                std::array::from_fn(|i| pow(nh[i], self.shininess[i]))
-            };
-            for i in 0..LANES {
-                // ×1 (exact) unless the lane weights its highlight by N·L.
-                let cos = if self.spec_cosine[i] != 0.0 {
-                    ndl[i]
-                } else {
-                    1.0
-                };
-                spec[i] *= cos;
-            }
-            for c in 0..3 {
-                for i in 0..LANES {
-                    let lit = ndl[i] > 0.0;
-                    let d = if lit {
-                        self.kd[i] * self.albedo[c][i] * e[c][i] * ndl[i]
-                    } else {
-                        0.0
-                    };
-                    let s = if lit {
-                        (self.ks[i] + self.km[i] * self.albedo[c][i]) * e[c][i] * spec[i]
-                    } else {
-                        0.0
-                    };
-                    col[c][i] = col[c][i] + d + s;
-                }
-            }
-        }
+        let col = shade_lanes(&self.lanes, self.n, sh);
         for i in 0..self.n {
             let t = &mut acc[self.target[i]];
             for c in 0..3 {
-                let v = if self.unlit[i] {
-                    self.albedo[c][i]
-                } else {
-                    (col[c][i] + self.emit[c][i]).clamp(0.0, 1.0)
-                };
-                t[c] += v * self.weight[i];
+                t[c] += col[c][i] * self.weight[i];
             }
         }
         self.n = 0;

@@ -20,7 +20,7 @@ pub const BACKGROUND: u32 = u32::MAX;
 /// sample-major inside a pixel. With `MASK`, a covered sample that wins the depth test is
 /// also alpha-tested ([`Setup::alpha_passes`] at the sample's position) and dropped when it
 /// fails, so a `MASK` material is cut per sample; without it the test is compiled out.
-#[inline]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn raster_tile<const S: usize, const MASK: bool>(
     s: &Setup,
@@ -202,16 +202,25 @@ impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize)
                 let dst: &mut [f32; S] = (&mut self.depth[base..base + S]).try_into().unwrap();
                 let idst: &mut [u32; S] = (&mut self.ids[base..base + S]).try_into().unwrap();
                 let (od, oi) = (*dst, *idst);
+                let mut win = [0u32; S];
+                for k in 0..S {
+                    let d = z + self.sz[k];
+                    win[k] = cover[k] & u32::from(d > od[k]).wrapping_neg();
+                    if MASK && win[k] != 0 && !(self.pass)(px, py, k) {
+                        win[k] = 0;
+                    }
+                }
+                // Opaque to the optimiser, so that the merges below stay bit operations and
+                // the pixel is stored whole: seen as a select of the loaded value, the
+                // compiler emits a masked store, which is microcoded (several times slower)
+                // on AMD CPUs. The same bits either way.
+                let win = std::hint::black_box(win);
                 let mut nd = [0f32; S];
                 let mut ni = [0u32; S];
                 for k in 0..S {
                     let d = z + self.sz[k];
-                    let mut win = cover[k] & u32::from(d > od[k]).wrapping_neg();
-                    if MASK && win != 0 && !(self.pass)(px, py, k) {
-                        win = 0;
-                    }
-                    nd[k] = f32::from_bits((d.to_bits() & win) | (od[k].to_bits() & !win));
-                    ni[k] = (self.id & win) | (oi[k] & !win);
+                    nd[k] = f32::from_bits((d.to_bits() & win[k]) | (od[k].to_bits() & !win[k]));
+                    ni[k] = (self.id & win[k]) | (oi[k] & !win[k]);
                 }
                 *dst = nd;
                 *idst = ni;
@@ -302,7 +311,8 @@ pub(super) fn tile_rect(tx: usize, ty: usize, vp: &Viewport) -> [i32; 4] {
 }
 
 /// Clears a tile's visibility buffer and rasterizes its triangles, in draw-list order.
-#[inline(never)]
+/// (Inlined into the band loop, for its AVX2 instance.)
+#[inline(always)]
 pub(super) fn draw_tile<const S: usize>(
     setups: &[Setup],
     bin: &[u32],

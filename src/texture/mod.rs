@@ -16,6 +16,7 @@ mod color;
 mod image;
 mod sampler;
 
+pub(crate) use color::ENCODE8;
 pub use color::{encode_srgb8, linear_to_srgb, srgb_to_linear};
 pub use image::{check_texture_size, ColorSpace, Texture, TextureError};
 pub use sampler::{Filter, Sampler, UvTransform, Wrap};

@@ -353,3 +353,68 @@ fn example_scenes_render_their_first_frame() {
         assert!(colours.len() > 8, "{name}: {} colours", colours.len());
     }
 }
+
+/// The tile loop runs as an AVX2 instance on CPUs that have it and as the baseline instance
+/// with `FLIPBOOK_SIMD=portable`: the frames must be the same bytes, for every sample count
+/// that has an AVX2 instance (1, 2, 4, 8) and one that does not (3), for lit TOML scenes
+/// and, when the shared samples are there, a textured glTF file.
+#[test]
+fn portable_and_dispatched_tile_loops_give_the_same_bytes() {
+    let t = tmp();
+    let mut scenes = vec![repo("scenes/teapot.toml"), repo("scenes/bending-tube.toml")];
+    let cube = repo("../shared/gltf-samples/AnimatedCube/glTF/AnimatedCube.gltf");
+    if cube.exists() {
+        scenes.push(cube);
+    } else {
+        eprintln!(
+            "skipping the textured glTF case: {} is absent",
+            cube.display()
+        );
+    }
+    for (n, scene) in scenes.iter().enumerate() {
+        for aa in ["1", "2", "3", "4", "8"] {
+            let args = [
+                "--frames",
+                "0..2",
+                "--size",
+                "96x64",
+                "--antialias",
+                aa,
+                "-q",
+            ];
+            for (dir, simd) in [("d", None), ("p", Some("portable"))] {
+                let mut cmd = flipbook(t.path());
+                cmd.arg("render")
+                    .arg(scene)
+                    .args(["-o", &format!("{dir}{n}-{aa}")])
+                    .args(args);
+                match simd {
+                    Some(v) => cmd.env("FLIPBOOK_SIMD", v),
+                    None => cmd.env_remove("FLIPBOOK_SIMD"),
+                };
+                assert_status(&run(&mut cmd), 0);
+            }
+            for k in 0..2 {
+                let f = format!("{n}-{aa}/frame_{k:04}.png");
+                let (d, p) = (
+                    fs::read(t.path().join(format!("d{f}"))).unwrap(),
+                    fs::read(t.path().join(format!("p{f}"))).unwrap(),
+                );
+                assert!(
+                    d == p,
+                    "{} at {aa} samples, frame {k}: bytes differ",
+                    scene.display()
+                );
+                // Not a blank frame: shading, edges and background make many colours.
+                let img = png(&t.path().join(format!("d{f}")));
+                let colours: std::collections::HashSet<&[u8]> = img.2.chunks(3).collect();
+                assert!(
+                    colours.len() > 20,
+                    "{}: {} colours",
+                    scene.display(),
+                    colours.len()
+                );
+            }
+        }
+    }
+}
