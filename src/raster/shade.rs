@@ -7,17 +7,21 @@
 //! Vertex (draw.rs)        per vertex: clip position, world position, normal, 2 UV sets, colour
 //!      │  setup.rs interpolates (perspective-correct) and samples the textures:
 //!      ▼
-//! Surface                 per shading point: position, normal, albedo, alpha, emission, terms
+//! Surface / Lanes         per shading point: position, normal, albedo, alpha, emission, terms
 //! Shading                 per frame: eye, ambient, punctual lights, background, encoding
-//!      │  Batch (8 lanes) or blinn_phong (scalar, the reference)
+//!      │  shade_lanes (8 lanes, the one kernel) or blinn_phong (scalar, the reference)
 //!      ▼
 //! linear colour in 0–1, accumulated per pixel, then encoded (as stored, or sRGB)
 //! ```
 //!
-//! Everything a shading point needs is in [`Surface`]: the resolve stage builds one per pixel
-//! (or per sample group) with [`Setup::surface`](super::setup::Setup::surface) and queues it
-//! in a [`Batch`]; a batch shades up to [`LANES`] surfaces at once and adds
-//! `weight · colour` to their pixels. The formula (see [`material`](super::material) for
+//! Everything a shading point needs is in [`Surface`], or in one lane of [`Lanes`] (the same
+//! fields, structure of arrays). The resolve stage fills lanes in two ways: a run of up to
+//! [`LANES`] pixels that one triangle covers whole is interpolated straight into them
+//! ([`Corners::lanes`](super::setup::Corners::lanes)) and shaded at once; every other
+//! shading point (a triangle's share of an edge pixel) is built with
+//! [`Setup::surface`](super::setup::Setup::surface) and queued in a [`Batch`], which copies
+//! the queued surfaces into its lanes and adds `weight · colour` to their pixels. Both call
+//! [`shade_lanes`]. The formula (see [`material`](super::material) for
 //! the terms) is
 //!
 //! ```text
