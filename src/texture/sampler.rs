@@ -23,6 +23,22 @@ use glam::Vec2;
 
 use super::image::Texture;
 
+/// `⌊x⌋`, exactly `f32::floor`, without a call: the baseline x86-64 instruction set has no
+/// rounding instruction, so `f32::floor` is a call into libm there (6 % of a textured
+/// frame). For `|x| < 2^23` the truncation `t = x as i32` is exact and `⌊x⌋ = t − [t > x]`;
+/// the sign is `x`'s (`⌊−0⌋ = −0`, and a negative `x` has a negative floor). Larger
+/// magnitudes, infinities and NaN are already their own floor.
+#[inline]
+pub(crate) fn floor(x: f32) -> f32 {
+    if x.abs() < 8_388_608.0 {
+        let t = (x as i32) as f32;
+        let t = if t > x { t - 1.0 } else { t };
+        t.copysign(x)
+    } else {
+        x
+    }
+}
+
 /// How texel indices outside the image are mapped back into it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Wrap {
@@ -169,8 +185,8 @@ impl Wrap {
     #[inline]
     fn reduce(self, c: f32) -> f32 {
         let r = match self {
-            Wrap::Repeat => c - c.floor(),
-            Wrap::MirroredRepeat => c - 2.0 * (c * 0.5).floor(),
+            Wrap::Repeat => c - floor(c),
+            Wrap::MirroredRepeat => c - 2.0 * floor(c * 0.5),
             Wrap::ClampToEdge => c.clamp(-1.0, 2.0),
         };
         if r.is_finite() {
@@ -226,7 +242,7 @@ impl Texture {
                 self.filter(s, s.min, d, uv)
             }
             Some(Filter::Linear) => {
-                let d1 = lambda.floor();
+                let d1 = floor(lambda);
                 if d1 >= q as f32 {
                     return self.filter(s, s.min, q, uv);
                 }
@@ -248,13 +264,13 @@ impl Texture {
         let y = s.wrap_t.reduce(uv.y) * h as f32;
         match filter {
             Filter::Nearest => {
-                let i = s.wrap_s.small_index(x.floor() as i32, w);
-                let j = s.wrap_t.small_index(y.floor() as i32, h);
+                let i = s.wrap_s.small_index(floor(x) as i32, w);
+                let j = s.wrap_t.small_index(floor(y) as i32, h);
                 self.fetch_in(l, i, j)
             }
             Filter::Linear => {
                 let (x, y) = (x - 0.5, y - 0.5);
-                let (fx, fy) = (x.floor(), y.floor());
+                let (fx, fy) = (floor(x), floor(y));
                 let (a, b) = (x - fx, y - fy);
                 let (i0, j0) = (fx as i32, fy as i32);
                 let (i0, i1) = (s.wrap_s.small_index(i0, w), s.wrap_s.small_index(i0 + 1, w));

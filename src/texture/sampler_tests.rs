@@ -246,3 +246,47 @@ fn texture_transform_examples_of_the_extension() {
     assert!(UvTransform::new([0.0; 2], 0.0, [1.0; 2]).is_identity());
     assert!(!flip.is_identity());
 }
+
+/// The call-free floor is `f32::floor` bit for bit: every float of magnitude below 2^25 on a
+/// stride, around every integer up to 2^12 and the powers of two, signed zeros, the
+/// specials.
+#[test]
+fn floor_is_std_floor_bit_for_bit() {
+    let check = |x: f32| {
+        assert_eq!(
+            super::floor(x).to_bits(),
+            x.floor().to_bits(),
+            "x = {x:e} ({:#x})",
+            x.to_bits()
+        )
+    };
+    for b in (0..0x4c00_0000u32).step_by(997) {
+        check(f32::from_bits(b));
+        check(-f32::from_bits(b));
+    }
+    for i in -4096i32..=4096 {
+        let x = i as f32;
+        for d in -2i32..=2 {
+            check(f32::from_bits((x.to_bits() as i32 + d) as u32));
+        }
+    }
+    for e in 0..32 {
+        let p = (1u64 << e) as f32;
+        for x in [p, -p, p - 0.5, -p + 0.5, p + 0.5, -p - 0.5] {
+            check(x);
+        }
+    }
+    for x in [
+        0.0,
+        -0.0,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NAN,
+        f32::MAX,
+        f32::MIN,
+        f32::MIN_POSITIVE,
+        -f32::MIN_POSITIVE,
+    ] {
+        check(x);
+    }
+}
