@@ -489,12 +489,6 @@ impl Model {
         }
     }
 
-    /// Whether a node of the selected scene holds a light.
-    #[must_use]
-    pub fn has_lights(&self) -> bool {
-        self.objects.iter().any(|&i| self.nodes[i].light.is_some())
-    }
-
     /// Appends the light of every node of the selected scene that holds one, in node
     /// order, placed by `world` (the nodes' world matrices at the frame, as
     /// [`Model::world_matrices`] gives them).

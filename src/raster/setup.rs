@@ -250,7 +250,8 @@ impl Setup {
     }
 }
 
-/// Lanes of [`Corners::surfaces`]: a run of pixels of one triangle interpolated side by side.
+/// Pixels of a run in [`Corners::lanes`]: one triangle's pixels interpolated side by side,
+/// one a shading lane.
 pub(super) const RUN: usize = LANES;
 
 /// The shading inputs of one triangle, fetched once for a run of pixels that it covers (its
@@ -342,7 +343,7 @@ impl Corners {
         if self.terms != self.material {
             self.terms = self.material;
             self.flat = false;
-            out.set_terms(m, 0, RUN);
+            out.set_terms(m);
         }
         if m.reads_attributes() {
             self.flat = false;

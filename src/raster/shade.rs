@@ -209,19 +209,25 @@ impl Lanes {
         }
     }
 
-    /// Sets lanes `from..to` to material `m`'s terms (what [`Surface::new`] copies).
+    /// Sets every lane to material `m`'s terms (what [`Surface::new`] copies).
     #[inline(always)]
-    pub(super) fn set_terms(&mut self, m: &Material, from: usize, to: usize) {
-        let cosine = if m.spec_cosine { 1.0 } else { 0.0 };
-        let unlit = if m.unlit { 1.0 } else { 0.0 };
-        for i in from..to {
-            self.kd[i] = m.kd;
-            self.ks[i] = m.ks;
-            self.km[i] = m.km;
-            self.shininess[i] = m.shininess;
-            self.spec_cosine[i] = cosine;
-            self.unlit[i] = unlit;
-        }
+    pub(super) fn set_terms(&mut self, m: &Material) {
+        self.kd = [m.kd; LANES];
+        self.ks = [m.ks; LANES];
+        self.km = [m.km; LANES];
+        self.shininess = [m.shininess; LANES];
+        self.spec_cosine = [mask(m.spec_cosine); LANES];
+        self.unlit = [mask(m.unlit); LANES];
+    }
+}
+
+/// A flag as a lane value: 1 when set, else 0.
+#[inline(always)]
+fn mask(flag: bool) -> f32 {
+    if flag {
+        1.0
+    } else {
+        0.0
     }
 }
 
@@ -398,8 +404,8 @@ impl Batch {
         l.ks[i] = s.ks;
         l.km[i] = s.km;
         l.shininess[i] = s.shininess;
-        l.spec_cosine[i] = if s.spec_cosine { 1.0 } else { 0.0 };
-        l.unlit[i] = if s.unlit { 1.0 } else { 0.0 };
+        l.spec_cosine[i] = mask(s.spec_cosine);
+        l.unlit[i] = mask(s.unlit);
         self.target[i] = target;
         self.weight[i] = weight;
         self.n += 1;

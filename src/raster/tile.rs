@@ -202,10 +202,10 @@ impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize)
                 let dst: &mut [f32; S] = (&mut self.depth[base..base + S]).try_into().unwrap();
                 let idst: &mut [u32; S] = (&mut self.ids[base..base + S]).try_into().unwrap();
                 let (od, oi) = (*dst, *idst);
+                let d: [f32; S] = std::array::from_fn(|k| z + self.sz[k]);
                 let mut win = [0u32; S];
                 for k in 0..S {
-                    let d = z + self.sz[k];
-                    win[k] = cover[k] & u32::from(d > od[k]).wrapping_neg();
+                    win[k] = cover[k] & u32::from(d[k] > od[k]).wrapping_neg();
                     if MASK && win[k] != 0 && !(self.pass)(px, py, k) {
                         win[k] = 0;
                     }
@@ -218,8 +218,7 @@ impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize)
                 let mut nd = [0f32; S];
                 let mut ni = [0u32; S];
                 for k in 0..S {
-                    let d = z + self.sz[k];
-                    nd[k] = f32::from_bits((d.to_bits() & win[k]) | (od[k].to_bits() & !win[k]));
+                    nd[k] = f32::from_bits((d[k].to_bits() & win[k]) | (od[k].to_bits() & !win[k]));
                     ni[k] = (self.id & win[k]) | (oi[k] & !win[k]);
                 }
                 *dst = nd;

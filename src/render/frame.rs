@@ -234,8 +234,14 @@ impl Renderer {
     }
 
     /// The frame's draw list: every object's vertices in clip space (pre-transformed once
-    /// per object), with world positions and normals for shading.
-    fn draw_list(&self, t: f64, poses: &[Rbt], view_proj: &DMat4) -> DrawList {
+    /// per object), with world positions and normals for shading; and the glTF models'
+    /// lights placed at `t` (see [`Renderer::lights_with`]).
+    fn draw_list(
+        &self,
+        t: f64,
+        poses: &[Rbt],
+        view_proj: &DMat4,
+    ) -> (DrawList, Vec<PunctualLight>) {
         let vcount: usize = self.objects.iter().map(|o| o.mesh.positions.len()).sum();
         let tcount: usize = self.objects.iter().map(|o| o.mesh.triangles.len()).sum();
         let mut draw = DrawList {
@@ -271,17 +277,23 @@ impl Renderer {
                 });
             }
         }
-        super::gltf_draw::append(&self.scene, &self.models, t, view_proj, &mut draw);
-        draw
+        let mut file_lights = Vec::new();
+        super::gltf_draw::append(
+            &self.scene,
+            &self.models,
+            t,
+            view_proj,
+            &mut draw,
+            &mut file_lights,
+        );
+        (draw, file_lights)
     }
 
-    /// The lights at time `t`: the glTF models' light nodes placed by their world matrices
-    /// at `t` (see [`crate::scene::ModelInstance::lights`]). They replace the default light,
-    /// or are added after the scene's own `[[light]]`s; without any, the scene's lights.
-    #[must_use]
-    pub fn lights_at(&self, t: f64) -> Vec<PunctualLight> {
-        let mut file = Vec::new();
-        super::gltf_draw::lights(&self.scene, t, &mut file);
+    /// The frame's lights, given the glTF models' lights `file` (their light nodes placed by
+    /// their world matrices at the frame, see [`crate::scene::ModelInstance::lights`]): they
+    /// replace the default light, or are added after the scene's own `[[light]]`s; without
+    /// any, the scene's lights.
+    fn lights_with(&self, mut file: Vec<PunctualLight>) -> Vec<PunctualLight> {
         if file.is_empty() {
             return self.lights.clone();
         }
@@ -302,11 +314,11 @@ impl Renderer {
             self.scene.world_poses(t, &mut poses);
         }
         let (view_proj, eye) = self.camera_at(t);
-        let mut draw = self.draw_list(t, &poses, &view_proj);
+        let (mut draw, file_lights) = self.draw_list(t, &poses, &view_proj);
         let shading = Shading {
             eye: eye.as_vec3(),
             ambient: self.scene.render.ambient,
-            lights: self.lights_at(t),
+            lights: self.lights_with(file_lights),
             background: self.background,
             srgb: self.scene.render.srgb,
         };

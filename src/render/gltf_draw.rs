@@ -131,12 +131,30 @@ std::thread_local! {
 /// drawn from its deformed vertices of the frame: a skinned primitive is already in world
 /// space (its node's matrix is not applied), a morphed one is placed by its node's world
 /// matrix.
-pub fn append(scene: &Scene, models: &[ModelDraw], t: f64, view_proj: &DMat4, draw: &mut DrawList) {
+///
+/// With the world matrices at hand, it also appends to `lights` the lights of the models
+/// whose lights are used ([`ModelInstance::lights`]): every light node of the selected
+/// scene, placed by its world matrix at `t` (so animated lights and lights under animated
+/// nodes move). glTF light colours are linear and used as they are, like the file's
+/// material factors.
+///
+/// [`ModelInstance::lights`]: crate::scene::ModelInstance::lights
+pub fn append(
+    scene: &Scene,
+    models: &[ModelDraw],
+    t: f64,
+    view_proj: &DMat4,
+    draw: &mut DrawList,
+    lights: &mut Vec<PunctualLight>,
+) {
     let mut world = Vec::new();
     let mut blended: Vec<(f64, Vec<Triangle>)> = Vec::new();
     for (mi, (inst, md)) in scene.models.iter().zip(models).enumerate() {
         let model = &inst.model;
         model.world_matrices(t, &scene.model_root(mi, t), &mut world);
+        if inst.lights {
+            model.lights_at(&world, lights);
+        }
         for &node in &model.objects {
             let Some(mesh) = model.nodes[node].mesh else {
                 continue;
@@ -181,24 +199,6 @@ pub fn append(scene: &Scene, models: &[ModelDraw], t: f64, view_proj: &DMat4, dr
     blended.sort_by(|a, b| b.0.total_cmp(&a.0));
     for (_, tris) in blended {
         draw.triangles.extend(tris);
-    }
-}
-
-/// Appends the lights of the models whose lights are used ([`ModelInstance::lights`]) at
-/// time `t`: every light node of the selected scene, placed by its world matrix at `t`
-/// (so animated lights and lights under animated nodes move). glTF light colours are
-/// linear and used as they are, like the file's material factors.
-///
-/// [`ModelInstance::lights`]: crate::scene::ModelInstance::lights
-pub fn lights(scene: &Scene, t: f64, out: &mut Vec<PunctualLight>) {
-    let mut world = Vec::new();
-    for (mi, inst) in scene.models.iter().enumerate() {
-        if !(inst.lights && inst.model.has_lights()) {
-            continue;
-        }
-        inst.model
-            .world_matrices(t, &scene.model_root(mi, t), &mut world);
-        inst.model.lights_at(&world, out);
     }
 }
 
