@@ -25,6 +25,15 @@ fn main() {
             img.write_png(&path, flipbook::PngLevel::Fast).unwrap();
         }
     }
+    // `TEXTURE_BENCH_ONCE=textured` (or `untextured`) renders that frame once and exits:
+    // a fixed workload for `valgrind --tool=callgrind` instruction counts.
+    if let Some(which) = std::env::var_os("TEXTURE_BENCH_ONCE") {
+        let tex = Arc::new(vec![texture()]);
+        let mut d = draw_list(which == "textured", &tex);
+        let img = one_thread().install(|| rasterize(&mut d, &viewport(), &shading()));
+        std::hint::black_box(img);
+        return;
+    }
     divan::main();
 }
 

@@ -45,7 +45,7 @@
 
 use glam::{Vec2, Vec3, Vec4};
 
-use crate::texture::{Sampler, Texture, UvTransform};
+use crate::texture::{Sampler, Texture, UvLanes, UvTransform};
 
 /// How a surface's alpha is used (glTF `alphaMode`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -222,6 +222,87 @@ impl Material {
             alpha *= sample(t, a, textures).w;
         }
         alpha
+    }
+}
+
+/// [`Attributes`] of `N` shading points, structure of arrays: the UV sets that the
+/// material reads ([`Material::uv_sets`]; the others stay zero), and the vertex colour
+/// when it has `vertex_color`.
+#[derive(Clone, Copy)]
+pub(super) struct AttributeLanes<const N: usize> {
+    pub(super) uv: [UvLanes<N>; 2],
+    pub(super) color: [[f32; N]; 4],
+}
+
+impl Material {
+    /// The UV sets that shading reads: bit `k` for `TEXCOORD_k`.
+    #[must_use]
+    pub(super) fn uv_sets(&self) -> u8 {
+        [self.base_texture, self.emissive_texture]
+            .iter()
+            .flatten()
+            .fold(0, |bits, t| bits | 1 << t.tex_coord.min(1))
+    }
+
+    /// [`Material::base_and_emit`] at the first `count` of `N` shading points side by side:
+    /// the albedo (the base's RGB) and the emission of each, to the bit (the same
+    /// operations per lane; see [`Texture::sample_rgb_lanes`]). Lanes past `count` hold
+    /// anything.
+    #[inline(always)]
+    pub(super) fn base_and_emit_lanes<const N: usize>(
+        &self,
+        a: &AttributeLanes<N>,
+        textures: &[Texture],
+        count: usize,
+        albedo: &mut [[f32; N]; 3],
+        emit: &mut [[f32; N]; 3],
+    ) {
+        for c in 0..3 {
+            albedo[c] = [self.color[c]; N];
+            emit[c] = [self.emissive[c]; N];
+        }
+        if self.vertex_color {
+            for c in 0..3 {
+                for j in 0..N {
+                    albedo[c][j] *= a.color[c][j];
+                }
+            }
+        }
+        if let Some(t) = &self.base_texture {
+            sample_lanes(t, a, textures, count, albedo);
+        }
+        if let Some(t) = &self.emissive_texture {
+            if self.emissive != Vec3::ZERO {
+                sample_lanes(t, a, textures, count, emit);
+            }
+        }
+    }
+}
+
+/// Multiplies `into` by the RGB of texture reference `t` at each lane, as [`sample`] does
+/// per point (a texture index past the table reads white: `x · 1 = x`, nothing to do).
+#[inline(always)]
+fn sample_lanes<const N: usize>(
+    t: &TextureRef,
+    a: &AttributeLanes<N>,
+    textures: &[Texture],
+    count: usize,
+    into: &mut [[f32; N]; 3],
+) {
+    let Some(tex) = textures.get(t.texture as usize) else {
+        return;
+    };
+    let uv = &a.uv[usize::from(t.tex_coord.min(1))];
+    let mut s = [[0.0; N]; 3];
+    if t.transform.is_identity() {
+        tex.sample_rgb_lanes(&t.sampler, uv, count, &mut s);
+    } else {
+        tex.sample_rgb_lanes(&t.sampler, &t.transform.apply_lanes(uv), count, &mut s);
+    }
+    for c in 0..3 {
+        for j in 0..N {
+            into[c][j] *= s[c][j];
+        }
     }
 }
 

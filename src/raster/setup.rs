@@ -4,9 +4,10 @@
 use glam::Vec2;
 
 use super::draw::{DrawList, Vertex, Viewport};
-use super::material::{Attributes, Material};
+use super::material::{AttributeLanes, Attributes, Material};
 use super::shade::{Lanes, Surface, L, LANES};
 use crate::limits::MAX_SIDE;
+use crate::texture::UvLanes;
 
 /// Sub-pixel bits of the fixed-point vertex positions: a vertex snaps to 1/4096 px.
 pub const SUB_BITS: u32 = 12;
@@ -202,51 +203,128 @@ impl Setup {
         alpha >= cutoff
     }
 
-    /// UVs and colour at `(x, y)` (weights `mu`), and the UVs' screen-space derivatives.
-    ///
-    /// With `q_i = λ_i / w_i` (the screen-space barycentrics `λ_i` are affine in `x`, `y`),
-    /// `Q = Σ q_i` and `a = Σ q_i a_i / Q`, the quotient rule gives, exactly at the point,
-    ///
-    /// ```text
-    /// ∂a/∂x = (Σ ∂q_i/∂x · a_i − a · ∂Q/∂x) / Q,   ∂q_i/∂x = ∂λ_i/∂x / w_i
-    /// ```
-    ///
-    /// (and the same in `y`): the derivatives of a perspective-correct attribute, per pixel.
+    /// UVs and colour at `(x, y)` (weights `mu`), and the UVs' screen-space derivatives
+    /// ([`AttributeTerms`]).
     fn attributes(&self, x: f32, y: f32, mu: [f32; 3], vs: [&Vertex; 3]) -> Attributes {
         let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
         let l1 = self.l1[0] * dx + self.l1[1] * dy;
         let l2 = self.l2[0] * dx + self.l2[1] * dy;
         let l0 = 1.0 - l1 - l2;
         let q = l0 * self.iw[0] + l1 * self.iw[1] + l2 * self.iw[2];
+        AttributeTerms::new(self, vs).at(mu, 1.0 / q)
+    }
+}
+
+/// What the attributes of one triangle need beyond the weights of a point: its vertices'
+/// UVs and colours, and the terms of their derivatives that do not depend on the point.
+///
+/// With `q_i = λ_i / w_i` (the screen-space barycentrics `λ_i` are affine in `x`, `y`),
+/// `Q = Σ q_i` and `a = Σ q_i a_i / Q = Σ μ_i a_i`, the quotient rule gives, exactly at the
+/// point,
+///
+/// ```text
+/// ∂a/∂x = (Σ ∂q_i/∂x · a_i − a · ∂Q/∂x) / Q,   ∂q_i/∂x = ∂λ_i/∂x / w_i
+/// ```
+///
+/// (and the same in `y`): the derivatives of a perspective-correct attribute, per pixel.
+/// `Σ ∂q_i/∂x · a_i` and `∂Q/∂x` are the same all over the triangle.
+#[derive(Clone, Copy)]
+struct AttributeTerms {
+    uv: [[Vec2; 3]; 2],
+    color: [glam::Vec4; 3],
+    /// `Σ ∂q_i/∂x · uv_i` and `Σ ∂q_i/∂y · uv_i` per UV set.
+    sx: [Vec2; 2],
+    sy: [Vec2; 2],
+    /// `∂Q/∂x`, `∂Q/∂y`.
+    qx: f32,
+    qy: f32,
+}
+
+impl AttributeTerms {
+    #[inline(always)]
+    fn new(s: &Setup, vs: [&Vertex; 3]) -> AttributeTerms {
         let gx = [
-            -(self.l1[0] + self.l2[0]) * self.iw[0],
-            self.l1[0] * self.iw[1],
-            self.l2[0] * self.iw[2],
+            -(s.l1[0] + s.l2[0]) * s.iw[0],
+            s.l1[0] * s.iw[1],
+            s.l2[0] * s.iw[2],
         ];
         let gy = [
-            -(self.l1[1] + self.l2[1]) * self.iw[0],
-            self.l1[1] * self.iw[1],
-            self.l2[1] * self.iw[2],
+            -(s.l1[1] + s.l2[1]) * s.iw[0],
+            s.l1[1] * s.iw[1],
+            s.l2[1] * s.iw[2],
         ];
-        let (qx, qy) = (gx[0] + gx[1] + gx[2], gy[0] + gy[1] + gy[2]);
-        let inv_q = 1.0 / q;
+        let uv = [0, 1].map(|k| vs.map(|v| v.uv[k]));
+        AttributeTerms {
+            uv,
+            color: vs.map(|v| v.color),
+            sx: uv.map(|t| t[0] * gx[0] + t[1] * gx[1] + t[2] * gx[2]),
+            sy: uv.map(|t| t[0] * gy[0] + t[1] * gy[1] + t[2] * gy[2]),
+            qx: gx[0] + gx[1] + gx[2],
+            qy: gy[0] + gy[1] + gy[2],
+        }
+    }
+
+    /// The attributes at a point with weights `mu` and `inv_q = 1/Q`.
+    #[inline(always)]
+    fn at(&self, mu: [f32; 3], inv_q: f32) -> Attributes {
         let mut uv = [Vec2::ZERO; 2];
         let mut duv_dx = [Vec2::ZERO; 2];
         let mut duv_dy = [Vec2::ZERO; 2];
         for k in 0..2 {
-            let t = vs.map(|v| v.uv[k]);
+            let t = self.uv[k];
             let a = t[0] * mu[0] + t[1] * mu[1] + t[2] * mu[2];
             uv[k] = a;
-            duv_dx[k] = (t[0] * gx[0] + t[1] * gx[1] + t[2] * gx[2] - a * qx) * inv_q;
-            duv_dy[k] = (t[0] * gy[0] + t[1] * gy[1] + t[2] * gy[2] - a * qy) * inv_q;
+            duv_dx[k] = (self.sx[k] - a * self.qx) * inv_q;
+            duv_dy[k] = (self.sy[k] - a * self.qy) * inv_q;
         }
-        let color = vs[0].color * mu[0] + vs[1].color * mu[1] + vs[2].color * mu[2];
+        let c = self.color;
         Attributes {
             uv,
             duv_dx,
             duv_dy,
-            color,
+            color: c[0] * mu[0] + c[1] * mu[1] + c[2] * mu[2],
         }
+    }
+
+    /// [`AttributeTerms::at`] for `N` points side by side, for the UV sets in `sets` (bit
+    /// `k` for set `k`) and the colour when `color`: the same operations lane by lane.
+    #[inline(always)]
+    fn lanes<const N: usize>(
+        &self,
+        mu: &[[f32; N]; 3],
+        inv_q: &[f32; N],
+        sets: u8,
+        color: bool,
+    ) -> AttributeLanes<N> {
+        let mut out = AttributeLanes {
+            uv: [UvLanes::ZERO; 2],
+            color: [[0.0; N]; 4],
+        };
+        for k in 0..2 {
+            if sets & (1 << k) == 0 {
+                continue;
+            }
+            let (t, o) = (self.uv[k], &mut out.uv[k]);
+            for j in 0..N {
+                let u = t[0].x * mu[0][j] + t[1].x * mu[1][j] + t[2].x * mu[2][j];
+                let v = t[0].y * mu[0][j] + t[1].y * mu[1][j] + t[2].y * mu[2][j];
+                o.u[j] = u;
+                o.v[j] = v;
+                o.dudx[j] = (self.sx[k].x - u * self.qx) * inv_q[j];
+                o.dvdx[j] = (self.sx[k].y - v * self.qx) * inv_q[j];
+                o.dudy[j] = (self.sy[k].x - u * self.qy) * inv_q[j];
+                o.dvdy[j] = (self.sy[k].y - v * self.qy) * inv_q[j];
+            }
+        }
+        if color {
+            for c in 0..4 {
+                let v = self.color.map(|v| v[c]);
+                for j in 0..N {
+                    out.color[c][j] = v[0] * mu[0][j] + v[1] * mu[1][j] + v[2] * mu[2][j];
+                }
+            }
+        }
+        out
     }
 }
 
@@ -269,6 +347,8 @@ pub(super) struct Corners {
     terms: u32,
     flat: bool,
     lanes: Lanes,
+    /// The loaded triangle's attribute terms, when its material reads attributes.
+    attributes: Option<AttributeTerms>,
 }
 
 impl Corners {
@@ -282,6 +362,7 @@ impl Corners {
             terms: u32::MAX,
             flat: false,
             lanes: Lanes::new(),
+            attributes: None,
         }
     }
 
@@ -294,15 +375,19 @@ impl Corners {
             let vs = s.v.map(|k| &draw.vertices[k as usize]);
             self.world = vs.map(|v| v.world);
             self.normal = vs.map(|v| v.normal);
+            self.attributes = draw.materials[s.material as usize]
+                .reads_attributes()
+                .then(|| AttributeTerms::new(s, vs));
         }
     }
 
     /// The surfaces of the loaded triangle `s` at the pixel centres `(px + j + ½, py + ½)`,
     /// `j < count ≤ RUN`, as lanes: the same IEEE operations, in the same order, as
     /// [`Setup::surface`] per pixel (so the same bits), computed lane by lane in arrays the
-    /// compiler vectorises. A material that reads attributes gets its UVs, their
-    /// derivatives and its colour per lane from [`Setup::attributes`] with the lane's weights,
-    /// and its textures sampled, exactly as [`Setup::surface`] does.
+    /// compiler vectorises. A material that reads attributes gets the UV sets it uses, their
+    /// derivatives and its colour as lanes ([`AttributeTerms::lanes`], the triangle's terms
+    /// computed once when it is loaded), and its textures sampled lane by lane
+    /// ([`Material::base_and_emit_lanes`]): again the bits of [`Setup::surface`].
     #[inline(always)]
     pub(super) fn lanes(
         &mut self,
@@ -316,6 +401,7 @@ impl Corners {
         let y = py as f32 + 0.5;
         let dy = y - s.origin[1];
         let mut mu: [L; 3] = [[0.0; RUN]; 3];
+        let mut inv_q: L = [0.0; RUN];
         // `(px + j) as f32`, exactly (both are integers below 2^24), without a conversion
         // per lane.
         let x0 = px as f32;
@@ -326,6 +412,7 @@ impl Corners {
             let l0 = 1.0 - l1 - l2;
             let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
             let inv = 1.0 / (q[0] + q[1] + q[2]);
+            inv_q[j] = inv;
             for k in 0..3 {
                 mu[k][j] = q[k] * inv;
             }
@@ -345,18 +432,10 @@ impl Corners {
             self.flat = false;
             out.set_terms(m);
         }
-        if m.reads_attributes() {
+        if let Some(t) = &self.attributes {
             self.flat = false;
-            let vs = s.v.map(|k| &draw.vertices[k as usize]);
-            for j in 0..count.min(RUN) {
-                let x = (x0 + j as f32) + 0.5;
-                let a = s.attributes(x, y, [mu[0][j], mu[1][j], mu[2][j]], vs);
-                let (base, emit) = m.base_and_emit(&a, &draw.textures);
-                for c in 0..3 {
-                    out.albedo[c][j] = base[c];
-                    out.emit[c][j] = emit[c];
-                }
-            }
+            let a = t.lanes(&mu, &inv_q, m.uv_sets(), m.vertex_color);
+            m.base_and_emit_lanes(&a, &draw.textures, count, &mut out.albedo, &mut out.emit);
         } else if !self.flat {
             self.flat = true;
             for c in 0..3 {

@@ -143,13 +143,14 @@ impl Texture {
     #[must_use]
     #[cfg(test)]
     pub(crate) fn fetch(&self, level: usize, i: u32, j: u32) -> [f32; 4] {
-        self.fetch_in(&self.levels[level], i, j)
+        let l = &self.levels[level];
+        self.texel_at(l, j as usize * l.width as usize + i as usize)
     }
 
-    /// Texel `(i, j)` of level `l` (one of this texture's), decoded.
-    #[inline]
-    pub(crate) fn fetch_in(&self, l: &Level, i: u32, j: u32) -> [f32; 4] {
-        let t = l.texels[j as usize * l.width as usize + i as usize];
+    /// Texel `k` (row-major: `j · width + i`) of level `l` (one of this texture's), decoded.
+    #[inline(always)]
+    pub(crate) fn texel_at(&self, l: &Level, k: usize) -> [f32; 4] {
+        let t = l.texels[k];
         let lut = self.lut;
         [
             lut[t[0] as usize],

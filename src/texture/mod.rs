@@ -11,6 +11,8 @@
 //! as glTF defines it. Samples are linear RGBA in 0–1.
 
 #![warn(missing_docs)]
+// Lane loops index several arrays by one lane number, as in the rasterizer.
+#![allow(clippy::needless_range_loop)]
 
 mod color;
 mod image;
@@ -19,4 +21,5 @@ mod sampler;
 pub(crate) use color::ENCODE8;
 pub use color::{encode_srgb8, linear_to_srgb, srgb_to_linear};
 pub use image::{check_texture_size, ColorSpace, Texture, TextureError};
+pub(crate) use sampler::UvLanes;
 pub use sampler::{Filter, Sampler, UvTransform, Wrap};

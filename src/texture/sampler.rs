@@ -28,12 +28,15 @@ use super::image::Texture;
 /// frame). For `|x| < 2^23` the truncation `t = x as i32` is exact and `⌊x⌋ = t − [t > x]`;
 /// the sign is `x`'s (`⌊−0⌋ = −0`, and a negative `x` has a negative floor). Larger
 /// magnitudes, infinities and NaN are already their own floor.
-#[inline]
+#[inline(always)]
 pub(crate) fn floor(x: f32) -> f32 {
+    // Both sides are computed and one is selected, so that lane loops vectorise (`as i32`
+    // saturates, never traps).
+    let t = (x as i32) as f32;
+    let t = if t > x { t - 1.0 } else { t };
+    let t = t.copysign(x);
     if x.abs() < 8_388_608.0 {
-        let t = (x as i32) as f32;
-        let t = if t > x { t - 1.0 } else { t };
-        t.copysign(x)
+        t
     } else {
         x
     }
@@ -182,7 +185,7 @@ impl Wrap {
     /// `c` reduced to one period of the wrap (REPEAT: `[0, 1)`, MIRRORED_REPEAT: `[0, 2)`,
     /// CLAMP_TO_EDGE: `[−1, 2]`), which leaves every texel index it leads to unchanged after
     /// wrapping, and keeps texel coordinates small enough for `f32` and `i32`; NaN reads 0.
-    #[inline]
+    #[inline(always)]
     fn reduce(self, c: f32) -> f32 {
         let r = match self {
             Wrap::Repeat => c - floor(c),
@@ -198,7 +201,7 @@ impl Wrap {
 
     /// [`Wrap::index`] for the small indices of a reduced coordinate: in range, returned as
     /// it is (the common case, no division).
-    #[inline]
+    #[inline(always)]
     fn small_index(self, i: i32, n: u32) -> u32 {
         if (0..n as i32).contains(&i) {
             i as u32
@@ -223,69 +226,229 @@ impl Texture {
     }
 
     /// The filtered, linear RGBA value at `uv` for level-of-detail `lambda` (from
-    /// [`Texture::lod`]).
+    /// [`Texture::lod`]): [`Texture::filter_lanes`] with one lane.
     #[must_use]
     pub fn sample(&self, s: &Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
-        // NaN goes to the magnification filter too.
-        if lambda.is_nan() || lambda <= 0.0 {
-            return self.filter(s, s.mag, 0, uv);
+        let mut out = [[0.0f32; 1]; 4];
+        self.filter_lanes(s, &[uv.x], &[uv.y], &[lambda], 1, &mut out);
+        out.map(|c| c[0])
+    }
+
+    /// The red, green and blue of [`Texture::sample`] at the level of detail of
+    /// [`Texture::lod`], for the first `count` of `N` shading points side by side:
+    /// `out[c][j]` is channel `c` of `sample(s, uv_j, lod(∂uv_j/∂x, ∂uv_j/∂y))`, to the bit.
+    /// Lanes past `count` are left as they are.
+    #[inline(always)]
+    pub(crate) fn sample_rgb_lanes<const N: usize>(
+        &self,
+        s: &Sampler,
+        uv: &UvLanes<N>,
+        count: usize,
+        out: &mut [[f32; N]; 3],
+    ) {
+        let (w, h) = self.size();
+        let (w, h) = (w as f32, h as f32);
+        let mut lambda = [0.0f32; N];
+        for j in 0..N {
+            let (ax, ay) = (uv.dudx[j] * w, uv.dvdx[j] * h);
+            let (bx, by) = (uv.dudy[j] * w, uv.dvdy[j] * h);
+            lambda[j] = (ax * ax + ay * ay).max(bx * bx + by * by);
         }
-        let q = self.levels.len() - 1;
-        match s.mip {
-            None => self.filter(s, s.min, 0, uv),
-            Some(Filter::Nearest) => {
-                let d = if lambda <= 0.5 {
-                    0
-                } else {
-                    ((lambda + 0.5).ceil() - 1.0).min(q as f32) as usize
-                };
-                self.filter(s, s.min, d, uv)
+        for l in lambda.iter_mut().take(count) {
+            *l = 0.5 * l.log2();
+        }
+        self.filter_lanes(s, &uv.u, &uv.v, &lambda, count, out);
+    }
+
+    /// The first `C` channels of the filtered value at `(u_j, v_j)` for level of detail
+    /// `λ_j`, for the first `count` of `N` lanes (the module docs' rules; lanes past `count`
+    /// are left as they are).
+    ///
+    /// Every lane reads two levels `A`, `B` (its pair, or its one level twice) with four
+    /// texels each (a nearest filter's one texel four times, with weights 0) and returns
+    /// `A + (B − A)·f`: with `f = 0` that is `A` exactly, and one texel `t` blended with
+    /// weights 0 is `t` exactly (texels are finite and not −0), so one uniform form serves
+    /// every filter, and its blends and coordinates run as lane loops the compiler
+    /// vectorises. Only the texel reads go one lane at a time.
+    #[inline(always)]
+    fn filter_lanes<const N: usize, const C: usize>(
+        &self,
+        s: &Sampler,
+        u: &[f32; N],
+        v: &[f32; N],
+        lambda: &[f32; N],
+        count: usize,
+        out: &mut [[f32; N]; C],
+    ) {
+        let count = count.min(N);
+        // Per lane: the filter (linear or not), the two levels and their mix.
+        let mut linear = [false; N];
+        let mut level = [[0usize; N]; 2];
+        let mut mix = [0.0f32; N];
+        for j in 0..count {
+            let (filter, la, lb, f) = self.levels_of(s, lambda[j]);
+            linear[j] = filter == Filter::Linear;
+            level[0][j] = la;
+            level[1][j] = lb;
+            mix[j] = f;
+        }
+        // The coordinates reduced to one period of the wrap, once for both levels.
+        let mut ru = [0.0f32; N];
+        let mut rv = [0.0f32; N];
+        for j in 0..N {
+            ru[j] = s.wrap_s.reduce(u[j]);
+            rv[j] = s.wrap_t.reduce(v[j]);
+        }
+        // Texels (level A, B; corner 00, 10, 01, 11; channel; lane) and weights.
+        let mut t = [[[[0.0f32; N]; C]; 4]; 2];
+        let mut wa = [[0.0f32; N]; 2];
+        let mut wb = [[0.0f32; N]; 2];
+        for k in 0..2 {
+            if k == 1 && level[1][..count] == level[0][..count] {
+                t[1] = t[0];
+                wa[1] = wa[0];
+                wb[1] = wb[0];
+                break;
             }
-            Some(Filter::Linear) => {
-                let d1 = floor(lambda);
-                if d1 >= q as f32 {
-                    return self.filter(s, s.min, q, uv);
+            let mut size = [[0u32; N]; 2];
+            for j in 0..count {
+                let l = &self.levels[level[k][j]];
+                size[0][j] = l.width;
+                size[1][j] = l.height;
+            }
+            // Nearest: texel ⌊x⌋ of x = u·w. Linear: x = u·w − ½, texels ⌊x⌋ and ⌊x⌋ + 1,
+            // weight x − ⌊x⌋. (The same in y.)
+            let mut first = [[0i32; N]; 2];
+            for j in 0..N {
+                let half = if linear[j] { 0.5 } else { 0.0 };
+                let x = ru[j] * size[0][j] as f32 - half;
+                let y = rv[j] * size[1][j] as f32 - half;
+                let (fx, fy) = (floor(x), floor(y));
+                wa[k][j] = if linear[j] { x - fx } else { 0.0 };
+                wb[k][j] = if linear[j] { y - fy } else { 0.0 };
+                first[0][j] = fx as i32;
+                first[1][j] = fy as i32;
+            }
+            for j in 0..count {
+                let l = &self.levels[level[k][j]];
+                let (w, h) = (l.width, l.height);
+                let step = i32::from(linear[j]);
+                let (i0, j0) = (first[0][j], first[1][j]);
+                let (i0, i1) = (
+                    s.wrap_s.small_index(i0, w),
+                    s.wrap_s.small_index(i0 + step, w),
+                );
+                let (j0, j1) = (
+                    s.wrap_t.small_index(j0, h),
+                    s.wrap_t.small_index(j0 + step, h),
+                );
+                let (i0, i1) = (i0 as usize, i1 as usize);
+                let (r0, r1) = (j0 as usize * w as usize, j1 as usize * w as usize);
+                for (corner, i) in [r0 + i0, r0 + i1, r1 + i0, r1 + i1].into_iter().enumerate() {
+                    let texel = self.texel_at(l, i);
+                    for c in 0..C {
+                        t[k][corner][c][j] = texel[c];
+                    }
                 }
-                let d1 = d1 as usize;
-                let f = lambda - d1 as f32;
-                let a = self.filter(s, s.min, d1, uv);
-                let b = self.filter(s, s.min, d1 + 1, uv);
-                std::array::from_fn(|c| a[c] + (b[c] - a[c]) * f)
+            }
+        }
+        // `top + (bottom − top)·b` with `top = t00 + (t10 − t00)·a`,
+        // `bottom = t01 + (t11 − t01)·a`, then the mix of the two levels.
+        for c in 0..C {
+            let mut level_value = [[0.0f32; N]; 2];
+            for k in 0..2 {
+                let q = &t[k];
+                for j in 0..N {
+                    let top = q[0][c][j] + (q[1][c][j] - q[0][c][j]) * wa[k][j];
+                    let bottom = q[2][c][j] + (q[3][c][j] - q[2][c][j]) * wa[k][j];
+                    level_value[k][j] = top + (bottom - top) * wb[k][j];
+                }
+            }
+            let [a, b] = level_value;
+            for j in 0..count {
+                out[c][j] = a[j] + (b[j] - a[j]) * mix[j];
             }
         }
     }
 
-    /// One level filtered with `filter`.
-    #[inline]
-    fn filter(&self, s: &Sampler, filter: Filter, level: usize, uv: Vec2) -> [f32; 4] {
-        let l = &self.levels[level];
-        let (w, h) = (l.width, l.height);
-        let x = s.wrap_s.reduce(uv.x) * w as f32;
-        let y = s.wrap_t.reduce(uv.y) * h as f32;
-        match filter {
-            Filter::Nearest => {
-                let i = s.wrap_s.small_index(floor(x) as i32, w);
-                let j = s.wrap_t.small_index(floor(y) as i32, h);
-                self.fetch_in(l, i, j)
+    /// The filter, the two levels and their mix that [`Texture::sample`] uses at level of
+    /// detail `lambda` (one level is returned twice, with mix 0).
+    #[inline(always)]
+    fn levels_of(&self, s: &Sampler, lambda: f32) -> (Filter, usize, usize, f32) {
+        if lambda.is_nan() || lambda <= 0.0 {
+            return (s.mag, 0, 0, 0.0);
+        }
+        let q = self.levels.len() - 1;
+        match s.mip {
+            None => (s.min, 0, 0, 0.0),
+            Some(Filter::Nearest) => {
+                let d = mip_nearest(lambda, q);
+                (s.min, d, d, 0.0)
             }
-            Filter::Linear => {
-                let (x, y) = (x - 0.5, y - 0.5);
-                let (fx, fy) = (floor(x), floor(y));
-                let (a, b) = (x - fx, y - fy);
-                let (i0, j0) = (fx as i32, fy as i32);
-                let (i0, i1) = (s.wrap_s.small_index(i0, w), s.wrap_s.small_index(i0 + 1, w));
-                let (j0, j1) = (s.wrap_t.small_index(j0, h), s.wrap_t.small_index(j0 + 1, h));
-                let t00 = self.fetch_in(l, i0, j0);
-                let t10 = self.fetch_in(l, i1, j0);
-                let t01 = self.fetch_in(l, i0, j1);
-                let t11 = self.fetch_in(l, i1, j1);
-                std::array::from_fn(|c| {
-                    let top = t00[c] + (t10[c] - t00[c]) * a;
-                    let bottom = t01[c] + (t11[c] - t01[c]) * a;
-                    top + (bottom - top) * b
-                })
+            Some(Filter::Linear) => {
+                let d1 = floor(lambda);
+                if d1 >= q as f32 {
+                    return (s.min, q, q, 0.0);
+                }
+                let d1 = d1 as usize;
+                (s.min, d1, d1 + 1, lambda - d1 as f32)
             }
         }
+    }
+}
+
+/// The mipmap-nearest level for `λ > 0` and last level `q` (module docs).
+#[inline(always)]
+fn mip_nearest(lambda: f32, q: usize) -> usize {
+    if lambda <= 0.5 {
+        0
+    } else {
+        ((lambda + 0.5).ceil() - 1.0).min(q as f32) as usize
+    }
+}
+
+/// UVs and their screen-space derivatives at `N` shading points, structure of arrays.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct UvLanes<const N: usize> {
+    /// The coordinate.
+    pub(crate) u: [f32; N],
+    pub(crate) v: [f32; N],
+    /// `∂uv/∂x`.
+    pub(crate) dudx: [f32; N],
+    pub(crate) dvdx: [f32; N],
+    /// `∂uv/∂y`.
+    pub(crate) dudy: [f32; N],
+    pub(crate) dvdy: [f32; N],
+}
+
+impl<const N: usize> UvLanes<N> {
+    /// All zero.
+    pub(crate) const ZERO: UvLanes<N> = UvLanes {
+        u: [0.0; N],
+        v: [0.0; N],
+        dudx: [0.0; N],
+        dvdx: [0.0; N],
+        dudy: [0.0; N],
+        dvdy: [0.0; N],
+    };
+}
+
+impl UvTransform {
+    /// [`UvTransform::apply`] to the coordinates and [`UvTransform::apply_linear`] to the
+    /// derivatives of every lane (the same operations, lane by lane).
+    #[inline(always)]
+    pub(crate) fn apply_lanes<const N: usize>(&self, a: &UvLanes<N>) -> UvLanes<N> {
+        let m = self.m;
+        let mut r = UvLanes::ZERO;
+        for j in 0..N {
+            r.u[j] = (m[0] * a.u[j] + m[1] * a.v[j]) + self.offset.x;
+            r.v[j] = (m[2] * a.u[j] + m[3] * a.v[j]) + self.offset.y;
+            r.dudx[j] = m[0] * a.dudx[j] + m[1] * a.dvdx[j];
+            r.dvdx[j] = m[2] * a.dudx[j] + m[3] * a.dvdx[j];
+            r.dudy[j] = m[0] * a.dudy[j] + m[1] * a.dvdy[j];
+            r.dvdy[j] = m[2] * a.dudy[j] + m[3] * a.dvdy[j];
+        }
+        r
     }
 }
 

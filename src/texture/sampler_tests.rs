@@ -290,3 +290,106 @@ fn floor_is_std_floor_bit_for_bit() {
         check(x);
     }
 }
+
+mod lanes {
+    use super::*;
+    use crate::texture::UvLanes;
+    use proptest::prelude::*;
+
+    /// Coordinates: ordinary, far outside the unit square, huge, and not finite.
+    fn coord() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            6 => -2.0f32..3.0,
+            1 => -1e6f32..1e6,
+            1 => prop::sample::select(vec![
+                0.0, -0.0, 1.0, 0.5, f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 1e30, -1e30,
+            ]),
+        ]
+    }
+
+    /// Derivatives from magnification to far minification, zero and not finite.
+    fn derivative() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            6 => (-12.0f32..4.0, any::<bool>())
+                .prop_map(|(e, neg)| if neg { -e.exp2() } else { e.exp2() }),
+            1 => prop::sample::select(vec![0.0, -0.0, f32::NAN, f32::INFINITY]),
+        ]
+    }
+
+    fn sampler() -> impl Strategy<Value = Sampler> {
+        let wrap =
+            || prop::sample::select(vec![Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat]);
+        let filter = || prop::sample::select(vec![Filter::Nearest, Filter::Linear]);
+        (
+            wrap(),
+            wrap(),
+            filter(),
+            filter(),
+            prop::sample::select(vec![None, Some(Filter::Nearest), Some(Filter::Linear)]),
+        )
+            .prop_map(|(wrap_s, wrap_t, mag, min, mip)| Sampler {
+                wrap_s,
+                wrap_t,
+                mag,
+                min,
+                mip,
+            })
+    }
+
+    fn texture() -> impl Strategy<Value = Texture> {
+        (1u32..40, 1u32..40, any::<u64>(), any::<bool>()).prop_map(|(w, h, seed, srgb)| {
+            let mut x = seed | 1;
+            let texels = (0..w * h)
+                .map(|_| {
+                    // xorshift: distinct texels without a table.
+                    x ^= x << 13;
+                    x ^= x >> 7;
+                    x ^= x << 17;
+                    x.to_le_bytes()[..4].try_into().unwrap()
+                })
+                .collect();
+            let space = if srgb {
+                ColorSpace::Srgb
+            } else {
+                ColorSpace::Linear
+            };
+            Texture::from_rgba8(w, h, texels, space)
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+
+        /// The lane sampler gives the scalar sampler's bits, lane by lane, for every
+        /// sampler, size, colour space and level of detail, and leaves lanes past `count`.
+        #[test]
+        fn lanes_give_the_bits_of_the_scalar_sampler(
+            t in texture(),
+            s in sampler(),
+            uv in prop::collection::vec((coord(), coord()), 8),
+            d in prop::collection::vec((derivative(), derivative(), derivative(), derivative()), 8),
+            count in 1usize..=8,
+        ) {
+            let mut l = UvLanes::<8>::ZERO;
+            for j in 0..8 {
+                (l.u[j], l.v[j]) = uv[j];
+                (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
+            }
+            let mut out = [[-7.0f32; 8]; 3];
+            t.sample_rgb_lanes(&s, &l, count, &mut out);
+            for j in 0..8 {
+                let p = Vec2::new(l.u[j], l.v[j]);
+                let lambda = t.lod(Vec2::new(l.dudx[j], l.dvdx[j]), Vec2::new(l.dudy[j], l.dvdy[j]));
+                let want = t.sample(&s, p, lambda);
+                for c in 0..3 {
+                    if j < count {
+                        prop_assert_eq!(out[c][j].to_bits(), want[c].to_bits(),
+                            "lane {} channel {}: uv {} λ {}", j, c, p, lambda);
+                    } else {
+                        prop_assert_eq!(out[c][j], -7.0);
+                    }
+                }
+            }
+        }
+    }
+}
