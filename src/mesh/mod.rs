@@ -20,7 +20,7 @@ mod shapes;
 #[cfg(test)]
 mod tests;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 pub use bpt::{parse_bpt, MAX_PATCHES};
 pub use builtin::{BuiltinMesh, Param, ParamKind, Shape, SHAPES};
@@ -39,6 +39,10 @@ pub struct Mesh {
     /// Closed meshes are drawn with back faces culled; open ones (plane, OBJ files) are
     /// two-sided: a back face is drawn with its normal flipped.
     pub closed: bool,
+    /// Texture coordinates, one per position (`(0, 0)` is the image's top-left corner, `v`
+    /// runs down it); empty: the mesh has none (Bezier patches, OBJ files without `vt`).
+    /// The built-in shapes' layouts are documented on their constructors and in the README.
+    pub uvs: Vec<Vec2>,
     /// Colours of parts (the axes gizmo); empty: the whole mesh has the object's colour.
     pub palette: Vec<Vec3>,
     /// Per triangle, an index into `palette` (empty when `palette` is).
@@ -51,6 +55,7 @@ impl Mesh {
             positions: Vec::new(),
             normals: Vec::new(),
             triangles: Vec::new(),
+            uvs: Vec::new(),
             closed,
             palette: Vec::new(),
             tri_palette: Vec::new(),

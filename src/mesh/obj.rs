@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use super::Mesh;
 
@@ -66,6 +66,10 @@ impl Mesh {
     /// Loads a Wavefront OBJ file: every object in it, polygons triangulated, normals from
     /// the file or, when it has none, flat face normals (as Blender and three.js do).
     /// Drawn two-sided, since an OBJ file need not be closed.
+    ///
+    /// Texture coordinates come from the file's `vt` lines, turned to flipbook's convention
+    /// (OBJ's `v` runs up from the image's bottom edge: `v = 1 − vt_v`). A file in which any
+    /// object has no `vt` for its vertices has no coordinates at all ([`Mesh::uvs`] empty).
     pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
         let path_buf = || path.to_path_buf();
         std::fs::metadata(path).map_err(|source| MeshError::Read {
@@ -83,6 +87,7 @@ impl Mesh {
                 source,
             })?;
         let mut m = Mesh::empty(false);
+        let mut all_uvs = true;
         for model in &models {
             let mesh = &model.mesh;
             let count = mesh.positions.len() / 3;
@@ -98,6 +103,8 @@ impl Mesh {
                 });
             }
             let has_normals = mesh.normals.len() == mesh.positions.len();
+            let has_uvs = mesh.texcoords.len() == 2 * count;
+            all_uvs &= has_uvs;
             for tri in mesh.indices.chunks_exact(3) {
                 if tri.iter().any(|&i| i as usize >= count) {
                     return Err(MeshError::IndexPastEnd {
@@ -126,12 +133,19 @@ impl Mesh {
                         face.normalize()
                     };
                     m.normals.push(n);
+                    if has_uvs {
+                        let t = &mesh.texcoords[2 * i..2 * i + 2];
+                        m.uvs.push(Vec2::new(t[0], 1.0 - t[1]));
+                    }
                 }
                 m.triangles.push([base, base + 1, base + 2]);
             }
         }
         if m.triangles.is_empty() {
             return Err(MeshError::NoFaces { path: path_buf() });
+        }
+        if !all_uvs || m.uvs.iter().any(|t| !t.is_finite()) {
+            m.uvs.clear();
         }
         Ok(m)
     }

@@ -190,6 +190,8 @@ pub fn patch_mesh(patches: &[BezierPatch], subdivisions: u32) -> Mesh {
         positions,
         normals,
         triangles,
+        // Welded across patches: no one (u, v) per vertex.
+        uvs: Vec::new(),
         closed: false,
         palette: Vec::new(),
         tri_palette: Vec::new(),
