@@ -64,8 +64,8 @@ mod texture;
 // Scene files → the validated model.
 pub use scene::{
     arcball_drag, arcball_key, arcball_point, BuiltinMesh, Camera, CameraProjection, Color, Light,
-    LoadError, MeshSpec, ModelInstance, Object, PoseRow, PoseSpace, RenderSettings, Scene,
-    SceneOptions,
+    LoadError, MeshSpec, ModelInstance, Object, ObjectTexture, PoseRow, PoseSpace, RenderSettings,
+    Scene, SceneOptions,
 };
 
 // glTF files → nodes, channels, meshes, cameras.

@@ -52,6 +52,26 @@ pub enum RenderError {
         #[source]
         source: MeshError,
     },
+    /// An object has a `texture` and its mesh (an OBJ file without `vt` coordinates) has no
+    /// texture coordinates. `line` and `column` locate the `texture =` value.
+    #[error(
+        "{}:{line}:{column}: error: object `{object}` has a texture, and its mesh {mesh} has no \
+         texture coordinates: give every vertex of every face a `vt` coordinate (f v/vt or \
+         v/vt/vn), or remove `texture`",
+        scene.display()
+    )]
+    NoTexCoords {
+        /// The scene file.
+        scene: PathBuf,
+        /// 1-based line of the `texture =` value.
+        line: usize,
+        /// 1-based column of the `texture =` value.
+        column: usize,
+        /// The object's name.
+        object: String,
+        /// The mesh, for the message: the OBJ file's path in backquotes.
+        mesh: String,
+    },
     /// A glTF file's material, texture, sampler or image cannot be used.
     #[error("{}: a material cannot be used", path.display())]
     Material {

@@ -13,10 +13,10 @@ use crate::output::Image;
 use crate::raster::overlay::{draw_path, PathDrawing};
 use crate::raster::{
     rasterize, rasterize_with_depth, DrawList, Material, PunctualLight, SamplePattern, Shading,
-    Triangle, Vertex, Viewport,
+    TextureRef, Triangle, Vertex, Viewport,
 };
 use crate::scene::{CameraProjection, MeshSpec, Scene};
-use crate::texture::{srgb_to_linear, Texture};
+use crate::texture::{srgb_to_linear, Texture, UvTransform};
 
 /// Overrides of the scene's `[render]` table (command-line options).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -50,7 +50,7 @@ pub struct Renderer {
     background: Vec3,
     /// Per glTF model of the scene, the material of each mesh's primitives.
     models: Vec<super::gltf_draw::ModelDraw>,
-    /// The glTF models' decoded textures.
+    /// The decoded textures: the TOML objects' (one per image file), then the glTF models'.
     textures: Arc<Vec<Texture>>,
 }
 
@@ -85,6 +85,8 @@ impl Renderer {
         let mut cache: Vec<(MeshSpec, Arc<Mesh>)> = Vec::new();
         let mut objects = Vec::with_capacity(scene.objects().len());
         let mut materials = Vec::new();
+        // The objects' images, each once (objects naming one file share its decoded copy).
+        let mut images: Vec<Arc<Texture>> = Vec::new();
         // `color = "srgb"`: the scene's colours are decoded for linear shading (and the
         // frame encoded); by default they are used as stored.
         let srgb = scene.render.srgb;
@@ -126,7 +128,36 @@ impl Renderer {
                 }
             };
             let material = materials.len() as u32;
-            let base = Material::flat(lin(o.color), o.ks, o.shininess, o.unlit);
+            let mut base = Material::flat(lin(o.color), o.ks, o.shininess, o.unlit);
+            if let Some(t) = &o.texture {
+                if mesh.uvs.is_empty() {
+                    // Only an OBJ file can get here: the scene loader refuses textures on
+                    // patches and models, and every built-in shape has coordinates.
+                    return Err(RenderError::NoTexCoords {
+                        scene: scene.path.clone(),
+                        line: t.at.0,
+                        column: t.at.1,
+                        object: o.name.clone(),
+                        mesh: match &o.mesh {
+                            MeshSpec::Obj(path) => format!("`{}`", path.display()),
+                            _ => "of this kind".to_string(),
+                        },
+                    });
+                }
+                let index = match images.iter().position(|i| Arc::ptr_eq(i, &t.image)) {
+                    Some(i) => i,
+                    None => {
+                        images.push(t.image.clone());
+                        images.len() - 1
+                    }
+                };
+                base.base_texture = Some(TextureRef {
+                    texture: index as u32,
+                    sampler: t.sampler,
+                    transform: UvTransform::new([0.0, 0.0], 0.0, t.uv_scale),
+                    tex_coord: 0,
+                });
+            }
             if mesh.palette.is_empty() {
                 materials.push(base);
             } else {
@@ -164,7 +195,7 @@ impl Renderer {
             models: Vec::new(),
             textures: Default::default(),
         };
-        let mut textures = Vec::new();
+        let mut textures: Vec<Texture> = images.iter().map(|i| Texture::clone(i)).collect();
         r.models = super::gltf_draw::prepare(scene, &mut r.materials, &mut textures)?;
         r.textures = Arc::new(textures);
         r.paths = super::paths::motion_paths(&r.scene, opts.motion_paths, |i| {
@@ -259,13 +290,17 @@ impl Renderer {
             let inv_s = (1.0 / scale).as_vec3();
             let base = draw.vertices.len() as u32;
             let m = &o.mesh;
-            for (p, n) in m.positions.iter().zip(&m.normals) {
+            for (k, (p, n)) in m.positions.iter().zip(&m.normals).enumerate() {
                 let p4 = DVec4::new(f64::from(p.x), f64::from(p.y), f64::from(p.z), 1.0);
-                draw.vertices.push(Vertex::new(
+                let mut v = Vertex::new(
                     clip * p4,
                     (model * p4).truncate().as_vec3(),
                     (rot * (*n * inv_s)).normalize_or_zero(),
-                ));
+                );
+                if let Some(uv) = m.uvs.get(k) {
+                    v.uv[0] = *uv;
+                }
+                draw.vertices.push(v);
             }
             let cull_back = m.closed;
             for (k, t) in m.triangles.iter().enumerate() {

@@ -22,6 +22,8 @@ mod job;
 mod paths;
 mod preview;
 mod shard;
+#[cfg(test)]
+mod texture_tests;
 
 pub use error::RenderError;
 pub use frame::{RenderOptions, Renderer};

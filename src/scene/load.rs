@@ -84,7 +84,14 @@ impl Loader<'_> {
     fn scene(&self, file: raw::File) -> Result<Scene> {
         let camera = self.camera(file.camera)?;
         let size = self.render_size(file.render.as_ref())?;
-        let (objects, hierarchy, models) = self.objects(file.object, &camera.animation, size)?;
+        // Textures are decoded in the scene's colour handling, so it is read first.
+        let srgb = self.color_handling(
+            file.render
+                .as_ref()
+                .and_then(|r| r.get_ref().color.as_ref()),
+        )?;
+        let (objects, hierarchy, models) =
+            self.objects(file.object, &camera.animation, size, srgb)?;
         let default_light = file.light.is_empty();
         let lights = if default_light {
             vec![Light::default_light()]
@@ -231,6 +238,23 @@ impl Loader<'_> {
         Ok((w as f64, h as f64))
     }
 
+    /// `[render] color`: `true` for `"srgb"`, `false` for `"stored"` or none.
+    fn color_handling(&self, c: Option<&Spanned<String>>) -> Result<bool> {
+        match c {
+            None => Ok(false),
+            Some(c) => match c.get_ref().as_str() {
+                "stored" => Ok(false),
+                "srgb" => Ok(true),
+                other => Err(self.err(
+                    c.span(),
+                    format!("color = \"{other}\" is not a colour handling"),
+                    "use \"stored\" (colours written as they are, the default) or \"srgb\" \
+                     (colours decoded from sRGB, lit linearly, frames sRGB-encoded)",
+                )),
+            },
+        }
+    }
+
     fn render(
         &self,
         r: Option<Spanned<raw::Render>>,
@@ -285,20 +309,7 @@ impl Loader<'_> {
             Some(v) => self.number(v, "ambient", |x| (0.0..=1.0).contains(&x), "from 0 to 1")?,
             None => 0.15,
         };
-        let srgb =
-            match &r.color {
-                None => false,
-                Some(c) => match c.get_ref().as_str() {
-                    "stored" => false,
-                    "srgb" => true,
-                    other => return Err(self.err(
-                        c.span(),
-                        format!("color = \"{other}\" is not a colour handling"),
-                        "use \"stored\" (colours written as they are, the default) or \"srgb\" \
-                         (colours decoded from sRGB, lit linearly, frames sRGB-encoded)",
-                    )),
-                },
-            };
+        let srgb = self.color_handling(r.color.as_ref())?;
         let background = match &r.background {
             Some(c) => self.color(c, "background")?,
             None => Vec3::new(0x1d as f32, 0x1f as f32, 0x27 as f32) / 255.0,

@@ -16,6 +16,9 @@ mod raw;
 mod rows;
 #[cfg(test)]
 mod surface_tests;
+mod texture;
+#[cfg(test)]
+mod texture_tests;
 
 #[cfg(test)]
 mod fuzz;
@@ -25,6 +28,6 @@ pub use gltf::SceneOptions;
 pub use load::LoadError;
 pub use model::{
     BuiltinMesh, Camera, CameraProjection, Color, Light, MeshSpec, ModelInstance, Object,
-    RenderSettings, Scene,
+    ObjectTexture, RenderSettings, Scene,
 };
 pub use rows::{PoseRow, PoseSpace};

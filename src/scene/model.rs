@@ -167,6 +167,27 @@ pub struct Object {
     pub motion_handles: bool,
     /// The local (parent-relative) animated pose.
     pub animation: Animation,
+    /// `texture = "…"`: an image that multiplies `color`, read with the mesh's texture
+    /// coordinates.
+    pub texture: Option<ObjectTexture>,
+}
+
+/// A TOML object's texture: the decoded image (shared by every object that names the same
+/// file) and how it is read.
+#[derive(Debug, Clone)]
+pub struct ObjectTexture {
+    /// The image file, resolved against the scene's directory.
+    pub path: PathBuf,
+    /// Line and column (1-based) of the `texture =` value, for errors found later (a mesh
+    /// without texture coordinates).
+    pub at: (usize, usize),
+    /// The decoded image: 8-bit values taken as they are (`/ 255`) in a scene whose colours
+    /// are stored, sRGB-decoded under `[render] color = "srgb"`.
+    pub image: std::sync::Arc<crate::texture::Texture>,
+    /// Filters and wrap modes.
+    pub sampler: crate::texture::Sampler,
+    /// `uv' = uv_scale ⊙ uv` before sampling.
+    pub uv_scale: [f32; 2],
 }
 
 /// Which mesh an object draws.

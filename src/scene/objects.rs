@@ -12,6 +12,7 @@ use super::{BuiltinMesh, MeshSpec, Object};
 use glam::DQuat;
 
 use super::keys::{ArcballFrame, KeyContext};
+use super::texture::TextureCache;
 use crate::anim::{Animation, Hierarchy, HierarchyError};
 
 impl Loader<'_> {
@@ -19,13 +20,15 @@ impl Loader<'_> {
     ///
     /// Objects are built parents first, so that an arcball key can use its parent's world
     /// rotation at the key's time (`eye` is the camera's animation, `size` the render size).
-    /// The glTF models that objects place (`model =`) come back in object order.
+    /// The glTF models that objects place (`model =`) come back in object order. `srgb`:
+    /// `[render] color = "srgb"` (textures are then decoded from sRGB).
     #[allow(clippy::type_complexity)]
     pub(super) fn objects(
         &self,
         raws: Vec<Spanned<raw::Object>>,
         eye: &Animation,
         size: (f64, f64),
+        srgb: bool,
     ) -> Result<(Vec<Object>, Hierarchy, Vec<super::ModelInstance>)> {
         let mut names: Vec<(String, Range<usize>)> = Vec::with_capacity(raws.len());
         for o in &raws {
@@ -85,6 +88,7 @@ impl Loader<'_> {
             raws.into_iter().map(|o| Some(o.into_inner())).collect();
         let mut built: Vec<Option<Object>> = (0..n).map(|_| None).collect();
         let mut placed: Vec<Option<(crate::gltf::Model, bool)>> = (0..n).map(|_| None).collect();
+        let mut textures = TextureCache::default();
         for i in 0..n {
             // The chain of i's ancestors not built yet, built from the top down.
             let mut chain = Vec::new();
@@ -120,7 +124,7 @@ impl Loader<'_> {
                             parent: &parent,
                         }),
                     };
-                    self.object(raw, parents[k], &ctx)?
+                    self.object(raw, parents[k], &ctx, (srgb, &mut textures))?
                 };
                 built[k] = Some(object);
                 placed[k] = model;
@@ -173,6 +177,7 @@ impl Loader<'_> {
         o: raw::Object,
         parent: Option<usize>,
         ctx: &KeyContext,
+        (srgb, textures): (bool, &mut TextureCache),
     ) -> Result<(Object, Option<(crate::gltf::Model, bool)>)> {
         let name = o.name.clone().map(Spanned::into_inner).unwrap_or_default();
         let model = self.model(&o)?;
@@ -181,6 +186,7 @@ impl Loader<'_> {
             (None, None) => MeshSpec::Builtin(BuiltinMesh::Cube),
             (_, Some((path, _))) => MeshSpec::Model(path.clone()),
         };
+        let texture = self.object_texture(&o, &mesh, srgb, textures)?;
         let lights = o.model_lights.as_ref().is_some_and(|l| *l.get_ref());
         let model = model.map(|(_, m)| (m, lights));
         let color = match &o.color {
@@ -245,6 +251,7 @@ impl Loader<'_> {
                 motion_path,
                 motion_handles,
                 animation,
+                texture,
             },
             model,
         ))

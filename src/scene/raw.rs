@@ -83,6 +83,58 @@ pub struct Object {
     pub gltf_scene: Option<Spanned<NameOrIndex>>,
     /// With `model`: light the scene with the model's `KHR_lights_punctual` lights too.
     pub model_lights: Option<Spanned<bool>>,
+    /// A PNG or JPEG image (relative to the scene file) that multiplies `color`.
+    pub texture: Option<Spanned<String>>,
+    /// With `texture`: `uv' = scale ⊙ uv`, one number or `[su, sv]`.
+    pub uv_scale: Option<Spanned<UvScale>>,
+    /// With `texture`: `"nearest"`, `"bilinear"` or `"trilinear"`.
+    pub texture_filter: Option<Spanned<String>>,
+    /// With `texture`: `"repeat"`, `"clamp"` or `"mirror"`.
+    pub texture_wrap: Option<Spanned<String>>,
+}
+
+/// `uv_scale`: one number for both axes or `[su, sv]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UvScale(pub [f64; 2]);
+
+impl<'de> Deserialize<'de> for UvScale {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(UvScaleVisitor)
+    }
+}
+
+struct UvScaleVisitor;
+
+impl<'de> Visitor<'de> for UvScaleVisitor {
+    type Value = UvScale;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a UV scale: a number, or an array of 2 numbers [su, sv]")
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<UvScale, E> {
+        Ok(UvScale([v as f64; 2]))
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<UvScale, E> {
+        Ok(UvScale([v as f64; 2]))
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<UvScale, E> {
+        Ok(UvScale([v; 2]))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<UvScale, A::Error> {
+        let mut v = [0.0; 2];
+        for (i, slot) in v.iter_mut().enumerate() {
+            *slot = seq
+                .next_element::<f64>()?
+                .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+        }
+        let mut extra = 0;
+        while seq.next_element::<de::IgnoredAny>()?.is_some() {
+            extra += 1;
+        }
+        if extra > 0 {
+            return Err(de::Error::invalid_length(2 + extra, &self));
+        }
+        Ok(UvScale(v))
+    }
 }
 
 /// A name or an index (`gltf_scene = "Scene"` or `gltf_scene = 1`).
