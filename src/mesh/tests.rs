@@ -214,6 +214,34 @@ fn plane_sphere_and_torus_uvs_are_their_closed_forms() {
             "{p}: {uv}, want u {u}"
         );
     }
+    // Cylinder and cone: caps inscribed in the image (top: v = ½ + z/2r, bottom: ½ − z/2r);
+    // sides u = θ/2π, v = ½ − y.
+    for (name, m) in [("cylinder", Mesh::cylinder(12)), ("cone", Mesh::cone(12))] {
+        for ((p, n), uv) in m.positions.iter().zip(&m.normals).zip(&m.uvs) {
+            let want = if *n == Vec3::Y {
+                glam::Vec2::new(0.5 + p.x, 0.5 + p.z)
+            } else if *n == Vec3::NEG_Y {
+                glam::Vec2::new(0.5 + p.x, 0.5 - p.z)
+            } else if p.x * p.x + p.z * p.z < 1e-12 {
+                // A cone's apex copy: at its segment's middle, the image's top edge.
+                assert!(
+                    uv.y == 0.0 && ((uv.x * 12.0 - 0.5).fract()).abs() < 1e-4,
+                    "{uv}"
+                );
+                continue;
+            } else {
+                let u = (-p.z).atan2(p.x).rem_euclid(tau) / tau;
+                let seam = p.z.abs() < 1e-6 && p.x > 0.0;
+                assert!(!seam || uv.x == 0.0 || uv.x == 1.0, "{name} seam {p}: {uv}");
+                let u = if seam { uv.x } else { u };
+                glam::Vec2::new(u, 0.5 - p.y)
+            };
+            assert!(
+                (*uv - want).length() < 1e-5,
+                "{name} {p} {n}: {uv}, want {want}"
+            );
+        }
+    }
     // Torus: u around the ring from +x, v = 1 − (tube angle)/2π from the outer equator.
     let (major, minor) = (0.35f32, 0.15f32);
     let m = Mesh::torus(major, minor, 24, 12);

@@ -26,5 +26,6 @@ mod settings;
 mod skin_samples;
 mod skins;
 mod surfaces;
+mod textures;
 mod translucent;
 mod tube;
