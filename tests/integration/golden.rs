@@ -2,7 +2,7 @@
 //! (`flipbook::GoldenCheck`), and `flipbook check` failing on a deliberately changed scene.
 //!
 //! Scenes: the first, middle and last frame of every scene file under `scenes/` (also the
-//! helper scenes of the plots, `scenes/plots/scenes/`; not the heavy benchmark scene) at
+//! helper scenes of the plots, `scenes/plots/scenes/`; not the two benchmark scenes) at
 //! 160×90 → `golden/scenes/NAME/frame_kkkk.png`. Plots: every plot file under `scenes/`
 //! at its own size → `golden/plots/NAME.png`. Bless with
 //! `FLIPBOOK_UPDATE=1 cargo test golden` (the run fails; look at the images, run again).
@@ -19,8 +19,10 @@ use crate::util::{assert_status, flipbook, repo, run, stdout, tmp};
 
 /// Size of the scene goldens.
 pub const SIZE: (u32, u32) = (160, 90);
-/// Scenes too heavy for `cargo test` (workload W1: 24 312 triangles, 24 frames).
-const SKIPPED_SCENES: &[&str] = &["bench-w1"];
+/// Scenes too heavy for `cargo test` (workload W1: 24 312 triangles, 24 frames; its textured
+/// variant, whose textures the closed-form tests of `src/render/texture_tests.rs` cover and
+/// `textures.rs` renders once).
+const SKIPPED_SCENES: &[&str] = &["bench-w1", "bench-w1-textured"];
 
 /// (file stem, path) of example files.
 type Examples = Vec<(String, PathBuf)>;
