@@ -1,7 +1,7 @@
 //! A keyframed channel: keys at strictly increasing times, an interpolation mode and an end
 //! rule, precomputed into Bezier segments so that evaluation is a search and a de Casteljau.
 
-use super::{CubicBezier, Ends, Interpolation, PreparedBezier, SplineValue};
+use super::{fit, CubicBezier, Ends, Interpolation, PreparedBezier, SplineValue};
 
 /// One key of a channel: a time, a value, and optional explicit Bezier controls
 /// (`out` is `d_i` of the segment that starts here, `inn` is `e_{i−1}` of the one that ends here).
@@ -78,6 +78,14 @@ pub struct Channel<T: SplineValue> {
     /// `segments[i].bezier`, prepared for evaluation, and whether the segment's output is
     /// given as its antipode (quaternions only; see `new`).
     prepared: Vec<(PreparedBezier<T>, bool)>,
+    /// Cubic modes: each segment's polynomial fit (`fit.rs`), `fit_len` coefficients
+    /// `m_0 … m_D` a segment (the channel's largest degree + 1; 0 without fits), the
+    /// antipode already applied. A segment without a fit has zeros here and is evaluated by
+    /// de Casteljau.
+    fits: Vec<T::Flat>,
+    /// Whether each segment has its fit.
+    fitted: Vec<bool>,
+    fit_len: usize,
     /// `(lo, hi)`: the channel holds `lo.1` at and before `lo.0`, `hi.1` at and after
     /// `hi.0`; `None` without keys.
     bounds: Option<((f64, T), (f64, T))>,
@@ -163,6 +171,9 @@ impl<T: SplineValue> Channel<T> {
                 segments: Vec::new(),
                 starts: Vec::new(),
                 prepared: Vec::new(),
+                fits: Vec::new(),
+                fitted: Vec::new(),
+                fit_len: 0,
                 bounds: None,
                 period: None,
             });
@@ -177,6 +188,9 @@ impl<T: SplineValue> Channel<T> {
                 segments: Vec::new(),
                 starts: Vec::new(),
                 prepared: Vec::new(),
+                fits: Vec::new(),
+                fitted: Vec::new(),
+                fit_len: 0,
                 bounds: Some(((t[0], first), (t[0], first))),
                 period: None,
             });
@@ -252,6 +266,11 @@ impl<T: SplineValue> Channel<T> {
                 flip = !flip;
             }
         }
+        let (fits, fit_len, fitted) = if cubic && T::FIT {
+            fit_segments(&segments, &prepared)
+        } else {
+            (Vec::new(), 0, vec![false; segments.len()])
+        };
         let signed = |v: T| if flip { v.antipode() } else { v };
         let (lo, hi) = match ends {
             Ends::Phantom => ((t[1], c[1]), (t[n - 1], signed(c[n - 1]))),
@@ -264,6 +283,9 @@ impl<T: SplineValue> Channel<T> {
             segments,
             starts,
             prepared,
+            fits,
+            fitted,
+            fit_len,
             bounds: Some((lo, hi)),
             period: (ends == Ends::Cyclic).then_some((t[0], period)),
         })
@@ -293,6 +315,12 @@ impl<T: SplineValue> Channel<T> {
     #[must_use]
     pub fn segments(&self) -> &[Segment<T>] {
         &self.segments
+    }
+
+    /// Whether each segment is evaluated by its polynomial fit (`fit.rs`).
+    #[cfg(test)]
+    pub(super) fn fitted(&self) -> &[bool] {
+        &self.fitted
     }
 
     /// The time interval over which the channel moves: `[t_0, t_n]` (phantom: `[t_1, t_{n−1}]`);
@@ -333,9 +361,14 @@ impl<T: SplineValue> Channel<T> {
             Interpolation::Step => b.c0,
             Interpolation::Linear => T::lerp(b.c0, b.c1, (t - seg.t0) / (seg.t1 - seg.t0)),
             Interpolation::CatmullRom | Interpolation::Bezier => {
+                let u = (t - seg.t0) / (seg.t1 - seg.t0);
+                if self.fitted[i] {
+                    let m = &self.fits[i * self.fit_len..(i + 1) * self.fit_len];
+                    return Some(T::from_fit(fit::estrin(m, u), m[0]));
+                }
                 // q ≡ −q: the segment's sign was chosen in `new` to continue the previous one.
                 let (bezier, flip) = &self.prepared[i];
-                let v = bezier.eval((t - seg.t0) / (seg.t1 - seg.t0));
+                let v = bezier.eval(u);
                 if *flip {
                     v.antipode()
                 } else {
@@ -344,6 +377,47 @@ impl<T: SplineValue> Channel<T> {
             }
         })
     }
+}
+
+/// The polynomial fits of a cubic channel's segments (`fit.rs`), `fit_len` coefficients each
+/// (`fit_len` = 0 when none fits; a segment without a fit gets zeros), and which have one.
+fn fit_segments<T: SplineValue>(
+    segments: &[Segment<T>],
+    prepared: &[(PreparedBezier<T>, bool)],
+) -> (Vec<T::Flat>, usize, Vec<bool>) {
+    let fits: Vec<_> = segments
+        .iter()
+        .zip(prepared)
+        .map(|(s, (p, flip))| {
+            let b = &s.bezier;
+            let size = [b.c0, b.d, b.e, b.c1]
+                .iter()
+                .map(|&v| T::flat_length(v.flat()))
+                .fold(0.0, f64::max);
+            let exact = |u: f64| {
+                let v = p.eval(u);
+                if *flip {
+                    v.antipode()
+                } else {
+                    v
+                }
+            };
+            fit::fit_segment(exact, size)
+        })
+        .collect();
+    let fitted: Vec<bool> = fits.iter().map(Option::is_some).collect();
+    let Some(degree) = fits.iter().flatten().map(|f| f.degree).max() else {
+        return (Vec::new(), 0, fitted);
+    };
+    let len = degree + 1;
+    let mut out = Vec::with_capacity(len * fits.len());
+    for f in &fits {
+        match f {
+            Some(f) => out.extend_from_slice(&f.m[..len]),
+            None => out.extend(std::iter::repeat_n(T::FLAT_ZERO, len)),
+        }
+    }
+    (out, len, fitted)
 }
 
 #[cfg(test)]

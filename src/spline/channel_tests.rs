@@ -376,3 +376,25 @@ fn a_segment_arriving_at_the_antipode_flips_what_follows() {
     );
     assert!(qclose(at, q(0.964844924269254, 0.26281984725636237), 1e-15));
 }
+
+/// The fits are made once in `new`: evaluation is a pure function of the time, the same
+/// bits in any order of evaluation (so the same for every thread count and frame split).
+#[test]
+fn evaluation_does_not_depend_on_what_was_evaluated_before() {
+    let keys: Vec<Key<DQuat>> = (0..6)
+        .map(|k| {
+            key(
+                k as f64 * 0.7,
+                DQuat::from_euler(glam::EulerRot::XYZ, 0.3 * k as f64, 0.2, -0.1 * k as f64),
+            )
+        })
+        .collect();
+    let a = Channel::new(keys.clone(), Interpolation::CatmullRom, Ends::Reflect).unwrap();
+    let b = Channel::new(keys, Interpolation::CatmullRom, Ends::Reflect).unwrap();
+    assert!(a.fitted.iter().all(|&f| f), "these segments are fitted");
+    let ts: Vec<f64> = (0..500).map(|i| i as f64 * 3.5 / 500.0).collect();
+    let forward: Vec<DQuat> = ts.iter().map(|&t| a.eval(t).unwrap()).collect();
+    for (i, &t) in ts.iter().enumerate().rev() {
+        assert_eq!(b.eval(t).unwrap(), forward[i], "t = {t}");
+    }
+}

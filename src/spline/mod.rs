@@ -24,9 +24,21 @@
 //! `atan2` of our own (`trig.rs`: polynomials on the slerp's angles, within 1e-15 of the
 //! exact functions) instead of libm's: a whole pose costs about two thirds of the time it
 //! took with libm (`benches/README.md`, "Poses").
+//!
+//! Last, a cubic segment's whole curve is a fixed function of `u`, so `Channel::new` also
+//! fits it by a polynomial of degree 3–15 in `u` (`fit.rs`: Chebyshev interpolation at 17
+//! points, checked against the exact chain at 33 and kept only within 1e-13), and
+//! [`Channel::eval`] evaluates that polynomial (Estrin's scheme, about 4 dependent
+//! multiply-adds deep) instead of the chain of slerps, whose second and third levels are
+//! dependent on each other: 37 ns instead of 170 ns per rotation, 62 ns instead of 222 ns
+//! per pose in one session on the 2-core EPYC. Vectors keep de Casteljau: their curve is a
+//! cubic already, and six lerps cost no more than its power form. A segment that does not fit (a chain that changes its short way
+//! inside the segment, wild controls) keeps de Casteljau; the values are the chain's to
+//! within 1e-13 either way (property-tested against the plain chain to 1e-12).
 
 mod bezier;
 mod channel;
+mod fit;
 mod hermite;
 mod mode;
 mod patch;

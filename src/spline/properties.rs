@@ -512,3 +512,148 @@ proptest! {
         }
     }
 }
+
+/// The value of the channel at `t` from its segments' controls by the plain chain, six
+/// full slerps ([`super::CubicBezier::eval`], no prepared arcs, no fit), with the segment
+/// found by a linear scan and the channel's end and wrap rules: the reference for the
+/// fitted evaluation. Up to sign for quaternions.
+fn exact_chain<T: SplineValue>(c: &Channel<T>, t: f64) -> T {
+    let segs = c.segments();
+    let i = segs.iter().rposition(|s| s.t0 <= t).unwrap_or(0);
+    let s = &segs[i];
+    s.bezier.eval((t - s.t0) / (s.t1 - s.t0))
+}
+
+/// Keys with neighbours turned by an angle near 180° (quaternions nearly orthogonal), where
+/// the short way of the controls and of the chain's slerps can switch.
+fn near_antipodal_rotations(n: usize) -> impl Strategy<Value = Vec<DQuat>> {
+    (
+        rotation(),
+        prop::collection::vec((vec3(), -0.2..0.2f64, any::<bool>()), n - 1),
+    )
+        .prop_map(|(q0, steps)| {
+            let mut qs = vec![q0];
+            for (a, off, far) in steps {
+                let axis = if a.length() > 0.1 {
+                    a.normalize()
+                } else {
+                    DVec3::Y
+                };
+                let angle = if far {
+                    std::f64::consts::PI + off
+                } else {
+                    0.5 + off
+                };
+                let q = DQuat::from_axis_angle(axis, angle) * qs[qs.len() - 1];
+                qs.push(q);
+            }
+            qs
+        })
+}
+
+/// Checks the channel against [`exact_chain`] at the given fractions of its span and at every
+/// key: within `1e-12 · max(1, |value|)`, unit length for quaternions; returns how many
+/// segments have a fit.
+fn check_fitted<T: SplineValue>(
+    c: &Channel<T>,
+    at: &[f64],
+    unit: bool,
+) -> Result<usize, TestCaseError> {
+    let Some((lo, hi)) = c.span() else {
+        return Ok(0);
+    };
+    let segs = c.segments();
+    let keys = segs.iter().map(|s| s.t0);
+    let times = at.iter().map(|s| lo + s * (hi - lo)).chain(keys);
+    for t in times.filter(|&t| t < hi) {
+        let (got, want) = (c.eval(t).unwrap(), exact_chain(c, t));
+        let size = T::flat_length(want.flat()).max(1.0);
+        let d = T::distance(got, want);
+        prop_assert!(d <= 1e-12 * size, "t = {t}: {got:?} vs {want:?} ({d:e})");
+        if unit {
+            let n = T::flat_length(got.flat());
+            prop_assert!((n - 1.0).abs() < 1e-14, "t = {t}: |q| = {n}");
+        }
+    }
+    Ok(c.fitted().iter().filter(|&&f| f).count())
+}
+
+fn cubic_mode() -> impl Strategy<Value = Interpolation> {
+    prop_oneof![Just(Interpolation::CatmullRom), Just(Interpolation::Bezier)]
+}
+
+/// Closes a key list for cyclic ends (the last key equal to the first).
+fn closed<T: Copy>(mut v: Vec<T>, ends: Ends) -> Vec<T> {
+    if ends == Ends::Cyclic {
+        let first = v[0];
+        v.push(first);
+    }
+    v
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// The fitted rotation channel (`fit.rs`) against the plain chain of six slerps on the
+    /// same controls, for smooth keys, every cubic mode (bezier with random explicit
+    /// controls near the keys) and end rule.
+    #[test]
+    fn fitted_rotations_are_the_plain_chain(
+        qs in smooth_rotations(7),
+        gaps in prop::collection::vec(0.05..3.0f64, 8),
+        mode in cubic_mode(),
+        ends in ends(),
+        tweak in prop::collection::vec((vec3(), 0.0..0.3f64), 8),
+        at in prop::collection::vec(0.0..=1.0f64, 64),
+    ) {
+        let qs = closed(qs, ends);
+        let ts = times(&gaps[..qs.len() - 1]);
+        let keys = ts.iter().zip(&qs).zip(&tweak).map(|((&t, &q), &(a, angle))| {
+            let turn = DQuat::from_axis_angle(a.try_normalize().unwrap_or(DVec3::Z), angle);
+            Key { t, value: q, inn: Some(turn.conjugate() * q), out: Some(turn * q) }
+        });
+        let c = Channel::new(keys.collect(), mode, ends).unwrap();
+        check_fitted(&c, &at, true)?;
+    }
+
+    /// Keys up to 28° apart at times within a factor 2 of each other: every segment is
+    /// fitted (so the tests above do test the fits), and the values are the plain chain's.
+    #[test]
+    fn gentle_rotations_are_all_fitted(
+        q0 in rotation(),
+        steps in prop::collection::vec((vec3(), 0.0..0.5f64), 6),
+        gaps in prop::collection::vec(0.7..1.4f64, 6),
+        at in prop::collection::vec(0.0..=1.0f64, 64),
+    ) {
+        let mut qs = vec![q0];
+        for (a, angle) in steps {
+            let axis = a.try_normalize().unwrap_or(DVec3::X);
+            qs.push(DQuat::from_axis_angle(axis, angle) * qs[qs.len() - 1]);
+        }
+        let ts = times(&gaps);
+        let keys = ts.iter().zip(&qs).map(|(&t, &q)| key(t, q)).collect();
+        let c = Channel::new(keys, Interpolation::CatmullRom, Ends::Reflect).unwrap();
+        let fitted = check_fitted(&c, &at, true)?;
+        prop_assert_eq!(fitted, c.segments().len());
+    }
+
+    /// The same for any keys (turns up to 360°) and for keys nearly 180° apart, where the
+    /// short way switches: segments the fit cannot follow are evaluated by de Casteljau, and
+    /// every value is still the plain chain's.
+    #[test]
+    fn wild_and_near_antipodal_rotations_are_the_plain_chain(
+        any_keys in prop::collection::vec(rotation(), 6),
+        far_keys in near_antipodal_rotations(6),
+        gaps in prop::collection::vec(0.05..3.0f64, 8),
+        ends in ends(),
+        at in prop::collection::vec(0.0..=1.0f64, 64),
+    ) {
+        for qs in [any_keys, far_keys] {
+            let qs = closed(qs, ends);
+            let ts = times(&gaps[..qs.len() - 1]);
+            let keys = ts.iter().zip(&qs).map(|(&t, &q)| key(t, q)).collect();
+            let c = Channel::new(keys, Interpolation::CatmullRom, ends).unwrap();
+            check_fitted(&c, &at, true)?;
+        }
+    }
+}

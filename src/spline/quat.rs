@@ -47,7 +47,7 @@ pub fn qpow(q: DQuat, alpha: f64) -> DQuat {
 /// `a · b` summed as a tree, `(a.x b.x + a.y b.y) + (a.z b.z + a.w b.w)`: one addition less
 /// on the critical path than the running sum.
 #[inline(always)]
-fn dot4(a: DVec4, b: DVec4) -> f64 {
+pub(super) fn dot4(a: DVec4, b: DVec4) -> f64 {
     (a.x * b.x + a.y * b.y) + (a.z * b.z + a.w * b.w)
 }
 

@@ -1,5 +1,7 @@
 //! The operations a spline needs from its values.
 
+use std::ops::{Add, Mul};
+
 use glam::{DQuat, DVec2, DVec3, DVec4};
 
 /// A value a spline can interpolate: numbers, vectors, unit quaternions.
@@ -14,6 +16,7 @@ use glam::{DQuat, DVec2, DVec3, DVec4};
 /// | `aligned_to(a, r)` | `a` | `a` or `−a`, whichever has `a·r ≥ 0` |
 /// | `antipode(a)` | `a` | `−a` |
 /// | `opposes(a, b)` | never | `a·b < 0` |
+/// | `flat(a)` | `a` | `(x, y, z, w)` as a 4-vector |
 pub trait SplineValue: Copy + std::fmt::Debug {
     /// What [`SplineValue::between`] returns: a vector, or a rotation between two rotations.
     type Delta: Copy;
@@ -51,10 +54,36 @@ pub trait SplineValue: Copy + std::fmt::Debug {
     /// `lerp(a, b, u)` from the prepared pair: the same value (vectors: the same arithmetic;
     /// quaternions: equal up to rounding), exactly `a` at `u = 0`.
     fn arc_at(arc: &Self::Arc, u: f64) -> Self;
+
+    /// Whether [`super::Channel::new`] fits cubic segments by polynomials (`fit.rs`): for
+    /// quaternions, whose de Casteljau is a chain of slerps; not for vectors, whose de
+    /// Casteljau already is a cubic polynomial (six lerps, as cheap as any other form, and
+    /// these are its exact bits).
+    const FIT: bool;
+    /// The value's components as a vector (`f64`, `DVec3`, …: the value itself; quaternions:
+    /// the 4-vector `(x, y, z, w)`), in which a segment's curve is fitted by a polynomial
+    /// (`fit.rs`). Only sums and multiples by numbers are taken in it.
+    type Flat: Copy
+        + std::fmt::Debug
+        + PartialEq
+        + Add<Output = Self::Flat>
+        + Mul<f64, Output = Self::Flat>;
+    /// The zero of [`SplineValue::Flat`].
+    const FLAT_ZERO: Self::Flat;
+    /// `self` as its components.
+    fn flat(self) -> Self::Flat;
+    /// The value with components `p`, a point of a fitted curve (`fit.rs`) whose components
+    /// at `u = 0` are `start`: `p` itself for vectors; for quaternions `p` brought back to
+    /// the sphere of radius `|start|` (the key's own length, 1 to rounding) by one Newton
+    /// step, `p (1 + (|start|² − |p|²) / 2)`, which leaves `start` itself unchanged and
+    /// brings a fit's length error `δ` (≤ 1e-13) down to `O(δ²)`.
+    fn from_fit(p: Self::Flat, start: Self::Flat) -> Self;
+    /// The Euclidean length of a component vector.
+    fn flat_length(p: Self::Flat) -> f64;
 }
 
 macro_rules! linear_value {
-    ($t:ty, $norm:expr) => {
+    ($t:ty, $norm:expr, $zero:expr) => {
         impl SplineValue for $t {
             type Delta = $t;
             #[inline]
@@ -100,16 +129,32 @@ macro_rules! linear_value {
             fn arc_at(arc: &($t, $t), u: f64) -> Self {
                 Self::lerp(arc.0, arc.1, u)
             }
+            const FIT: bool = false;
+            type Flat = $t;
+            const FLAT_ZERO: $t = $zero;
+            #[inline(always)]
+            fn flat(self) -> $t {
+                self
+            }
+            #[inline(always)]
+            fn from_fit(p: $t, _start: $t) -> Self {
+                p
+            }
+            #[inline]
+            fn flat_length(p: $t) -> f64 {
+                let norm: fn($t) -> f64 = $norm;
+                norm(p)
+            }
         }
     };
 }
 
-linear_value!(f64, f64::abs);
-linear_value!(DVec2, DVec2::length);
-linear_value!(DVec3, DVec3::length);
+linear_value!(f64, f64::abs, 0.0);
+linear_value!(DVec2, DVec2::length, DVec2::ZERO);
+linear_value!(DVec3, DVec3::length, DVec3::ZERO);
 // A quaternion as four numbers: glTF's CUBICSPLINE rotations are per-component Hermite
 // curves, normalised afterwards.
-linear_value!(DVec4, DVec4::length);
+linear_value!(DVec4, DVec4::length, DVec4::ZERO);
 
 impl SplineValue for DQuat {
     type Delta = DQuat;
@@ -158,6 +203,22 @@ impl SplineValue for DQuat {
     #[inline(always)]
     fn arc_at(arc: &QuatArc, u: f64) -> Self {
         arc.at(u)
+    }
+    const FIT: bool = true;
+    type Flat = DVec4;
+    const FLAT_ZERO: DVec4 = DVec4::ZERO;
+    #[inline(always)]
+    fn flat(self) -> DVec4 {
+        DVec4::from(self)
+    }
+    #[inline(always)]
+    fn from_fit(p: DVec4, start: DVec4) -> Self {
+        let gap = super::quat::dot4(start, start) - super::quat::dot4(p, p);
+        DQuat::from_vec4(p * (1.0 + 0.5 * gap))
+    }
+    #[inline]
+    fn flat_length(p: DVec4) -> f64 {
+        p.length()
     }
 }
 
