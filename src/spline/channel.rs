@@ -1,5 +1,6 @@
 //! A keyframed channel: keys at strictly increasing times, an interpolation mode and an end
-//! rule, precomputed into Bezier segments so that evaluation is a search and a de Casteljau.
+//! rule, precomputed into Bezier segments so that evaluation is a search and a de Casteljau
+//! (for rotations, usually the segment's polynomial fit of it: `fit.rs`).
 
 use super::{fit, CubicBezier, Ends, Interpolation, PreparedBezier, SplineValue};
 
@@ -66,7 +67,9 @@ pub struct Segment<T> {
 ///
 /// `new` does all the work that does not depend on the time: it validates the keys, finds
 /// every segment's control values `d_i, e_i` and stores them, so that [`Channel::eval`] is a
-/// binary search over the segment start times and one de Casteljau evaluation.
+/// binary search over the segment start times and one de Casteljau evaluation; for
+/// quaternions it also fits each cubic segment's curve by a polynomial in `u`, checked to be
+/// within 1e-13 of de Casteljau's slerps (`fit.rs`), which `eval` uses instead.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Channel<T: SplineValue> {
     keys: Vec<Key<T>>,
@@ -334,8 +337,9 @@ impl<T: SplineValue> Channel<T> {
     ///
     /// Step gives `c_i` on `[t_i, t_{i+1})` (right-continuous: `c_i` at `t_i`); linear gives
     /// `lerp(c_i, c_{i+1}, u)`; catmull-rom and bezier give de Casteljau on the segment's
-    /// controls, with `u = (t − t_i) / h_i`. Each key's own value is returned exactly at its
-    /// time. Before the first (after the last) moving key the channel holds its end value;
+    /// controls, with `u = (t − t_i) / h_i` (rotations: the segment's polynomial fit of it
+    /// where `new` made one, within 1e-13, unit length to rounding). Each key's own value is
+    /// returned exactly at its time. Before the first (after the last) moving key the channel holds its end value;
     /// cyclic channels wrap `t ↦ t_0 + ((t − t_0) mod P)` first. A NaN time gives the first
     /// value (never a panic).
     #[must_use]

@@ -184,9 +184,9 @@ mod tests {
     #[test]
     fn shifted_chebyshev_polynomials_are_cosines() {
         // T_k(2u − 1) = cos(k acos(2u − 1)), to the rounding of the monomial sum, whose
-        // terms add up to Σ_j |S[k][j]| = T_k(3) in size (1.7e8 for k = 16).
-        for k in 0..NODES {
-            let size: f64 = SHIFTED[k].iter().map(|&s| s.abs() as f64).sum();
+        // terms add up to Σ_j |S[k][j]| = T_k(3) in size (8.9e11 for k = 16).
+        for (k, row) in SHIFTED.iter().enumerate() {
+            let size: f64 = row.iter().map(|&s| s.abs() as f64).sum();
             let at_3 = (k as f64 * 3f64.acosh()).cosh();
             assert!(
                 (size - at_3).abs() <= 1e-9 * at_3,
@@ -194,9 +194,7 @@ mod tests {
             );
             for i in 0..=20 {
                 let u = i as f64 / 20.0;
-                let p: f64 = (0..NODES)
-                    .rev()
-                    .fold(0.0, |acc, j| acc * u + SHIFTED[k][j] as f64);
+                let p: f64 = row.iter().rev().fold(0.0, |acc, &s| acc * u + s as f64);
                 let want = (k as f64 * (2.0 * u - 1.0).clamp(-1.0, 1.0).acos()).cos();
                 assert!((p - want).abs() < 4e-16 * size, "T_{k}({u}): {p} vs {want}");
             }

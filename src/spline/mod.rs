@@ -32,9 +32,10 @@
 //! multiply-adds deep) instead of the chain of slerps, whose second and third levels are
 //! dependent on each other: 37 ns instead of 170 ns per rotation, 62 ns instead of 222 ns
 //! per pose in one session on the 2-core EPYC. Vectors keep de Casteljau: their curve is a
-//! cubic already, and six lerps cost no more than its power form. A segment that does not fit (a chain that changes its short way
-//! inside the segment, wild controls) keeps de Casteljau; the values are the chain's to
-//! within 1e-13 either way (property-tested against the plain chain to 1e-12).
+//! cubic already, and six lerps cost no more than its power form. A segment that does not
+//! fit (a chain that changes its short way inside the segment, wild controls) keeps de
+//! Casteljau; the values are the chain's to within 1e-13 either way (property-tested
+//! against the plain chain to 1e-12).
 
 mod bezier;
 mod channel;
