@@ -94,48 +94,7 @@ pub struct Object {
 }
 
 /// `uv_scale`: one number for both axes or `[su, sv]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UvScale(pub [f64; 2]);
-
-impl<'de> Deserialize<'de> for UvScale {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(UvScaleVisitor)
-    }
-}
-
-struct UvScaleVisitor;
-
-impl<'de> Visitor<'de> for UvScaleVisitor {
-    type Value = UvScale;
-    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str("a UV scale: a number, or an array of 2 numbers [su, sv]")
-    }
-    fn visit_i64<E: de::Error>(self, v: i64) -> Result<UvScale, E> {
-        Ok(UvScale([v as f64; 2]))
-    }
-    fn visit_u64<E: de::Error>(self, v: u64) -> Result<UvScale, E> {
-        Ok(UvScale([v as f64; 2]))
-    }
-    fn visit_f64<E: de::Error>(self, v: f64) -> Result<UvScale, E> {
-        Ok(UvScale([v; 2]))
-    }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<UvScale, A::Error> {
-        let mut v = [0.0; 2];
-        for (i, slot) in v.iter_mut().enumerate() {
-            *slot = seq
-                .next_element::<f64>()?
-                .ok_or_else(|| de::Error::invalid_length(i, &self))?;
-        }
-        let mut extra = 0;
-        while seq.next_element::<de::IgnoredAny>()?.is_some() {
-            extra += 1;
-        }
-        if extra > 0 {
-            return Err(de::Error::invalid_length(2 + extra, &self));
-        }
-        Ok(UvScale(v))
-    }
-}
+pub type UvScale = PerAxis<2>;
 
 /// A name or an index (`gltf_scene = "Scene"` or `gltf_scene = 1`).
 #[derive(Debug, Clone, Deserialize)]
@@ -247,34 +206,55 @@ impl<'de> Visitor<'de> for V3Visitor {
 /// A colour as written (the grammar of `crate::color`, checked in `load.rs`).
 pub type Color = toml::Value;
 
-/// `scale`: one number for all axes or `[x, y, z]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Scale(pub [f64; 3]);
+/// `scale`: one number for the three axes or `[x, y, z]`.
+pub type Scale = PerAxis<3>;
 
-impl<'de> Deserialize<'de> for Scale {
+/// One number for every axis, or an array of `N` numbers (integers are fine): `scale`
+/// (`N = 3`) and `uv_scale` (`N = 2`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerAxis<const N: usize>(pub [f64; N]);
+
+impl<'de, const N: usize> Deserialize<'de> for PerAxis<N> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        d.deserialize_any(ScaleVisitor)
+        d.deserialize_any(PerAxisVisitor::<N>)
     }
 }
 
-struct ScaleVisitor;
+struct PerAxisVisitor<const N: usize>;
 
-impl<'de> Visitor<'de> for ScaleVisitor {
-    type Value = Scale;
+impl<'de, const N: usize> Visitor<'de> for PerAxisVisitor<N> {
+    type Value = PerAxis<N>;
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        f.write_str("a scale: a number, or an array of 3 numbers [x, y, z]")
+        if N == 2 {
+            f.write_str("a UV scale: a number, or an array of 2 numbers [su, sv]")
+        } else {
+            f.write_str("a scale: a number, or an array of 3 numbers [x, y, z]")
+        }
     }
-    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Scale, E> {
-        Ok(Scale([v as f64; 3]))
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<PerAxis<N>, E> {
+        Ok(PerAxis([v as f64; N]))
     }
-    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Scale, E> {
-        Ok(Scale([v as f64; 3]))
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<PerAxis<N>, E> {
+        Ok(PerAxis([v as f64; N]))
     }
-    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Scale, E> {
-        Ok(Scale([v; 3]))
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<PerAxis<N>, E> {
+        Ok(PerAxis([v; N]))
     }
-    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<Scale, A::Error> {
-        V3Visitor.visit_seq(seq).map(|v| Scale(v.0))
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<PerAxis<N>, A::Error> {
+        let mut v = [0.0; N];
+        for (i, slot) in v.iter_mut().enumerate() {
+            *slot = seq
+                .next_element::<f64>()?
+                .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+        }
+        let mut extra = 0;
+        while seq.next_element::<de::IgnoredAny>()?.is_some() {
+            extra += 1;
+        }
+        if extra > 0 {
+            return Err(de::Error::invalid_length(N + extra, &self));
+        }
+        Ok(PerAxis(v))
     }
 }
 
