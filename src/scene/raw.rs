@@ -185,21 +185,8 @@ impl<'de> Visitor<'de> for V3Visitor {
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str("an array of 3 numbers [x, y, z]")
     }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<V3, A::Error> {
-        let mut v = [0.0; 3];
-        for (i, slot) in v.iter_mut().enumerate() {
-            *slot = seq
-                .next_element::<f64>()?
-                .ok_or_else(|| de::Error::invalid_length(i, &self))?;
-        }
-        let mut extra = 0;
-        while seq.next_element::<de::IgnoredAny>()?.is_some() {
-            extra += 1;
-        }
-        if extra > 0 {
-            return Err(de::Error::invalid_length(3 + extra, &self));
-        }
-        Ok(V3(v))
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<V3, A::Error> {
+        numbers(seq, &self).map(V3)
     }
 }
 
@@ -240,22 +227,31 @@ impl<'de, const N: usize> Visitor<'de> for PerAxisVisitor<N> {
     fn visit_f64<E: de::Error>(self, v: f64) -> Result<PerAxis<N>, E> {
         Ok(PerAxis([v; N]))
     }
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<PerAxis<N>, A::Error> {
-        let mut v = [0.0; N];
-        for (i, slot) in v.iter_mut().enumerate() {
-            *slot = seq
-                .next_element::<f64>()?
-                .ok_or_else(|| de::Error::invalid_length(i, &self))?;
-        }
-        let mut extra = 0;
-        while seq.next_element::<de::IgnoredAny>()?.is_some() {
-            extra += 1;
-        }
-        if extra > 0 {
-            return Err(de::Error::invalid_length(N + extra, &self));
-        }
-        Ok(PerAxis(v))
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<PerAxis<N>, A::Error> {
+        numbers(seq, &self).map(PerAxis)
     }
+}
+
+/// Exactly `N` numbers from `seq`; a shorter or longer array is an error that counts its
+/// elements and says what was `expected`.
+fn numbers<'de, A: SeqAccess<'de>, const N: usize>(
+    mut seq: A,
+    expected: &dyn de::Expected,
+) -> Result<[f64; N], A::Error> {
+    let mut v = [0.0; N];
+    for (i, slot) in v.iter_mut().enumerate() {
+        *slot = seq
+            .next_element::<f64>()?
+            .ok_or_else(|| de::Error::invalid_length(i, expected))?;
+    }
+    let mut extra = 0;
+    while seq.next_element::<de::IgnoredAny>()?.is_some() {
+        extra += 1;
+    }
+    if extra > 0 {
+        return Err(de::Error::invalid_length(N + extra, expected));
+    }
+    Ok(v)
 }
 
 /// `mesh`: a name or `.obj` path, or a table with a `shape` or an `obj`.
