@@ -193,45 +193,50 @@ impl Material {
     /// `(base, emit)`: `base = color_factor · texture · vertex colour` (RGBA) and
     /// `emit = emissive · texture` at a point with attributes `a` (whose colour is white
     /// unless the material has `vertex_color`); `textures` is the frame's texture table.
+    /// [`Material::base_and_emit_lanes`] with one lane.
     #[must_use]
     pub fn base_and_emit(&self, a: &Attributes, textures: &[Texture]) -> (Vec4, Vec3) {
-        let mut base = self.color.extend(self.alpha);
-        if self.vertex_color {
-            base *= a.color;
-        }
-        if let Some(t) = &self.base_texture {
-            base *= sample(t, a, textures);
-        }
-        let mut emit = self.emissive;
-        if let Some(t) = &self.emissive_texture {
-            if emit != Vec3::ZERO {
-                emit *= sample(t, a, textures).truncate();
-            }
-        }
-        (base, emit)
+        let a = AttributeLanes::from(a);
+        let (mut base, mut emit) = ([[0.0; 1]; 4], [[0.0; 1]; 3]);
+        self.base_and_emit_lanes(&a, textures, 1, &mut base, &mut emit);
+        (
+            Vec4::from_array(base.map(|c| c[0])),
+            Vec3::from_array(emit.map(|c| c[0])),
+        )
     }
 
     /// The base alpha alone (for the alpha test of `MASK` materials).
     #[must_use]
     pub fn alpha_at(&self, a: &Attributes, textures: &[Texture]) -> f32 {
-        let mut alpha = self.alpha;
-        if self.vertex_color {
-            alpha *= a.color.w;
-        }
-        if let Some(t) = &self.base_texture {
-            alpha *= sample(t, a, textures).w;
-        }
-        alpha
+        let mut base = [[0.0; 1]; 4];
+        self.base_lanes(&AttributeLanes::from(a), textures, 1, &mut base);
+        base[3][0]
     }
 }
 
 /// [`Attributes`] of `N` shading points, structure of arrays: the UV sets that the
-/// material reads ([`Material::uv_sets`]; the others stay zero), and the vertex colour
+/// material reads ([`Material::uv_sets`]; the others may stay zero), and the vertex colour
 /// when it has `vertex_color`.
 #[derive(Clone, Copy)]
 pub(super) struct AttributeLanes<const N: usize> {
     pub(super) uv: [UvLanes<N>; 2],
     pub(super) color: [[f32; N]; 4],
+}
+
+impl From<&Attributes> for AttributeLanes<1> {
+    fn from(a: &Attributes) -> AttributeLanes<1> {
+        AttributeLanes {
+            uv: [0, 1].map(|k| UvLanes {
+                u: [a.uv[k].x],
+                v: [a.uv[k].y],
+                dudx: [a.duv_dx[k].x],
+                dvdx: [a.duv_dx[k].y],
+                dudy: [a.duv_dy[k].x],
+                dvdy: [a.duv_dy[k].y],
+            }),
+            color: a.color.to_array().map(|c| [c]),
+        }
+    }
 }
 
 impl Material {
@@ -244,32 +249,21 @@ impl Material {
             .fold(0, |bits, t| bits | 1 << t.tex_coord.min(1))
     }
 
-    /// [`Material::base_and_emit`] at the first `count` of `N` shading points side by side:
-    /// the albedo (the base's RGB) and the emission of each, to the bit (the same
-    /// operations per lane; see [`Texture::sample_rgb_lanes`]). Lanes past `count` hold
-    /// anything.
+    /// The base (its first `C` channels: RGB, or RGBA) and the emission of the first
+    /// `count` of `N` shading points side by side (the module docs' formulas, lane by lane).
+    /// Lanes past `count` hold anything.
     #[inline(always)]
-    pub(super) fn base_and_emit_lanes<const N: usize>(
+    pub(super) fn base_and_emit_lanes<const N: usize, const C: usize>(
         &self,
         a: &AttributeLanes<N>,
         textures: &[Texture],
         count: usize,
-        albedo: &mut [[f32; N]; 3],
+        base: &mut [[f32; N]; C],
         emit: &mut [[f32; N]; 3],
     ) {
+        self.base_lanes(a, textures, count, base);
         for c in 0..3 {
-            albedo[c] = [self.color[c]; N];
             emit[c] = [self.emissive[c]; N];
-        }
-        if self.vertex_color {
-            for c in 0..3 {
-                for j in 0..N {
-                    albedo[c][j] *= a.color[c][j];
-                }
-            }
-        }
-        if let Some(t) = &self.base_texture {
-            sample_lanes(t, a, textures, count, albedo);
         }
         if let Some(t) = &self.emissive_texture {
             if self.emissive != Vec3::ZERO {
@@ -277,53 +271,59 @@ impl Material {
             }
         }
     }
+
+    /// The first `C` channels of the base: `color_factor · vertex colour · texture`.
+    #[inline(always)]
+    fn base_lanes<const N: usize, const C: usize>(
+        &self,
+        a: &AttributeLanes<N>,
+        textures: &[Texture],
+        count: usize,
+        base: &mut [[f32; N]; C],
+    ) {
+        let factor = self.color.extend(self.alpha);
+        for c in 0..C {
+            base[c] = [factor[c]; N];
+        }
+        if self.vertex_color {
+            for c in 0..C {
+                for j in 0..N {
+                    base[c][j] *= a.color[c][j];
+                }
+            }
+        }
+        if let Some(t) = &self.base_texture {
+            sample_lanes(t, a, textures, count, base);
+        }
+    }
 }
 
-/// Multiplies `into` by the RGB of texture reference `t` at each lane, as [`sample`] does
-/// per point (a texture index past the table reads white: `x · 1 = x`, nothing to do).
+/// Multiplies `into` by the first `C` channels of texture reference `t` at each lane: the UV
+/// set it names, after its transform, at the level of detail of the transformed
+/// derivatives. A texture index past the table reads white (`x · 1 = x`: nothing to do).
 #[inline(always)]
-fn sample_lanes<const N: usize>(
+fn sample_lanes<const N: usize, const C: usize>(
     t: &TextureRef,
     a: &AttributeLanes<N>,
     textures: &[Texture],
     count: usize,
-    into: &mut [[f32; N]; 3],
+    into: &mut [[f32; N]; C],
 ) {
     let Some(tex) = textures.get(t.texture as usize) else {
         return;
     };
     let uv = &a.uv[usize::from(t.tex_coord.min(1))];
-    let mut s = [[0.0; N]; 3];
+    let mut s = [[0.0; N]; C];
     if t.transform.is_identity() {
-        tex.sample_rgb_lanes(&t.sampler, uv, count, &mut s);
+        tex.sample_lanes(&t.sampler, uv, count, &mut s);
     } else {
-        tex.sample_rgb_lanes(&t.sampler, &t.transform.apply_lanes(uv), count, &mut s);
+        tex.sample_lanes(&t.sampler, &t.transform.apply_lanes(uv), count, &mut s);
     }
-    for c in 0..3 {
+    for c in 0..C {
         for j in 0..N {
             into[c][j] *= s[c][j];
         }
     }
-}
-
-/// Samples texture reference `t` at the UV set it names, after its transform, at the level
-/// of detail of the transformed derivatives. A texture index past the table reads white.
-#[inline]
-fn sample(t: &TextureRef, a: &Attributes, textures: &[Texture]) -> Vec4 {
-    let Some(tex) = textures.get(t.texture as usize) else {
-        return Vec4::ONE;
-    };
-    let k = usize::from(t.tex_coord.min(1));
-    let (uv, dx, dy) = if t.transform.is_identity() {
-        (a.uv[k], a.duv_dx[k], a.duv_dy[k])
-    } else {
-        (
-            t.transform.apply(a.uv[k]),
-            t.transform.apply_linear(a.duv_dx[k]),
-            t.transform.apply_linear(a.duv_dy[k]),
-        )
-    };
-    Vec4::from_array(tex.sample(&t.sampler, uv, tex.lod(dx, dy)))
 }
 
 #[cfg(test)]

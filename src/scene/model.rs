@@ -176,8 +176,6 @@ pub struct Object {
 /// file) and how it is read.
 #[derive(Debug, Clone)]
 pub struct ObjectTexture {
-    /// The image file, resolved against the scene's directory.
-    pub path: PathBuf,
     /// Line and column (1-based) of the `texture =` value, for errors found later (a mesh
     /// without texture coordinates).
     pub at: (usize, usize),

@@ -125,12 +125,11 @@ impl Loader<'_> {
                     ColorSpace::Linear
                 };
                 let image = Arc::new(self.decode_texture(t, &path, space)?);
-                cache.0.push((path.clone(), image.clone()));
+                cache.0.push((path, image.clone()));
                 image
             }
         };
         Ok(Some(ObjectTexture {
-            path,
             at: crate::diag::line_col(self.src, t.span().start),
             image,
             sampler: Sampler {

@@ -215,6 +215,7 @@ impl Texture {
     /// `λ = log2 ρ` for the screen-space UV derivatives `∂uv/∂x`, `∂uv/∂y` (per pixel);
     /// see the module docs. `−∞` when both are zero. (Computed as `½ log2 ρ²`: one
     /// logarithm, no square root.)
+    #[inline]
     #[must_use]
     pub fn lod(&self, duv_dx: Vec2, duv_dy: Vec2) -> f32 {
         let (w, h) = self.size();
@@ -234,28 +235,24 @@ impl Texture {
         out.map(|c| c[0])
     }
 
-    /// The red, green and blue of [`Texture::sample`] at the level of detail of
+    /// The first `C` channels of [`Texture::sample`] at the level of detail of
     /// [`Texture::lod`], for the first `count` of `N` shading points side by side:
     /// `out[c][j]` is channel `c` of `sample(s, uv_j, lod(∂uv_j/∂x, ∂uv_j/∂y))`, to the bit.
     /// Lanes past `count` are left as they are.
     #[inline(always)]
-    pub(crate) fn sample_rgb_lanes<const N: usize>(
+    pub(crate) fn sample_lanes<const N: usize, const C: usize>(
         &self,
         s: &Sampler,
         uv: &UvLanes<N>,
         count: usize,
-        out: &mut [[f32; N]; 3],
+        out: &mut [[f32; N]; C],
     ) {
-        let (w, h) = self.size();
-        let (w, h) = (w as f32, h as f32);
         let mut lambda = [0.0f32; N];
-        for j in 0..N {
-            let (ax, ay) = (uv.dudx[j] * w, uv.dvdx[j] * h);
-            let (bx, by) = (uv.dudy[j] * w, uv.dvdy[j] * h);
-            lambda[j] = (ax * ax + ay * ay).max(bx * bx + by * by);
-        }
-        for l in lambda.iter_mut().take(count) {
-            *l = 0.5 * l.log2();
+        for j in 0..count.min(N) {
+            lambda[j] = self.lod(
+                Vec2::new(uv.dudx[j], uv.dvdx[j]),
+                Vec2::new(uv.dudy[j], uv.dvdy[j]),
+            );
         }
         self.filter_lanes(s, &uv.u, &uv.v, &lambda, count, out);
     }
@@ -438,15 +435,14 @@ impl UvTransform {
     /// derivatives of every lane (the same operations, lane by lane).
     #[inline(always)]
     pub(crate) fn apply_lanes<const N: usize>(&self, a: &UvLanes<N>) -> UvLanes<N> {
-        let m = self.m;
         let mut r = UvLanes::ZERO;
         for j in 0..N {
-            r.u[j] = (m[0] * a.u[j] + m[1] * a.v[j]) + self.offset.x;
-            r.v[j] = (m[2] * a.u[j] + m[3] * a.v[j]) + self.offset.y;
-            r.dudx[j] = m[0] * a.dudx[j] + m[1] * a.dvdx[j];
-            r.dvdx[j] = m[2] * a.dudx[j] + m[3] * a.dvdx[j];
-            r.dudy[j] = m[0] * a.dudy[j] + m[1] * a.dvdy[j];
-            r.dvdy[j] = m[2] * a.dudy[j] + m[3] * a.dvdy[j];
+            let uv = self.apply(Vec2::new(a.u[j], a.v[j]));
+            let dx = self.apply_linear(Vec2::new(a.dudx[j], a.dvdx[j]));
+            let dy = self.apply_linear(Vec2::new(a.dudy[j], a.dvdy[j]));
+            (r.u[j], r.v[j]) = (uv.x, uv.y);
+            (r.dudx[j], r.dvdx[j]) = (dx.x, dx.y);
+            (r.dudy[j], r.dvdy[j]) = (dy.x, dy.y);
         }
         r
     }

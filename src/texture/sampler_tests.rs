@@ -376,7 +376,7 @@ mod lanes {
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
             }
             let mut out = [[-7.0f32; 8]; 3];
-            t.sample_rgb_lanes(&s, &l, count, &mut out);
+            t.sample_lanes(&s, &l, count, &mut out);
             for j in 0..8 {
                 let p = Vec2::new(l.u[j], l.v[j]);
                 let lambda = t.lod(Vec2::new(l.dudx[j], l.dvdx[j]), Vec2::new(l.dudy[j], l.dvdy[j]));
