@@ -328,6 +328,13 @@ impl AttributeTerms {
     }
 }
 
+/// `(v₀·μ₀ + v₁·μ₁ + v₂·μ₂)·f` per lane: one channel of a vertex attribute interpolated
+/// with the weights `mu`, in the operation order of [`Setup::surface`] (`f` is 1 or −1, exact).
+#[inline(always)]
+fn weigh(v: [f32; 3], mu: &[L; 3], f: f32) -> L {
+    std::array::from_fn(|j| (v[0] * mu[0][j] + v[1] * mu[1][j] + v[2] * mu[2][j]) * f)
+}
+
 /// Pixels of a run in [`Corners::lanes`]: one triangle's pixels interpolated side by side,
 /// one a shading lane.
 pub(super) const RUN: usize = LANES;
@@ -418,13 +425,12 @@ impl Corners {
             }
         }
         let flip = if s.flip { -1.0 } else { 1.0 };
+        // One channel at a time into a whole lane array: written as one loop over channels
+        // and lanes, the compiler vectorises across the three channels instead of the lanes.
         for c in 0..3 {
-            let (w, nv) = (self.world.map(|v| v[c]), self.normal.map(|v| v[c]));
-            for j in 0..RUN {
-                out.p[c][j] = w[0] * mu[0][j] + w[1] * mu[1][j] + w[2] * mu[2][j];
-                // Negation is exact: × −1 is the same bits as `−nn`.
-                out.nrm[c][j] = (nv[0] * mu[0][j] + nv[1] * mu[1][j] + nv[2] * mu[2][j]) * flip;
-            }
+            out.p[c] = weigh(self.world.map(|v| v[c]), &mu, 1.0);
+            // Negation is exact: × −1 is the same bits as `−nn`.
+            out.nrm[c] = weigh(self.normal.map(|v| v[c]), &mu, flip);
         }
         let m = &draw.materials[self.material as usize];
         if self.terms != self.material {

@@ -277,9 +277,13 @@ pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
         }
     }
     let shin0 = s.shininess[0];
-    let same_int_exponent = (0.0..=1024.0).contains(&shin0)
-        && (shin0 as u32) as f32 == shin0
-        && s.shininess[..used].iter().all(|&e| e == shin0);
+    // Branch-free over the lanes (lanes past `used` may hold another exponent).
+    let mut same = true;
+    for i in 0..LANES {
+        same &= i >= used || s.shininess[i] == shin0;
+    }
+    let same_int_exponent =
+        same && (0.0..=1024.0).contains(&shin0) && (shin0 as u32) as f32 == shin0;
     for light in &sh.lights {
         // L and E per lane: the same numbers in every lane for a directional light.
         let mut l = [[0.0; LANES]; 3];
@@ -352,12 +356,19 @@ pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
     }
     for c in 0..3 {
         for i in 0..LANES {
-            let lit = (col[c][i] + s.emit[c][i]).clamp(0.0, 1.0);
-            col[c][i] = if s.unlit[i] != 0.0 {
-                s.albedo[c][i]
-            } else {
-                lit
-            };
+            col[c][i] = (col[c][i] + s.emit[c][i]).clamp(0.0, 1.0);
+        }
+    }
+    // Unlit lanes (rare) are their albedo. Selected only when a lane is unlit: merged into
+    // the loop above, the select made the compiler branch per lane (4 % of a W1 frame).
+    // Unlit lanes hold 1, lit ones 0, so the bits' union says whether any lane is.
+    if s.unlit.iter().fold(0, |a, u| a | u.to_bits()) != 0 {
+        for c in 0..3 {
+            for i in 0..LANES {
+                if s.unlit[i] != 0.0 {
+                    col[c][i] = s.albedo[c][i];
+                }
+            }
         }
     }
     col
