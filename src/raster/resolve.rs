@@ -150,9 +150,6 @@ pub(super) fn resolve_tile<const S: usize>(
                     }
                 }
             }
-            if batch.is_full() {
-                batch.flush(sh, acc);
-            }
             px += 1;
         }
     }

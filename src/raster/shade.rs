@@ -277,10 +277,12 @@ pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
         }
     }
     let shin0 = s.shininess[0];
-    // Branch-free over the lanes (lanes past `used` may hold another exponent).
+    // Branch-free over the lanes (lanes past `used` may hold another exponent). Bits, not
+    // values: they differ only for NaN (not a whole number either way) and ±0 (x⁰ = 1 by
+    // either path).
     let mut same = true;
     for i in 0..LANES {
-        same &= i >= used || s.shininess[i] == shin0;
+        same &= (i >= used) | (s.shininess[i].to_bits() == shin0.to_bits());
     }
     let same_int_exponent =
         same && (0.0..=1024.0).contains(&shin0) && (shin0 as u32) as f32 == shin0;
@@ -423,7 +425,9 @@ impl Batch {
     }
 
     /// Shades the queued lanes ([`shade_lanes`]) and adds `weight · colour` to their pixels
-    /// in `acc`.
+    /// in `acc`. Inlined into the tile loop, so that its AVX2 instance shades with AVX2 too
+    /// (as a function of its own, it was compiled for the baseline only).
+    #[inline(always)]
     pub(super) fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]]) {
         if self.n == 0 {
             return;
