@@ -167,7 +167,7 @@ impl Setup {
     /// attributes `attribute = Σ μ_i a_i` (see [`perspective_weights`]); the normal is
     /// flipped on a back face that is drawn. A material that reads UVs or colours gets them
     /// with their per-pixel derivatives ([`Setup::attributes`]) and its textures sampled.
-    #[inline]
+    #[inline(always)]
     pub(super) fn surface(&self, x: f32, y: f32, draw: &DrawList) -> Surface {
         let m = &draw.materials[self.material as usize];
         let mu = perspective_weights(self, x, y);
