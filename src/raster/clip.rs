@@ -4,7 +4,7 @@
 use glam::DVec4;
 
 use super::draw::{Triangle, Vertex, Viewport};
-use super::setup::{snap, Setup};
+use super::setup::{snap, Projected, Setup};
 
 /// Clip planes `|x| ≤ GUARD·w`, `|y| ≤ GUARD·w`: triangles reaching past the image by more
 /// than 1.5 image widths are clipped; the rest is rasterized as it is (bounding boxes are
@@ -76,6 +76,9 @@ pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewpor
     let mut setups = Vec::with_capacity(tris.len());
     let mut poly = Vec::with_capacity(12);
     let mut tmp = Vec::with_capacity(12);
+    // Every vertex projected once, not once per triangle; clipping appends its new
+    // vertices to both.
+    let mut proj: Vec<Projected> = verts.iter().map(|v| Projected::new(v, vp)).collect();
     for tri in tris {
         let c = tri.v.map(|i| verts[i as usize].clip);
         // Orientation seen from the eye, valid on either side of the camera plane:
@@ -98,7 +101,7 @@ pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewpor
             continue;
         }
         if !any_outside.contains(&true) {
-            if let Some(s) = snap(tri.v, verts, vp, tri.material, flip) {
+            if let Some(s) = snap(tri.v, &proj, vp, tri.material, flip) {
                 setups.push(s);
             }
             continue;
@@ -111,10 +114,11 @@ pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewpor
                 std::mem::swap(&mut poly, &mut tmp);
             }
         }
+        proj.extend(verts[proj.len()..].iter().map(|v| Projected::new(v, vp)));
         for i in 1..poly.len().saturating_sub(1) {
             if let Some(s) = snap(
                 [poly[0], poly[i], poly[i + 1]],
-                verts,
+                &proj,
                 vp,
                 tri.material,
                 flip,

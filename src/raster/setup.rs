@@ -54,36 +54,58 @@ pub(super) struct Setup {
     pub(super) blend: bool,
 }
 
-/// Projects and snaps one triangle (all vertices inside the clip volume).
+/// A vertex projected to the image and snapped: what [`snap`] reads of each corner.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Projected {
+    /// Position in 1/4096 px.
+    x: i64,
+    y: i64,
+    /// `1/w`.
+    iw: f32,
+    /// Depth (see [`Setup::z`]).
+    z: f32,
+}
+
+impl Projected {
+    /// Projects and snaps `v` (inside the clip volume; a vertex outside it gives values no
+    /// triangle that [`snap`] sees uses). The same for every triangle sharing the vertex,
+    /// so it is computed once per vertex.
+    #[inline]
+    pub(super) fn new(v: &Vertex, vp: &Viewport) -> Projected {
+        let (w, h) = (f64::from(vp.width), f64::from(vp.height));
+        // Orthographic depth 2 − d/far lies in (1, 2] for d in [0, far) (an orthographic
+        // far plane is finite).
+        let far = if vp.far.is_finite() { vp.far } else { 1e30 };
+        let c = v.clip;
+        let inv = 1.0 / c.w;
+        let px = (c.x * inv + 1.0) * 0.5 * w;
+        let py = (1.0 - c.y * inv) * 0.5 * h;
+        Projected {
+            x: (px * ONE as f64).round() as i64,
+            y: (py * ONE as f64).round() as i64,
+            iw: inv as f32,
+            z: if vp.orthographic {
+                (2.0 - c.z / far) as f32
+            } else {
+                inv as f32
+            },
+        }
+    }
+}
+
+/// Sets up one triangle from its projected vertices `proj` (all inside the clip volume).
 pub(super) fn snap(
     v: [u32; 3],
-    verts: &[Vertex],
+    proj: &[Projected],
     vp: &Viewport,
     material: u32,
     flip: bool,
 ) -> Option<Setup> {
-    let (w, h) = (f64::from(vp.width), f64::from(vp.height));
-    let mut x = [0i64; 3];
-    let mut y = [0i64; 3];
-    let mut iw = [0f32; 3];
-    let mut z = [0f32; 3];
-    // Orthographic depth 2 − d/far lies in (1, 2] for d in [0, far) (an orthographic far
-    // plane is finite).
-    let far = if vp.far.is_finite() { vp.far } else { 1e30 };
-    for k in 0..3 {
-        let c = verts[v[k] as usize].clip;
-        let inv = 1.0 / c.w;
-        let px = (c.x * inv + 1.0) * 0.5 * w;
-        let py = (1.0 - c.y * inv) * 0.5 * h;
-        x[k] = (px * ONE as f64).round() as i64;
-        y[k] = (py * ONE as f64).round() as i64;
-        iw[k] = inv as f32;
-        z[k] = if vp.orthographic {
-            (2.0 - c.z / far) as f32
-        } else {
-            inv as f32
-        };
-    }
+    let c = v.map(|k| proj[k as usize]);
+    let mut x = c.map(|p| p.x);
+    let mut y = c.map(|p| p.y);
+    let mut iw = c.map(|p| p.iw);
+    let mut z = c.map(|p| p.z);
     let mut v = v;
     let mut area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
     // Front faces are counter-clockwise with y up, so clockwise here (y down): swap to make
