@@ -2,6 +2,8 @@
 
 use std::io::Cursor;
 
+use glam::Vec4;
+
 use super::color::{encode_srgb8, DECODE8};
 use crate::limits::{MAX_SIDE, MAX_TEXTURE_PIXELS as MAX_TEXELS};
 
@@ -54,14 +56,26 @@ pub(crate) struct Level {
 
 /// A texture: the image and its mip chain, level `k` of size `max(1, ⌊w/2^k⌋) × max(1,
 /// ⌊h/2^k⌋)` down to 1 × 1. Levels are stored as 8-bit values in the texture's colour space
-/// (as a GPU stores an `SRGB8_ALPHA8` texture) and decoded to linear 0–1 per fetch.
+/// (as a GPU stores an `SRGB8_ALPHA8` texture), which mip levels are computed from.
+///
+/// Sampling reads linear 0–1 values. A texture whose mip chain has at most
+/// [`MAX_PREDECODED`] texels keeps them decoded as well, one `f32` RGBA texel a load (four
+/// times the memory: at most 64 MiB); a larger one is decoded per fetch through its 8-bit
+/// table. Both give the same values, to the bit ([`Texture::texel_at`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Texture {
     pub(crate) levels: Vec<Level>,
     pub(crate) space: ColorSpace,
     /// The 8-bit → linear 0–1 table of `space`, looked up per channel of each fetch.
     lut: &'static [f32; 256],
+    /// Per level, its texels decoded by [`Texture::texel_at`]; empty above
+    /// [`MAX_PREDECODED`].
+    decoded: Vec<Vec<Vec4>>,
 }
+
+/// Texels of a mip chain (all levels) up to which a texture keeps them decoded to `f32`
+/// (16 bytes a texel: 64 MiB): a 2048 × 1024 texture and below, not a 2048² one.
+pub(crate) const MAX_PREDECODED: usize = 1 << 22;
 
 /// `k / 255` for every byte `k`.
 static LINEAR8: std::sync::LazyLock<[f32; 256]> =
@@ -109,21 +123,48 @@ impl Texture {
         while let Some(next) = downsample(levels.last().unwrap(), space) {
             levels.push(next);
         }
-        Texture {
+        Texture::with_levels(levels, space, MAX_PREDECODED)
+    }
+
+    /// The texture of `levels`, with its texels pre-decoded if there are at most `limit`.
+    fn with_levels(levels: Vec<Level>, space: ColorSpace, limit: usize) -> Texture {
+        let mut t = Texture {
             levels,
             space,
             lut: lut(space),
+            decoded: Vec::new(),
+        };
+        if t.levels.iter().map(|l| l.texels.len()).sum::<usize>() <= limit {
+            t.decoded = t
+                .levels
+                .iter()
+                .map(|l| {
+                    (0..l.texels.len())
+                        .map(|k| Vec4::from_array(t.texel_at(l, k)))
+                        .collect()
+                })
+                .collect();
         }
+        t
     }
 
     /// A texture with the given levels (tests of level selection).
     #[cfg(test)]
     pub(crate) fn from_levels(levels: Vec<Level>, space: ColorSpace) -> Texture {
-        Texture {
-            levels,
-            space,
-            lut: lut(space),
-        }
+        Texture::with_levels(levels, space, MAX_PREDECODED)
+    }
+
+    /// The same texture without its pre-decoded texels: every fetch decodes through the
+    /// table (tests that both ways agree).
+    #[cfg(test)]
+    pub(crate) fn without_predecoded(&self) -> Texture {
+        Texture::with_levels(self.levels.clone(), self.space, 0)
+    }
+
+    /// Whether the texels are kept decoded.
+    #[cfg(test)]
+    pub(crate) fn is_predecoded(&self) -> bool {
+        !self.decoded.is_empty()
     }
 
     /// Width and height of the base level.
@@ -145,6 +186,13 @@ impl Texture {
     pub(crate) fn fetch(&self, level: usize, i: u32, j: u32) -> [f32; 4] {
         let l = &self.levels[level];
         self.texel_at(l, j as usize * l.width as usize + i as usize)
+    }
+
+    /// The decoded texels of level `level`, when the texture keeps them
+    /// ([`Texture::texel_at`] of each).
+    #[inline(always)]
+    pub(crate) fn decoded(&self, level: usize) -> Option<&[Vec4]> {
+        self.decoded.get(level).map(Vec::as_slice)
     }
 
     /// Texel `k` (row-major: `j · width + i`) of level `l` (one of this texture's), decoded.
@@ -424,5 +472,60 @@ mod tests {
             ColorSpace::Srgb,
         );
         assert_eq!(t.levels[1].texels[0], [188, 188, 188, 255]);
+    }
+
+    /// The pre-decoded texels are the table's decode of every texel, to the bit: every
+    /// byte value in every channel, in both colour spaces, at every level.
+    #[test]
+    fn predecoded_texels_are_the_table_decode_of_every_value() {
+        for space in [ColorSpace::Srgb, ColorSpace::Linear] {
+            // 16 × 16 texels: channel c of texel k is byte (k + 85·c) mod 256, so every
+            // channel takes every value.
+            let texels = (0..256u32)
+                .map(|k| [0, 85, 170, 255].map(|o| ((k + o) % 256) as u8))
+                .collect();
+            let t = Texture::from_rgba8(16, 16, texels, space);
+            assert!(t.is_predecoded());
+            for (level, l) in t.levels.iter().enumerate() {
+                let d = t.decoded(level).unwrap();
+                assert_eq!(d.len(), l.texels.len());
+                for (k, v) in d.iter().enumerate() {
+                    let want = t.texel_at(l, k);
+                    assert_eq!(v.to_array().map(f32::to_bits), want.map(f32::to_bits));
+                    // And the table is the colour space's formula.
+                    let byte = l.texels[k];
+                    let alpha = f32::from(byte[3]) / 255.0;
+                    assert!((want[3] - alpha).abs() <= 1e-7);
+                    for c in 0..3 {
+                        let x = f32::from(byte[c]) / 255.0;
+                        let lin = match space {
+                            ColorSpace::Srgb => crate::texture::srgb_to_linear(x),
+                            ColorSpace::Linear => x,
+                        };
+                        assert!((want[c] - lin).abs() <= 1e-7, "{space:?} {byte:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// Textures keep their texels decoded up to [`MAX_PREDECODED`] texels over the chain,
+    /// and not above.
+    #[test]
+    fn predecoding_stops_at_its_limit() {
+        let t = Texture::from_rgba8(4, 2, vec![[1, 2, 3, 4]; 8], ColorSpace::Srgb);
+        // 4×2, 2×1, 1×1: 11 texels.
+        let total: usize = t.levels.iter().map(|l| l.texels.len()).sum();
+        assert_eq!(total, 11);
+        let at = |limit| Texture::with_levels(t.levels.clone(), t.space, limit).is_predecoded();
+        assert!(at(11) && at(MAX_PREDECODED));
+        assert!(!at(10) && !at(0));
+        // A 2048 × 1024 chain is under the limit, a 2048² one over it.
+        let chain = |w: usize, h: usize| {
+            (0..=11)
+                .map(|k| (w >> k).max(1) * (h >> k).max(1))
+                .sum::<usize>()
+        };
+        assert!(chain(2048, 1024) <= MAX_PREDECODED && chain(2048, 2048) > MAX_PREDECODED);
     }
 }

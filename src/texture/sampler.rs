@@ -19,7 +19,7 @@
 //! UV `(0, 0)` is the top-left corner of the image, `(1, 1)` the bottom-right (glTF's).
 //! Filtering happens on linear values (sRGB textures are decoded per texel first).
 
-use glam::Vec2;
+use glam::{Vec2, Vec4};
 
 use super::image::Texture;
 
@@ -261,12 +261,10 @@ impl Texture {
     /// `λ_j`, for the first `count` of `N` lanes (the module docs' rules; lanes past `count`
     /// are left as they are).
     ///
-    /// Every lane reads two levels `A`, `B` (its pair, or its one level twice) with four
-    /// texels each (a nearest filter's one texel four times, with weights 0) and returns
-    /// `A + (B − A)·f`: with `f = 0` that is `A` exactly, and one texel `t` blended with
-    /// weights 0 is `t` exactly (texels are finite and not −0), so one uniform form serves
-    /// every filter, and its blends and coordinates run as lane loops the compiler
-    /// vectorises. Only the texel reads go one lane at a time.
+    /// Every lane reads one level or two, `A` and `B`, and returns `A + (B − A)·f`. The
+    /// level choice, the reduced coordinates and the footprints are lane loops the compiler
+    /// vectorises; the texel reads and the blends go one lane at a time with the four
+    /// channels side by side (one load a texel when the texture keeps its texels decoded).
     #[inline(always)]
     fn filter_lanes<const N: usize, const C: usize>(
         &self,
@@ -296,17 +294,15 @@ impl Texture {
             ru[j] = s.wrap_s.reduce(u[j]);
             rv[j] = s.wrap_t.reduce(v[j]);
         }
-        // Texels (level A, B; corner 00, 10, 01, 11; channel; lane) and weights.
-        let mut t = [[[[0.0f32; N]; C]; 4]; 2];
+        // Per level (A, B): the footprint's first texel (x, y) and its weights, as lanes.
+        let mut first = [[[0i32; N]; 2]; 2];
         let mut wa = [[0.0f32; N]; 2];
         let mut wb = [[0.0f32; N]; 2];
-        for k in 0..2 {
-            if k == 1 && level[1][..count] == level[0][..count] {
-                t[1] = t[0];
-                wa[1] = wa[0];
-                wb[1] = wb[0];
-                break;
-            }
+        let mut two = false;
+        for j in 0..count {
+            two |= level[1][j] != level[0][j];
+        }
+        for k in 0..1 + usize::from(two) {
             let mut size = [[0u32; N]; 2];
             for j in 0..count {
                 let l = &self.levels[level[k][j]];
@@ -315,7 +311,6 @@ impl Texture {
             }
             // Nearest: texel ⌊x⌋ of x = u·w. Linear: x = u·w − ½, texels ⌊x⌋ and ⌊x⌋ + 1,
             // weight x − ⌊x⌋. (The same in y.)
-            let mut first = [[0i32; N]; 2];
             for j in 0..N {
                 let half = if linear[j] { 0.5 } else { 0.0 };
                 let x = ru[j] * size[0][j] as f32 - half;
@@ -323,48 +318,61 @@ impl Texture {
                 let (fx, fy) = (floor(x), floor(y));
                 wa[k][j] = if linear[j] { x - fx } else { 0.0 };
                 wb[k][j] = if linear[j] { y - fy } else { 0.0 };
-                first[0][j] = fx as i32;
-                first[1][j] = fy as i32;
-            }
-            for j in 0..count {
-                let l = &self.levels[level[k][j]];
-                let (w, h) = (l.width, l.height);
-                let step = i32::from(linear[j]);
-                let (i0, j0) = (first[0][j], first[1][j]);
-                let (i0, i1) = (
-                    s.wrap_s.small_index(i0, w),
-                    s.wrap_s.small_index(i0 + step, w),
-                );
-                let (j0, j1) = (
-                    s.wrap_t.small_index(j0, h),
-                    s.wrap_t.small_index(j0 + step, h),
-                );
-                let (i0, i1) = (i0 as usize, i1 as usize);
-                let (r0, r1) = (j0 as usize * w as usize, j1 as usize * w as usize);
-                for (corner, i) in [r0 + i0, r0 + i1, r1 + i0, r1 + i1].into_iter().enumerate() {
-                    let texel = self.texel_at(l, i);
-                    for c in 0..C {
-                        t[k][corner][c][j] = texel[c];
-                    }
-                }
+                first[k][0][j] = fx as i32;
+                first[k][1][j] = fy as i32;
             }
         }
-        // `top + (bottom − top)·b` with `top = t00 + (t10 − t00)·a`,
-        // `bottom = t01 + (t11 − t01)·a`, then the mix of the two levels.
-        for c in 0..C {
-            let mut level_value = [[0.0f32; N]; 2];
-            for k in 0..2 {
-                let q = &t[k];
-                for j in 0..N {
-                    let top = q[0][c][j] + (q[1][c][j] - q[0][c][j]) * wa[k][j];
-                    let bottom = q[2][c][j] + (q[3][c][j] - q[2][c][j]) * wa[k][j];
-                    level_value[k][j] = top + (bottom - top) * wb[k][j];
-                }
+        // Per lane, all four channels side by side: the texels of each level, blended, and
+        // the mix. A lane whose two levels are one is that level's value `A` (its mix is 0,
+        // and `A + (A − A)·0 = A`).
+        for j in 0..count {
+            let a = self
+                .footprint(s, level[0][j], first[0][0][j], first[0][1][j], linear[j])
+                .blend(wa[0][j], wb[0][j]);
+            let value = if level[1][j] == level[0][j] {
+                a
+            } else {
+                let b = self
+                    .footprint(s, level[1][j], first[1][0][j], first[1][1][j], linear[j])
+                    .blend(wa[1][j], wb[1][j]);
+                a + (b - a) * mix[j]
+            };
+            for c in 0..C {
+                out[c][j] = value[c];
             }
-            let [a, b] = level_value;
-            for j in 0..count {
-                out[c][j] = a[j] + (b[j] - a[j]) * mix[j];
-            }
+        }
+    }
+
+    /// The texels of level `level` that a footprint starting at texel `(x, y)` reads: the
+    /// 2 × 2 block from there when `linear`, else texel `(x, y)` alone; indices wrapped.
+    #[inline(always)]
+    fn footprint(&self, s: &Sampler, level: usize, x: i32, y: i32, linear: bool) -> Footprint {
+        let l = &self.levels[level];
+        let (w, h) = (l.width, l.height);
+        let w_us = w as usize;
+        let i0 = s.wrap_s.small_index(x, w) as usize;
+        let r0 = s.wrap_t.small_index(y, h) as usize * w_us;
+        let decoded = self.decoded(level);
+        if !linear {
+            return Footprint::One(self.fetch(decoded, l, r0 + i0));
+        }
+        let i1 = s.wrap_s.small_index(x + 1, w) as usize;
+        let r1 = s.wrap_t.small_index(y + 1, h) as usize * w_us;
+        Footprint::Four([
+            self.fetch(decoded, l, r0 + i0),
+            self.fetch(decoded, l, r0 + i1),
+            self.fetch(decoded, l, r1 + i0),
+            self.fetch(decoded, l, r1 + i1),
+        ])
+    }
+
+    /// Texel `k` of level `l`, from its pre-decoded texels `decoded` if the texture keeps
+    /// them, else decoded now (the same value).
+    #[inline(always)]
+    fn fetch(&self, decoded: Option<&[Vec4]>, l: &super::image::Level, k: usize) -> Vec4 {
+        match decoded {
+            Some(d) => d[k],
+            None => Vec4::from_array(self.texel_at(l, k)),
         }
     }
 
@@ -394,13 +402,41 @@ impl Texture {
     }
 }
 
+/// The texels a filter reads in one level.
+enum Footprint {
+    /// A nearest filter's one texel.
+    One(Vec4),
+    /// A linear filter's 2 × 2 texels: `(i, j)`, `(i + 1, j)`, `(i, j + 1)`, `(i + 1, j + 1)`.
+    Four([Vec4; 4]),
+}
+
+impl Footprint {
+    /// The bilinear blend with weights `a` (in x) and `b` (in y), channel by channel:
+    /// `top + (bottom − top)·b` with `top = t00 + (t10 − t00)·a`,
+    /// `bottom = t01 + (t11 − t01)·a`. One texel `t` is itself: the blend of four copies of
+    /// it with weights 0 is `t` exactly (texels are finite and not −0).
+    #[inline(always)]
+    fn blend(self, a: f32, b: f32) -> Vec4 {
+        match self {
+            Footprint::One(t) => t,
+            Footprint::Four(q) => {
+                let top = q[0] + (q[1] - q[0]) * a;
+                let bottom = q[2] + (q[3] - q[2]) * a;
+                top + (bottom - top) * b
+            }
+        }
+    }
+}
+
 /// The mipmap-nearest level for `λ > 0` and last level `q` (module docs).
 #[inline(always)]
 fn mip_nearest(lambda: f32, q: usize) -> usize {
     if lambda <= 0.5 {
         0
     } else {
-        ((lambda + 0.5).ceil() - 1.0).min(q as f32) as usize
+        // `⌈x⌉ = −⌊−x⌋` (exactly, `f32::ceil`), without the call `ceil` is on the baseline
+        // instruction set, which the compiler makes for every lane, as it is cheap on AVX2.
+        (-floor(-(lambda + 0.5)) - 1.0).min(q as f32) as usize
     }
 }
 

@@ -258,7 +258,13 @@ fn floor_is_std_floor_bit_for_bit() {
             x.floor().to_bits(),
             "x = {x:e} ({:#x})",
             x.to_bits()
-        )
+        );
+        // And `−⌊−x⌋` is `f32::ceil` (the mipmap-nearest level uses it).
+        assert_eq!(
+            (-super::floor(-x)).to_bits(),
+            x.ceil().to_bits(),
+            "ceil of {x:e}"
+        );
     };
     for b in (0..0x4c00_0000u32).step_by(997) {
         check(f32::from_bits(b));
@@ -361,7 +367,8 @@ mod lanes {
         #![proptest_config(ProptestConfig::with_cases(512))]
 
         /// The lane sampler gives the scalar sampler's bits, lane by lane, for every
-        /// sampler, size, colour space and level of detail, and leaves lanes past `count`.
+        /// sampler, size, colour space and level of detail, and leaves lanes past `count`;
+        /// with the texels pre-decoded or decoded per fetch.
         #[test]
         fn lanes_give_the_bits_of_the_scalar_sampler(
             t in texture(),
@@ -369,7 +376,11 @@ mod lanes {
             uv in prop::collection::vec((coord(), coord()), 8),
             d in prop::collection::vec((derivative(), derivative(), derivative(), derivative()), 8),
             count in 1usize..=8,
+            predecoded in any::<bool>(),
         ) {
+            // Both ways of reading texels: pre-decoded, and through the 8-bit table.
+            prop_assert!(t.is_predecoded());
+            let t = if predecoded { t } else { t.without_predecoded() };
             let mut l = UvLanes::<8>::ZERO;
             for j in 0..8 {
                 (l.u[j], l.v[j]) = uv[j];
@@ -390,6 +401,28 @@ mod lanes {
                     }
                 }
             }
+        }
+
+        /// Pre-decoded texels and texels decoded per fetch through the 8-bit table give
+        /// the same samples, to the bit, for every sampler, size and colour space.
+        #[test]
+        fn predecoded_texels_sample_as_the_table_does(
+            t in texture(),
+            s in sampler(),
+            uv in prop::collection::vec((coord(), coord()), 8),
+            d in prop::collection::vec((derivative(), derivative(), derivative(), derivative()), 8),
+        ) {
+            let table = t.without_predecoded();
+            prop_assert!(t.is_predecoded() && !table.is_predecoded());
+            let mut l = UvLanes::<8>::ZERO;
+            for j in 0..8 {
+                (l.u[j], l.v[j]) = uv[j];
+                (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
+            }
+            let (mut a, mut b) = ([[0.0f32; 8]; 4], [[0.0f32; 8]; 4]);
+            t.sample_lanes(&s, &l, 8, &mut a);
+            table.sample_lanes(&s, &l, 8, &mut b);
+            prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)));
         }
     }
 }
