@@ -109,11 +109,12 @@ impl Texture {
     /// A texture from texels in memory (`width · height` of them, rows top to bottom).
     ///
     /// # Panics
-    /// When `texels.len() != width · height` or a side is 0 (a programming error: decoded
-    /// images always match).
+    /// When `texels.len() != width · height` or a side is 0 or above [`MAX_SIDE`] (a
+    /// programming error: decoded images always match and are checked; the sampler's
+    /// arithmetic relies on the bound).
     #[must_use]
     pub fn from_rgba8(width: u32, height: u32, texels: Vec<[u8; 4]>, space: ColorSpace) -> Texture {
-        assert!(width > 0 && height > 0);
+        assert!(width > 0 && height > 0 && width <= MAX_SIDE && height <= MAX_SIDE);
         assert_eq!(texels.len(), width as usize * height as usize);
         let mut levels = vec![Level {
             width,

@@ -42,6 +42,20 @@ pub(crate) fn floor(x: f32) -> f32 {
     }
 }
 
+/// `(⌊x⌋, ⌊x⌋ as i32)` for `|x| < 2^22`, without a conversion: adding `1.5·2^23` rounds
+/// `x` to the nearest integer `r` exactly (the sum lies in `[2^23, 2^24)`, whose floats are
+/// the integers), and leaves `r` in the sum's low bits; `⌊x⌋ = r − [r > x]`. The float is
+/// `f32::floor`'s, except that `−0` gives `+0` (the integer is 0 either way).
+#[inline(always)]
+pub(crate) fn floor_index(x: f32) -> (f32, i32) {
+    const MAGIC: f32 = 12_582_912.0;
+    let m = x + MAGIC;
+    let r = m - MAGIC;
+    let down = r > x;
+    let i = (m.to_bits() as i32 - MAGIC.to_bits() as i32) - i32::from(down);
+    (if down { r - 1.0 } else { r }, i)
+}
+
 /// How texel indices outside the image are mapped back into it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Wrap {
@@ -218,12 +232,16 @@ impl Texture {
     #[inline]
     #[must_use]
     pub fn lod(&self, duv_dx: Vec2, duv_dy: Vec2) -> f32 {
-        let (w, h) = self.size();
-        let size = Vec2::new(w as f32, h as f32);
-        let rho2 = (duv_dx * size)
-            .length_squared()
-            .max((duv_dy * size).length_squared());
-        0.5 * rho2.log2()
+        let (w, h) = self.size_f32();
+        0.5 * rho2(w, h, duv_dx.x, duv_dx.y, duv_dy.x, duv_dy.y).log2()
+    }
+
+    /// Width and height of the base level, as floats (exact: sides are at most
+    /// [`crate::limits::MAX_SIDE`]).
+    #[inline(always)]
+    fn size_f32(&self) -> (f32, f32) {
+        let l = &self.levels[0];
+        (l.width as i32 as f32, l.height as i32 as f32)
     }
 
     /// The filtered, linear RGBA value at `uv` for level-of-detail `lambda` (from
@@ -247,12 +265,15 @@ impl Texture {
         count: usize,
         out: &mut [[f32; N]; C],
     ) {
+        // `ρ²` as a lane loop, then the logarithm (a call) lane by lane: `Texture::lod`.
+        let (w, h) = self.size_f32();
+        let mut r = [0.0f32; N];
+        for j in 0..N {
+            r[j] = rho2(w, h, uv.dudx[j], uv.dvdx[j], uv.dudy[j], uv.dvdy[j]);
+        }
         let mut lambda = [0.0f32; N];
         for j in 0..count.min(N) {
-            lambda[j] = self.lod(
-                Vec2::new(uv.dudx[j], uv.dvdx[j]),
-                Vec2::new(uv.dudy[j], uv.dvdy[j]),
-            );
+            lambda[j] = 0.5 * r[j].log2();
         }
         self.filter_lanes(s, &uv.u, &uv.v, &lambda, count, out);
     }
@@ -303,23 +324,26 @@ impl Texture {
             two |= level[1][j] != level[0][j];
         }
         for k in 0..1 + usize::from(two) {
-            let mut size = [[0u32; N]; 2];
+            // Sides are at most `MAX_SIDE` = 2^14: exact as `i32` and `f32`.
+            let mut size = [[0i32; N]; 2];
             for j in 0..count {
                 let l = &self.levels[level[k][j]];
-                size[0][j] = l.width;
-                size[1][j] = l.height;
+                size[0][j] = l.width as i32;
+                size[1][j] = l.height as i32;
             }
             // Nearest: texel ⌊x⌋ of x = u·w. Linear: x = u·w − ½, texels ⌊x⌋ and ⌊x⌋ + 1,
-            // weight x − ⌊x⌋. (The same in y.)
+            // weight x − ⌊x⌋. (The same in y.) The reduced coordinates lie in [−1, 2], so
+            // |x| ≤ 2^15 + ½, in `floor_index`'s range; its `+0` for `x = −0` changes
+            // nothing: `x = −0` only when nearest (`u·w − ½` is never −0), weight 0.
             for j in 0..N {
                 let half = if linear[j] { 0.5 } else { 0.0 };
                 let x = ru[j] * size[0][j] as f32 - half;
                 let y = rv[j] * size[1][j] as f32 - half;
-                let (fx, fy) = (floor(x), floor(y));
+                let ((fx, ix), (fy, iy)) = (floor_index(x), floor_index(y));
                 wa[k][j] = if linear[j] { x - fx } else { 0.0 };
                 wb[k][j] = if linear[j] { y - fy } else { 0.0 };
-                first[k][0][j] = fx as i32;
-                first[k][1][j] = fy as i32;
+                first[k][0][j] = ix;
+                first[k][1][j] = iy;
             }
         }
         // Per lane, all four channels side by side: the texels of each level, blended, and
@@ -354,22 +378,22 @@ impl Texture {
         let r0 = s.wrap_t.small_index(y, h) as usize * w_us;
         let decoded = self.decoded(level);
         if !linear {
-            return Footprint::One(self.fetch(decoded, l, r0 + i0));
+            return Footprint::One(self.fetch_texel(decoded, l, r0 + i0));
         }
         let i1 = s.wrap_s.small_index(x + 1, w) as usize;
         let r1 = s.wrap_t.small_index(y + 1, h) as usize * w_us;
         Footprint::Four([
-            self.fetch(decoded, l, r0 + i0),
-            self.fetch(decoded, l, r0 + i1),
-            self.fetch(decoded, l, r1 + i0),
-            self.fetch(decoded, l, r1 + i1),
+            self.fetch_texel(decoded, l, r0 + i0),
+            self.fetch_texel(decoded, l, r0 + i1),
+            self.fetch_texel(decoded, l, r1 + i0),
+            self.fetch_texel(decoded, l, r1 + i1),
         ])
     }
 
     /// Texel `k` of level `l`, from its pre-decoded texels `decoded` if the texture keeps
     /// them, else decoded now (the same value).
     #[inline(always)]
-    fn fetch(&self, decoded: Option<&[Vec4]>, l: &super::image::Level, k: usize) -> Vec4 {
+    fn fetch_texel(&self, decoded: Option<&[Vec4]>, l: &super::image::Level, k: usize) -> Vec4 {
         match decoded {
             Some(d) => d[k],
             None => Vec4::from_array(self.texel_at(l, k)),
@@ -391,12 +415,14 @@ impl Texture {
                 (s.min, d, d, 0.0)
             }
             Some(Filter::Linear) => {
+                // Levels number at most 15 (sides up to 2^14): exact as `i32` and `f32`;
+                // here 0 ≤ ⌊λ⌋ < q.
                 let d1 = floor(lambda);
-                if d1 >= q as f32 {
+                if d1 >= q as i32 as f32 {
                     return (s.min, q, q, 0.0);
                 }
-                let d1 = d1 as usize;
-                (s.min, d1, d1 + 1, lambda - d1 as f32)
+                let d = d1 as i32 as usize;
+                (s.min, d, d + 1, lambda - d1)
             }
         }
     }
@@ -428,6 +454,14 @@ impl Footprint {
     }
 }
 
+/// `ρ² = max(‖∂uv/∂x ⊙ (w, h)‖², ‖∂uv/∂y ⊙ (w, h)‖²)` (module docs).
+#[inline(always)]
+fn rho2(w: f32, h: f32, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32) -> f32 {
+    let (ax, ay) = (dudx * w, dvdx * h);
+    let (bx, by) = (dudy * w, dvdy * h);
+    (ax * ax + ay * ay).max(bx * bx + by * by)
+}
+
 /// The mipmap-nearest level for `λ > 0` and last level `q` (module docs).
 #[inline(always)]
 fn mip_nearest(lambda: f32, q: usize) -> usize {
@@ -436,7 +470,7 @@ fn mip_nearest(lambda: f32, q: usize) -> usize {
     } else {
         // `⌈x⌉ = −⌊−x⌋` (exactly, `f32::ceil`), without the call `ceil` is on the baseline
         // instruction set, which the compiler makes for every lane, as it is cheap on AVX2.
-        (-floor(-(lambda + 0.5)) - 1.0).min(q as f32) as usize
+        (-floor(-(lambda + 0.5)) - 1.0).min(q as i32 as f32) as i32 as usize
     }
 }
 

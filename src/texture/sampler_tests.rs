@@ -297,6 +297,49 @@ fn floor_is_std_floor_bit_for_bit() {
     }
 }
 
+/// `floor_index` is `f32::floor` and its integer on `|x| < 2^22`, to the bit except `−0`
+/// (which gives `+0`, integer 0): a sweep of bit patterns, every float near the integers
+/// and half-integers up to 2^15 (where texel coordinates lie), and the range's ends.
+#[test]
+fn floor_index_is_floor_in_its_range() {
+    let check = |x: f32| {
+        let (f, i) = super::floor_index(x);
+        let want = if x == 0.0 { 0.0 } else { x.floor() };
+        assert_eq!(
+            f.to_bits(),
+            want.to_bits(),
+            "x = {x:e} ({:#x})",
+            x.to_bits()
+        );
+        assert_eq!(i, want as i32, "x = {x:e}");
+    };
+    let limit = 4_194_304.0f32;
+    for b in (0..limit.to_bits()).step_by(257) {
+        check(f32::from_bits(b));
+        check(-f32::from_bits(b));
+    }
+    for k in -65_536i32..=65_536 {
+        let x = k as f32 * 0.5;
+        for d in -3i32..=3 {
+            let y = f32::from_bits((x.to_bits() as i32 + d) as u32);
+            if y.abs() < limit {
+                check(y);
+            }
+        }
+    }
+    let below = f32::from_bits(limit.to_bits() - 1);
+    for x in [
+        below,
+        -below,
+        0.0,
+        -0.0,
+        f32::MIN_POSITIVE,
+        -f32::MIN_POSITIVE,
+    ] {
+        check(x);
+    }
+}
+
 mod lanes {
     use super::*;
     use crate::texture::UvLanes;
