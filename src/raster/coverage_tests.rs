@@ -12,8 +12,36 @@ use super::draw::{DrawList, Triangle, Vertex, Viewport};
 use super::material::Material;
 use super::pipeline::visibility;
 use super::samples::SamplePattern;
+use super::setup::Setup;
 use super::setup::ONE;
-use super::tile::{prepare, BACKGROUND};
+use super::tile::{draw_tile, prepare, tile_rect, BACKGROUND, TILE};
+
+/// Whether sample `(sx, sy)` (1/4096 px) is inside `s`'s three edges, top-left rule
+/// included, in 128-bit integers.
+fn inside(s: &Setup, sx: i128, sy: i128) -> bool {
+    (0..3).all(|i| {
+        let (a, b) = ((i + 1) % 3, (i + 2) % 3);
+        let (xa, ya) = (i128::from(s.x[a]), i128::from(s.y[a]));
+        let (xb, yb) = (i128::from(s.x[b]), i128::from(s.y[b]));
+        (xb - xa) * (sy - ya) - (yb - ya) * (sx - xa) + i128::from(s.bias[i]) >= 0
+    })
+}
+
+/// The depth of `s` at offset `(ox, oy)` (1/4096 px) of pixel `(px, py)`, by the formula of
+/// the tile loop.
+fn depth_at(s: &Setup, px: i32, py: i32, (ox, oy): (i64, i64)) -> f32 {
+    let z = (s.z[0] + s.dz[0] * (px as f32 - s.origin[0])) + s.dz[1] * (py as f32 - s.origin[1]);
+    z + (s.dz[0] * (ox as f32 / ONE as f32) + s.dz[1] * (oy as f32 / ONE as f32))
+}
+
+/// The sample `k` of pixel `(px, py)` in 1/4096 px.
+fn sample(vp: &Viewport, px: i32, py: i32, k: usize) -> (i128, i128) {
+    let (ox, oy) = vp.pattern.fixed[k];
+    (
+        i128::from(px) * i128::from(ONE) + i128::from(ox),
+        i128::from(py) * i128::from(ONE) + i128::from(oy),
+    )
+}
 
 /// The visibility buffer (triangle material per pixel and sample) by brute force.
 fn oracle(draw: &mut DrawList, vp: &Viewport) -> Vec<u32> {
@@ -24,23 +52,11 @@ fn oracle(draw: &mut DrawList, vp: &Viewport) -> Vec<u32> {
     for s in &setups {
         for py in s.bbox[1]..s.bbox[3] {
             for px in s.bbox[0]..s.bbox[2] {
-                let z = (s.z[0] + s.dz[0] * (px as f32 - s.origin[0]))
-                    + s.dz[1] * (py as f32 - s.origin[1]);
-                for (k, &(ox, oy)) in vp.pattern.fixed.iter().enumerate() {
-                    let (sx, sy) = (
-                        i128::from(px) * i128::from(ONE) + i128::from(ox),
-                        i128::from(py) * i128::from(ONE) + i128::from(oy),
-                    );
-                    let inside = (0..3).all(|i| {
-                        let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-                        let (xa, ya) = (i128::from(s.x[a]), i128::from(s.y[a]));
-                        let (xb, yb) = (i128::from(s.x[b]), i128::from(s.y[b]));
-                        (xb - xa) * (sy - ya) - (yb - ya) * (sx - xa) + i128::from(s.bias[i]) >= 0
-                    });
-                    let d = z
-                        + (s.dz[0] * (ox as f32 / ONE as f32) + s.dz[1] * (oy as f32 / ONE as f32));
+                for k in 0..n {
+                    let (sx, sy) = sample(vp, px, py, k);
+                    let d = depth_at(s, px, py, vp.pattern.fixed[k]);
                     let o = (py as usize * w + px as usize) * n + k;
-                    if inside && d > depth[o] {
+                    if inside(s, sx, sy) && d > depth[o] {
                         depth[o] = d;
                         ids[o] = s.material;
                     }
@@ -107,5 +123,107 @@ proptest! {
         let slow = oracle(&mut b, &vp);
         prop_assert!(fast == slow, "visibility differs at {} samples",
             fast.iter().zip(&slow).filter(|(x, y)| x != y).count());
+    }
+}
+
+/// Side of the image of [`huge`]: the largest the renderer accepts, so that with the guard
+/// band, snapped coordinates and edge functions are as large as they get.
+const HUGE: u32 = crate::limits::MAX_SIDE;
+
+/// A triangle around a centre inside a `HUGE` × `HUGE` image, from 1 px to several image
+/// sides across, its vertices kept inside the guard band (1.5 image sides past each border).
+fn huge_triangle() -> impl Strategy<Value = [(f64, f64, f64); 3]> {
+    let side = f64::from(HUGE);
+    (
+        0.0..side,
+        0.0..side,
+        prop_oneof![1.0f64..64.0, 64.0..4096.0, 4096.0..4.0 * side],
+        proptest::array::uniform3((-1.0f64..1.0, -1.0f64..1.0, 1.0f64..30.0)),
+    )
+        .prop_map(move |(cx, cy, size, v)| {
+            let g = |c: f64| c.clamp(-1.45 * side, 2.45 * side);
+            v.map(|(dx, dy, w)| (g(cx + dx * size), g(cy + dy * size), w))
+        })
+}
+
+/// Rasterizes the tiles `tiles` of a `HUGE` × `HUGE` image with the tile loop and compares
+/// each with the per-sample test in 128-bit integers.
+fn huge_tiles_match<const S: usize>(
+    tris: &[[(f64, f64, f64); 3]],
+    tiles: &[(usize, usize)],
+) -> Result<(), TestCaseError> {
+    let vp = Viewport {
+        width: HUGE,
+        height: HUGE,
+        near: 0.1,
+        far: 100.0,
+        orthographic: false,
+        pattern: SamplePattern::new(S as u32).unwrap(),
+    };
+    let mut draw = draw_list(tris, vp.width, vp.height);
+    let p = prepare(&mut draw, &vp);
+    let mut depth = vec![0f32; TILE * TILE * S];
+    let mut ids = vec![BACKGROUND; TILE * TILE * S];
+    for &(tx, ty) in tiles {
+        let tile = tile_rect(tx, ty, &vp);
+        let bin = &p.bins[ty * p.tiles_x + tx];
+        draw_tile::<S>(&p.setups, bin, tile, &vp, &mut depth, &mut ids, &draw);
+        let mut want_depth = vec![0f32; TILE * TILE * S];
+        let mut want = vec![BACKGROUND; TILE * TILE * S];
+        for (i, s) in p.setups.iter().enumerate() {
+            for py in tile[1]..tile[3] {
+                for px in tile[0]..tile[2] {
+                    for k in 0..S {
+                        let (sx, sy) = sample(&vp, px, py, k);
+                        let d = depth_at(s, px, py, vp.pattern.fixed[k]);
+                        let o = ((py - tile[1]) as usize * TILE + (px - tile[0]) as usize) * S + k;
+                        if inside(s, sx, sy) && d > want_depth[o] {
+                            want_depth[o] = d;
+                            want[o] = i as u32;
+                        }
+                    }
+                }
+            }
+        }
+        prop_assert!(
+            ids == want,
+            "tile ({}, {}) differs at {} samples",
+            tx,
+            ty,
+            ids.iter().zip(&want).filter(|(a, b)| a != b).count()
+        );
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+    /// Edge functions near the largest values the guard band allows (products of
+    /// coordinates up to 2^17 px in 1/4096 px), through the 64-bit path, and short edges far
+    /// from the origin through the 32-bit one: the tiles the edges cross, where the blocks
+    /// are partly covered.
+    #[test]
+    fn tile_loop_matches_brute_force_at_guard_band_scale(
+        tris in proptest::collection::vec(huge_triangle(), 1..5),
+        picks in proptest::collection::vec((0usize..4, 0usize..3, 0.0f64..1.0), 6),
+        samples in prop_oneof![Just(1u32), Just(4), Just(8)],
+    ) {
+        // A point on an edge of a triangle, and its tile when it is inside the image.
+        let tiles: Vec<(usize, usize)> = picks
+            .iter()
+            .filter_map(|&(t, e, f)| {
+                let t = &tris[t % tris.len()];
+                let (a, b) = (t[e], t[(e + 1) % 3]);
+                let (x, y) = (a.0 + (b.0 - a.0) * f, a.1 + (b.1 - a.1) * f);
+                let side = f64::from(HUGE);
+                (x >= 0.0 && y >= 0.0 && x < side && y < side)
+                    .then(|| (x as usize / TILE, y as usize / TILE))
+            })
+            .collect();
+        match samples {
+            1 => huge_tiles_match::<1>(&tris, &tiles)?,
+            4 => huge_tiles_match::<4>(&tris, &tiles)?,
+            _ => huge_tiles_match::<8>(&tris, &tiles)?,
+        }
     }
 }

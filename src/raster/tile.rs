@@ -105,7 +105,7 @@ fn raster_tile<const S: usize, const MASK: bool>(
             if outside {
                 continue;
             }
-            let mut block = Block::<S, MASK, _, _> {
+            let block = Block::<S, MASK, _, _> {
                 x: [cx0, cx1],
                 y: [cy0, cy1],
                 x0,
@@ -114,47 +114,123 @@ fn raster_tile<const S: usize, const MASK: bool>(
                 z_row: &z_row,
                 sz: &sz,
                 id,
-                depth: &mut *depth,
-                ids: &mut *ids,
                 pass: &pass,
             };
             if full {
-                block.fill(|_, _| [u32::MAX; S]);
+                block.fill(depth, ids, Inside);
             } else if fits {
                 // Every edge function the block tests lies in i32 at every pixel corner and
                 // sample of its box, so 32-bit wrapping arithmetic gives the exact values
                 // (steps and offsets may wrap; the sums they lead to do not). Edges the
                 // whole box is inside of are left out (zero: always inside).
                 let on = |i: usize, v: i64| if active[i] { v as i32 } else { 0 };
-                let e0: [i32; 3] = std::array::from_fn(|i| on(i, e00[i]));
-                let sx: [i32; 3] = std::array::from_fn(|i| on(i, step_x[i]));
-                let sy: [i32; 3] = std::array::from_fn(|i| on(i, step_y[i]));
-                let so32: [[i32; S]; 3] =
-                    std::array::from_fn(|i| std::array::from_fn(|k| on(i, so[i][k])));
-                block.fill(|dx, dy| {
-                    let e: [i32; 3] = std::array::from_fn(|i| {
-                        e0[i]
-                            .wrapping_add(sx[i].wrapping_mul(dx))
-                            .wrapping_add(sy[i].wrapping_mul(dy))
-                    });
-                    // All ones where the sum's sign bit is clear: inside all three edges.
-                    std::array::from_fn(|k| {
-                        !((e[0].wrapping_add(so32[0][k])
-                            | e[1].wrapping_add(so32[1][k])
-                            | e[2].wrapping_add(so32[2][k]))
-                            >> 31) as u32
-                    })
-                });
+                block.fill(
+                    depth,
+                    ids,
+                    Edges {
+                        e: std::array::from_fn(|i| {
+                            std::array::from_fn(|k| on(i, e00[i]).wrapping_add(on(i, so[i][k])))
+                        }),
+                        sx: std::array::from_fn(|i| on(i, step_x[i])),
+                        sy: std::array::from_fn(|i| on(i, step_y[i])),
+                    },
+                );
             } else {
-                block.fill(|dx, dy| {
-                    let (dx, dy) = (i64::from(dx), i64::from(dy));
-                    let e: [i64; 3] =
-                        std::array::from_fn(|i| e00[i] + step_x[i] * dx + step_y[i] * dy);
-                    std::array::from_fn(|k| {
-                        !(((e[0] + so[0][k]) | (e[1] + so[1][k]) | (e[2] + so[2][k])) >> 63) as u32
-                    })
-                });
+                block.fill(
+                    depth,
+                    ids,
+                    Edges {
+                        e: std::array::from_fn(|i| std::array::from_fn(|k| e00[i] + so[i][k])),
+                        sx: step_x,
+                        sy: step_y,
+                    },
+                );
             }
+        }
+    }
+}
+
+/// The coverage of a block's pixels, visited row by row, left to right, a few pixels at a
+/// time: the masks of the next pixels' samples, and steps to the right and down.
+trait Coverage<const S: usize>: Copy {
+    /// For each of the `G` pixels from the current one on, all ones for each sample inside
+    /// the triangle, else zero.
+    fn masks<const G: usize>(&self) -> [[u32; S]; G];
+    /// `G` pixels to the right.
+    fn step_x<const G: usize>(&mut self);
+    /// To the pixel below.
+    fn step_y(&mut self);
+}
+
+/// A block inside all three edges.
+#[derive(Clone, Copy)]
+struct Inside;
+
+impl<const S: usize> Coverage<S> for Inside {
+    #[inline(always)]
+    fn masks<const G: usize>(&self) -> [[u32; S]; G] {
+        [[u32::MAX; S]; G]
+    }
+    #[inline(always)]
+    fn step_x<const G: usize>(&mut self) {}
+    #[inline(always)]
+    fn step_y(&mut self) {}
+}
+
+/// The three edge functions at each sample of the current pixel, and their steps by one
+/// pixel, in `i64` or (where every value the block reaches fits) in wrapping `i32`.
+#[derive(Clone, Copy)]
+struct Edges<T, const S: usize> {
+    e: [[T; S]; 3],
+    sx: [T; 3],
+    sy: [T; 3],
+}
+
+impl<const S: usize> Coverage<S> for Edges<i64, S> {
+    #[inline(always)]
+    fn masks<const G: usize>(&self) -> [[u32; S]; G] {
+        let (e, sx) = (&self.e, &self.sx);
+        std::array::from_fn(|g| {
+            let at = |i: usize, k: usize| e[i][k] + sx[i] * g as i64;
+            // All ones where the sign bit of every edge is clear (E + bias ≥ 0).
+            std::array::from_fn(|k| !(((at(0, k) | at(1, k) | at(2, k)) >> 63) as u32))
+        })
+    }
+    #[inline(always)]
+    fn step_x<const G: usize>(&mut self) {
+        for i in 0..3 {
+            let d = self.sx[i] * G as i64;
+            self.e[i] = std::array::from_fn(|k| self.e[i][k] + d);
+        }
+    }
+    #[inline(always)]
+    fn step_y(&mut self) {
+        for i in 0..3 {
+            self.e[i] = std::array::from_fn(|k| self.e[i][k] + self.sy[i]);
+        }
+    }
+}
+
+impl<const S: usize> Coverage<S> for Edges<i32, S> {
+    #[inline(always)]
+    fn masks<const G: usize>(&self) -> [[u32; S]; G] {
+        let (e, sx) = (&self.e, &self.sx);
+        std::array::from_fn(|g| {
+            let at = |i: usize, k: usize| e[i][k].wrapping_add(sx[i].wrapping_mul(g as i32));
+            std::array::from_fn(|k| !((at(0, k) | at(1, k) | at(2, k)) >> 31) as u32)
+        })
+    }
+    #[inline(always)]
+    fn step_x<const G: usize>(&mut self) {
+        for i in 0..3 {
+            let d = self.sx[i].wrapping_mul(G as i32);
+            self.e[i] = std::array::from_fn(|k| self.e[i][k].wrapping_add(d));
+        }
+    }
+    #[inline(always)]
+    fn step_y(&mut self) {
+        for i in 0..3 {
+            self.e[i] = std::array::from_fn(|k| self.e[i][k].wrapping_add(self.sy[i]));
         }
     }
 }
@@ -176,8 +252,6 @@ struct Block<
     z_row: &'a Z,
     sz: &'a [f32; S],
     id: u32,
-    depth: &'a mut [f32],
-    ids: &'a mut [u32],
     /// With `MASK`: whether the alpha test passes at sample `k` of pixel `(px, py)`.
     pass: &'a P,
 }
@@ -185,46 +259,96 @@ struct Block<
 impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize) -> bool>
     Block<'_, S, MASK, Z, P>
 {
-    /// Depth-tests the samples that `inside(dx, dy)` (pixel offsets from the block's
-    /// corner) marks as covered (all ones), keeping the nearer (larger `1/w`; ties keep the
-    /// earlier triangle); with `MASK`, a sample that wins is kept only where the alpha test
-    /// passes (tested per sample, after the depth test). Bit-mask selects on whole pixels, so that the sample loop is a
-    /// few SIMD instructions.
+    /// Depth-tests the samples that `cover` (starting at the block's corner) marks as
+    /// covered, keeping the nearer (larger `1/w`; ties keep the earlier triangle); with
+    /// `MASK`, a sample that wins is kept only where the alpha test passes (tested per
+    /// sample, after the depth test). Pixels go two at a time (the last of an odd row
+    /// alone), so that at 4 samples a pixel the depth tests and merges are 8-lane vectors.
     #[inline(always)]
-    fn fill(&mut self, mut inside: impl FnMut(i32, i32) -> [u32; S]) {
+    fn fill(&self, depth: &mut [f32], ids: &mut [u32], cover: impl Coverage<S>) {
+        let [cx0, cx1] = self.x;
+        let n = (cx1 - cx0) as usize;
+        let zcol = &self.zcol[(cx0 - self.x0) as usize..][..n];
+        let (zcol2, zcol1) = zcol.as_chunks::<2>();
+        let mut row = cover;
         for py in self.y[0]..self.y[1] {
-            let base_row = (py - self.tile[1]) as usize * TILE;
             let zr = (self.z_row)(py);
-            for px in self.x[0]..self.x[1] {
-                let cover = inside(px - self.x[0], py - self.y[0]);
-                let base = (base_row + (px - self.tile[0]) as usize) * S;
-                let z = self.zcol[(px - self.x0) as usize] + zr;
-                let dst: &mut [f32; S] = (&mut self.depth[base..base + S]).try_into().unwrap();
-                let idst: &mut [u32; S] = (&mut self.ids[base..base + S]).try_into().unwrap();
-                let (od, oi) = (*dst, *idst);
-                let d: [f32; S] = std::array::from_fn(|k| z + self.sz[k]);
-                let mut win = [0u32; S];
-                for k in 0..S {
-                    win[k] = cover[k] & u32::from(d[k] > od[k]).wrapping_neg();
-                    if MASK && win[k] != 0 && !(self.pass)(px, py, k) {
-                        win[k] = 0;
+            let base = ((py - self.tile[1]) as usize * TILE + (cx0 - self.tile[0]) as usize) * S;
+            let (dst, _) = depth[base..base + n * S].as_chunks_mut::<S>();
+            let (idst, _) = ids[base..base + n * S].as_chunks_mut::<S>();
+            let (dst2, dst1) = dst.as_chunks_mut::<2>();
+            let (idst2, idst1) = idst.as_chunks_mut::<2>();
+            // The coverage at the even and at the odd pixels of the row, each stepped by two.
+            let (mut c0, mut c1) = (row, row);
+            c1.step_x::<1>();
+            let mut px = cx0;
+            for ((dst, idst), zc) in dst2.iter_mut().zip(idst2).zip(zcol2) {
+                let [m0] = c0.masks::<1>();
+                let [m1] = c1.masks::<1>();
+                self.pixels([m0, m1], dst, idst, *zc, zr, px, py);
+                c0.step_x::<2>();
+                c1.step_x::<2>();
+                px += 2;
+            }
+            if let ([dst], [idst], [zc]) = (dst1, idst1, zcol1) {
+                let (dst, idst) = (std::array::from_mut(dst), std::array::from_mut(idst));
+                self.pixels(c0.masks::<1>(), dst, idst, [*zc], zr, px, py);
+            }
+            row.step_y();
+        }
+    }
+
+    /// The depth tests and merges of `G` adjacent pixels from `(px, py)` on: `cover`
+    /// their coverage masks, `zc` their column depth terms, `zr` the row's.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn pixels<const G: usize>(
+        &self,
+        cover: [[u32; S]; G],
+        dst: &mut [[f32; S]; G],
+        idst: &mut [[u32; S]; G],
+        zc: [f32; G],
+        zr: f32,
+        px: i32,
+        py: i32,
+    ) {
+        // All ones, but opaque to the optimiser: ANDed into the masks, it keeps the
+        // compiler from seeing them as comparison results, so that the merges below stay
+        // bit operations and the pixels are stored whole (seen as a select of the loaded
+        // value, the compiler emits a masked store, which is microcoded, several times
+        // slower, on AMD CPUs). Being opaque, it also keeps the caller's loop from being
+        // vectorised across pixel groups, which transposes the samples (slower than
+        // vectors of whole pixels) and leaves narrow blocks to a scalar epilogue. The
+        // same bits either way.
+        let ones = std::hint::black_box(u32::MAX);
+        let (od, oi) = (*dst, *idst);
+        let d: [[f32; S]; G] = std::array::from_fn(|g| {
+            let z = zc[g] + zr;
+            std::array::from_fn(|k| z + self.sz[k])
+        });
+        let mut win: [[u32; S]; G] = std::array::from_fn(|g| {
+            std::array::from_fn(|k| {
+                cover[g][k] & u32::from(d[g][k] > od[g][k]).wrapping_neg() & ones
+            })
+        });
+        if MASK {
+            for (g, w) in win.iter_mut().enumerate() {
+                for (k, w) in w.iter_mut().enumerate() {
+                    if *w != 0 && !(self.pass)(px + g as i32, py, k) {
+                        *w = 0;
                     }
                 }
-                // Opaque to the optimiser, so that the merges below stay bit operations and
-                // the pixel is stored whole: seen as a select of the loaded value, the
-                // compiler emits a masked store, which is microcoded (several times slower)
-                // on AMD CPUs. The same bits either way.
-                let win = std::hint::black_box(win);
-                let mut nd = [0f32; S];
-                let mut ni = [0u32; S];
-                for k in 0..S {
-                    nd[k] = f32::from_bits((d[k].to_bits() & win[k]) | (od[k].to_bits() & !win[k]));
-                    ni[k] = (self.id & win[k]) | (oi[k] & !win[k]);
-                }
-                *dst = nd;
-                *idst = ni;
             }
         }
+        *dst = std::array::from_fn(|g| {
+            std::array::from_fn(|k| {
+                let (d, od, w) = (d[g][k].to_bits(), od[g][k].to_bits(), win[g][k]);
+                f32::from_bits((d & w) | (od & !w))
+            })
+        });
+        *idst = std::array::from_fn(|g| {
+            std::array::from_fn(|k| (self.id & win[g][k]) | (oi[g][k] & !win[g][k]))
+        });
     }
 }
 
