@@ -217,7 +217,7 @@ proptest! {
                 let (x, y) = (a.0 + (b.0 - a.0) * f, a.1 + (b.1 - a.1) * f);
                 let side = f64::from(HUGE);
                 (x >= 0.0 && y >= 0.0 && x < side && y < side)
-                    .then(|| (x as usize / TILE, y as usize / TILE))
+                    .then_some((x as usize / TILE, y as usize / TILE))
             })
             .collect();
         match samples {
