@@ -173,26 +173,33 @@ pub(super) fn snap(
 
 /// Perspective-correct barycentric weights of pixel position `(x, y)`:
 /// `μ_i = (λ_i / w_i) / Σ_j (λ_j / w_j)` with `λ` the screen-space barycentrics.
-#[inline]
+#[cfg(test)]
 pub(super) fn perspective_weights(s: &Setup, x: f32, y: f32) -> [f32; 3] {
+    perspective(s, x, y).0
+}
+
+/// [`perspective_weights`] and the `1/Q = 1/Σ_j (λ_j / w_j)` they divide by (which the
+/// attributes' derivatives need too).
+#[inline]
+fn perspective(s: &Setup, x: f32, y: f32) -> ([f32; 3], f32) {
     let (dx, dy) = (x - s.origin[0], y - s.origin[1]);
     let l1 = s.l1[0] * dx + s.l1[1] * dy;
     let l2 = s.l2[0] * dx + s.l2[1] * dy;
     let l0 = 1.0 - l1 - l2;
     let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
     let inv = 1.0 / (q[0] + q[1] + q[2]);
-    q.map(|q| q * inv)
+    (q.map(|q| q * inv), inv)
 }
 
 impl Setup {
     /// The surface of this triangle at pixel position `(x, y)`, with perspective-correct
     /// attributes `attribute = Σ μ_i a_i` (see [`perspective_weights`]); the normal is
     /// flipped on a back face that is drawn. A material that reads UVs or colours gets them
-    /// with their per-pixel derivatives ([`Setup::attributes`]) and its textures sampled.
+    /// with their per-pixel derivatives ([`AttributeTerms`]) and its textures sampled.
     #[inline(always)]
     pub(super) fn surface(&self, x: f32, y: f32, draw: &DrawList) -> Surface {
         let m = &draw.materials[self.material as usize];
-        let mu = perspective_weights(self, x, y);
+        let (mu, inv_q) = perspective(self, x, y);
         let vs = self.v.map(|k| &draw.vertices[k as usize]);
         let position = vs[0].world * mu[0] + vs[1].world * mu[1] + vs[2].world * mu[2];
         let mut normal = vs[0].normal * mu[0] + vs[1].normal * mu[1] + vs[2].normal * mu[2];
@@ -202,7 +209,7 @@ impl Setup {
         if !m.reads_attributes() {
             return Surface::flat(position, normal, m);
         }
-        let a = self.attributes(x, y, mu, vs);
+        let a = AttributeTerms::new(self, vs).at(mu, inv_q);
         let (base, emit) = m.base_and_emit(&a, &draw.textures);
         Surface::new(position, normal, m, base.truncate(), base.w, emit)
     }
@@ -215,25 +222,14 @@ impl Setup {
             return true;
         };
         let m: &Material = &draw.materials[self.material as usize];
-        let mu = perspective_weights(self, x, y);
+        let (mu, inv_q) = perspective(self, x, y);
         let vs = self.v.map(|k| &draw.vertices[k as usize]);
         let alpha = if m.reads_attributes() {
-            m.alpha_at(&self.attributes(x, y, mu, vs), &draw.textures)
+            m.alpha_at(&AttributeTerms::new(self, vs).at(mu, inv_q), &draw.textures)
         } else {
             m.alpha
         };
         alpha >= cutoff
-    }
-
-    /// UVs and colour at `(x, y)` (weights `mu`), and the UVs' screen-space derivatives
-    /// ([`AttributeTerms`]).
-    fn attributes(&self, x: f32, y: f32, mu: [f32; 3], vs: [&Vertex; 3]) -> Attributes {
-        let (dx, dy) = (x - self.origin[0], y - self.origin[1]);
-        let l1 = self.l1[0] * dx + self.l1[1] * dy;
-        let l2 = self.l2[0] * dx + self.l2[1] * dy;
-        let l0 = 1.0 - l1 - l2;
-        let q = l0 * self.iw[0] + l1 * self.iw[1] + l2 * self.iw[2];
-        AttributeTerms::new(self, vs).at(mu, 1.0 / q)
     }
 }
 

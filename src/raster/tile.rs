@@ -150,12 +150,11 @@ fn raster_tile<const S: usize, const MASK: bool>(
     }
 }
 
-/// The coverage of a block's pixels, visited row by row, left to right, a few pixels at a
-/// time: the masks of the next pixels' samples, and steps to the right and down.
+/// The coverage of a block's pixels, visited row by row, left to right: the mask of the
+/// current pixel's samples, and steps to the right and down.
 trait Coverage<const S: usize>: Copy {
-    /// For each of the `G` pixels from the current one on, all ones for each sample inside
-    /// the triangle, else zero.
-    fn masks<const G: usize>(&self) -> [[u32; S]; G];
+    /// All ones for each sample of the current pixel inside the triangle, else zero.
+    fn mask(&self) -> [u32; S];
     /// `G` pixels to the right.
     fn step_x<const G: usize>(&mut self);
     /// To the pixel below.
@@ -168,8 +167,8 @@ struct Inside;
 
 impl<const S: usize> Coverage<S> for Inside {
     #[inline(always)]
-    fn masks<const G: usize>(&self) -> [[u32; S]; G] {
-        [[u32::MAX; S]; G]
+    fn mask(&self) -> [u32; S] {
+        [u32::MAX; S]
     }
     #[inline(always)]
     fn step_x<const G: usize>(&mut self) {}
@@ -177,8 +176,49 @@ impl<const S: usize> Coverage<S> for Inside {
     fn step_y(&mut self) {}
 }
 
+/// The integer an edge function is evaluated in: `i64`, or wrapping `i32` where every
+/// value a block reaches fits (steps may wrap; the sums they lead to do not). An `i64`
+/// edge function never overflows (the guard band bounds it), so wrapping there is plain
+/// arithmetic.
+trait EdgeInt: Copy {
+    fn add(self, o: Self) -> Self;
+    fn times(self, n: usize) -> Self;
+    /// All ones where the sign bits of `a`, `b` and `c` are all clear (`E + bias ≥ 0`).
+    fn inside(a: Self, b: Self, c: Self) -> u32;
+}
+
+impl EdgeInt for i64 {
+    #[inline(always)]
+    fn add(self, o: i64) -> i64 {
+        self.wrapping_add(o)
+    }
+    #[inline(always)]
+    fn times(self, n: usize) -> i64 {
+        self.wrapping_mul(n as i64)
+    }
+    #[inline(always)]
+    fn inside(a: i64, b: i64, c: i64) -> u32 {
+        !(((a | b | c) >> 63) as u32)
+    }
+}
+
+impl EdgeInt for i32 {
+    #[inline(always)]
+    fn add(self, o: i32) -> i32 {
+        self.wrapping_add(o)
+    }
+    #[inline(always)]
+    fn times(self, n: usize) -> i32 {
+        self.wrapping_mul(n as i32)
+    }
+    #[inline(always)]
+    fn inside(a: i32, b: i32, c: i32) -> u32 {
+        !((a | b | c) >> 31) as u32
+    }
+}
+
 /// The three edge functions at each sample of the current pixel, and their steps by one
-/// pixel, in `i64` or (where every value the block reaches fits) in wrapping `i32`.
+/// pixel.
 #[derive(Clone, Copy)]
 struct Edges<T, const S: usize> {
     e: [[T; S]; 3],
@@ -186,51 +226,23 @@ struct Edges<T, const S: usize> {
     sy: [T; 3],
 }
 
-impl<const S: usize> Coverage<S> for Edges<i64, S> {
+impl<T: EdgeInt, const S: usize> Coverage<S> for Edges<T, S> {
     #[inline(always)]
-    fn masks<const G: usize>(&self) -> [[u32; S]; G] {
-        let (e, sx) = (&self.e, &self.sx);
-        std::array::from_fn(|g| {
-            let at = |i: usize, k: usize| e[i][k] + sx[i] * g as i64;
-            // All ones where the sign bit of every edge is clear (E + bias ≥ 0).
-            std::array::from_fn(|k| !(((at(0, k) | at(1, k) | at(2, k)) >> 63) as u32))
-        })
+    fn mask(&self) -> [u32; S] {
+        let e = &self.e;
+        std::array::from_fn(|k| T::inside(e[0][k], e[1][k], e[2][k]))
     }
     #[inline(always)]
     fn step_x<const G: usize>(&mut self) {
         for i in 0..3 {
-            let d = self.sx[i] * G as i64;
-            self.e[i] = std::array::from_fn(|k| self.e[i][k] + d);
+            let d = self.sx[i].times(G);
+            self.e[i] = std::array::from_fn(|k| self.e[i][k].add(d));
         }
     }
     #[inline(always)]
     fn step_y(&mut self) {
         for i in 0..3 {
-            self.e[i] = std::array::from_fn(|k| self.e[i][k] + self.sy[i]);
-        }
-    }
-}
-
-impl<const S: usize> Coverage<S> for Edges<i32, S> {
-    #[inline(always)]
-    fn masks<const G: usize>(&self) -> [[u32; S]; G] {
-        let (e, sx) = (&self.e, &self.sx);
-        std::array::from_fn(|g| {
-            let at = |i: usize, k: usize| e[i][k].wrapping_add(sx[i].wrapping_mul(g as i32));
-            std::array::from_fn(|k| !((at(0, k) | at(1, k) | at(2, k)) >> 31) as u32)
-        })
-    }
-    #[inline(always)]
-    fn step_x<const G: usize>(&mut self) {
-        for i in 0..3 {
-            let d = self.sx[i].wrapping_mul(G as i32);
-            self.e[i] = std::array::from_fn(|k| self.e[i][k].wrapping_add(d));
-        }
-    }
-    #[inline(always)]
-    fn step_y(&mut self) {
-        for i in 0..3 {
-            self.e[i] = std::array::from_fn(|k| self.e[i][k].wrapping_add(self.sy[i]));
+            self.e[i] = std::array::from_fn(|k| self.e[i][k].add(self.sy[i]));
         }
     }
 }
@@ -283,16 +295,14 @@ impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize)
             c1.step_x::<1>();
             let mut px = cx0;
             for ((dst, idst), zc) in dst2.iter_mut().zip(idst2).zip(zcol2) {
-                let [m0] = c0.masks::<1>();
-                let [m1] = c1.masks::<1>();
-                self.pixels([m0, m1], dst, idst, *zc, zr, px, py);
+                self.pixels([c0.mask(), c1.mask()], dst, idst, *zc, zr, px, py);
                 c0.step_x::<2>();
                 c1.step_x::<2>();
                 px += 2;
             }
             if let ([dst], [idst], [zc]) = (dst1, idst1, zcol1) {
                 let (dst, idst) = (std::array::from_mut(dst), std::array::from_mut(idst));
-                self.pixels(c0.masks::<1>(), dst, idst, [*zc], zr, px, py);
+                self.pixels([c0.mask()], dst, idst, [*zc], zr, px, py);
             }
             row.step_y();
         }
