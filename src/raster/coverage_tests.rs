@@ -14,7 +14,7 @@ use super::pipeline::visibility;
 use super::samples::SamplePattern;
 use super::setup::Setup;
 use super::setup::ONE;
-use super::tile::{draw_tile, prepare, tile_rect, BACKGROUND, TILE};
+use super::tile::{draw_tile, prepare, tile_rect, touches, BACKGROUND, TILE};
 
 /// Whether sample `(sx, sy)` (1/4096 px) is inside `s`'s three edges, top-left rule
 /// included, in 128-bit integers.
@@ -123,6 +123,75 @@ proptest! {
         let slow = oracle(&mut b, &vp);
         prop_assert!(fast == slow, "visibility differs at {} samples",
             fast.iter().zip(&slow).filter(|(x, y)| x != y).count());
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Binning leaves a triangle out of a tile of its bounding box only where no sample of
+    /// the tile is inside it (128-bit test of every sample, at 8 samples a pixel).
+    #[test]
+    fn binning_leaves_out_only_tiles_without_covered_samples(
+        tris in proptest::collection::vec(triangle(), 1..8),
+    ) {
+        let vp = Viewport {
+            width: 160,
+            height: 90,
+            near: 0.1,
+            far: 100.0,
+            orthographic: false,
+            pattern: SamplePattern::new(8).unwrap(),
+        };
+        let mut draw = draw_list(&tris, vp.width, vp.height);
+        let p = prepare(&mut draw, &vp);
+        for ty in 0..p.tiles_y {
+            for tx in 0..p.tiles_x {
+                let tile = tile_rect(tx, ty, &vp);
+                let bin = &p.bins[ty * p.tiles_x + tx];
+                for (i, s) in p.setups.iter().enumerate() {
+                    let covers = (tile[1].max(s.bbox[1])..tile[3].min(s.bbox[3])).any(|py| {
+                        (tile[0].max(s.bbox[0])..tile[2].min(s.bbox[2])).any(|px| {
+                            (0..8).any(|k| {
+                                let (sx, sy) = sample(&vp, px, py, k);
+                                inside(s, sx, sy)
+                            })
+                        })
+                    });
+                    prop_assert!(
+                        !covers || bin.contains(&(i as u32)),
+                        "triangle {} covers tile ({}, {}) but is not in its bin", i, tx, ty
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// A triangle whose bounding box is the whole image but that covers only its upper-left
+/// half is left out of the tiles past its diagonal, and kept in the tiles it crosses.
+#[test]
+fn binning_leaves_out_tiles_outside_an_edge() {
+    let vp = Viewport {
+        width: 256,
+        height: 256,
+        near: 0.1,
+        far: 100.0,
+        orthographic: false,
+        pattern: SamplePattern::new(4).unwrap(),
+    };
+    let tri = [(0.0, 0.0, 1.0), (256.0, 0.0, 1.0), (0.0, 256.0, 1.0)];
+    let mut draw = draw_list(&[tri], vp.width, vp.height);
+    let p = prepare(&mut draw, &vp);
+    let s = &p.setups[0];
+    assert_eq!(s.bbox, [0, 0, 256, 256]);
+    let n = (vp.width as usize) / TILE;
+    for ty in 0..n {
+        for tx in 0..n {
+            // Tile (tx, ty) spans [32 tx, 32 tx + 32) in x and y; the diagonal is x + y = 256.
+            let binned = !p.bins[ty * p.tiles_x + tx].is_empty();
+            assert_eq!(binned, tx + ty < n, "tile ({tx}, {ty})");
+            assert_eq!(binned, touches(s, tile_rect(tx, ty, &vp)));
+        }
     }
 }
 

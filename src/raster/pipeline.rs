@@ -46,7 +46,7 @@ use rayon::prelude::*;
 use super::cpu;
 use super::dispatch::dispatch_samples;
 use super::draw::{DrawList, Viewport};
-use super::resolve::resolve_tile;
+use super::resolve::{resolve_tile, store_pixel};
 #[cfg(test)]
 use super::setup::perspective_weights;
 use super::shade::{Batch, Shading};
@@ -157,9 +157,16 @@ fn band_tiles<const S: usize>(
     b: &mut TileBuffers<'_>,
 ) {
     let width = vp.width as usize;
+    let bg = background_rgb8(sh);
     for tx in 0..p.tiles_x {
         let tile = tile_rect(tx, band.ty, vp);
         let bin = band.ty * p.tiles_x + tx;
+        if p.bins[bin].is_empty() && p.blend_bins[bin].is_empty() {
+            // Nothing touches the tile: the background, as the resolve stage would round it
+            // (the eye depth is ∞ already).
+            fill_tile(tile, width, bg, band.pixels);
+            continue;
+        }
         draw_tile::<S>(&p.setups, &p.bins[bin], tile, vp, b.depth, b.ids, draw);
         if !band.depth_out.is_empty() {
             eye_depth::<S>(tile, band.ty, width, vp, b.depth, band.depth_out);
@@ -178,6 +185,26 @@ fn band_tiles<const S: usize>(
             b.acc,
             b.batch,
         );
+    }
+}
+
+/// The background colour in 8 bits, rounded as [`resolve_tile`] rounds a background pixel.
+fn background_rgb8(sh: &Shading) -> [u8; 3] {
+    let mut out = [0u8; 3];
+    store_pixel(sh.background.to_array(), sh.srgb, &mut out);
+    out
+}
+
+/// Sets every pixel of `tile` in `pixels` (its band of RGB8 rows, `width` pixels each) to
+/// `rgb`.
+#[inline(always)]
+fn fill_tile(tile: [i32; 4], width: usize, rgb: [u8; 3], pixels: &mut [u8]) {
+    let tw = (tile[2] - tile[0]) as usize;
+    for py in 0..(tile[3] - tile[1]) as usize {
+        let row = (py * width + tile[0] as usize) * 3;
+        for px in pixels[row..row + tw * 3].as_chunks_mut::<3>().0 {
+            *px = rgb;
+        }
     }
 }
 

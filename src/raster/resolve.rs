@@ -185,6 +185,13 @@ fn store_tile(tile: [i32; 4], vp: &Viewport, srgb: bool, acc: &[[f32; 3]], pixel
     }
 }
 
+/// Rounds one colour to 8 bits as [`store_tile`] does.
+pub(super) fn store_pixel(c: [f32; 3], srgb: bool, out: &mut [u8; 3]) {
+    for (o, c) in out.iter_mut().zip(c) {
+        *o = if srgb { ENCODE8.encode(c) } else { to8(c) };
+    }
+}
+
 /// Composites the blended triangles of `bin` over the resolved tile `acc` (module docs).
 #[allow(clippy::too_many_arguments)]
 fn blend_tile<const S: usize>(
