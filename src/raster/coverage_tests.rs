@@ -296,3 +296,50 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    /// A run's perspective weights in AVX registers are the bits of the lane loop, for the
+    /// set-ups of random triangles (slivers to several hundred pixels, near and far).
+    #[test]
+    fn avx2_run_weights_match_the_lane_loop_bit_for_bit(
+        tris in proptest::collection::vec(triangle(), 1..8),
+        at in proptest::collection::vec((-50i32..250, -50i32..150), 4),
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use super::setup::{weights, weights_avx2};
+            use super::shade::L;
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                eprintln!("skipped: this CPU has no AVX2");
+                return Ok(());
+            }
+            let vp = Viewport {
+                width: 160,
+                height: 90,
+                near: 0.1,
+                far: 100.0,
+                orthographic: false,
+                pattern: SamplePattern::new(1).unwrap(),
+            };
+            let mut draw = draw_list(&tris, vp.width, vp.height);
+            let p = prepare(&mut draw, &vp);
+            for s in &p.setups {
+                for &(px, py) in &at {
+                    let dy = (py as f32 + 0.5) - s.origin[1];
+                    let (mut mu, mut inv) = ([[0.0; 8]; 3], [0.0; 8]);
+                    let (mut mu2, mut inv2): ([L; 3], L) = ([[0.0; 8]; 3], [0.0; 8]);
+                    weights(s, px as f32, dy, &mut mu, &mut inv);
+                    #[allow(unsafe_code)]
+                    // SAFETY: the CPU has AVX2 (checked above).
+                    unsafe { weights_avx2(s, px as f32, dy, &mut mu2, &mut inv2) };
+                    let bits = |a: &[f32]| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    prop_assert_eq!(bits(&inv), bits(&inv2));
+                    for k in 0..3 {
+                        prop_assert_eq!(bits(&mu[k]), bits(&mu2[k]));
+                    }
+                }
+            }
+        }
+    }
+}

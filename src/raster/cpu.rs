@@ -3,13 +3,19 @@
 //! and each frame band runs the AVX2 instance when the CPU has it.
 //!
 //! Both instances are the same Rust code: the lane loops of eight `f32` become one 256-bit
-//! register instead of two 128-bit ones. No fused multiply-add is enabled and Rust never
-//! contracts `a · b + c` on its own, so every IEEE operation is the same in both and the
-//! frames are the same bytes (a test renders with both and compares).
+//! register instead of two 128-bit ones. Two kernels are also written out in AVX2
+//! intrinsics, because the compiler vectorises their lane loops across the wrong axis
+//! (pairs of terms, channels) with shuffles between the steps: a run's perspective weights
+//! (`setup::weights_avx2`) and the shading kernel (`shade::avx2::shade_lanes`). They
+//! follow the portable code operation by operation; tests compare their bits with it. No
+//! fused multiply-add is enabled and Rust never contracts `a · b + c` on its own, so every
+//! IEEE operation is the same in both and the frames are the same bytes (a test renders
+//! with both and compares).
 //!
-//! The one `unsafe` block of the crate calls the AVX2 instance
-//! (`pipeline::band_tiles_avx2`) after [`isa`] has found AVX2 with
-//! `is_x86_feature_detected!`, the only requirement of a `target_feature` function.
+//! The `unsafe` blocks call `target_feature` functions (the AVX2 instance
+//! `pipeline::band_tiles_avx2` and the two kernels) after [`isa`] has found AVX2 with
+//! `is_x86_feature_detected!`, the only requirement of a `target_feature` function, and
+//! load and store the kernels' eight-lane arrays.
 //!
 //! `FLIPBOOK_SIMD=portable` in the environment forces the baseline instance (read once per
 //! process), for that comparison and for measuring what the dispatch gains.

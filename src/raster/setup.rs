@@ -353,6 +353,61 @@ fn weigh(v: [f32; 3], mu: &[L; 3], f: f32) -> L {
     std::array::from_fn(|j| (v[0] * mu[0][j] + v[1] * mu[1][j] + v[2] * mu[2][j]) * f)
 }
 
+/// The perspective weights `μ_k` and `1/Q` of [`perspective`] at the pixel centres
+/// `(x0 + j + ½, y)` of a run, `dy = y − origin_y`, lane by lane: the same IEEE operations
+/// in the same order (the row terms `l·dy`, the same in every lane, computed once).
+#[inline(always)]
+pub(super) fn weights(s: &Setup, x0: f32, dy: f32, mu: &mut [L; 3], inv_q: &mut L) {
+    let (c1, c2) = (s.l1[1] * dy, s.l2[1] * dy);
+    for j in 0..RUN {
+        let dx = (x0 + j as f32) + 0.5 - s.origin[0];
+        let l1 = s.l1[0] * dx + c1;
+        let l2 = s.l2[0] * dx + c2;
+        let l0 = 1.0 - l1 - l2;
+        let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
+        let inv = 1.0 / (q[0] + q[1] + q[2]);
+        inv_q[j] = inv;
+        for k in 0..3 {
+            mu[k][j] = q[k] * inv;
+        }
+    }
+}
+
+/// [`weights`] in AVX registers, written out: the compiler, given the lane loop, vectorises
+/// across the pairs `l1`, `l2` instead of the lanes, with a shuffle for every other
+/// instruction. The same operations (no fused multiply-add), so the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn weights_avx2(s: &Setup, x0: f32, dy: f32, mu: &mut [L; 3], inv_q: &mut L) {
+    use std::arch::x86_64::*;
+    let set = _mm256_set1_ps;
+    let (c1, c2) = (set(s.l1[1] * dy), set(s.l2[1] * dy));
+    let j = _mm256_setr_ps(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0);
+    let dx = _mm256_sub_ps(
+        _mm256_add_ps(_mm256_add_ps(set(x0), j), set(0.5)),
+        set(s.origin[0]),
+    );
+    let l1 = _mm256_add_ps(_mm256_mul_ps(set(s.l1[0]), dx), c1);
+    let l2 = _mm256_add_ps(_mm256_mul_ps(set(s.l2[0]), dx), c2);
+    let l0 = _mm256_sub_ps(_mm256_sub_ps(set(1.0), l1), l2);
+    let q0 = _mm256_mul_ps(l0, set(s.iw[0]));
+    let q1 = _mm256_mul_ps(l1, set(s.iw[1]));
+    let q2 = _mm256_mul_ps(l2, set(s.iw[2]));
+    let inv = _mm256_div_ps(set(1.0), _mm256_add_ps(_mm256_add_ps(q0, q1), q2));
+    let store = |out: &mut L, v: __m256| {
+        #[allow(unsafe_code)]
+        // SAFETY: `out` is eight `f32`s, what an unaligned 256-bit store writes.
+        unsafe {
+            _mm256_storeu_ps(out.as_mut_ptr(), v);
+        }
+    };
+    store(inv_q, inv);
+    store(&mut mu[0], _mm256_mul_ps(q0, inv));
+    store(&mut mu[1], _mm256_mul_ps(q1, inv));
+    store(&mut mu[2], _mm256_mul_ps(q2, inv));
+}
+
 /// Pixels of a run in [`Corners::lanes`]: one triangle's pixels interpolated side by side,
 /// one a shading lane.
 pub(super) const RUN: usize = LANES;
@@ -430,18 +485,19 @@ impl Corners {
         // `(px + j) as f32`, exactly (both are integers below 2^24), without a conversion
         // per lane.
         let x0 = px as f32;
-        for j in 0..RUN {
-            let dx = (x0 + j as f32) + 0.5 - s.origin[0];
-            let l1 = s.l1[0] * dx + s.l1[1] * dy;
-            let l2 = s.l2[0] * dx + s.l2[1] * dy;
-            let l0 = 1.0 - l1 - l2;
-            let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
-            let inv = 1.0 / (q[0] + q[1] + q[2]);
-            inv_q[j] = inv;
-            for k in 0..3 {
-                mu[k][j] = q[k] * inv;
+        #[cfg(target_arch = "x86_64")]
+        if super::cpu::isa() == super::cpu::Isa::Avx2 {
+            #[allow(unsafe_code)]
+            // SAFETY: a `target_feature` function needs only the CPU to have the feature,
+            // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+            unsafe {
+                weights_avx2(s, x0, dy, &mut mu, &mut inv_q);
             }
+        } else {
+            weights(s, x0, dy, &mut mu, &mut inv_q);
         }
+        #[cfg(not(target_arch = "x86_64"))]
+        weights(s, x0, dy, &mut mu, &mut inv_q);
         let flip = if s.flip { -1.0 } else { 1.0 };
         // One channel at a time into a whole lane array: written as one loop over channels
         // and lanes, the compiler vectorises across the three channels instead of the lanes.

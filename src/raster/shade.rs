@@ -261,6 +261,61 @@ fn normalize(v: &mut [L; 3]) {
 /// compiles to SIMD.
 #[inline(always)]
 pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
+    #[cfg(target_arch = "x86_64")]
+    if super::cpu::isa() == super::cpu::Isa::Avx2 {
+        #[allow(unsafe_code)]
+        // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
+        // `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+        return unsafe { avx2::shade_lanes(s, used, sh) };
+    }
+    shade_lanes_portable(s, used, sh)
+}
+
+/// Whether every used lane of `s` has the same shininess, a whole number in 0..=1024 (then
+/// `x^e` is computed by squaring, side by side; else per lane by [`pow`]). Bits, not values:
+/// they differ only for NaN (not a whole number either way) and ±0 (x⁰ = 1 by either path).
+/// Branch-free over the lanes (lanes past `used` may hold another exponent).
+#[inline(always)]
+fn same_int_exponent(s: &Lanes, used: usize) -> bool {
+    let shin0 = s.shininess[0];
+    let mut same = true;
+    for i in 0..LANES {
+        same &= (i >= used) | (s.shininess[i].to_bits() == shin0.to_bits());
+    }
+    same && (0.0..=1024.0).contains(&shin0) && (shin0 as u32) as f32 == shin0
+}
+
+/// The direction to `light` and its radiance at each used lane of `s` (0 past `used`): the
+/// same numbers in every lane for a directional light.
+#[inline(always)]
+fn incident_lanes(light: &PunctualLight, s: &Lanes, used: usize) -> ([L; 3], [L; 3]) {
+    let mut l = [[0.0; LANES]; 3];
+    let mut e = [[0.0; LANES]; 3];
+    if light.kind == LightKind::Directional {
+        // `light.incident` for a directional light, inline: a call here would spill
+        // every lane array.
+        let (ld, ed) = (-light.direction, light.color);
+        for c in 0..3 {
+            l[c] = [ld[c]; LANES];
+            e[c] = [ed[c]; LANES];
+        }
+    } else {
+        for i in 0..used {
+            let p = Vec3::new(s.p[0][i], s.p[1][i], s.p[2][i]);
+            let (li, ei) = light.incident(p);
+            for c in 0..3 {
+                l[c][i] = li[c];
+                e[c][i] = ei[c];
+            }
+        }
+    }
+    (l, e)
+}
+
+/// [`shade_lanes`] in lane arrays, which the compiler vectorises: the portable instance,
+/// and the definition [`avx2::shade_lanes`] follows operation by operation.
+#[inline(always)]
+fn shade_lanes_portable(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
     let mut n = s.nrm;
     normalize(&mut n);
     let mut v = [[0.0; LANES]; 3];
@@ -277,37 +332,9 @@ pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
         }
     }
     let shin0 = s.shininess[0];
-    // Branch-free over the lanes (lanes past `used` may hold another exponent). Bits, not
-    // values: they differ only for NaN (not a whole number either way) and ±0 (x⁰ = 1 by
-    // either path).
-    let mut same = true;
-    for i in 0..LANES {
-        same &= (i >= used) | (s.shininess[i].to_bits() == shin0.to_bits());
-    }
-    let same_int_exponent =
-        same && (0.0..=1024.0).contains(&shin0) && (shin0 as u32) as f32 == shin0;
+    let same_int_exponent = same_int_exponent(s, used);
     for light in &sh.lights {
-        // L and E per lane: the same numbers in every lane for a directional light.
-        let mut l = [[0.0; LANES]; 3];
-        let mut e = [[0.0; LANES]; 3];
-        if light.kind == LightKind::Directional {
-            // `light.incident` for a directional light, inline: a call here would spill
-            // every lane array.
-            let (ld, ed) = (-light.direction, light.color);
-            for c in 0..3 {
-                l[c] = [ld[c]; LANES];
-                e[c] = [ed[c]; LANES];
-            }
-        } else {
-            for i in 0..used {
-                let p = Vec3::new(s.p[0][i], s.p[1][i], s.p[2][i]);
-                let (li, ei) = light.incident(p);
-                for c in 0..3 {
-                    l[c][i] = li[c];
-                    e[c][i] = ei[c];
-                }
-            }
-        }
+        let (l, e) = incident_lanes(light, s, used);
         let mut ndl: L = [0.0; LANES];
         let mut h = [[0.0; LANES]; 3];
         for i in 0..LANES {
@@ -440,6 +467,138 @@ impl Batch {
             }
         }
         self.n = 0;
+    }
+}
+
+/// [`shade_lanes`] written out in AVX registers, operation by operation as
+/// [`shade_lanes_portable`] (the same IEEE operations in the same order, no fused
+/// multiply-add, so the same bits). Given the lane arrays, the compiler vectorises parts of
+/// the kernel across channels or pairs of terms instead of across the lanes, with shuffles
+/// and store-to-load round trips between them; written out, every step is one instruction
+/// for eight lanes.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::*;
+
+    use super::{incident_lanes, pow, same_int_exponent, Lanes, Shading, L, LANES};
+
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn load(a: &L) -> __m256 {
+        #[allow(unsafe_code)]
+        // SAFETY: `a` is eight `f32`s, what an unaligned 256-bit load reads.
+        unsafe {
+            _mm256_loadu_ps(a.as_ptr())
+        }
+    }
+
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn store(v: __m256) -> L {
+        let mut a = [0.0; LANES];
+        #[allow(unsafe_code)]
+        // SAFETY: `a` is eight `f32`s, what an unaligned 256-bit store writes.
+        unsafe {
+            _mm256_storeu_ps(a.as_mut_ptr(), v);
+        }
+        a
+    }
+
+    /// `(a₀·b₀ + a₁·b₁) + a₂·b₂` per lane.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn dot(a: &[__m256; 3], b: &[__m256; 3]) -> __m256 {
+        _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(a[0], b[0]), _mm256_mul_ps(a[1], b[1])),
+            _mm256_mul_ps(a[2], b[2]),
+        )
+    }
+
+    /// `super::normalize`: `v · r` with `r = 1/√(v·v)` where that is finite and positive,
+    /// else 0 (the bits of `r` minus one, unsigned, below `0x7f7f_ffff`; compared signed
+    /// after flipping the top bit).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn normalize(v: [__m256; 3]) -> [__m256; 3] {
+        let len = _mm256_sqrt_ps(dot(&v, &v));
+        let inv = _mm256_div_ps(_mm256_set1_ps(1.0), len);
+        let top = _mm256_set1_epi32(i32::MIN);
+        let b = _mm256_xor_si256(
+            _mm256_sub_epi32(_mm256_castps_si256(inv), _mm256_set1_epi32(1)),
+            top,
+        );
+        let limit = _mm256_xor_si256(_mm256_set1_epi32(0x7f7f_ffff), top);
+        let keep = _mm256_cmpgt_epi32(limit, b);
+        let r = _mm256_and_ps(inv, _mm256_castsi256_ps(keep));
+        v.map(|c| _mm256_mul_ps(c, r))
+    }
+
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
+        let zero = _mm256_setzero_ps();
+        let one = _mm256_set1_ps(1.0);
+        let n = normalize(s.nrm.each_ref().map(|a| load(a)));
+        let p = s.p.each_ref().map(|a| load(a));
+        let v = normalize(std::array::from_fn(|c| {
+            _mm256_sub_ps(_mm256_set1_ps(sh.eye[c]), p[c])
+        }));
+        let albedo = s.albedo.each_ref().map(|a| load(a));
+        let ambient = _mm256_set1_ps(sh.ambient);
+        let mut col = albedo.map(|a| _mm256_mul_ps(a, ambient));
+        let (kd, ks, km) = (load(&s.kd), load(&s.ks), load(&s.km));
+        let spec_cosine = _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s.spec_cosine), zero);
+        let shin0 = s.shininess[0];
+        let same_int_exponent = same_int_exponent(s, used);
+        for light in &sh.lights {
+            let (l, e) = incident_lanes(light, s, used);
+            let (l, e) = (l.each_ref().map(|a| load(a)), e.each_ref().map(|a| load(a)));
+            let ndl = dot(&n, &l);
+            let h = normalize(std::array::from_fn(|c| _mm256_add_ps(l[c], v[c])));
+            // `max(x, 0)`: the second operand where either is NaN, as `f32::max`.
+            let nh = _mm256_max_ps(dot(&n, &h), zero);
+            let mut spec = if same_int_exponent {
+                let mut k = shin0 as u32;
+                let (mut base, mut out) = (nh, one);
+                while k > 0 {
+                    if k & 1 == 1 {
+                        out = _mm256_mul_ps(out, base);
+                    }
+                    base = _mm256_mul_ps(base, base);
+                    k >>= 1;
+                }
+                out
+            } else {
+                let nh = store(nh);
+                load(&std::array::from_fn(|i| pow(nh[i], s.shininess[i])))
+            };
+            spec = _mm256_mul_ps(spec, _mm256_blendv_ps(one, ndl, spec_cosine));
+            let lit = _mm256_cmp_ps::<_CMP_GT_OQ>(ndl, zero);
+            for c in 0..3 {
+                let d = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(kd, albedo[c]), e[c]), ndl);
+                let sp = _mm256_mul_ps(
+                    _mm256_mul_ps(_mm256_add_ps(ks, _mm256_mul_ps(km, albedo[c])), e[c]),
+                    spec,
+                );
+                let d = _mm256_and_ps(d, lit);
+                let sp = _mm256_and_ps(sp, lit);
+                col[c] = _mm256_add_ps(_mm256_add_ps(col[c], d), sp);
+            }
+        }
+        let emit = s.emit.each_ref().map(|a| load(a));
+        for c in 0..3 {
+            // `clamp(x, 0, 1)`, NaN kept: `max(0, x)` and `min(1, x)` return `x` when it is
+            // NaN (their second operand).
+            let x = _mm256_add_ps(col[c], emit[c]);
+            col[c] = _mm256_min_ps(one, _mm256_max_ps(zero, x));
+        }
+        let unlit = _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s.unlit), zero);
+        if _mm256_movemask_ps(unlit) != 0 {
+            for c in 0..3 {
+                col[c] = _mm256_blendv_ps(col[c], albedo[c], unlit);
+            }
+        }
+        col.map(|c| store(c))
     }
 }
 

@@ -135,3 +135,47 @@ fn weights_scale_the_shaded_colour_into_the_accumulator() {
         assert!((acc[0][c] - 0.75 * m.color[c]).abs() < 1e-6);
     }
 }
+
+proptest! {
+    /// The AVX2 kernel gives the bits of the portable one: random batches, mixed or shared
+    /// exponents, all light kinds, unlit lanes, and zero normals (normalised to 0).
+    #[test]
+    fn avx2_kernel_matches_the_portable_one_bit_for_bit(
+        mut surfaces in prop::collection::vec(surface(), 1..=LANES),
+        same_exponent in any::<bool>(),
+        zero_normal in prop::option::of(0..LANES),
+        sh in shading(),
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                eprintln!("skipped: this CPU has no AVX2");
+                return Ok(());
+            }
+            if same_exponent {
+                let e = surfaces[0].shininess.round().max(1.0);
+                for s in &mut surfaces {
+                    s.shininess = e;
+                }
+            }
+            if let Some(i) = zero_normal.filter(|&i| i < surfaces.len()) {
+                surfaces[i].normal = Vec3::ZERO;
+            }
+            let mut batch = Batch::new();
+            for (i, s) in surfaces.iter().enumerate() {
+                batch.push(s, i, 1.0);
+            }
+            let used = surfaces.len();
+            let want = shade_lanes_portable(&batch.lanes, used, &sh);
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has AVX2 (checked above).
+            let got = unsafe { avx2::shade_lanes(&batch.lanes, used, &sh) };
+            for c in 0..3 {
+                for i in 0..used {
+                    prop_assert_eq!(got[c][i].to_bits(), want[c][i].to_bits(),
+                        "lane {} channel {}: {:?}", i, c, surfaces[i]);
+                }
+            }
+        }
+    }
+}
