@@ -3,17 +3,18 @@
 //! and each frame band runs the AVX2 instance when the CPU has it.
 //!
 //! Both instances are the same Rust code: the lane loops of eight `f32` become one 256-bit
-//! register instead of two 128-bit ones. Two kernels are also written out in AVX2
+//! register instead of two 128-bit ones. Three kernels are also written out in AVX2
 //! intrinsics, because the compiler vectorises their lane loops across the wrong axis
 //! (pairs of terms, channels) with shuffles between the steps: a run's perspective weights
-//! (`setup::weights_avx2`) and the shading kernel (`shade::avx2::shade_lanes`). They
-//! follow the portable code operation by operation; tests compare their bits with it. No
+//! (`setup::weights_avx2`), the shading kernel (`shade::avx2::shade_lanes`) and the store
+//! of a run's colours into its pixels (`resolve::store_run_avx2`). They follow the
+//! portable code operation by operation; tests compare their bits with it. No
 //! fused multiply-add is enabled and Rust never contracts `a · b + c` on its own, so every
 //! IEEE operation is the same in both and the frames are the same bytes (a test renders
 //! with both and compares).
 //!
 //! The `unsafe` blocks call `target_feature` functions (the AVX2 instance
-//! `pipeline::band_tiles_avx2` and the two kernels) after [`isa`] has found AVX2 with
+//! `pipeline::band_tiles_avx2` and the three kernels) after [`isa`] has found AVX2 with
 //! `is_x86_feature_detected!`, the only requirement of a `target_feature` function, and
 //! load and store the kernels' eight-lane arrays.
 //!

@@ -23,7 +23,7 @@
 
 use super::draw::{DrawList, Viewport};
 use super::setup::{Corners, Setup, RUN};
-use super::shade::{blinn_phong, shade_lanes, Batch, Shading};
+use super::shade::{blinn_phong, shade_lanes, Batch, Shading, L};
 use super::tile::{covered, BACKGROUND, TILE};
 use crate::texture::ENCODE8;
 
@@ -109,8 +109,12 @@ pub(super) fn resolve_tile<const S: usize>(
                 let s = &setups[first as usize];
                 corners.load(first, s, draw);
                 let col = shade_lanes(corners.lanes(s, px, py, n, draw), n, sh);
-                for j in 0..n {
-                    acc[target + j] = [col[0][j], col[1][j], col[2][j]];
+                if n == RUN {
+                    store_run(&col, &mut acc[target..target + RUN]);
+                } else {
+                    for j in 0..n {
+                        acc[target + j] = [col[0][j], col[1][j], col[2][j]];
+                    }
                 }
                 px += n as i32;
                 continue;
@@ -158,6 +162,70 @@ pub(super) fn resolve_tile<const S: usize>(
         blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
     }
     store_tile(tile, vp, sh.srgb, acc, pixels);
+}
+
+/// Writes a full run's colours (channels by lane) into its pixels, `[r, g, b]` each.
+#[inline(always)]
+fn store_run(col: &[L; 3], out: &mut [[f32; 3]]) {
+    #[cfg(target_arch = "x86_64")]
+    if super::cpu::isa() == super::cpu::Isa::Avx2 {
+        #[allow(unsafe_code)]
+        // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
+        // `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+        unsafe {
+            store_run_avx2(col, out);
+        }
+        return;
+    }
+    for (j, o) in out.iter_mut().enumerate() {
+        *o = [col[0][j], col[1][j], col[2][j]];
+    }
+}
+
+/// [`store_run`] as three 256-bit stores: the eight lanes of each channel permuted into
+/// their places in the interleaved `r g b` sequence and blended (the compiler, given the
+/// loop, moved the 24 values one or two at a time).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn store_run_avx2(col: &[L; 3], out: &mut [[f32; 3]]) {
+    use std::arch::x86_64::*;
+    assert_eq!(out.len(), RUN);
+    #[allow(unsafe_code)]
+    // SAFETY: `col` is three arrays of eight `f32`s, and `out` 24 contiguous `f32`s (its
+    // length is checked): what the unaligned loads and stores read and write.
+    unsafe {
+        let [r, g, b] = col.each_ref().map(|c| _mm256_loadu_ps(c.as_ptr()));
+        let idx = |a: [i32; 8]| _mm256_setr_epi32(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+        let perm = |v: __m256, a: [i32; 8]| _mm256_permutevar8x32_ps(v, idx(a));
+        // Output k holds floats 8k..8k+8 of r0 g0 b0 r1 g1 b1 …; lane j of it is channel
+        // (8k + j) mod 3 of pixel ⌊(8k + j)/3⌋. Blend masks select g (0x92, 0x24, 0x49) and
+        // b (0x24, 0x49, 0x92) lanes.
+        let o0 = _mm256_blend_ps::<0x24>(
+            _mm256_blend_ps::<0x92>(
+                perm(r, [0, 0, 0, 1, 0, 0, 2, 0]),
+                perm(g, [0, 0, 0, 0, 1, 0, 0, 2]),
+            ),
+            perm(b, [0, 0, 0, 0, 0, 1, 0, 0]),
+        );
+        let o1 = _mm256_blend_ps::<0x49>(
+            _mm256_blend_ps::<0x24>(
+                perm(r, [0, 3, 0, 0, 4, 0, 0, 5]),
+                perm(g, [0, 0, 3, 0, 0, 4, 0, 0]),
+            ),
+            perm(b, [2, 0, 0, 3, 0, 0, 4, 0]),
+        );
+        let o2 = _mm256_blend_ps::<0x92>(
+            _mm256_blend_ps::<0x49>(
+                perm(r, [0, 0, 6, 0, 0, 7, 0, 0]),
+                perm(g, [5, 0, 0, 6, 0, 0, 7, 0]),
+            ),
+            perm(b, [0, 5, 0, 0, 6, 0, 0, 7]),
+        );
+        let p = out.as_mut_ptr().cast::<f32>();
+        _mm256_storeu_ps(p, o0);
+        _mm256_storeu_ps(p.add(8), o1);
+        _mm256_storeu_ps(p.add(16), o2);
+    }
 }
 
 /// Rounds a tile's accumulated colours to 8 bits (as stored, or sRGB-encoded when `srgb`)
@@ -251,7 +319,20 @@ fn blend_tile<const S: usize>(
 
 #[cfg(test)]
 mod tests {
-    use super::{to8, to8_reference};
+    use super::{store_run, to8, to8_reference, RUN};
+
+    /// A full run's colours land in their pixels, every channel of every lane in its place
+    /// (24 distinct values), with AVX2 when the CPU has it and with the loop otherwise.
+    #[test]
+    fn store_run_interleaves_channels_by_pixel() {
+        let col: [[f32; RUN]; 3] =
+            std::array::from_fn(|c| std::array::from_fn(|j| (10 * j + c) as f32));
+        let mut out = [[-1.0f32; 3]; RUN];
+        store_run(&col, &mut out);
+        for (j, px) in out.iter().enumerate() {
+            assert_eq!(*px, [0, 1, 2].map(|c| (10 * j + c) as f32), "pixel {j}");
+        }
+    }
 
     /// Every float in [½, 1 + 1/64] (8.5 million bit patterns), every 101st below, every 1009th
     /// negative one, the

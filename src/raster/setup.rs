@@ -446,8 +446,9 @@ impl Corners {
         }
     }
 
-    /// Loads triangle `id` (setup `s`) unless it is the one already loaded.
-    #[inline]
+    /// Loads triangle `id` (setup `s`) unless it is the one already loaded. (Inlined: the
+    /// call was 2 % of a W1 frame.)
+    #[inline(always)]
     pub(super) fn load(&mut self, id: u32, s: &Setup, draw: &DrawList) {
         if self.id != id {
             self.id = id;

@@ -397,7 +397,7 @@ pub(super) struct Prepared {
 
 /// Clips and sets up every triangle, marks the alpha-tested and blended ones from their
 /// materials, and bins each into the tiles of its bounding box that it may cover
-/// ([`touches`]).
+/// ([`EdgeFunctions::touch`]).
 pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
     let triangles = std::mem::take(&mut draw.triangles);
     let mut setups = setup_all(&triangles, &mut draw.vertices, vp);
@@ -421,10 +421,13 @@ pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
         let target = if s.blend { &mut blend_bins } else { &mut bins };
         // A triangle within one row or column of tiles touches each tile of its box; a
         // larger one is tested tile by tile.
-        let test = tx1 > tx0 && ty1 > ty0;
+        let edges = (tx1 > tx0 && ty1 > ty0).then(|| EdgeFunctions::of(s));
         for ty in ty0..=ty1 {
             for tx in tx0..=tx1 {
-                if !test || touches(s, tile_rect(tx, ty, vp)) {
+                if edges
+                    .as_ref()
+                    .is_none_or(|e| e.touch(s, tile_rect(tx, ty, vp)))
+                {
                     target[ty * tiles_x + tx].push(i as u32);
                 }
             }
@@ -439,28 +442,62 @@ pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
     }
 }
 
-/// Whether triangle `s` may cover a sample of `tile`: false when the part of the tile
-/// inside the triangle's bounding box lies outside one of its edges, the test
-/// [`raster_tile`] applies to each block of the tile (the extremes of an edge function over
-/// a box are at its corners). A tile that fails it has every block skipped there, and every
-/// sample uncovered, so leaving the triangle out of its bin changes nothing but the time.
+/// [`EdgeFunctions::touch`], for tests.
+#[cfg(test)]
 pub(super) fn touches(s: &Setup, tile: [i32; 4]) -> bool {
-    let x0 = s.bbox[0].max(tile[0]);
-    let y0 = s.bbox[1].max(tile[1]);
-    let x1 = s.bbox[2].min(tile[2]);
-    let y1 = s.bbox[3].min(tile[3]);
-    if x0 >= x1 || y0 >= y1 {
-        return false;
+    EdgeFunctions::of(s).touch(s, tile)
+}
+
+/// A triangle's edge functions `E_i(x, y) = A_i·x + B_i·y + C_i` in 1/4096 px, the
+/// top-left bias in `C_i`: the values of [`raster_tile`]'s, exactly (integers).
+struct EdgeFunctions {
+    a: [i64; 3],
+    b: [i64; 3],
+    c: [i64; 3],
+}
+
+impl EdgeFunctions {
+    fn of(s: &Setup) -> EdgeFunctions {
+        let mut e = EdgeFunctions {
+            a: [0; 3],
+            b: [0; 3],
+            c: [0; 3],
+        };
+        for i in 0..3 {
+            let (a, b) = ((i + 1) % 3, (i + 2) % 3);
+            e.a[i] = -(s.y[b] - s.y[a]);
+            e.b[i] = s.x[b] - s.x[a];
+            e.c[i] = s.bias[i] - e.a[i] * s.x[a] - e.b[i] * s.y[a];
+        }
+        e
     }
-    let (ox, oy) = (i64::from(x0) << SUB_BITS, i64::from(y0) << SUB_BITS);
-    let wx = i64::from(x1 - x0) << SUB_BITS;
-    let wy = i64::from(y1 - y0) << SUB_BITS;
-    (0..3).all(|i| {
-        let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-        let (ea, eb) = (-(s.y[b] - s.y[a]), s.x[b] - s.x[a]);
-        let e00 = ea * (ox - s.x[a]) + eb * (oy - s.y[a]) + s.bias[i];
-        e00 + (ea * wx).max(0) + (eb * wy).max(0) >= 0
-    })
+
+    /// Whether triangle `s` (with these edges) may cover a sample of `tile`: false when
+    /// the part of the tile inside the triangle's bounding box lies outside one of its
+    /// edges, the test [`raster_tile`] applies to each block of the tile (the extremes of an
+    /// edge function over a box are at its corners). A tile that fails it has every block
+    /// skipped there, and every sample uncovered, so leaving the triangle out of its bin
+    /// changes nothing but the time.
+    #[inline]
+    fn touch(&self, s: &Setup, tile: [i32; 4]) -> bool {
+        let x0 = s.bbox[0].max(tile[0]);
+        let y0 = s.bbox[1].max(tile[1]);
+        let x1 = s.bbox[2].min(tile[2]);
+        let y1 = s.bbox[3].min(tile[3]);
+        if x0 >= x1 || y0 >= y1 {
+            return false;
+        }
+        let (ox, oy) = (i64::from(x0) << SUB_BITS, i64::from(y0) << SUB_BITS);
+        let wx = i64::from(x1 - x0) << SUB_BITS;
+        let wy = i64::from(y1 - y0) << SUB_BITS;
+        let mut inside = true;
+        for i in 0..3 {
+            let (a, b) = (self.a[i], self.b[i]);
+            let e00 = a * ox + b * oy + self.c[i];
+            inside &= e00 + (a * wx).max(0) + (b * wy).max(0) >= 0;
+        }
+        inside
+    }
 }
 
 /// Pixel rectangle `[x0, x1) × [y0, y1)` of tile `(tx, ty)`.
