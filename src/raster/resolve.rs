@@ -23,7 +23,7 @@
 
 use super::draw::{DrawList, Viewport};
 use super::setup::{Corners, Setup, RUN};
-use super::shade::{blinn_phong, shade_lanes, Batch, Shading, L};
+use super::shade::{blinn_phong, shade_lanes, shade_lanes2, Batch, Shading, L};
 use super::tile::{covered, BACKGROUND, TILE};
 use crate::texture::ENCODE8;
 
@@ -73,7 +73,11 @@ pub(super) fn resolve_tile<const S: usize>(
     let offsets: [(f32, f32); S] = std::array::from_fn(|k| vp.pattern.offset(k));
     let bg = sh.background.to_array();
     let tw = (tile[2] - tile[0]) as usize;
-    let mut corners = Corners::new();
+    // Runs are shaded in pairs (`shade_lanes2`): each of a pair is interpolated into its own
+    // `Corners`, and the first waits in `pending` (its slot, length and first pixel).
+    let mut corners = [Corners::new(), Corners::new()];
+    let mut slot = 0;
+    let mut pending: Option<(usize, usize, usize)> = None;
     let full = |local: usize| {
         let samples = &ids[local * S..local * S + S];
         // Branch-free over the samples (an early exit costs more than the compares).
@@ -107,14 +111,16 @@ pub(super) fn resolve_tile<const S: usize>(
                     n += 1;
                 }
                 let s = &setups[first as usize];
-                corners.load(first, s, draw);
-                let col = shade_lanes(corners.lanes(s, px, py, n, draw), n, sh);
-                if n == RUN {
-                    store_run(&col, &mut acc[target..target + RUN]);
+                corners[slot].load(first, s, draw);
+                corners[slot].lanes(s, px, py, n, draw);
+                if let Some((k, pn, pt)) = pending.take() {
+                    let [a, b] =
+                        shade_lanes2([corners[k].shaded(), corners[slot].shaded()], [pn, n], sh);
+                    put_run(&a, pn, &mut acc[pt..]);
+                    put_run(&b, n, &mut acc[target..]);
                 } else {
-                    for j in 0..n {
-                        acc[target + j] = [col[0][j], col[1][j], col[2][j]];
-                    }
+                    pending = Some((slot, n, target));
+                    slot ^= 1;
                 }
                 px += n as i32;
                 continue;
@@ -157,11 +163,28 @@ pub(super) fn resolve_tile<const S: usize>(
             px += 1;
         }
     }
+    if let Some((k, n, target)) = pending {
+        let col = shade_lanes(corners[k].shaded(), n, sh);
+        put_run(&col, n, &mut acc[target..]);
+    }
     batch.flush(sh, acc);
     if !blend_bin.is_empty() {
         blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
     }
     store_tile(tile, vp, sh.srgb, acc, pixels);
+}
+
+/// Writes the colours of a run of `n` pixels (channels by lane) into its pixels, the
+/// first `n` of `out`.
+#[inline(always)]
+fn put_run(col: &[L; 3], n: usize, out: &mut [[f32; 3]]) {
+    if n == RUN {
+        store_run(col, &mut out[..RUN]);
+    } else {
+        for (j, o) in out[..n].iter_mut().enumerate() {
+            *o = [col[0][j], col[1][j], col[2][j]];
+        }
+    }
 }
 
 /// Writes a full run's colours (channels by lane) into its pixels, `[r, g, b]` each.

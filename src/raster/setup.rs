@@ -446,6 +446,12 @@ impl Corners {
         }
     }
 
+    /// The lanes of the run last interpolated by [`Corners::lanes`].
+    #[inline(always)]
+    pub(super) fn shaded(&self) -> &Lanes {
+        &self.lanes
+    }
+
     /// Loads triangle `id` (setup `s`) unless it is the one already loaded. (Inlined: the
     /// call was 2 % of a W1 frame.)
     #[inline(always)]

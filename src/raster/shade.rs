@@ -271,6 +271,20 @@ pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
     shade_lanes_portable(s, used, sh)
 }
 
+/// [`shade_lanes`] for two sets of lanes at once (the resolve stage's runs, in pairs): the
+/// same colours, bit for bit, as two calls; with AVX2 the two sets go side by side.
+#[inline(always)]
+pub(super) fn shade_lanes2(s: [&Lanes; 2], used: [usize; 2], sh: &Shading) -> [[L; 3]; 2] {
+    #[cfg(target_arch = "x86_64")]
+    if super::cpu::isa() == super::cpu::Isa::Avx2 {
+        #[allow(unsafe_code)]
+        // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
+        // `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+        return unsafe { avx2::shade_lanes2(s, used, sh) };
+    }
+    [0, 1].map(|k| shade_lanes_portable(s[k], used[k], sh))
+}
+
 /// Whether every used lane of `s` has the same shininess, a whole number in 0..=1024 (then
 /// `x^e` is computed by squaring, side by side; else per lane by [`pow`]). Bits, not values:
 /// they differ only for NaN (not a whole number either way) and ±0 (x⁰ = 1 by either path).
@@ -533,72 +547,127 @@ mod avx2 {
         v.map(|c| _mm256_mul_ps(c, r))
     }
 
+    /// [`super::shade_lanes`] for one set of lanes.
     #[target_feature(enable = "avx2")]
     #[inline]
     pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
+        let [col] = shade([s], [used], sh);
+        col
+    }
+
+    /// [`super::shade_lanes2`]: two independent sets of lanes, step by step side by side,
+    /// so that the processor overlaps their chains of dependent operations (square roots,
+    /// divisions, powers); each set's operations are those of [`shade_lanes`].
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    pub(super) fn shade_lanes2(s: [&Lanes; 2], used: [usize; 2], sh: &Shading) -> [[L; 3]; 2] {
+        shade(s, used, sh)
+    }
+
+    /// The kernel for `N` sets of lanes.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn shade<const N: usize>(s: [&Lanes; N], used: [usize; N], sh: &Shading) -> [[L; 3]; N] {
         let zero = _mm256_setzero_ps();
         let one = _mm256_set1_ps(1.0);
-        let n = normalize(s.nrm.each_ref().map(|a| load(a)));
-        let p = s.p.each_ref().map(|a| load(a));
-        let v = normalize(std::array::from_fn(|c| {
-            _mm256_sub_ps(_mm256_set1_ps(sh.eye[c]), p[c])
-        }));
-        let albedo = s.albedo.each_ref().map(|a| load(a));
+        let each = |a: &[L; 3]| a.each_ref().map(|a| load(a));
+        let n: [[__m256; 3]; N] = std::array::from_fn(|k| normalize(each(&s[k].nrm)));
+        let v: [[__m256; 3]; N] = std::array::from_fn(|k| {
+            let p = each(&s[k].p);
+            normalize(std::array::from_fn(|c| {
+                _mm256_sub_ps(_mm256_set1_ps(sh.eye[c]), p[c])
+            }))
+        });
+        let albedo: [[__m256; 3]; N] = std::array::from_fn(|k| each(&s[k].albedo));
         let ambient = _mm256_set1_ps(sh.ambient);
-        let mut col = albedo.map(|a| _mm256_mul_ps(a, ambient));
-        let (kd, ks, km) = (load(&s.kd), load(&s.ks), load(&s.km));
-        let spec_cosine = _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s.spec_cosine), zero);
-        let shin0 = s.shininess[0];
-        let same_int_exponent = same_int_exponent(s, used);
+        let mut col: [[__m256; 3]; N] =
+            std::array::from_fn(|k| albedo[k].map(|a| _mm256_mul_ps(a, ambient)));
+        let terms: [[__m256; 3]; N] =
+            std::array::from_fn(|k| [load(&s[k].kd), load(&s[k].ks), load(&s[k].km)]);
+        let spec_cosine: [__m256; N] =
+            std::array::from_fn(|k| _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s[k].spec_cosine), zero));
+        // The whole exponent of each set that is raised by squaring.
+        let exponent: [Option<u32>; N] = std::array::from_fn(|k| {
+            same_int_exponent(s[k], used[k]).then_some(s[k].shininess[0] as u32)
+        });
         for light in &sh.lights {
-            let (l, e) = incident_lanes(light, s, used);
-            let (l, e) = (l.each_ref().map(|a| load(a)), e.each_ref().map(|a| load(a)));
-            let ndl = dot(&n, &l);
-            let h = normalize(std::array::from_fn(|c| _mm256_add_ps(l[c], v[c])));
+            let le: [([__m256; 3], [__m256; 3]); N] = std::array::from_fn(|k| {
+                let (l, e) = incident_lanes(light, s[k], used[k]);
+                (each(&l), each(&e))
+            });
+            let ndl: [__m256; N] = std::array::from_fn(|k| dot(&n[k], &le[k].0));
+            let h: [[__m256; 3]; N] = std::array::from_fn(|k| {
+                normalize(std::array::from_fn(|c| _mm256_add_ps(le[k].0[c], v[k][c])))
+            });
             // `max(x, 0)`: the second operand where either is NaN, as `f32::max`.
-            let nh = _mm256_max_ps(dot(&n, &h), zero);
-            let mut spec = if same_int_exponent {
-                let mut k = shin0 as u32;
-                let (mut base, mut out) = (nh, one);
+            let nh: [__m256; N] = std::array::from_fn(|k| _mm256_max_ps(dot(&n[k], &h[k]), zero));
+            let mut spec: [__m256; N] = [one; N];
+            if let Some(e) = exponent[0].filter(|&e| exponent.iter().all(|&x| x == Some(e))) {
+                // One exponent for every set: one loop, the sets' squarings side by side.
+                let (mut k, mut base) = (e, nh);
                 while k > 0 {
                     if k & 1 == 1 {
-                        out = _mm256_mul_ps(out, base);
+                        spec = std::array::from_fn(|j| _mm256_mul_ps(spec[j], base[j]));
                     }
-                    base = _mm256_mul_ps(base, base);
+                    base = base.map(|b| _mm256_mul_ps(b, b));
                     k >>= 1;
                 }
-                out
             } else {
-                let nh = store(nh);
-                load(&std::array::from_fn(|i| pow(nh[i], s.shininess[i])))
-            };
-            spec = _mm256_mul_ps(spec, _mm256_blendv_ps(one, ndl, spec_cosine));
-            let lit = _mm256_cmp_ps::<_CMP_GT_OQ>(ndl, zero);
-            for c in 0..3 {
-                let d = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(kd, albedo[c]), e[c]), ndl);
-                let sp = _mm256_mul_ps(
-                    _mm256_mul_ps(_mm256_add_ps(ks, _mm256_mul_ps(km, albedo[c])), e[c]),
-                    spec,
-                );
-                let d = _mm256_and_ps(d, lit);
-                let sp = _mm256_and_ps(sp, lit);
-                col[c] = _mm256_add_ps(_mm256_add_ps(col[c], d), sp);
+                for j in 0..N {
+                    spec[j] = match exponent[j] {
+                        Some(mut k) => {
+                            let (mut base, mut out) = (nh[j], one);
+                            while k > 0 {
+                                if k & 1 == 1 {
+                                    out = _mm256_mul_ps(out, base);
+                                }
+                                base = _mm256_mul_ps(base, base);
+                                k >>= 1;
+                            }
+                            out
+                        }
+                        None => {
+                            let x = store(nh[j]);
+                            load(&std::array::from_fn(|i| pow(x[i], s[j].shininess[i])))
+                        }
+                    };
+                }
+            }
+            for j in 0..N {
+                let [kd, ks, km] = terms[j];
+                let (e, ndl) = (&le[j].1, ndl[j]);
+                let spec = _mm256_mul_ps(spec[j], _mm256_blendv_ps(one, ndl, spec_cosine[j]));
+                let lit = _mm256_cmp_ps::<_CMP_GT_OQ>(ndl, zero);
+                for c in 0..3 {
+                    let a = albedo[j][c];
+                    let d = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(kd, a), e[c]), ndl);
+                    let sp = _mm256_mul_ps(
+                        _mm256_mul_ps(_mm256_add_ps(ks, _mm256_mul_ps(km, a)), e[c]),
+                        spec,
+                    );
+                    let d = _mm256_and_ps(d, lit);
+                    let sp = _mm256_and_ps(sp, lit);
+                    col[j][c] = _mm256_add_ps(_mm256_add_ps(col[j][c], d), sp);
+                }
             }
         }
-        let emit = s.emit.each_ref().map(|a| load(a));
-        for c in 0..3 {
-            // `clamp(x, 0, 1)`, NaN kept: `max(0, x)` and `min(1, x)` return `x` when it is
-            // NaN (their second operand).
-            let x = _mm256_add_ps(col[c], emit[c]);
-            col[c] = _mm256_min_ps(one, _mm256_max_ps(zero, x));
-        }
-        let unlit = _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s.unlit), zero);
-        if _mm256_movemask_ps(unlit) != 0 {
+        std::array::from_fn(|j| {
+            let emit = each(&s[j].emit);
+            let mut out = [[0.0; LANES]; 3];
+            let unlit = _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s[j].unlit), zero);
+            let any_unlit = _mm256_movemask_ps(unlit) != 0;
             for c in 0..3 {
-                col[c] = _mm256_blendv_ps(col[c], albedo[c], unlit);
+                // `clamp(x, 0, 1)`, NaN kept: `max(0, x)` and `min(1, x)` return `x` when it
+                // is NaN (their second operand).
+                let x = _mm256_add_ps(col[j][c], emit[c]);
+                let mut y = _mm256_min_ps(one, _mm256_max_ps(zero, x));
+                if any_unlit {
+                    y = _mm256_blendv_ps(y, albedo[j][c], unlit);
+                }
+                out[c] = store(y);
             }
-        }
-        col.map(|c| store(c))
+            out
+        })
     }
 }
 

@@ -176,6 +176,22 @@ proptest! {
                         "lane {} channel {}: {:?}", i, c, surfaces[i]);
                 }
             }
+            // Two sets side by side: this batch, and it reversed (another exponent in lane
+            // 0 unless they share one), give each its own colours.
+            let mut other = Batch::new();
+            for (i, s) in surfaces.iter().rev().enumerate() {
+                other.push(s, i, 1.0);
+            }
+            let want2 = shade_lanes_portable(&other.lanes, used, &sh);
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has AVX2 (checked above).
+            let [a, b] = unsafe { avx2::shade_lanes2([&batch.lanes, &other.lanes], [used, used], &sh) };
+            for c in 0..3 {
+                for i in 0..used {
+                    prop_assert_eq!(a[c][i].to_bits(), want[c][i].to_bits(), "pair, first set");
+                    prop_assert_eq!(b[c][i].to_bits(), want2[c][i].to_bits(), "pair, second set");
+                }
+            }
         }
     }
 }
