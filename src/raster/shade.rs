@@ -587,14 +587,17 @@ mod avx2 {
         let spec_cosine: [__m256; N] =
             std::array::from_fn(|k| _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s[k].spec_cosine), zero));
         // The whole exponent of each set that is raised by squaring.
-        let exponent: [Option<u32>; N] = std::array::from_fn(|k| {
-            same_int_exponent(s[k], used[k]).then_some(s[k].shininess[0] as u32)
-        });
+        // (Loops, not `array::from_fn`: LLVM left these closures as calls.)
+        let mut exponent: [Option<u32>; N] = [None; N];
+        for k in 0..N {
+            exponent[k] = same_int_exponent(s[k], used[k]).then_some(s[k].shininess[0] as u32);
+        }
         for light in &sh.lights {
-            let le: [([__m256; 3], [__m256; 3]); N] = std::array::from_fn(|k| {
+            let mut le = [([zero; 3], [zero; 3]); N];
+            for k in 0..N {
                 let (l, e) = incident_lanes(light, s[k], used[k]);
-                (each(&l), each(&e))
-            });
+                le[k] = (each(&l), each(&e));
+            }
             let ndl: [__m256; N] = std::array::from_fn(|k| dot(&n[k], &le[k].0));
             let h: [[__m256; 3]; N] = std::array::from_fn(|k| {
                 normalize(std::array::from_fn(|c| _mm256_add_ps(le[k].0[c], v[k][c])))
@@ -651,9 +654,9 @@ mod avx2 {
                 }
             }
         }
-        std::array::from_fn(|j| {
+        let mut out = [[[0.0; LANES]; 3]; N];
+        for j in 0..N {
             let emit = each(&s[j].emit);
-            let mut out = [[0.0; LANES]; 3];
             let unlit = _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s[j].unlit), zero);
             let any_unlit = _mm256_movemask_ps(unlit) != 0;
             for c in 0..3 {
@@ -664,10 +667,10 @@ mod avx2 {
                 if any_unlit {
                     y = _mm256_blendv_ps(y, albedo[j][c], unlit);
                 }
-                out[c] = store(y);
+                out[j][c] = store(y);
             }
-            out
-        })
+        }
+        out
     }
 }
 
