@@ -418,36 +418,37 @@ fn shade_lanes_portable(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
 }
 
 /// Pending shading requests of one tile: for each lane the target pixel (index into the
-/// tile's accumulator), its weight (share of the pixel's samples), and the surface.
+/// tile's accumulator), its weight (share of the pixel's samples), and the surface. Two sets
+/// of [`LANES`], shaded side by side ([`shade_lanes2`]) when full.
 pub(super) struct Batch {
     n: usize,
-    target: [usize; LANES],
-    weight: L,
-    lanes: Lanes,
+    target: [usize; 2 * LANES],
+    weight: [f32; 2 * LANES],
+    lanes: [Lanes; 2],
 }
 
 impl Batch {
     pub(super) fn new() -> Batch {
         Batch {
             n: 0,
-            target: [0; LANES],
-            weight: [0.0; LANES],
-            lanes: Lanes::new(),
+            target: [0; 2 * LANES],
+            weight: [0.0; 2 * LANES],
+            lanes: [Lanes::new(), Lanes::new()],
         }
     }
 
     /// Whether every lane is taken: [`flush`](Batch::flush) before the next push.
     #[inline]
     pub(super) fn is_full(&self) -> bool {
-        self.n == LANES
+        self.n == 2 * LANES
     }
 
     /// Queues `s`, whose colour times `weight` is to be added to pixel `target` of the
     /// accumulator.
     #[inline]
     pub(super) fn push(&mut self, s: &Surface, target: usize, weight: f32) {
-        let i = self.n;
-        let l = &mut self.lanes;
+        let (k, i) = (self.n / LANES, self.n % LANES);
+        let l = &mut self.lanes[k];
         for c in 0..3 {
             l.p[c][i] = s.position[c];
             l.nrm[c][i] = s.normal[c];
@@ -460,24 +461,34 @@ impl Batch {
         l.shininess[i] = s.shininess;
         l.spec_cosine[i] = mask(s.spec_cosine);
         l.unlit[i] = mask(s.unlit);
-        self.target[i] = target;
-        self.weight[i] = weight;
+        self.target[self.n] = target;
+        self.weight[self.n] = weight;
         self.n += 1;
     }
 
-    /// Shades the queued lanes ([`shade_lanes`]) and adds `weight · colour` to their pixels
-    /// in `acc`. Inlined into the tile loop, so that its AVX2 instance shades with AVX2 too
-    /// (as a function of its own, it was compiled for the baseline only).
+    /// Shades the queued lanes ([`shade_lanes`], or [`shade_lanes2`] past the first
+    /// [`LANES`]) and adds `weight · colour` to their pixels in `acc`. Inlined into the tile
+    /// loop, so that its AVX2 instance shades with AVX2 too (as a function of its own, it
+    /// was compiled for the baseline only).
     #[inline(always)]
     pub(super) fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]]) {
         if self.n == 0 {
             return;
         }
-        let col = shade_lanes(&self.lanes, self.n, sh);
+        let cols = if self.n > LANES {
+            shade_lanes2(
+                [&self.lanes[0], &self.lanes[1]],
+                [LANES, self.n - LANES],
+                sh,
+            )
+        } else {
+            [shade_lanes(&self.lanes[0], self.n, sh), [[0.0; LANES]; 3]]
+        };
         for i in 0..self.n {
+            let (col, j) = (&cols[i / LANES], i % LANES);
             let t = &mut acc[self.target[i]];
             for c in 0..3 {
-                t[c] += col[c][i] * self.weight[i];
+                t[c] += col[c][j] * self.weight[i];
             }
         }
         self.n = 0;

@@ -84,7 +84,7 @@ fn level(c: f32) -> i32 {
 proptest! {
     #[test]
     fn simd_batch_matches_scalar_blinn_phong(
-        mut surfaces in prop::collection::vec(surface(), 1..=LANES),
+        mut surfaces in prop::collection::vec(surface(), 1..=2 * LANES),
         same_exponent in any::<bool>(),
         sh in shading(),
     ) {
@@ -166,10 +166,10 @@ proptest! {
                 batch.push(s, i, 1.0);
             }
             let used = surfaces.len();
-            let want = shade_lanes_portable(&batch.lanes, used, &sh);
+            let want = shade_lanes_portable(&batch.lanes[0], used, &sh);
             #[allow(unsafe_code)]
             // SAFETY: the CPU has AVX2 (checked above).
-            let got = unsafe { avx2::shade_lanes(&batch.lanes, used, &sh) };
+            let got = unsafe { avx2::shade_lanes(&batch.lanes[0], used, &sh) };
             for c in 0..3 {
                 for i in 0..used {
                     prop_assert_eq!(got[c][i].to_bits(), want[c][i].to_bits(),
@@ -182,10 +182,10 @@ proptest! {
             for (i, s) in surfaces.iter().rev().enumerate() {
                 other.push(s, i, 1.0);
             }
-            let want2 = shade_lanes_portable(&other.lanes, used, &sh);
+            let want2 = shade_lanes_portable(&other.lanes[0], used, &sh);
             #[allow(unsafe_code)]
             // SAFETY: the CPU has AVX2 (checked above).
-            let [a, b] = unsafe { avx2::shade_lanes2([&batch.lanes, &other.lanes], [used, used], &sh) };
+            let [a, b] = unsafe { avx2::shade_lanes2([&batch.lanes[0], &other.lanes[0]], [used, used], &sh) };
             for c in 0..3 {
                 for i in 0..used {
                     prop_assert_eq!(a[c][i].to_bits(), want[c][i].to_bits(), "pair, first set");
