@@ -408,6 +408,54 @@ pub(super) fn weights_avx2(s: &Setup, x0: f32, dy: f32, mu: &mut [L; 3], inv_q: 
     store(&mut mu[2], _mm256_mul_ps(q2, inv));
 }
 
+/// A run's world positions and normals from its corners' with the weights `mu`, one
+/// channel at a time into a whole lane array ([`weigh`]; written as one loop over channels
+/// and lanes, the compiler vectorises across the three channels instead of the lanes). The
+/// normal is multiplied by `flip` (±1: negation is exact, the bits of `−n`).
+#[inline(always)]
+fn interpolate(world: &[glam::Vec3; 3], normal: &[glam::Vec3; 3], flip: f32, mu: &[L; 3], out: &mut Lanes) {
+    for c in 0..3 {
+        out.p[c] = weigh(world.map(|v| v[c]), mu, 1.0);
+        out.nrm[c] = weigh(normal.map(|v| v[c]), mu, flip);
+    }
+}
+
+/// [`interpolate`] in AVX registers: the same operations.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn interpolate_avx2(
+    world: &[glam::Vec3; 3],
+    normal: &[glam::Vec3; 3],
+    flip: f32,
+    mu: &[L; 3],
+    out: &mut Lanes,
+) {
+    use std::arch::x86_64::*;
+    #[allow(unsafe_code)]
+    // SAFETY: `mu` and the channels of `out` are arrays of eight `f32`s, what unaligned
+    // 256-bit loads and stores read and write.
+    unsafe {
+        let m = mu.each_ref().map(|m| _mm256_loadu_ps(m.as_ptr()));
+        let weigh = |v: [f32; 3], f: f32| {
+            let t = _mm256_add_ps(
+                _mm256_add_ps(
+                    _mm256_mul_ps(_mm256_set1_ps(v[0]), m[0]),
+                    _mm256_mul_ps(_mm256_set1_ps(v[1]), m[1]),
+                ),
+                _mm256_mul_ps(_mm256_set1_ps(v[2]), m[2]),
+            );
+            _mm256_mul_ps(t, _mm256_set1_ps(f))
+        };
+        for c in 0..3 {
+            let p = weigh(world.map(|v| v[c]), 1.0);
+            let n = weigh(normal.map(|v| v[c]), flip);
+            _mm256_storeu_ps(out.p[c].as_mut_ptr(), p);
+            _mm256_storeu_ps(out.nrm[c].as_mut_ptr(), n);
+        }
+    }
+}
+
 /// Pixels of a run in [`Corners::lanes`]: one triangle's pixels interpolated side by side,
 /// one a shading lane.
 pub(super) const RUN: usize = LANES;
@@ -492,6 +540,7 @@ impl Corners {
         // `(px + j) as f32`, exactly (both are integers below 2^24), without a conversion
         // per lane.
         let x0 = px as f32;
+        let flip = if s.flip { -1.0 } else { 1.0 };
         #[cfg(target_arch = "x86_64")]
         if super::cpu::isa() == super::cpu::Isa::Avx2 {
             #[allow(unsafe_code)]
@@ -499,19 +548,16 @@ impl Corners {
             // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
             unsafe {
                 weights_avx2(s, x0, dy, &mut mu, &mut inv_q);
+                interpolate_avx2(&self.world, &self.normal, flip, &mu, out);
             }
         } else {
             weights(s, x0, dy, &mut mu, &mut inv_q);
+            interpolate(&self.world, &self.normal, flip, &mu, out);
         }
         #[cfg(not(target_arch = "x86_64"))]
-        weights(s, x0, dy, &mut mu, &mut inv_q);
-        let flip = if s.flip { -1.0 } else { 1.0 };
-        // One channel at a time into a whole lane array: written as one loop over channels
-        // and lanes, the compiler vectorises across the three channels instead of the lanes.
-        for c in 0..3 {
-            out.p[c] = weigh(self.world.map(|v| v[c]), &mu, 1.0);
-            // Negation is exact: × −1 is the same bits as `−nn`.
-            out.nrm[c] = weigh(self.normal.map(|v| v[c]), &mu, flip);
+        {
+            weights(s, x0, dy, &mut mu, &mut inv_q);
+            interpolate(&self.world, &self.normal, flip, &mu, out);
         }
         let m = &draw.materials[self.material as usize];
         if self.terms != self.material {
