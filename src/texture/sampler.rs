@@ -200,28 +200,103 @@ impl Wrap {
     /// CLAMP_TO_EDGE: `[−1, 2]`), which leaves every texel index it leads to unchanged after
     /// wrapping, and keeps texel coordinates small enough for `f32` and `i32`; NaN reads 0.
     #[inline(always)]
+    #[cfg(test)]
     fn reduce(self, c: f32) -> f32 {
-        let r = match self {
-            Wrap::Repeat => c - floor(c),
-            Wrap::MirroredRepeat => c - 2.0 * floor(c * 0.5),
-            Wrap::ClampToEdge => c.clamp(-1.0, 2.0),
-        };
-        if r.is_finite() {
-            r
-        } else {
-            0.0
+        let mut r = [0.0];
+        self.reduce_lanes(&[c], &mut r);
+        r[0]
+    }
+
+    /// [`Wrap::reduce`] of every lane, in a loop for this mode alone (which vectorises).
+    #[inline(always)]
+    fn reduce_lanes<const N: usize>(self, c: &[f32; N], r: &mut [f32; N]) {
+        match self {
+            Wrap::Repeat => {
+                for j in 0..N {
+                    r[j] = finite_or_zero(c[j] - floor(c[j]));
+                }
+            }
+            Wrap::MirroredRepeat => {
+                for j in 0..N {
+                    r[j] = finite_or_zero(c[j] - 2.0 * floor(c[j] * 0.5));
+                }
+            }
+            Wrap::ClampToEdge => {
+                for j in 0..N {
+                    r[j] = finite_or_zero(c[j].clamp(-1.0, 2.0));
+                }
+            }
         }
     }
 
-    /// [`Wrap::index`] for the small indices of a reduced coordinate: in range, returned as
-    /// it is (the common case, no division).
+    /// [`Wrap::index`] of texel index `i` of a reduced coordinate ([`Wrap::reduce`]) on a
+    /// side of `n` texels, branch-free: such an index lies in `[−1, n]` (REPEAT) or
+    /// `[−1, 2n]` (MIRRORED_REPEAT), where one period's arithmetic is the whole of it;
+    /// CLAMP_TO_EDGE clamps any index.
     #[inline(always)]
-    fn small_index(self, i: i32, n: u32) -> u32 {
-        if (0..n as i32).contains(&i) {
-            i as u32
-        } else {
-            self.index(i64::from(i), n)
+    #[cfg(test)]
+    pub(crate) fn reduced_index(self, i: i32, n: i32) -> i32 {
+        match self {
+            Wrap::Repeat => repeat_reduced(i, n),
+            Wrap::ClampToEdge => i.clamp(0, n - 1),
+            Wrap::MirroredRepeat => mirrored_reduced(i, n),
         }
+    }
+
+    /// [`Wrap::reduced_index`] of every lane `i[j]` on a side of `n[j]` texels, in a loop
+    /// for this mode alone (which vectorises).
+    #[inline(always)]
+    fn reduced_lanes<const N: usize>(self, i: &mut [i32; N], n: &[i32; N]) {
+        match self {
+            Wrap::Repeat => {
+                for j in 0..N {
+                    i[j] = repeat_reduced(i[j], n[j]);
+                }
+            }
+            Wrap::ClampToEdge => {
+                for j in 0..N {
+                    i[j] = i[j].max(0).min(n[j] - 1);
+                }
+            }
+            Wrap::MirroredRepeat => {
+                for j in 0..N {
+                    i[j] = mirrored_reduced(i[j], n[j]);
+                }
+            }
+        }
+    }
+}
+
+/// `r`, or 0 where it is not finite.
+#[inline(always)]
+fn finite_or_zero(r: f32) -> f32 {
+    if r.is_finite() {
+        r
+    } else {
+        0.0
+    }
+}
+
+/// REPEAT's index for `i` in `[−1, n]`.
+#[inline(always)]
+fn repeat_reduced(i: i32, n: i32) -> i32 {
+    let i = if i < 0 { i + n } else { i };
+    if i >= n {
+        i - n
+    } else {
+        i
+    }
+}
+
+/// MIRRORED_REPEAT's index for `i` in `[−1, 2n]`.
+#[inline(always)]
+fn mirrored_reduced(i: i32, n: i32) -> i32 {
+    let i = if i < 0 { -1 - i } else { i };
+    let i = if i >= 2 * n { i - 2 * n } else { i };
+    if i >= n {
+        2 * n - 1 - i
+    } else {
+        i
     }
 }
 
@@ -283,9 +358,10 @@ impl Texture {
     /// are left as they are).
     ///
     /// Every lane reads one level or two, `A` and `B`, and returns `A + (B − A)·f`. The
-    /// level choice, the reduced coordinates and the footprints are lane loops the compiler
-    /// vectorises; the texel reads and the blends go one lane at a time with the four
-    /// channels side by side (one load a texel when the texture keeps its texels decoded).
+    /// level choice, the reduced coordinates, the footprints and their wrapped texel
+    /// indices are branch-free lane loops the compiler vectorises; the texel reads and the
+    /// blends go one lane at a time with the four channels side by side (one load a texel
+    /// when the texture keeps its texels decoded).
     #[inline(always)]
     fn filter_lanes<const N: usize, const C: usize>(
         &self,
@@ -298,66 +374,80 @@ impl Texture {
     ) {
         let count = count.min(N);
         // Per lane: the filter (linear or not), the two levels and their mix.
+        let q = self.levels.len() - 1;
         let mut linear = [false; N];
-        let mut level = [[0usize; N]; 2];
+        let mut level = [[0u32; N]; 2];
         let mut mix = [0.0f32; N];
-        for j in 0..count {
-            let (filter, la, lb, f) = self.levels_of(s, lambda[j]);
-            linear[j] = filter == Filter::Linear;
-            level[0][j] = la;
-            level[1][j] = lb;
-            mix[j] = f;
-        }
+        levels_lanes(s, lambda, q, &mut linear, &mut level, &mut mix);
         // The coordinates reduced to one period of the wrap, once for both levels.
         let mut ru = [0.0f32; N];
         let mut rv = [0.0f32; N];
-        for j in 0..N {
-            ru[j] = s.wrap_s.reduce(u[j]);
-            rv[j] = s.wrap_t.reduce(v[j]);
-        }
-        // Per level (A, B): the footprint's first texel (x, y) and its weights, as lanes.
-        let mut first = [[[0i32; N]; 2]; 2];
-        let mut wa = [[0.0f32; N]; 2];
-        let mut wb = [[0.0f32; N]; 2];
+        s.wrap_s.reduce_lanes(u, &mut ru);
+        s.wrap_t.reduce_lanes(v, &mut rv);
         let mut two = false;
         for j in 0..count {
             two |= level[1][j] != level[0][j];
         }
+        // Per level (A, B) and lane: the footprint's texels (row-major indices into the
+        // level: `i0 + r0`, `i1 + r0`, `i0 + r1`, `i1 + r1`) and its weights.
+        let mut texel = [[[0u32; N]; 4]; 2];
+        let mut wa = [[0.0f32; N]; 2];
+        let mut wb = [[0.0f32; N]; 2];
         for k in 0..1 + usize::from(two) {
             // Sides are at most `MAX_SIDE` = 2^14: exact as `i32` and `f32`.
             let mut size = [[0i32; N]; 2];
-            for j in 0..count {
-                let l = &self.levels[level[k][j]];
+            // Per axis: the footprint's first texel index and the one after it.
+            let (mut first, mut next) = ([[0i32; N]; 2], [[0i32; N]; 2]);
+            for j in 0..N {
+                let l = &self.levels[level[k][j] as usize];
                 size[0][j] = l.width as i32;
                 size[1][j] = l.height as i32;
             }
-            // Nearest: texel ⌊x⌋ of x = u·w. Linear: x = u·w − ½, texels ⌊x⌋ and ⌊x⌋ + 1,
-            // weight x − ⌊x⌋. (The same in y.) The reduced coordinates lie in [−1, 2], so
-            // |x| ≤ 2^15 + ½, in `floor_index`'s range; its `+0` for `x = −0` changes
-            // nothing: `x = −0` only when nearest (`u·w − ½` is never −0), weight 0.
             for j in 0..N {
+                let (w, h) = (size[0][j], size[1][j]);
+                // Nearest: texel ⌊x⌋ of x = u·w. Linear: x = u·w − ½, texels ⌊x⌋ and
+                // ⌊x⌋ + 1, weight x − ⌊x⌋. (The same in y.) The reduced coordinates lie in
+                // [−1, 2], so |x| ≤ 2^15 + ½, in `floor_index`'s range; its `+0` for
+                // `x = −0` changes nothing: `x = −0` only when nearest (`u·w − ½` is never
+                // −0), weight 0.
                 let half = if linear[j] { 0.5 } else { 0.0 };
-                let x = ru[j] * size[0][j] as f32 - half;
-                let y = rv[j] * size[1][j] as f32 - half;
+                let x = ru[j] * w as f32 - half;
+                let y = rv[j] * h as f32 - half;
                 let ((fx, ix), (fy, iy)) = (floor_index(x), floor_index(y));
                 wa[k][j] = if linear[j] { x - fx } else { 0.0 };
                 wb[k][j] = if linear[j] { y - fy } else { 0.0 };
-                first[k][0][j] = ix;
-                first[k][1][j] = iy;
+                (first[0][j], first[1][j]) = (ix, iy);
+                (next[0][j], next[1][j]) = (ix + 1, iy + 1);
+            }
+            // Wrapped, each axis in a loop of its own wrap mode.
+            for (a, wrap) in [s.wrap_s, s.wrap_t].into_iter().enumerate() {
+                wrap.reduced_lanes(&mut first[a], &size[a]);
+                wrap.reduced_lanes(&mut next[a], &size[a]);
+            }
+            for j in 0..N {
+                let (i0, i1) = (first[0][j], next[0][j]);
+                let (r0, r1) = (first[1][j] * size[0][j], next[1][j] * size[0][j]);
+                texel[k][0][j] = (i0 + r0) as u32;
+                texel[k][1][j] = (i1 + r0) as u32;
+                texel[k][2][j] = (i0 + r1) as u32;
+                texel[k][3][j] = (i1 + r1) as u32;
             }
         }
         // Per lane, all four channels side by side: the texels of each level, blended, and
         // the mix. A lane whose two levels are one is that level's value `A` (its mix is 0,
         // and `A + (A − A)·0 = A`).
         for j in 0..count {
+            let t = &texel;
+            let texels =
+                |k: usize| [t[k][0][j], t[k][1][j], t[k][2][j], t[k][3][j]].map(|i| i as usize);
             let a = self
-                .footprint(s, level[0][j], first[0][0][j], first[0][1][j], linear[j])
+                .footprint(level[0][j] as usize, texels(0), linear[j])
                 .blend(wa[0][j], wb[0][j]);
             let value = if level[1][j] == level[0][j] {
                 a
             } else {
                 let b = self
-                    .footprint(s, level[1][j], first[1][0][j], first[1][1][j], linear[j])
+                    .footprint(level[1][j] as usize, texels(1), linear[j])
                     .blend(wa[1][j], wb[1][j]);
                 a + (b - a) * mix[j]
             };
@@ -367,27 +457,17 @@ impl Texture {
         }
     }
 
-    /// The texels of level `level` that a footprint starting at texel `(x, y)` reads: the
-    /// 2 × 2 block from there when `linear`, else texel `(x, y)` alone; indices wrapped.
+    /// The texels `texel` (row-major indices) of level `level` that a footprint reads:
+    /// all four when `linear`, else the first alone.
     #[inline(always)]
-    fn footprint(&self, s: &Sampler, level: usize, x: i32, y: i32, linear: bool) -> Footprint {
-        let l = &self.levels[level];
-        let (w, h) = (l.width, l.height);
-        let w_us = w as usize;
-        let i0 = s.wrap_s.small_index(x, w) as usize;
-        let r0 = s.wrap_t.small_index(y, h) as usize * w_us;
-        let decoded = self.decoded(level);
-        if !linear {
-            return Footprint::One(self.fetch_texel(decoded, l, r0 + i0));
+    fn footprint(&self, level: usize, texel: [usize; 4], linear: bool) -> Footprint {
+        let (l, decoded) = (&self.levels[level], self.decoded(level));
+        let t = |c: usize| self.fetch_texel(decoded, l, texel[c]);
+        if linear {
+            Footprint::Four([t(0), t(1), t(2), t(3)])
+        } else {
+            Footprint::One(t(0))
         }
-        let i1 = s.wrap_s.small_index(x + 1, w) as usize;
-        let r1 = s.wrap_t.small_index(y + 1, h) as usize * w_us;
-        Footprint::Four([
-            self.fetch_texel(decoded, l, r0 + i0),
-            self.fetch_texel(decoded, l, r0 + i1),
-            self.fetch_texel(decoded, l, r1 + i0),
-            self.fetch_texel(decoded, l, r1 + i1),
-        ])
     }
 
     /// Texel `k` of level `l`, from its pre-decoded texels `decoded` if the texture keeps
@@ -397,33 +477,6 @@ impl Texture {
         match decoded {
             Some(d) => d[k],
             None => Vec4::from_array(self.texel_at(l, k)),
-        }
-    }
-
-    /// The filter, the two levels and their mix that [`Texture::sample`] uses at level of
-    /// detail `lambda` (one level is returned twice, with mix 0).
-    #[inline(always)]
-    fn levels_of(&self, s: &Sampler, lambda: f32) -> (Filter, usize, usize, f32) {
-        if lambda.is_nan() || lambda <= 0.0 {
-            return (s.mag, 0, 0, 0.0);
-        }
-        let q = self.levels.len() - 1;
-        match s.mip {
-            None => (s.min, 0, 0, 0.0),
-            Some(Filter::Nearest) => {
-                let d = mip_nearest(lambda, q);
-                (s.min, d, d, 0.0)
-            }
-            Some(Filter::Linear) => {
-                // Levels number at most 15 (sides up to 2^14): exact as `i32` and `f32`;
-                // here 0 ≤ ⌊λ⌋ < q.
-                let d1 = floor(lambda);
-                if d1 >= q as i32 as f32 {
-                    return (s.min, q, q, 0.0);
-                }
-                let d = d1 as i32 as usize;
-                (s.min, d, d + 1, lambda - d1)
-            }
         }
     }
 }
@@ -462,6 +515,79 @@ fn rho2(w: f32, h: f32, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32) -> f32 {
     (ax * ax + ay * ay).max(bx * bx + by * by)
 }
 
+/// The filter (linear or not), the two levels `A`, `B` and their mix that sampler `s` uses
+/// at level of detail `lambda` in a texture of last level `q` (module docs; one level is
+/// returned twice, with mix 0), without a branch on `lambda` (the sampler's modes are the
+/// same for every lane).
+#[inline(always)]
+fn levels_lane(s: &Sampler, lambda: f32, q: usize) -> (bool, usize, usize, f32) {
+    // Not `lambda <= 0` and not NaN.
+    let minify = lambda > 0.0;
+    let linear = if minify { s.min } else { s.mag } == Filter::Linear;
+    let (a, b, f) = match s.mip {
+        None => (0, 0, 0.0),
+        Some(Filter::Nearest) => {
+            let d = mip_nearest(lambda, q);
+            (d, d, 0.0)
+        }
+        Some(Filter::Linear) => {
+            // Levels number at most 15 (sides up to 2^14): exact as `i32` and `f32`; below
+            // the top, 0 ≤ ⌊λ⌋ < q. (`as` saturates: NaN and ∞ give levels not selected.)
+            let d1 = floor(lambda);
+            let top = d1 >= q as i32 as f32;
+            let d = d1.max(0.0) as i32 as usize;
+            if top {
+                (q, q, 0.0)
+            } else {
+                (d, d + 1, lambda - d1)
+            }
+        }
+    };
+    if minify {
+        (linear, a, b, f)
+    } else {
+        (linear, 0, 0, 0.0)
+    }
+}
+
+/// [`levels_lane`] of every lane into `linear`, `level` (A, B) and `mix`, in a loop for
+/// the sampler's mip mode alone (which vectorises).
+#[inline(always)]
+fn levels_lanes<const N: usize>(
+    s: &Sampler,
+    lambda: &[f32; N],
+    q: usize,
+    linear: &mut [bool; N],
+    level: &mut [[u32; N]; 2],
+    mix: &mut [f32; N],
+) {
+    let mut one = |s: &Sampler| {
+        for j in 0..N {
+            let (l, a, b, f) = levels_lane(s, lambda[j], q);
+            (linear[j], level[0][j], level[1][j], mix[j]) = (l, a as u32, b as u32, f);
+        }
+    };
+    let (mag, min) = (s.mag, s.min);
+    // The same sampler, spelled out per mode so that each loop sees constants.
+    match (s.mip, mag, min) {
+        (Some(Filter::Linear), Filter::Linear, Filter::Linear) => one(&Sampler {
+            mip: Some(Filter::Linear),
+            mag: Filter::Linear,
+            min: Filter::Linear,
+            ..*s
+        }),
+        (Some(Filter::Linear), _, _) => one(&Sampler {
+            mip: Some(Filter::Linear),
+            ..*s
+        }),
+        (Some(Filter::Nearest), _, _) => one(&Sampler {
+            mip: Some(Filter::Nearest),
+            ..*s
+        }),
+        (None, _, _) => one(&Sampler { mip: None, ..*s }),
+    }
+}
+
 /// The mipmap-nearest level for `λ > 0` and last level `q` (module docs).
 #[inline(always)]
 fn mip_nearest(lambda: f32, q: usize) -> usize {
@@ -498,6 +624,19 @@ impl<const N: usize> UvLanes<N> {
         dudy: [0.0; N],
         dvdy: [0.0; N],
     };
+}
+
+impl<const N: usize> UvLanes<N> {
+    /// Lane `i` set to lane `j` of `a`.
+    #[inline(always)]
+    pub(crate) fn set_lane<const M: usize>(&mut self, i: usize, a: &UvLanes<M>, j: usize) {
+        self.u[i] = a.u[j];
+        self.v[i] = a.v[j];
+        self.dudx[i] = a.dudx[j];
+        self.dvdx[i] = a.dvdx[j];
+        self.dudy[i] = a.dudy[j];
+        self.dvdy[i] = a.dvdy[j];
+    }
 }
 
 impl UvTransform {

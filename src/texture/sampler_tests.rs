@@ -406,8 +406,129 @@ mod lanes {
         })
     }
 
+    /// The sampler as it was before its level choice, wrapping and texel indices became
+    /// lane loops (and the module docs' rules, step by step): branches on `λ`, `f32::floor`,
+    /// and [`Wrap::index`] of the unwrapped `i64` texel indices.
+    fn reference(t: &Texture, s: &Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
+        let q = t.levels.len() - 1;
+        let (filter, la, lb, f) = if lambda.is_nan() || lambda <= 0.0 {
+            (s.mag, 0, 0, 0.0)
+        } else {
+            match s.mip {
+                None => (s.min, 0, 0, 0.0),
+                Some(Filter::Nearest) => {
+                    let d = mip_nearest(lambda, q);
+                    (s.min, d, d, 0.0)
+                }
+                Some(Filter::Linear) => {
+                    let d1 = lambda.floor();
+                    if d1 >= q as f32 {
+                        (s.min, q, q, 0.0)
+                    } else {
+                        (s.min, d1 as usize, d1 as usize + 1, lambda - d1)
+                    }
+                }
+            }
+        };
+        let reduce = |w: Wrap, c: f32| {
+            let r = match w {
+                Wrap::Repeat => c - c.floor(),
+                Wrap::MirroredRepeat => c - 2.0 * (c * 0.5).floor(),
+                Wrap::ClampToEdge => c.clamp(-1.0, 2.0),
+            };
+            if r.is_finite() {
+                r
+            } else {
+                0.0
+            }
+        };
+        let (ru, rv) = (reduce(s.wrap_s, uv.x), reduce(s.wrap_t, uv.y));
+        let linear = filter == Filter::Linear;
+        let level = |l: usize| {
+            let (w, h) = (t.levels[l].width, t.levels[l].height);
+            let half = if linear { 0.5 } else { 0.0 };
+            let (x, y) = (ru * w as f32 - half, rv * h as f32 - half);
+            let (fx, fy) = (x.floor(), y.floor());
+            let (ix, iy) = (fx as i64, fy as i64);
+            let tx = |i: i64, j: i64| {
+                Vec4::from(t.fetch(l, s.wrap_s.index(i, w), s.wrap_t.index(j, h)))
+            };
+            if !linear {
+                return tx(ix, iy);
+            }
+            let (a, b) = (x - fx, y - fy);
+            let top = tx(ix, iy) + (tx(ix + 1, iy) - tx(ix, iy)) * a;
+            let bottom = tx(ix, iy + 1) + (tx(ix + 1, iy + 1) - tx(ix, iy + 1)) * a;
+            top + (bottom - top) * b
+        };
+        let a = level(la);
+        if lb == la {
+            a.to_array()
+        } else {
+            let b = level(lb);
+            (a + (b - a) * f).to_array()
+        }
+    }
+
+    /// Levels of detail: magnification, every level and past the last, whole numbers
+    /// (level boundaries), and not finite.
+    fn lambda() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            6 => -2.0f32..8.0,
+            2 => (0u32..8).prop_map(|k| k as f32),
+            1 => prop::sample::select(vec![0.0, -0.0, 0.5, f32::NAN, f32::INFINITY, f32::NEG_INFINITY]),
+        ]
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(512))]
+
+        /// The sampler gives the bits of the reference (the sampler as it was) for every
+        /// sampler, size, colour space, coordinate and level of detail.
+        #[test]
+        fn sampler_gives_the_bits_of_the_reference(
+            t in texture(),
+            s in sampler(),
+            uv in prop::collection::vec((coord(), coord(), lambda()), 8),
+        ) {
+            for &(u, v, lambda) in &uv {
+                let p = Vec2::new(u, v);
+                let (got, want) = (t.sample(&s, p, lambda), reference(&t, &s, p, lambda));
+                prop_assert_eq!(got.map(f32::to_bits), want.map(f32::to_bits),
+                    "uv {} λ {}: {:?} against {:?}", p, lambda, got, want);
+            }
+        }
+
+        /// A reduced coordinate's texel indices (and linear's next ones) lie where
+        /// [`Wrap::reduced_index`] is exact: `[−1, n]` (REPEAT), `[−1, 2n]` (MIRRORED_REPEAT),
+        /// for every side up to the largest, nearest and linear.
+        #[test]
+        fn reduced_coordinates_keep_texel_indices_in_range(
+            c in prop_oneof![
+                4 => coord(),
+                1 => any::<f32>(),
+                1 => (-1e-37f32..1e-37),
+            ],
+            n in prop_oneof![1u32..64, 1u32..=16384],
+        ) {
+            for w in [Wrap::Repeat, Wrap::MirroredRepeat, Wrap::ClampToEdge] {
+                let r = w.reduce(c);
+                for half in [0.0, 0.5] {
+                    let i = floor_index(r * n as f32 - half).1;
+                    let n = n as i32;
+                    let top = if w == Wrap::MirroredRepeat { 2 * n } else { n };
+                    // Nearest reads the first texel alone, linear the one after it too.
+                    let last = if half == 0.0 { i } else { i + 1 };
+                    if w != Wrap::ClampToEdge {
+                        prop_assert!(-1 <= i && last <= top,
+                            "{:?} c {} r {} n {} half {}: index {}", w, c, r, n, half, i);
+                    }
+                    for i in i..=last {
+                        prop_assert_eq!(w.reduced_index(i, n), w.index(i64::from(i), n as u32) as i32);
+                    }
+                }
+            }
+        }
 
         /// The lane sampler gives the scalar sampler's bits, lane by lane, for every
         /// sampler, size, colour space and level of detail, and leaves lanes past `count`;
@@ -466,6 +587,27 @@ mod lanes {
             t.sample_lanes(&s, &l, 8, &mut a);
             table.sample_lanes(&s, &l, 8, &mut b);
             prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)));
+        }
+    }
+}
+
+/// [`Wrap::reduced_index`] is [`Wrap::index`] on the whole of the ranges a reduced
+/// coordinate leads to (`[−1, n]` for REPEAT, `[−1, 2n]` for MIRRORED_REPEAT; any index for
+/// CLAMP_TO_EDGE), for sides 1 to 300 and some large ones.
+#[test]
+fn reduced_index_is_wrap_index_on_its_range() {
+    for n in (1..=300).chain([1023, 1024, 1025, 4096, 16383, 16384]) {
+        let m = n as i32;
+        for i in -1..=m {
+            assert_eq!(Wrap::Repeat.reduced_index(i, m), Wrap::Repeat.index(i64::from(i), n) as i32, "REPEAT {i} of {n}");
+        }
+        for i in -1..=2 * m {
+            let w = Wrap::MirroredRepeat;
+            assert_eq!(w.reduced_index(i, m), w.index(i64::from(i), n) as i32, "MIRRORED {i} of {n}");
+        }
+        for i in -3 * m..=3 * m {
+            let w = Wrap::ClampToEdge;
+            assert_eq!(w.reduced_index(i, m), w.index(i64::from(i), n) as i32, "CLAMP {i} of {n}");
         }
     }
 }
