@@ -223,6 +223,36 @@ pub(super) struct AttributeLanes<const N: usize> {
     pub(super) color: [[f32; N]; 4],
 }
 
+impl<const N: usize> AttributeLanes<N> {
+    /// All zero.
+    pub(super) const ZERO: AttributeLanes<N> = AttributeLanes {
+        uv: [UvLanes::ZERO; 2],
+        color: [[0.0; N]; 4],
+    };
+
+    /// Lane `i` set to the one lane of `a`.
+    #[inline(always)]
+    pub(super) fn set_lane(&mut self, i: usize, a: &AttributeLanes<1>) {
+        for (o, a) in self.uv.iter_mut().zip(&a.uv) {
+            o.set_lane(i, a, 0);
+        }
+        for c in 0..4 {
+            self.color[c][i] = a.color[c][0];
+        }
+    }
+
+    /// Lane `i` set to lane `j` of `a`.
+    #[inline(always)]
+    pub(super) fn copy_lane(&mut self, i: usize, a: &AttributeLanes<N>, j: usize) {
+        for (o, a) in self.uv.iter_mut().zip(&a.uv) {
+            o.set_lane(i, a, j);
+        }
+        for c in 0..4 {
+            self.color[c][i] = a.color[c][j];
+        }
+    }
+}
+
 impl From<&Attributes> for AttributeLanes<1> {
     fn from(a: &Attributes) -> AttributeLanes<1> {
         AttributeLanes {

@@ -504,3 +504,93 @@ fn runs_of_textured_pixels_equal_the_per_pixel_surface_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn queued_edge_surfaces_shade_to_the_bits_of_the_per_point_surface() {
+    // Edge pixels' surfaces are queued through `Setup::queue`: a textured material's
+    // textures are sampled at the flush, side by side, gathered to the front when the
+    // batch mixes materials. Every lane must shade and accumulate to the bits of
+    // `Setup::surface` at its point, queued whole.
+    let trilinear = Sampler {
+        mag: Filter::Linear,
+        min: Filter::Linear,
+        mip: Some(Filter::Linear),
+        ..NEAREST
+    };
+    let mut a = textured(0, trilinear);
+    a.unlit = false;
+    a.vertex_color = true;
+    a.emissive = Vec3::new(0.3, 0.2, 0.1);
+    a.emissive_texture = a.base_texture;
+    let mut b = textured(
+        1,
+        Sampler {
+            wrap_s: Wrap::MirroredRepeat,
+            wrap_t: Wrap::ClampToEdge,
+            ..trilinear
+        },
+    );
+    b.unlit = false;
+    b.base_texture.as_mut().unwrap().tex_coord = 1;
+    b.base_texture.as_mut().unwrap().transform = UvTransform::new([0.1, 0.2], 0.3, [1.5, 0.7]);
+    let flat = Material::flat(Vec3::new(0.2, 0.5, 0.7), 0.3, 16.0, false);
+    let mut d = DrawList {
+        textures: Arc::new(vec![checker(16, 2), checker(8, 1)]),
+        materials: vec![a, b, flat],
+        ..Default::default()
+    };
+    for m in 0..3 {
+        let o = f64::from(m) * 3.0;
+        quad(
+            &mut d,
+            [2.0 + o, 1.0 + o, 60.0 - o, 44.0 - o],
+            [1.0, 3.0 + o, 7.0, 2.0],
+            m,
+            64,
+            48,
+            false,
+        );
+    }
+    for (k, v) in d.vertices.iter_mut().enumerate() {
+        v.color = Vec4::new(0.2 + 0.05 * k as f32, 0.9, 0.5 / (k + 1) as f32, 1.0);
+    }
+    let vp = viewport(64, 48, 4);
+    let p = super::tile::prepare(&mut d, &vp);
+    assert_eq!(p.setups.len(), 6);
+    let sh = shading(
+        vec![PunctualLight::directional(
+            Vec3::new(-0.3, -0.4, -1.0),
+            Vec3::ONE,
+        )],
+        true,
+    );
+    let (mut queued, mut whole) = (shade::Batch::new(), shade::Batch::new());
+    let mut terms = super::setup::TermsCache::new();
+    let n = 300;
+    let (mut got, mut want) = (vec![[0.0f32; 3]; n], vec![[0.0f32; 3]; n]);
+    // A pseudo-random walk over triangles (runs of one, as at an edge, and mixed batches)
+    // and points inside the quads.
+    let mut x = 0x2545_f491_u32;
+    for k in 0..n {
+        x ^= x << 13;
+        x ^= x >> 17;
+        x ^= x << 5;
+        let id = (x % 6) as usize;
+        let s = &p.setups[id];
+        let (px, py) = (10.0 + (x >> 8) as f32 % 40.0, 10.0 + (x >> 16) as f32 % 25.0);
+        let (px, py) = (px + 0.375, py + 0.625);
+        let w = 0.25 * (1 + k % 4) as f32;
+        s.queue(id as u32, px, py, &d, &mut terms, &mut queued, k, w);
+        whole.push(&s.surface(px, py, &d), k, w);
+        if queued.is_full() {
+            queued.flush(&sh, &mut got, &d);
+            whole.flush(&sh, &mut want, &d);
+        }
+    }
+    queued.flush(&sh, &mut got, &d);
+    whole.flush(&sh, &mut want, &d);
+    let bits = |v: &Vec<[f32; 3]>| v.iter().map(|c| c.map(f32::to_bits)).collect::<Vec<_>>();
+    assert_eq!(bits(&got), bits(&want));
+    // Not all black: the points were inside the triangles and lit.
+    assert!(want.iter().filter(|c| c[0] > 0.05).count() > n / 2);
+}

@@ -22,7 +22,7 @@
 //! would), instead of blending per sample.
 
 use super::draw::{DrawList, Viewport};
-use super::setup::{Corners, Setup, RUN};
+use super::setup::{Corners, Setup, TermsCache, RUN};
 use super::shade::{blinn_phong, shade_lanes, Batch, Shading};
 use super::tile::{covered, BACKGROUND, TILE};
 use crate::texture::ENCODE8;
@@ -74,6 +74,7 @@ pub(super) fn resolve_tile<const S: usize>(
     let bg = sh.background.to_array();
     let tw = (tile[2] - tile[0]) as usize;
     let mut corners = Corners::new();
+    let mut terms = TermsCache::new();
     let full = |local: usize| {
         let samples = &ids[local * S..local * S + S];
         // Branch-free over the samples (an early exit costs more than the compares).
@@ -143,9 +144,9 @@ pub(super) fn resolve_tile<const S: usize>(
                         let n = count as f32;
                         let s = &setups[id as usize];
                         let (x, y) = (px as f32 + cx / n, py as f32 + cy / n);
-                        batch.push(&s.surface(x, y, draw), target, w);
+                        s.queue(id, x, y, draw, &mut terms, batch, target, w);
                         if batch.is_full() {
-                            batch.flush(sh, acc);
+                            batch.flush(sh, acc, draw);
                         }
                     }
                 }
@@ -153,7 +154,7 @@ pub(super) fn resolve_tile<const S: usize>(
             px += 1;
         }
     }
-    batch.flush(sh, acc);
+    batch.flush(sh, acc, draw);
     if !blend_bin.is_empty() {
         blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
     }

@@ -5,7 +5,7 @@ use glam::Vec2;
 
 use super::draw::{DrawList, Vertex, Viewport};
 use super::material::{AttributeLanes, Attributes, Material};
-use super::shade::{Lanes, Surface, L, LANES};
+use super::shade::{Batch, Lanes, Surface, L, LANES};
 use crate::limits::MAX_SIDE;
 use crate::texture::UvLanes;
 
@@ -201,17 +201,59 @@ impl Setup {
         let m = &draw.materials[self.material as usize];
         let (mu, inv_q) = perspective(self, x, y);
         let vs = self.v.map(|k| &draw.vertices[k as usize]);
-        let position = vs[0].world * mu[0] + vs[1].world * mu[1] + vs[2].world * mu[2];
-        let mut normal = vs[0].normal * mu[0] + vs[1].normal * mu[1] + vs[2].normal * mu[2];
-        if self.flip {
-            normal = -normal;
-        }
+        let (position, normal) = self.position_normal(vs, mu);
         if !m.reads_attributes() {
             return Surface::flat(position, normal, m);
         }
         let a = AttributeTerms::new(self, vs).at(mu, inv_q);
         let (base, emit) = m.base_and_emit(&a, &draw.textures);
         Surface::new(position, normal, m, base.truncate(), base.w, emit)
+    }
+
+    /// The world position and normal (flipped on a back face) at weights `mu`.
+    #[inline(always)]
+    fn position_normal(&self, vs: [&Vertex; 3], mu: [f32; 3]) -> (glam::Vec3, glam::Vec3) {
+        let position = vs[0].world * mu[0] + vs[1].world * mu[1] + vs[2].world * mu[2];
+        let mut normal = vs[0].normal * mu[0] + vs[1].normal * mu[1] + vs[2].normal * mu[2];
+        if self.flip {
+            normal = -normal;
+        }
+        (position, normal)
+    }
+
+    /// Queues [`Setup::surface`] of this triangle (number `id`) at `(x, y)` in `batch`,
+    /// to add `weight` times its colour to pixel `target`: the same bits, with a textured
+    /// material's textures sampled at the flush, side by side with the batch's other lanes
+    /// ([`Batch::push_textured`]), from the attributes of only the UV sets it reads, and
+    /// the triangle's attribute terms from `terms`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn queue(
+        &self,
+        id: u32,
+        x: f32,
+        y: f32,
+        draw: &DrawList,
+        terms: &mut TermsCache,
+        batch: &mut Batch,
+        target: usize,
+        weight: f32,
+    ) {
+        let m = &draw.materials[self.material as usize];
+        let (mu, inv_q) = perspective(self, x, y);
+        let vs = self.v.map(|k| &draw.vertices[k as usize]);
+        let (position, normal) = self.position_normal(vs, mu);
+        if !m.reads_attributes() {
+            batch.push(&Surface::flat(position, normal, m), target, weight);
+            return;
+        }
+        let a = terms.get(id, self, vs).lanes::<1>(
+            &mu.map(|m| [m]),
+            &[inv_q],
+            m.uv_sets(),
+            m.vertex_color,
+        );
+        batch.push_textured(position, normal, m, self.material, &a, target, weight);
     }
 
     /// Whether the alpha test of a `MASK` material passes at sample position `(x, y)`:
@@ -259,6 +301,15 @@ struct AttributeTerms {
 }
 
 impl AttributeTerms {
+    const ZERO: AttributeTerms = AttributeTerms {
+        uv: [[Vec2::ZERO; 3]; 2],
+        color: [glam::Vec4::ZERO; 3],
+        sx: [Vec2::ZERO; 2],
+        sy: [Vec2::ZERO; 2],
+        qx: 0.0,
+        qy: 0.0,
+    };
+
     #[inline(always)]
     fn new(s: &Setup, vs: [&Vertex; 3]) -> AttributeTerms {
         let gx = [
@@ -343,6 +394,39 @@ impl AttributeTerms {
             }
         }
         out
+    }
+}
+
+/// The attribute terms of the last triangles whose edge pixels were queued, by triangle
+/// number (direct-mapped: an edge pixel is mostly shared by the same two or three
+/// triangles as the pixels next to it).
+pub(super) struct TermsCache {
+    id: [u32; TERMS_CACHED],
+    terms: [AttributeTerms; TERMS_CACHED],
+}
+
+/// Entries of a [`TermsCache`] (a power of two).
+const TERMS_CACHED: usize = 4;
+
+impl TermsCache {
+    /// Empty.
+    pub(super) fn new() -> TermsCache {
+        TermsCache {
+            id: [u32::MAX; TERMS_CACHED],
+            terms: [AttributeTerms::ZERO; TERMS_CACHED],
+        }
+    }
+
+    /// The terms of triangle `id` (setup `s`, vertices `vs`): [`AttributeTerms::new`],
+    /// computed unless they are cached.
+    #[inline(always)]
+    fn get(&mut self, id: u32, s: &Setup, vs: [&Vertex; 3]) -> &AttributeTerms {
+        let k = id as usize & (TERMS_CACHED - 1);
+        if self.id[k] != id {
+            self.id[k] = id;
+            self.terms[k] = AttributeTerms::new(s, vs);
+        }
+        &self.terms[k]
     }
 }
 

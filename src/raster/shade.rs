@@ -41,8 +41,9 @@
 
 use glam::Vec3;
 
+use super::draw::DrawList;
 use super::light::{LightKind, PunctualLight};
-use super::material::Material;
+use super::material::{AttributeLanes, Material};
 
 /// Lights, eye, background and output encoding of a frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -378,11 +379,22 @@ pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
 
 /// Pending shading requests of one tile: for each lane the target pixel (index into the
 /// tile's accumulator), its weight (share of the pixel's samples), and the surface.
+///
+/// A surface whose material reads attributes (textures, vertex colours) can be queued
+/// before its albedo and emission are known ([`Batch::push_textured`]): its attributes wait
+/// in the batch, and [`Batch::flush`] computes the albedo and emission of all such lanes of
+/// one material side by side ([`Material::base_and_emit_lanes`], the run path's lanes),
+/// instead of one point at a time.
 pub(super) struct Batch {
     n: usize,
     target: [usize; LANES],
     weight: L,
     lanes: Lanes,
+    /// Bit `i`: lane `i` waits for its albedo and emission, from material `material[i]`
+    /// at attributes `attributes` (lane `i`).
+    textured: u32,
+    material: [u32; LANES],
+    attributes: AttributeLanes<LANES>,
 }
 
 impl Batch {
@@ -392,6 +404,9 @@ impl Batch {
             target: [0; LANES],
             weight: [0.0; LANES],
             lanes: Lanes::new(),
+            textured: 0,
+            material: [0; LANES],
+            attributes: AttributeLanes::ZERO,
         }
     }
 
@@ -424,13 +439,98 @@ impl Batch {
         self.n += 1;
     }
 
+    /// Queues the surface of material `m` (number `material` in the draw list) at
+    /// `position` with `normal` and attributes `a`, whose albedo and emission
+    /// ([`Material::base_and_emit`]) are computed at the flush; as [`Batch::push`] of that
+    /// surface otherwise.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn push_textured(
+        &mut self,
+        position: Vec3,
+        normal: Vec3,
+        m: &Material,
+        material: u32,
+        a: &AttributeLanes<1>,
+        target: usize,
+        weight: f32,
+    ) {
+        let i = self.n;
+        let l = &mut self.lanes;
+        for c in 0..3 {
+            l.p[c][i] = position[c];
+            l.nrm[c][i] = normal[c];
+        }
+        l.kd[i] = m.kd;
+        l.ks[i] = m.ks;
+        l.km[i] = m.km;
+        l.shininess[i] = m.shininess;
+        l.spec_cosine[i] = mask(m.spec_cosine);
+        l.unlit[i] = mask(m.unlit);
+        self.attributes.set_lane(i, a);
+        self.material[i] = material;
+        self.textured |= 1 << i;
+        self.target[i] = target;
+        self.weight[i] = weight;
+        self.n += 1;
+    }
+
+    /// The albedo and emission of the lanes that [`Batch::push_textured`] queued: per
+    /// material among them (nearly always one), its lanes side by side, gathered to the
+    /// front when other lanes are in between.
+    #[inline(always)]
+    fn texture(&mut self, draw: &DrawList) {
+        let mut left = self.textured;
+        self.textured = 0;
+        while left != 0 {
+            let id = self.material[left.trailing_zeros() as usize];
+            let m = &draw.materials[id as usize];
+            let mut same = 0u32;
+            for i in 0..LANES {
+                same |= u32::from(self.material[i] == id) << i;
+            }
+            same &= left;
+            left &= !same;
+            // Lanes 0 … n−1 all of this material: in place; else gathered to the front.
+            let mut from: [usize; LANES] = std::array::from_fn(|i| i);
+            let mut gathered = AttributeLanes::ZERO;
+            let (a, k) = if same == (1u32 << self.n) - 1 {
+                (&self.attributes, self.n)
+            } else {
+                let mut k = 0;
+                let mut bits = same;
+                while bits != 0 {
+                    let i = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    gathered.copy_lane(k, &self.attributes, i);
+                    from[k] = i;
+                    k += 1;
+                }
+                (&gathered, k)
+            };
+            let (mut albedo, mut emit) = ([[0.0; LANES]; 3], [[0.0; LANES]; 3]);
+            m.base_and_emit_lanes(a, &draw.textures, k, &mut albedo, &mut emit);
+            for (j, &i) in from[..k].iter().enumerate() {
+                for c in 0..3 {
+                    self.lanes.albedo[c][i] = albedo[c][j];
+                    self.lanes.emit[c][i] = emit[c][j];
+                }
+            }
+        }
+    }
+
     /// Shades the queued lanes ([`shade_lanes`]) and adds `weight · colour` to their pixels
     /// in `acc`. Inlined into the tile loop, so that its AVX2 instance shades with AVX2 too
     /// (as a function of its own, it was compiled for the baseline only).
+    /// Lanes queued by [`Batch::push_textured`] get their albedo and emission first, from
+    /// `draw`'s materials and textures.
     #[inline(always)]
-    pub(super) fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]]) {
+    pub(super) fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]], draw: &DrawList) {
         if self.n == 0 {
             return;
+        }
+        if self.textured != 0 {
+            self.texture(draw);
         }
         let col = shade_lanes(&self.lanes, self.n, sh);
         for i in 0..self.n {

@@ -100,7 +100,7 @@ proptest! {
             batch.push(s, i, 1.0);
         }
         let mut acc = vec![[0.0f32; 3]; surfaces.len()];
-        batch.flush(&sh, &mut acc);
+        batch.flush(&sh, &mut acc, &Default::default());
         for (i, s) in surfaces.iter().enumerate() {
             let want = blinn_phong(s, &sh);
             for c in 0..3 {
@@ -130,7 +130,7 @@ fn weights_scale_the_shaded_colour_into_the_accumulator() {
     batch.push(&s, 0, 0.25);
     batch.push(&s, 0, 0.5);
     let mut acc = vec![[0.0f32; 3]];
-    batch.flush(&sh, &mut acc);
+    batch.flush(&sh, &mut acc, &Default::default());
     for c in 0..3 {
         assert!((acc[0][c] - 0.75 * m.color[c]).abs() < 1e-6);
     }
