@@ -577,7 +577,10 @@ fn queued_edge_surfaces_shade_to_the_bits_of_the_per_point_surface() {
         x ^= x << 5;
         let id = (x % 6) as usize;
         let s = &p.setups[id];
-        let (px, py) = (10.0 + (x >> 8) as f32 % 40.0, 10.0 + (x >> 16) as f32 % 25.0);
+        let (px, py) = (
+            10.0 + (x >> 8) as f32 % 40.0,
+            10.0 + (x >> 16) as f32 % 25.0,
+        );
         let (px, py) = (px + 0.375, py + 0.625);
         let w = 0.25 * (1 + k % 4) as f32;
         s.queue(id as u32, px, py, &d, &mut terms, &mut queued, k, w);

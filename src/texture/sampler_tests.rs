@@ -450,9 +450,8 @@ mod lanes {
             let (x, y) = (ru * w as f32 - half, rv * h as f32 - half);
             let (fx, fy) = (x.floor(), y.floor());
             let (ix, iy) = (fx as i64, fy as i64);
-            let tx = |i: i64, j: i64| {
-                Vec4::from(t.fetch(l, s.wrap_s.index(i, w), s.wrap_t.index(j, h)))
-            };
+            let tx =
+                |i: i64, j: i64| Vec4::from(t.fetch(l, s.wrap_s.index(i, w), s.wrap_t.index(j, h)));
             if !linear {
                 return tx(ix, iy);
             }
@@ -507,7 +506,7 @@ mod lanes {
             c in prop_oneof![
                 4 => coord(),
                 1 => any::<f32>(),
-                1 => (-1e-37f32..1e-37),
+                1 => -1e-37f32..1e-37,
             ],
             n in prop_oneof![1u32..64, 1u32..=16384],
         ) {
@@ -599,15 +598,27 @@ fn reduced_index_is_wrap_index_on_its_range() {
     for n in (1..=300).chain([1023, 1024, 1025, 4096, 16383, 16384]) {
         let m = n as i32;
         for i in -1..=m {
-            assert_eq!(Wrap::Repeat.reduced_index(i, m), Wrap::Repeat.index(i64::from(i), n) as i32, "REPEAT {i} of {n}");
+            assert_eq!(
+                Wrap::Repeat.reduced_index(i, m),
+                Wrap::Repeat.index(i64::from(i), n) as i32,
+                "REPEAT {i} of {n}"
+            );
         }
         for i in -1..=2 * m {
             let w = Wrap::MirroredRepeat;
-            assert_eq!(w.reduced_index(i, m), w.index(i64::from(i), n) as i32, "MIRRORED {i} of {n}");
+            assert_eq!(
+                w.reduced_index(i, m),
+                w.index(i64::from(i), n) as i32,
+                "MIRRORED {i} of {n}"
+            );
         }
         for i in -3 * m..=3 * m {
             let w = Wrap::ClampToEdge;
-            assert_eq!(w.reduced_index(i, m), w.index(i64::from(i), n) as i32, "CLAMP {i} of {n}");
+            assert_eq!(
+                w.reduced_index(i, m),
+                w.index(i64::from(i), n) as i32,
+                "CLAMP {i} of {n}"
+            );
         }
     }
 }
