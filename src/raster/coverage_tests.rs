@@ -67,6 +67,18 @@ fn oracle(draw: &mut DrawList, vp: &Viewport) -> Vec<u32> {
     ids
 }
 
+/// A perspective viewport of `width × height` pixels at `samples` a pixel (near 0.1, far 100).
+fn viewport(width: u32, height: u32, samples: u32) -> Viewport {
+    Viewport {
+        width,
+        height,
+        near: 0.1,
+        far: 100.0,
+        orthographic: false,
+        pattern: SamplePattern::new(samples).unwrap(),
+    }
+}
+
 /// Triangles given in pixels `(x, y)` with a distance `w` each vertex; triangle `i` has
 /// material `i`; two-sided, so winding does not matter.
 fn draw_list(tris: &[[(f64, f64, f64); 3]], vw: u32, vh: u32) -> DrawList {
@@ -109,14 +121,7 @@ proptest! {
         tris in proptest::collection::vec(triangle(), 1..24),
         samples in prop_oneof![Just(1u32), Just(4), Just(5), Just(8)],
     ) {
-        let vp = Viewport {
-            width: 160,
-            height: 90,
-            near: 0.1,
-            far: 100.0,
-            orthographic: false,
-            pattern: SamplePattern::new(samples).unwrap(),
-        };
+        let vp = viewport(160, 90, samples);
         let mut a = draw_list(&tris, vp.width, vp.height);
         let mut b = a.clone();
         let fast = visibility(&mut a, &vp);
@@ -134,14 +139,7 @@ proptest! {
     fn binning_leaves_out_only_tiles_without_covered_samples(
         tris in proptest::collection::vec(triangle(), 1..8),
     ) {
-        let vp = Viewport {
-            width: 160,
-            height: 90,
-            near: 0.1,
-            far: 100.0,
-            orthographic: false,
-            pattern: SamplePattern::new(8).unwrap(),
-        };
+        let vp = viewport(160, 90, 8);
         let mut draw = draw_list(&tris, vp.width, vp.height);
         let p = prepare(&mut draw, &vp);
         for ty in 0..p.tiles_y {
@@ -171,14 +169,7 @@ proptest! {
 /// half is left out of the tiles past its diagonal, and kept in the tiles it crosses.
 #[test]
 fn binning_leaves_out_tiles_outside_an_edge() {
-    let vp = Viewport {
-        width: 256,
-        height: 256,
-        near: 0.1,
-        far: 100.0,
-        orthographic: false,
-        pattern: SamplePattern::new(4).unwrap(),
-    };
+    let vp = viewport(256, 256, 4);
     let tri = [(0.0, 0.0, 1.0), (256.0, 0.0, 1.0), (0.0, 256.0, 1.0)];
     let mut draw = draw_list(&[tri], vp.width, vp.height);
     let p = prepare(&mut draw, &vp);
@@ -221,14 +212,7 @@ fn huge_tiles_match<const S: usize>(
     tris: &[[(f64, f64, f64); 3]],
     tiles: &[(usize, usize)],
 ) -> Result<(), TestCaseError> {
-    let vp = Viewport {
-        width: HUGE,
-        height: HUGE,
-        near: 0.1,
-        far: 100.0,
-        orthographic: false,
-        pattern: SamplePattern::new(S as u32).unwrap(),
-    };
+    let vp = viewport(HUGE, HUGE, S as u32);
     let mut draw = draw_list(tris, vp.width, vp.height);
     let p = prepare(&mut draw, &vp);
     let mut depth = vec![0f32; TILE * TILE * S];
@@ -314,14 +298,7 @@ proptest! {
                 eprintln!("skipped: this CPU has no AVX2");
                 return Ok(());
             }
-            let vp = Viewport {
-                width: 160,
-                height: 90,
-                near: 0.1,
-                far: 100.0,
-                orthographic: false,
-                pattern: SamplePattern::new(1).unwrap(),
-            };
+            let vp = viewport(160, 90, 1);
             let mut draw = draw_list(&tris, vp.width, vp.height);
             let p = prepare(&mut draw, &vp);
             for s in &p.setups {

@@ -222,6 +222,19 @@ impl Lanes {
     }
 }
 
+impl Lanes {
+    /// Sets lane `i`'s material terms: `kd, ks, km, shininess` and the two flags.
+    #[inline(always)]
+    fn set_lane_terms(&mut self, i: usize, t: [f32; 4], spec_cosine: bool, unlit: bool) {
+        self.kd[i] = t[0];
+        self.ks[i] = t[1];
+        self.km[i] = t[2];
+        self.shininess[i] = t[3];
+        self.spec_cosine[i] = mask(spec_cosine);
+        self.unlit[i] = mask(unlit);
+    }
+}
+
 /// A flag as a lane value: 1 when set, else 0.
 #[inline(always)]
 fn mask(flag: bool) -> f32 {
@@ -470,12 +483,7 @@ impl Batch {
             l.albedo[c][i] = s.albedo[c];
             l.emit[c][i] = s.emit[c];
         }
-        l.kd[i] = s.kd;
-        l.ks[i] = s.ks;
-        l.km[i] = s.km;
-        l.shininess[i] = s.shininess;
-        l.spec_cosine[i] = mask(s.spec_cosine);
-        l.unlit[i] = mask(s.unlit);
+        l.set_lane_terms(i, [s.kd, s.ks, s.km, s.shininess], s.spec_cosine, s.unlit);
         self.target[self.n] = target;
         self.weight[self.n] = weight;
         self.n += 1;
@@ -503,12 +511,7 @@ impl Batch {
             l.p[c][i] = position[c];
             l.nrm[c][i] = normal[c];
         }
-        l.kd[i] = m.kd;
-        l.ks[i] = m.ks;
-        l.km[i] = m.km;
-        l.shininess[i] = m.shininess;
-        l.spec_cosine[i] = mask(m.spec_cosine);
-        l.unlit[i] = mask(m.unlit);
+        l.set_lane_terms(i, [m.kd, m.ks, m.km, m.shininess], m.spec_cosine, m.unlit);
         self.attributes[k].set_lane(i, a);
         self.material[self.n] = material;
         self.textured |= 1 << self.n;
