@@ -303,13 +303,13 @@ proptest! {
             let p = prepare(&mut draw, &vp);
             for s in &p.setups {
                 for &(px, py) in &at {
-                    let dy = (py as f32 + 0.5) - s.origin[1];
+                    let y = py as f32 + 0.5;
                     let (mut mu, mut inv) = ([[0.0; 8]; 3], [0.0; 8]);
                     let (mut mu2, mut inv2): ([L; 3], L) = ([[0.0; 8]; 3], [0.0; 8]);
-                    weights(s, px as f32, dy, &mut mu, &mut inv);
+                    weights(s, px as f32, y, &mut mu, &mut inv);
                     #[allow(unsafe_code)]
                     // SAFETY: the CPU has AVX2 (checked above).
-                    unsafe { weights_avx2(s, px as f32, dy, &mut mu2, &mut inv2) };
+                    unsafe { weights_avx2(s, px as f32, y, &mut mu2, &mut inv2) };
                     let bits = |a: &[f32]| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     prop_assert_eq!(bits(&inv), bits(&inv2));
                     for k in 0..3 {

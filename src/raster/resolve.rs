@@ -176,37 +176,25 @@ pub(super) fn resolve_tile<const S: usize>(
 }
 
 /// Writes the colours of a run of `n` pixels (channels by lane) into its pixels, the
-/// first `n` of `out`.
+/// first `n` of `out`, `[r, g, b]` each; a full run with AVX2 as three stores.
 #[inline(always)]
 fn put_run(col: &[L; 3], n: usize, out: &mut [[f32; 3]]) {
-    if n == RUN {
-        store_run(col, &mut out[..RUN]);
-    } else {
-        for (j, o) in out[..n].iter_mut().enumerate() {
-            *o = [col[0][j], col[1][j], col[2][j]];
-        }
-    }
-}
-
-/// Writes a full run's colours (channels by lane) into its pixels, `[r, g, b]` each.
-#[inline(always)]
-fn store_run(col: &[L; 3], out: &mut [[f32; 3]]) {
     #[cfg(target_arch = "x86_64")]
-    if super::cpu::isa() == super::cpu::Isa::Avx2 {
+    if n == RUN && super::cpu::isa() == super::cpu::Isa::Avx2 {
         #[allow(unsafe_code)]
         // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
         // `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
         unsafe {
-            store_run_avx2(col, out);
+            store_run_avx2(col, &mut out[..RUN]);
         }
         return;
     }
-    for (j, o) in out.iter_mut().enumerate() {
+    for (j, o) in out[..n].iter_mut().enumerate() {
         *o = [col[0][j], col[1][j], col[2][j]];
     }
 }
 
-/// [`store_run`] as three 256-bit stores: the eight lanes of each channel permuted into
+/// A full run of [`put_run`] as three 256-bit stores: the eight lanes of each channel permuted into
 /// their places in the interleaved `r g b` sequence and blended (the compiler, given the
 /// loop, moved the 24 values one or two at a time).
 #[cfg(target_arch = "x86_64")]
@@ -343,7 +331,7 @@ fn blend_tile<const S: usize>(
 
 #[cfg(test)]
 mod tests {
-    use super::{store_run, to8, to8_reference, RUN};
+    use super::{put_run, to8, to8_reference, RUN};
 
     /// A full run's colours land in their pixels, every channel of every lane in its place
     /// (24 distinct values), with AVX2 when the CPU has it and with the loop otherwise.
@@ -352,7 +340,7 @@ mod tests {
         let col: [[f32; RUN]; 3] =
             std::array::from_fn(|c| std::array::from_fn(|j| (10 * j + c) as f32));
         let mut out = [[-1.0f32; 3]; RUN];
-        store_run(&col, &mut out);
+        put_run(&col, RUN, &mut out);
         for (j, px) in out.iter().enumerate() {
             assert_eq!(*px, [0, 1, 2].map(|c| (10 * j + c) as f32), "pixel {j}");
         }

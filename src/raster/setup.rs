@@ -437,34 +437,29 @@ fn weigh(v: [f32; 3], mu: &[L; 3], f: f32) -> L {
     std::array::from_fn(|j| (v[0] * mu[0][j] + v[1] * mu[1][j] + v[2] * mu[2][j]) * f)
 }
 
-/// The perspective weights `μ_k` and `1/Q` of [`perspective`] at the pixel centres
-/// `(x0 + j + ½, y)` of a run, `dy = y − origin_y`, lane by lane: the same IEEE operations
-/// in the same order (the row terms `l·dy`, the same in every lane, computed once).
+/// The perspective weights `μ_k` and `1/Q` of a run's pixel centres `(x0 + j + ½, y)`:
+/// [`perspective`] lane by lane.
 #[inline(always)]
-pub(super) fn weights(s: &Setup, x0: f32, dy: f32, mu: &mut [L; 3], inv_q: &mut L) {
-    let (c1, c2) = (s.l1[1] * dy, s.l2[1] * dy);
+pub(super) fn weights(s: &Setup, x0: f32, y: f32, mu: &mut [L; 3], inv_q: &mut L) {
     for j in 0..RUN {
-        let dx = (x0 + j as f32) + 0.5 - s.origin[0];
-        let l1 = s.l1[0] * dx + c1;
-        let l2 = s.l2[0] * dx + c2;
-        let l0 = 1.0 - l1 - l2;
-        let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
-        let inv = 1.0 / (q[0] + q[1] + q[2]);
+        let (m, inv) = perspective(s, (x0 + j as f32) + 0.5, y);
         inv_q[j] = inv;
         for k in 0..3 {
-            mu[k][j] = q[k] * inv;
+            mu[k][j] = m[k];
         }
     }
 }
 
 /// [`weights`] in AVX registers, written out: the compiler, given the lane loop, vectorises
 /// across the pairs `l1`, `l2` instead of the lanes, with a shuffle for every other
-/// instruction. The same operations (no fused multiply-add), so the same bits.
+/// instruction. The same operations (no fused multiply-add; the row terms `l·dy`, the same
+/// in every lane, computed once), so the same bits.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn weights_avx2(s: &Setup, x0: f32, dy: f32, mu: &mut [L; 3], inv_q: &mut L) {
+pub(super) fn weights_avx2(s: &Setup, x0: f32, y: f32, mu: &mut [L; 3], inv_q: &mut L) {
     use std::arch::x86_64::*;
+    let dy = y - s.origin[1];
     let set = _mm256_set1_ps;
     let (c1, c2) = (set(s.l1[1] * dy), set(s.l2[1] * dy));
     let j = _mm256_setr_ps(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0);
@@ -624,7 +619,6 @@ impl Corners {
     ) -> &Lanes {
         let out = &mut self.lanes;
         let y = py as f32 + 0.5;
-        let dy = y - s.origin[1];
         let mut mu: [L; 3] = [[0.0; RUN]; 3];
         let mut inv_q: L = [0.0; RUN];
         // `(px + j) as f32`, exactly (both are integers below 2^24), without a conversion
@@ -637,16 +631,16 @@ impl Corners {
             // SAFETY: a `target_feature` function needs only the CPU to have the feature,
             // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
             unsafe {
-                weights_avx2(s, x0, dy, &mut mu, &mut inv_q);
+                weights_avx2(s, x0, y, &mut mu, &mut inv_q);
                 interpolate_avx2(&self.world, &self.normal, flip, &mu, out);
             }
         } else {
-            weights(s, x0, dy, &mut mu, &mut inv_q);
+            weights(s, x0, y, &mut mu, &mut inv_q);
             interpolate(&self.world, &self.normal, flip, &mu, out);
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
-            weights(s, x0, dy, &mut mu, &mut inv_q);
+            weights(s, x0, y, &mut mu, &mut inv_q);
             interpolate(&self.world, &self.normal, flip, &mu, out);
         }
         let m = &draw.materials[self.material as usize];
