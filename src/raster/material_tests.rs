@@ -471,7 +471,8 @@ fn runs_of_textured_pixels_equal_the_per_pixel_surface_bit_for_bit() {
         for py in (4..40).step_by(5) {
             for px0 in (5..50).step_by(7) {
                 let run = super::setup::RUN;
-                let got = *corners.lanes(s, px0, py, run, &d);
+                // Both slots, in turn (they share the loaded triangle).
+                let got = *corners.lanes((px0 + py) as usize % 2, s, px0, py, run, &d);
                 for j in 0..run {
                     let x = (px0 + j as i32) as f32 + 0.5;
                     let want = s.surface(x, py as f32 + 0.5, &d);

@@ -74,8 +74,8 @@ pub(super) fn resolve_tile<const S: usize>(
     let bg = sh.background.to_array();
     let tw = (tile[2] - tile[0]) as usize;
     // Runs are shaded in pairs (`shade_lanes2`): each of a pair is interpolated into its own
-    // `Corners`, and the first waits in `pending` (its slot, length and first pixel).
-    let mut corners = [Corners::new(), Corners::new()];
+    // slot of `corners`, and the first waits in `pending` (its slot, length and first pixel).
+    let mut corners = Corners::new();
     let mut slot = 0;
     let mut pending: Option<(usize, usize, usize)> = None;
     let mut terms = TermsCache::new();
@@ -103,20 +103,13 @@ pub(super) fn resolve_tile<const S: usize>(
                 }
                 // A run of up to RUN pixels that this triangle covers whole: interpolated
                 // side by side, each shaded at its centre.
-                let mut n = 1;
-                while n < RUN
-                    && px + (n as i32) < tile[2]
-                    && ids[(local + n) * S] == first
-                    && full(local + n)
-                {
-                    n += 1;
-                }
+                let n = run_length::<S>(ids, local, first, (tile[2] - px) as usize);
                 let s = &setups[first as usize];
-                corners[slot].load(first, s, draw);
-                corners[slot].lanes(s, px, py, n, draw);
+                corners.load(first, s, draw);
+                corners.lanes(slot, s, px, py, n, draw);
                 if let Some((k, pn, pt)) = pending.take() {
                     let [a, b] =
-                        shade_lanes2([corners[k].shaded(), corners[slot].shaded()], [pn, n], sh);
+                        shade_lanes2([corners.shaded(k), corners.shaded(slot)], [pn, n], sh);
                     put_run(&a, pn, &mut acc[pt..]);
                     put_run(&b, n, &mut acc[target..]);
                 } else {
@@ -165,7 +158,7 @@ pub(super) fn resolve_tile<const S: usize>(
         }
     }
     if let Some((k, n, target)) = pending {
-        let col = shade_lanes(corners[k].shaded(), n, sh);
+        let col = shade_lanes(corners.shaded(k), n, sh);
         put_run(&col, n, &mut acc[target..]);
     }
     batch.flush(sh, acc, draw);
@@ -173,6 +166,40 @@ pub(super) fn resolve_tile<const S: usize>(
         blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
     }
     store_tile(tile, vp, sh.srgb, acc, pixels);
+}
+
+/// The number of pixels from `local` on, at most `max` and [`RUN`], whose samples are all
+/// `first` (the first pixel's are): the pixels of a run. Each pixel of the window is tested
+/// branch-free (the compiler vectorises the compares), and the run ends at the first that
+/// fails.
+#[inline(always)]
+fn run_length<const S: usize>(ids: &[u32], local: usize, first: u32, max: usize) -> usize {
+    let max = max.min(RUN);
+    match ids.get(local * S..(local + RUN) * S) {
+        Some(window) => {
+            let mut same = 0u32;
+            for (g, px) in window.chunks_exact(S).enumerate() {
+                let mut all = true;
+                for &i in px {
+                    all &= i == first;
+                }
+                same |= u32::from(all) << g;
+            }
+            ((!same).trailing_zeros() as usize).min(max)
+        }
+        // The tile's last pixels: one at a time.
+        None => {
+            let mut n = 1;
+            while n < max
+                && ids[(local + n) * S..(local + n + 1) * S]
+                    .iter()
+                    .all(|&i| i == first)
+            {
+                n += 1;
+            }
+            n
+        }
+    }
 }
 
 /// Writes the colours of a run of `n` pixels (channels by lane) into its pixels, the

@@ -545,44 +545,54 @@ fn interpolate_avx2(
 /// one a shading lane.
 pub(super) const RUN: usize = LANES;
 
-/// The shading inputs of one triangle, fetched once for a run of pixels that it covers (its
-/// material and its vertices' world positions and normals, in [`Setup::v`] order), and the
-/// lanes of the run being shaded. The lanes keep the material's terms (and a flat
-/// material's colours) between runs of triangles of the same material.
+/// The shading inputs of one triangle, fetched once for the runs of pixels that it covers
+/// (its material and its vertices' world positions and normals, in [`Setup::v`] order),
+/// and two slots of lanes, each holding a run being shaded (runs are shaded in pairs, and
+/// consecutive runs are often of one triangle, which is then loaded once). A slot keeps
+/// its material's terms (and a flat material's colours) between runs of triangles of the
+/// same material.
 #[derive(Clone, Copy)]
 pub(super) struct Corners {
     id: u32,
     material: u32,
     world: [glam::Vec3; 3],
     normal: [glam::Vec3; 3],
-    /// The material whose terms `lanes` holds in every lane, and whether its flat colours
-    /// are there too.
+    /// The loaded triangle's attribute terms, when its material reads attributes.
+    attributes: Option<AttributeTerms>,
+    slots: [Slot; 2],
+}
+
+/// A slot of [`Corners`]: the lanes of a run, the material whose terms they hold in every
+/// lane, and whether its flat colours are there too.
+#[derive(Clone, Copy)]
+struct Slot {
     terms: u32,
     flat: bool,
     lanes: Lanes,
-    /// The loaded triangle's attribute terms, when its material reads attributes.
-    attributes: Option<AttributeTerms>,
 }
 
 impl Corners {
     /// No triangle loaded yet.
     pub(super) fn new() -> Corners {
+        let slot = Slot {
+            terms: u32::MAX,
+            flat: false,
+            lanes: Lanes::new(),
+        };
         Corners {
             id: u32::MAX,
             material: u32::MAX,
             world: [glam::Vec3::ZERO; 3],
             normal: [glam::Vec3::ZERO; 3],
-            terms: u32::MAX,
-            flat: false,
-            lanes: Lanes::new(),
             attributes: None,
+            slots: [slot; 2],
         }
     }
 
-    /// The lanes of the run last interpolated by [`Corners::lanes`].
+    /// The lanes of the run last interpolated into slot `slot` by [`Corners::lanes`].
     #[inline(always)]
-    pub(super) fn shaded(&self) -> &Lanes {
-        &self.lanes
+    pub(super) fn shaded(&self, slot: usize) -> &Lanes {
+        &self.slots[slot].lanes
     }
 
     /// Loads triangle `id` (setup `s`) unless it is the one already loaded. (Inlined: the
@@ -611,13 +621,15 @@ impl Corners {
     #[inline(always)]
     pub(super) fn lanes(
         &mut self,
+        slot: usize,
         s: &Setup,
         px: i32,
         py: i32,
         count: usize,
         draw: &DrawList,
     ) -> &Lanes {
-        let out = &mut self.lanes;
+        let slot = &mut self.slots[slot];
+        let out = &mut slot.lanes;
         let y = py as f32 + 0.5;
         let mut mu: [L; 3] = [[0.0; RUN]; 3];
         let mut inv_q: L = [0.0; RUN];
@@ -644,22 +656,22 @@ impl Corners {
             interpolate(&self.world, &self.normal, flip, &mu, out);
         }
         let m = &draw.materials[self.material as usize];
-        if self.terms != self.material {
-            self.terms = self.material;
-            self.flat = false;
+        if slot.terms != self.material {
+            slot.terms = self.material;
+            slot.flat = false;
             out.set_terms(m);
         }
         if let Some(t) = &self.attributes {
-            self.flat = false;
+            slot.flat = false;
             let a = t.lanes(&mu, &inv_q, m.uv_sets(), m.vertex_color);
             m.base_and_emit_lanes(&a, &draw.textures, count, &mut out.albedo, &mut out.emit);
-        } else if !self.flat {
-            self.flat = true;
+        } else if !slot.flat {
+            slot.flat = true;
             for c in 0..3 {
                 out.albedo[c] = [m.color[c]; RUN];
                 out.emit[c] = [m.emissive[c]; RUN];
             }
         }
-        &self.lanes
+        &slot.lanes
     }
 }
