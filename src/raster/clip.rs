@@ -71,14 +71,23 @@ fn clip_polygon(
     }
 }
 
-/// Clips, culls, snaps and sets up every triangle. Appends clipped vertices to `verts`.
-pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewport) -> Vec<Setup> {
-    let mut setups = Vec::with_capacity(tris.len());
+/// Clips, culls, snaps and sets up every triangle into `setups` (emptied first), with every
+/// vertex projected once into `proj`. Appends clipped vertices to `verts`.
+pub(super) fn setup_all(
+    tris: &[Triangle],
+    verts: &mut Vec<Vertex>,
+    vp: &Viewport,
+    setups: &mut Vec<Setup>,
+    proj: &mut Vec<Projected>,
+) {
+    setups.clear();
+    setups.reserve(tris.len());
     let mut poly = Vec::with_capacity(12);
     let mut tmp = Vec::with_capacity(12);
     // Every vertex projected once, not once per triangle; clipping appends its new
     // vertices to both.
-    let mut proj: Vec<Projected> = verts.iter().map(|v| Projected::new(v, vp)).collect();
+    proj.clear();
+    proj.extend(verts.iter().map(|v| Projected::new(v, vp)));
     for tri in tris {
         let c = tri.v.map(|i| verts[i as usize].clip);
         // Orientation seen from the eye, valid on either side of the camera plane:
@@ -101,7 +110,7 @@ pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewpor
             continue;
         }
         if !any_outside.contains(&true) {
-            if let Some(s) = snap(tri.v, &proj, vp, tri.material, flip) {
+            if let Some(s) = snap(tri.v, proj, vp, tri.material, flip) {
                 setups.push(s);
             }
             continue;
@@ -118,7 +127,7 @@ pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewpor
         for i in 1..poly.len().saturating_sub(1) {
             if let Some(s) = snap(
                 [poly[0], poly[i], poly[i + 1]],
-                &proj,
+                proj,
                 vp,
                 tri.material,
                 flip,
@@ -127,5 +136,4 @@ pub(super) fn setup_all(tris: &[Triangle], verts: &mut Vec<Vertex>, vp: &Viewpor
             }
         }
     }
-    setups
 }

@@ -73,6 +73,34 @@ pub struct DrawList {
     pub textures: Arc<Vec<Texture>>,
 }
 
+impl DrawList {
+    /// An empty draw list with room for `vertices` and `triangles`, in the buffers this
+    /// thread's last draw list gave back by [`DrawList::recycle`] if there is one (their
+    /// capacity, not their contents: frames rendered one after another on a thread then
+    /// allocate nothing).
+    #[must_use]
+    pub fn reusing(
+        vertices: usize,
+        triangles: usize,
+        materials: Vec<Material>,
+        textures: Arc<Vec<Texture>>,
+    ) -> DrawList {
+        let (v, t) = super::reuse::take(vertices, triangles);
+        DrawList {
+            vertices: v,
+            triangles: t,
+            materials,
+            textures,
+        }
+    }
+
+    /// Gives this draw list's vertex and triangle buffers back to this thread, for the
+    /// next [`DrawList::reusing`].
+    pub fn recycle(self) {
+        super::reuse::keep(self.vertices, self.triangles);
+    }
+}
+
 /// Image size, samples and clip distances of a frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Viewport {

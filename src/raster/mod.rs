@@ -11,6 +11,7 @@
 //!   resolve.rs   per-pixel shading of distinct triangles, averaging, rounding
 //!   dispatch.rs  runtime sample count → const-generic instance
 //!   cpu.rs       runtime instruction set: the tile loop's AVX2 instance
+//!   reuse.rs     a frame's buffers kept by its thread for the next frame
 //! overlay.rs   motion paths over the frame: depth-tested, antialiased, a dot per frame, keys
 //! ```
 //!
@@ -34,6 +35,7 @@ mod material_tests;
 pub(crate) mod overlay;
 mod pipeline;
 mod resolve;
+mod reuse;
 mod samples;
 mod setup;
 mod shade;
@@ -44,7 +46,7 @@ mod tile;
 pub use draw::{DrawList, Triangle, Vertex, Viewport};
 pub use light::{LightKind, PunctualLight};
 pub use material::{blinn_phong_terms, AlphaMode, Attributes, Material, TextureRef};
-pub use pipeline::{rasterize, rasterize_with_depth};
+pub use pipeline::{rasterize, rasterize_with_depth, recycle_image};
 #[cfg(test)]
 use pipeline::{visibility, world_at_centres};
 pub use samples::SamplePattern;

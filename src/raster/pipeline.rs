@@ -64,7 +64,9 @@ fn rasterize_n<const S: usize>(
     let p = prepare(draw, vp);
     let draw = &*draw;
     let width = vp.width as usize;
-    let mut pixels = vec![0u8; width * vp.height as usize * 3];
+    // Every pixel is written below (each tile is filled or resolved), so a buffer kept
+    // from this thread's last frame needs no clearing.
+    let mut pixels = super::reuse::pixels(width * vp.height as usize * 3);
     let mut depth_out = if want_depth {
         vec![f32::INFINITY; width * vp.height as usize]
     } else {
@@ -119,6 +121,7 @@ fn rasterize_n<const S: usize>(
                 band_tiles::<S>(draw, &p, vp, sh, band, &mut bufs);
             },
         );
+    p.recycle();
     let img = Image {
         width: vp.width,
         height: vp.height,
@@ -248,6 +251,12 @@ fn eye_depth<const S: usize>(
             };
         }
     }
+}
+
+/// Gives a rendered frame's pixel buffer back to this thread, for its next frame of the
+/// same size (which then neither allocates nor clears it: every pixel is overwritten).
+pub fn recycle_image(img: Image) {
+    super::reuse::with(|k| k.pixels = img.pixels);
 }
 
 /// Rasterizes and shades a draw list. Clipping appends vertices to `draw.vertices`.

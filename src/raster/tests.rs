@@ -497,3 +497,55 @@ fn triangles_far_outside_the_guard_band_are_clipped_not_wrapped() {
     let ids = visibility(&mut d, &vp);
     assert!(ids.iter().all(|&i| i == 0));
 }
+
+/// A thread's kept buffers (module `reuse`) change no byte: a frame rendered after another
+/// frame gave back its set-ups, bins and draw list, and after a stale pixel buffer of its
+/// size (every byte 0xAB) was given back, equals the frame rendered on a fresh thread, and
+/// it did reuse the buffers.
+#[test]
+fn frames_rendered_in_kept_buffers_equal_fresh_ones() {
+    let (w, h) = (40, 36);
+    let vp = viewport(w, h, 4);
+    let sh = Shading {
+        eye: Vec3::new(0.0, 0.0, 5.0),
+        ambient: 0.2,
+        lights: vec![PunctualLight::directional(
+            Vec3::new(-0.3, -1.0, -0.5),
+            Vec3::ONE,
+        )],
+        background: Vec3::new(0.2, 0.3, 0.4),
+        srgb: false,
+    };
+    let [a, b] = rect(3.0, 2.0, 29.5, 20.0);
+    let frame = [
+        (a, 5.0),
+        (b, 5.0),
+        ([(20.0, 4.0), (38.0, 30.0), (6.0, 33.0)], 3.0),
+    ];
+    let other = [([(0.0, 0.0), (40.0, 0.0), (0.0, 36.0)], 2.0); 40];
+    std::thread::spawn(move || {
+        let fresh = rasterize(&mut pixel_tris(&frame, w, h), &vp, &sh);
+        // Another frame's set-ups, bins and draw list kept by this thread.
+        let mut d = pixel_tris(&other, w, h);
+        let _ = rasterize(&mut d, &vp, &sh);
+        let kept = d.vertices.capacity();
+        d.recycle();
+        // A stale pixel buffer of the frame's size.
+        let stale = vec![0xAB; fresh.pixels.len()];
+        let stale_at = stale.as_ptr();
+        recycle_image(crate::output::Image {
+            pixels: stale,
+            ..fresh.clone()
+        });
+        let src = pixel_tris(&frame, w, h);
+        let mut d = DrawList::reusing(0, 0, src.materials.clone(), src.textures.clone());
+        assert!(d.vertices.capacity() >= kept, "the kept vertex buffer");
+        d.vertices.extend_from_slice(&src.vertices);
+        d.triangles.extend_from_slice(&src.triangles);
+        let again = rasterize(&mut d, &vp, &sh);
+        assert_eq!(again.pixels.as_ptr(), stale_at, "the kept pixel buffer");
+        assert!(again.pixels == fresh.pixels, "same bytes");
+    })
+    .join()
+    .unwrap();
+}

@@ -400,7 +400,17 @@ pub(super) struct Prepared {
 /// ([`EdgeFunctions::touch`]).
 pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
     let triangles = std::mem::take(&mut draw.triangles);
-    let mut setups = setup_all(&triangles, &mut draw.vertices, vp);
+    let (mut setups, mut proj, bins, blend_bins) = super::reuse::with(|k| {
+        use std::mem::take;
+        (
+            take(&mut k.setups),
+            take(&mut k.proj),
+            take(&mut k.bins),
+            take(&mut k.blend_bins),
+        )
+    });
+    setup_all(&triangles, &mut draw.vertices, vp, &mut setups, &mut proj);
+    super::reuse::with(|k| k.proj = super::reuse::emptied(proj));
     draw.triangles = triangles;
     for s in &mut setups {
         match draw.materials[s.material as usize].alpha_mode {
@@ -411,8 +421,8 @@ pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
     }
     let tiles_x = (vp.width as usize).div_ceil(TILE);
     let tiles_y = (vp.height as usize).div_ceil(TILE);
-    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); tiles_x * tiles_y];
-    let mut blend_bins: Vec<Vec<u32>> = vec![Vec::new(); tiles_x * tiles_y];
+    let mut bins = super::reuse::bins(bins, tiles_x * tiles_y);
+    let mut blend_bins = super::reuse::bins(blend_bins, tiles_x * tiles_y);
     for (i, s) in setups.iter().enumerate() {
         let tx0 = s.bbox[0] as usize / TILE;
         let ty0 = s.bbox[1] as usize / TILE;
@@ -439,6 +449,17 @@ pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
         blend_bins,
         tiles_x,
         tiles_y,
+    }
+}
+
+impl Prepared {
+    /// Keeps this frame's set-ups and bins for this thread's next frame (module `reuse`).
+    pub(super) fn recycle(self) {
+        super::reuse::with(|k| {
+            k.setups = super::reuse::emptied(self.setups);
+            k.bins = self.bins;
+            k.blend_bins = self.blend_bins;
+        });
     }
 }
 

@@ -275,12 +275,12 @@ impl Renderer {
     ) -> (DrawList, Vec<PunctualLight>) {
         let vcount: usize = self.objects.iter().map(|o| o.mesh.positions.len()).sum();
         let tcount: usize = self.objects.iter().map(|o| o.mesh.triangles.len()).sum();
-        let mut draw = DrawList {
-            vertices: Vec::with_capacity(vcount + vcount / 8),
-            triangles: Vec::with_capacity(tcount),
-            materials: self.materials.clone(),
-            textures: self.textures.clone(),
-        };
+        let mut draw = DrawList::reusing(
+            vcount + vcount / 8,
+            tcount,
+            self.materials.clone(),
+            self.textures.clone(),
+        );
         for (i, (o, pose)) in self.objects.iter().zip(poses).enumerate() {
             // p ↦ t + r·(s ⊙ p); normals by the inverse transpose: r·(n / s), renormalised.
             let scale = o.scale * self.scene.objects()[i].animation.scale_at(t);
@@ -358,9 +358,12 @@ impl Renderer {
             srgb: self.scene.render.srgb,
         };
         if self.paths.is_empty() {
-            return rasterize(&mut draw, &self.viewport, &shading);
+            let img = rasterize(&mut draw, &self.viewport, &shading);
+            draw.recycle();
+            return img;
         }
         let (mut img, depth) = rasterize_with_depth(&mut draw, &self.viewport, &shading);
+        draw.recycle();
         for p in &self.paths {
             draw_path(&mut img, &depth, &view_proj, self.viewport.near, p);
         }

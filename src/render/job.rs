@@ -187,6 +187,8 @@ impl RenderJob {
                     thumbs.lock().unwrap().insert((false, j), t);
                 }
                 prepared = preparer.map(|v| v.prepare(&img));
+                // Its pixel buffer, for this thread's next frame.
+                crate::raster::recycle_image(img);
             }
             progress();
             let outcome = FrameOutcome {
