@@ -203,11 +203,14 @@ fn background_rgb8(sh: &Shading) -> [u8; 3] {
 #[inline(always)]
 fn fill_tile(tile: [i32; 4], width: usize, rgb: [u8; 3], pixels: &mut [u8]) {
     let tw = (tile[2] - tile[0]) as usize;
+    // One row of the colour, copied into each row (a copy of 96 bytes, not 32 stores of 3).
+    let mut line = [0u8; TILE * 3];
+    for px in line.as_chunks_mut::<3>().0 {
+        *px = rgb;
+    }
     for py in 0..(tile[3] - tile[1]) as usize {
         let row = (py * width + tile[0] as usize) * 3;
-        for px in pixels[row..row + tw * 3].as_chunks_mut::<3>().0 {
-            *px = rgb;
-        }
+        pixels[row..row + tw * 3].copy_from_slice(&line[..tw * 3]);
     }
 }
 
