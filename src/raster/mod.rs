@@ -24,7 +24,7 @@
 mod clip;
 #[cfg(test)]
 mod coverage_tests;
-mod cpu;
+pub(crate) mod cpu;
 mod dispatch;
 mod draw;
 mod light;

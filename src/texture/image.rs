@@ -68,10 +68,27 @@ pub struct Texture {
     pub(crate) space: ColorSpace,
     /// The 8-bit → linear 0–1 table of `space`, looked up per channel of each fetch.
     lut: &'static [f32; 256],
-    /// Per level, its texels decoded by [`Texture::texel_at`]; empty above
-    /// [`MAX_PREDECODED`].
-    decoded: Vec<Vec<Vec4>>,
+    /// Every level's texels decoded by [`Texture::texel_at`], one level after the other
+    /// (level `k` from texel `tables.start[k]`); empty above [`MAX_PREDECODED`].
+    decoded: Vec<Vec4>,
+    /// Per level: where it starts in `decoded`, and its sides.
+    tables: LevelTables,
 }
+
+/// Per mip level `k` (levels number at most [`MAX_LEVELS`]; the entries past the last are
+/// 0): its first texel in the texture's decoded texels, its width and its height, as `i32`
+/// (exact: the decoded texels number at most [`MAX_PREDECODED`], sides at most
+/// [`MAX_SIDE`]). Sixteen entries: a table the AVX2 sampler looks up in two registers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct LevelTables {
+    pub(crate) start: [i32; 16],
+    pub(crate) width: [i32; 16],
+    pub(crate) height: [i32; 16],
+}
+
+/// Mip levels a texture has at most: sides up to [`MAX_SIDE`] = 2^14 halve 14 times.
+pub(crate) const MAX_LEVELS: usize = 15;
+const _: () = assert!(MAX_SIDE == 1 << (MAX_LEVELS - 1) && MAX_LEVELS <= 16);
 
 /// Texels of a mip chain (all levels) up to which a texture keeps them decoded to `f32`
 /// (16 bytes a texel: 64 MiB): a 2048 × 1024 texture and below, not a 2048² one.
@@ -129,21 +146,32 @@ impl Texture {
 
     /// The texture of `levels`, with its texels pre-decoded if there are at most `limit`.
     fn with_levels(levels: Vec<Level>, space: ColorSpace, limit: usize) -> Texture {
+        assert!(!levels.is_empty() && levels.len() <= MAX_LEVELS);
+        let mut tables = LevelTables {
+            start: [0; 16],
+            width: [0; 16],
+            height: [0; 16],
+        };
+        let mut total = 0;
+        for (k, l) in levels.iter().enumerate() {
+            // Sides up to `MAX_SIDE`, totals checked against `MAX_PREDECODED` before use.
+            tables.start[k] = total.min(MAX_PREDECODED) as i32;
+            tables.width[k] = l.width as i32;
+            tables.height[k] = l.height as i32;
+            total += l.texels.len();
+        }
         let mut t = Texture {
             levels,
             space,
             lut: lut(space),
             decoded: Vec::new(),
+            tables,
         };
-        if t.levels.iter().map(|l| l.texels.len()).sum::<usize>() <= limit {
+        if total <= limit && total <= MAX_PREDECODED {
             t.decoded = t
                 .levels
                 .iter()
-                .map(|l| {
-                    (0..l.texels.len())
-                        .map(|k| Vec4::from_array(t.texel_at(l, k)))
-                        .collect()
-                })
+                .flat_map(|l| (0..l.texels.len()).map(|k| Vec4::from_array(t.texel_at(l, k))))
                 .collect();
         }
         t
@@ -193,7 +221,18 @@ impl Texture {
     /// ([`Texture::texel_at`] of each).
     #[inline(always)]
     pub(crate) fn decoded(&self, level: usize) -> Option<&[Vec4]> {
-        self.decoded.get(level).map(Vec::as_slice)
+        if self.decoded.is_empty() {
+            return None;
+        }
+        let start = self.tables.start[level] as usize;
+        Some(&self.decoded[start..start + self.levels[level].texels.len()])
+    }
+
+    /// Every level's decoded texels, one level after the other, and where each level
+    /// starts and its sides ([`LevelTables`]), when the texture keeps them decoded.
+    #[inline(always)]
+    pub(crate) fn decoded_levels(&self) -> Option<(&[Vec4], &LevelTables)> {
+        (!self.decoded.is_empty()).then_some((self.decoded.as_slice(), &self.tables))
     }
 
     /// Texel `k` (row-major: `j · width + i`) of level `l` (one of this texture's), decoded.

@@ -5,6 +5,7 @@
 //! image.rs    PNG / JPEG → 8-bit RGBA mip chain, size limits
 //! sampler.rs  wrap modes, nearest / bilinear / trilinear, level from UV derivatives,
 //!             KHR_texture_transform
+//!   sampler_avx2.rs  the eight-lane sampler in AVX2 intrinsics (the same bits)
 //! ```
 //!
 //! UV `(0, 0)` is the top-left corner of the image and `(1, 1)` its bottom-right corner,

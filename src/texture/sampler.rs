@@ -48,12 +48,19 @@ pub(crate) fn floor(x: f32) -> f32 {
 /// `f32::floor`'s, except that `−0` gives `+0` (the integer is 0 either way).
 #[inline(always)]
 pub(crate) fn floor_index(x: f32) -> (f32, i32) {
-    const MAGIC: f32 = 12_582_912.0;
-    let m = x + MAGIC;
-    let r = m - MAGIC;
+    let (magic, magic_bits) = floor_index_bits();
+    let m = x + magic;
+    let r = m - magic;
     let down = r > x;
-    let i = (m.to_bits() as i32 - MAGIC.to_bits() as i32) - i32::from(down);
+    let i = (m.to_bits() as i32 - magic_bits) - i32::from(down);
     (if down { r - 1.0 } else { r }, i)
+}
+
+/// [`floor_index`]'s `1.5·2^23` and its bits (as `i32`).
+#[inline(always)]
+const fn floor_index_bits() -> (f32, i32) {
+    const MAGIC: f32 = 12_582_912.0;
+    (MAGIC, MAGIC.to_bits() as i32)
 }
 
 /// How texel indices outside the image are mapped back into it.
@@ -331,9 +338,47 @@ impl Texture {
     /// The first `C` channels of [`Texture::sample`] at the level of detail of
     /// [`Texture::lod`], for the first `count` of `N` shading points side by side:
     /// `out[c][j]` is channel `c` of `sample(s, uv_j, lod(∂uv_j/∂x, ∂uv_j/∂y))`, to the bit.
-    /// Lanes past `count` are left as they are.
+    /// Lanes past `count` are left as they are. Eight lanes of a texture kept decoded go
+    /// through the AVX2 kernel (`sampler_avx2.rs`) when the tile loop runs its AVX2
+    /// instance, the rest through [`Texture::sample_lanes_portable`].
     #[inline(always)]
     pub(crate) fn sample_lanes<const N: usize, const C: usize>(
+        &self,
+        s: &Sampler,
+        uv: &UvLanes<N>,
+        count: usize,
+        out: &mut [[f32; N]; C],
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if N == 8 && crate::raster::cpu::isa() == crate::raster::cpu::Isa::Avx2 {
+            // Eight lanes, by the test just above (the conversions cannot fail).
+            let eight = |a: &[f32; N]| -> [f32; 8] { a[..].try_into().unwrap() };
+            let lanes = UvLanes {
+                u: eight(&uv.u),
+                v: eight(&uv.v),
+                dudx: eight(&uv.dudx),
+                dvdx: eight(&uv.dvdx),
+                dudy: eight(&uv.dudy),
+                dvdy: eight(&uv.dvdy),
+            };
+            let mut o = out.map(|c| eight(&c));
+            #[allow(unsafe_code)]
+            // SAFETY: a `target_feature` function needs only the CPU to have the feature,
+            // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+            let done = unsafe { self.sample8_avx2(s, &lanes, count, &mut o) };
+            if done {
+                for c in 0..C {
+                    out[c][..].copy_from_slice(&o[c]);
+                }
+                return;
+            }
+        }
+        self.sample_lanes_portable(s, uv, count, out);
+    }
+
+    /// [`Texture::sample_lanes`] on any instruction set.
+    #[inline(always)]
+    pub(crate) fn sample_lanes_portable<const N: usize, const C: usize>(
         &self,
         s: &Sampler,
         uv: &UvLanes<N>,
@@ -656,6 +701,10 @@ impl UvTransform {
         r
     }
 }
+
+#[cfg(target_arch = "x86_64")]
+#[path = "sampler_avx2.rs"]
+mod avx2;
 
 #[cfg(test)]
 #[path = "sampler_tests.rs"]

@@ -587,6 +587,62 @@ mod lanes {
             table.sample_lanes(&s, &l, 8, &mut b);
             prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)));
         }
+
+        /// The AVX2 lane sampler gives the portable lane sampler's bits in every lane
+        /// below `count`, and leaves the others, for every sampler, size (up to 12 levels,
+        /// both halves of its level tables), colour space, coordinate and derivative, with
+        /// three channels and with four.
+        #[test]
+        #[cfg(target_arch = "x86_64")]
+        fn avx2_lanes_give_the_bits_of_the_portable_lanes(
+            t in prop_oneof![3 => texture(), 1 => strip()],
+            s in sampler(),
+            uv in prop::collection::vec((coord(), coord()), 8),
+            d in prop::collection::vec((derivative(), derivative(), derivative(), derivative()), 8),
+            count in 0usize..=8,
+        ) {
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                return Ok(());
+            }
+            let mut l = UvLanes::<8>::ZERO;
+            for j in 0..8 {
+                (l.u[j], l.v[j]) = uv[j];
+                (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
+            }
+            let (mut a, mut b) = ([[-7.0f32; 8]; 4], [[-7.0f32; 8]; 4]);
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has AVX2 (tested above).
+            let done = unsafe { t.sample8_avx2(&s, &l, count, &mut a) };
+            prop_assert!(done);
+            t.sample_lanes_portable(&s, &l, count, &mut b);
+            prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)));
+            let (mut a3, mut b3) = ([[-7.0f32; 8]; 3], [[-7.0f32; 8]; 3]);
+            #[allow(unsafe_code)]
+            // SAFETY: as above.
+            let done = unsafe { t.sample8_avx2(&s, &l, count, &mut a3) };
+            prop_assert!(done);
+            t.sample_lanes_portable(&s, &l, count, &mut b3);
+            prop_assert_eq!(a3.map(|c| c.map(f32::to_bits)), b3.map(|c| c.map(f32::to_bits)));
+            // A texture decoded per fetch is left to the portable sampler.
+            #[allow(unsafe_code)]
+            // SAFETY: as above.
+            let done = unsafe { t.without_predecoded().sample8_avx2(&s, &l, count, &mut a3) };
+            prop_assert!(!done);
+        }
+    }
+
+    /// Wide or tall strips of 9 to 12 levels.
+    fn strip() -> impl Strategy<Value = Texture> {
+        (256u32..2100, 1u32..4, any::<bool>(), any::<u64>()).prop_map(
+            |(long, short, wide, seed)| {
+                let (w, h) = if wide { (long, short) } else { (short, long) };
+                let texels = (0..u64::from(w * h))
+                    .map(|k| ((k + seed).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 32) as u32)
+                    .map(u32::to_le_bytes)
+                    .collect();
+                Texture::from_rgba8(w, h, texels, ColorSpace::Srgb)
+            },
+        )
     }
 }
 
