@@ -2,14 +2,15 @@
 //! texels decoded: the portable lane sampler's IEEE operations, in its order, one lane a
 //! register element, so the same bits (a test compares them for every sampler).
 //!
-//! Where the portable sampler reads each lane's texels one at a time and blends its four
-//! channels side by side, this one gathers each footprint corner's channel for all eight
-//! lanes at once (one gather a corner and channel, from all the levels' texels stored one
-//! after the other) and blends channel by channel. A nearest footprint is its first texel
-//! four times with weights 0, which blends to that texel exactly (texels are finite and not
-//! −0: `t + (t − t)·0 = t`). Lanes whose two levels are one keep the first level's value, as
-//! the portable sampler does. The level of detail's logarithm stays libm's `log2f`, lane by
-//! lane.
+//! Where the portable sampler blends each lane's texels with the four channels side by side,
+//! this one loads each footprint corner's texel of every lane whole (from all the levels'
+//! texels stored one after the other, so one base serves lanes of different levels),
+//! transposes them to one register a channel, and blends channel by channel. (AVX2 gathers,
+//! one a corner and channel, ran fewer instructions but took longer on Zen 3.) A nearest
+//! footprint is its first texel four times with weights 0, which blends to that texel
+//! exactly (texels are finite and not −0: `t + (t − t)·0 = t`). Lanes whose two levels are
+//! one keep the first level's value, as the portable sampler does. The level of detail's
+//! logarithm stays libm's `log2f`, lane by lane.
 
 use std::arch::x86_64::*;
 
@@ -44,8 +45,8 @@ impl Texture {
             return true;
         }
         // SAFETY (every block below): the arrays loaded and stored are eight `f32` or
-        // `i32`, what unaligned 256-bit loads and stores read and write; the gathers are
-        // justified where they are.
+        // `i32`, what unaligned 256-bit loads and stores read and write; the texel loads
+        // are justified where they are.
         let ld = |a: &[f32; 8]| unsafe { _mm256_loadu_ps(a.as_ptr()) };
         let ldi = |a: &[i32]| {
             let a: &[i32; 8] = a.try_into().unwrap();
