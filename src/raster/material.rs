@@ -230,20 +230,9 @@ impl<const N: usize> AttributeLanes<N> {
         color: [[0.0; N]; 4],
     };
 
-    /// Lane `i` set to the one lane of `a`.
-    #[inline(always)]
-    pub(super) fn set_lane(&mut self, i: usize, a: &AttributeLanes<1>) {
-        for (o, a) in self.uv.iter_mut().zip(&a.uv) {
-            o.set_lane(i, a, 0);
-        }
-        for c in 0..4 {
-            self.color[c][i] = a.color[c][0];
-        }
-    }
-
     /// Lane `i` set to lane `j` of `a`.
     #[inline(always)]
-    pub(super) fn copy_lane(&mut self, i: usize, a: &AttributeLanes<N>, j: usize) {
+    pub(super) fn copy_lane<const M: usize>(&mut self, i: usize, a: &AttributeLanes<M>, j: usize) {
         for (o, a) in self.uv.iter_mut().zip(&a.uv) {
             o.set_lane(i, a, j);
         }

@@ -6,15 +6,16 @@
 //! thread finds them with their capacity: [`take`] lends a thread's buffers and [`keep`]
 //! gives them back, emptied. A thread keeps at most one set (memory stays one frame per
 //! thread, whatever the number of frames), and contents never carry over: every buffer is
-//! cleared before it is kept, except the pixels, which a frame overwrites whole (each tile
-//! is either filled with the background or resolved, and tiles cover the image).
+//! cleared before it is kept (the tile bins when they are taken, [`bins`]), except the
+//! pixels, which a frame overwrites whole (each tile is either filled with the background
+//! or resolved, and tiles cover the image).
 
 use std::cell::Cell;
 
 use super::draw::{Triangle, Vertex};
 use super::setup::{Projected, Setup};
 
-/// The buffers of one frame (empty, with their capacity).
+/// The buffers of one frame, with their capacity.
 #[derive(Default)]
 pub(super) struct Scratch {
     pub(super) vertices: Vec<Vertex>,

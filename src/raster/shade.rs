@@ -475,18 +475,37 @@ impl Batch {
     /// accumulator.
     #[inline]
     pub(super) fn push(&mut self, s: &Surface, target: usize, weight: f32) {
-        let (k, i) = (self.n / LANES, self.n % LANES);
+        let terms = [s.kd, s.ks, s.km, s.shininess];
+        let (k, i) = self.place(s.position, s.normal, terms, s.spec_cosine, s.unlit);
         let l = &mut self.lanes[k];
         for c in 0..3 {
-            l.p[c][i] = s.position[c];
-            l.nrm[c][i] = s.normal[c];
             l.albedo[c][i] = s.albedo[c];
             l.emit[c][i] = s.emit[c];
         }
-        l.set_lane_terms(i, [s.kd, s.ks, s.km, s.shininess], s.spec_cosine, s.unlit);
         self.target[self.n] = target;
         self.weight[self.n] = weight;
         self.n += 1;
+    }
+
+    /// Writes the next lane's position, normal and material terms: its set and its lane
+    /// there.
+    #[inline(always)]
+    fn place(
+        &mut self,
+        position: Vec3,
+        normal: Vec3,
+        terms: [f32; 4],
+        spec_cosine: bool,
+        unlit: bool,
+    ) -> (usize, usize) {
+        let (k, i) = (self.n / LANES, self.n % LANES);
+        let l = &mut self.lanes[k];
+        for c in 0..3 {
+            l.p[c][i] = position[c];
+            l.nrm[c][i] = normal[c];
+        }
+        l.set_lane_terms(i, terms, spec_cosine, unlit);
+        (k, i)
     }
 
     /// Queues the surface of material `m` (number `material` in the draw list) at
@@ -505,14 +524,9 @@ impl Batch {
         target: usize,
         weight: f32,
     ) {
-        let (k, i) = (self.n / LANES, self.n % LANES);
-        let l = &mut self.lanes[k];
-        for c in 0..3 {
-            l.p[c][i] = position[c];
-            l.nrm[c][i] = normal[c];
-        }
-        l.set_lane_terms(i, [m.kd, m.ks, m.km, m.shininess], m.spec_cosine, m.unlit);
-        self.attributes[k].set_lane(i, a);
+        let terms = [m.kd, m.ks, m.km, m.shininess];
+        let (k, i) = self.place(position, normal, terms, m.spec_cosine, m.unlit);
+        self.attributes[k].copy_lane(i, a, 0);
         self.material[self.n] = material;
         self.textured |= 1 << self.n;
         self.target[self.n] = target;

@@ -357,16 +357,16 @@ impl Renderer {
             background: self.background,
             srgb: self.scene.render.srgb,
         };
-        if self.paths.is_empty() {
-            let img = rasterize(&mut draw, &self.viewport, &shading);
-            draw.recycle();
-            return img;
-        }
-        let (mut img, depth) = rasterize_with_depth(&mut draw, &self.viewport, &shading);
+        let img = if self.paths.is_empty() {
+            rasterize(&mut draw, &self.viewport, &shading)
+        } else {
+            let (mut img, depth) = rasterize_with_depth(&mut draw, &self.viewport, &shading);
+            for p in &self.paths {
+                draw_path(&mut img, &depth, &view_proj, self.viewport.near, p);
+            }
+            img
+        };
         draw.recycle();
-        for p in &self.paths {
-            draw_path(&mut img, &depth, &view_proj, self.viewport.near, p);
-        }
         img
     }
 }

@@ -338,9 +338,9 @@ impl Texture {
     /// The first `C` channels of [`Texture::sample`] at the level of detail of
     /// [`Texture::lod`], for the first `count` of `N` shading points side by side:
     /// `out[c][j]` is channel `c` of `sample(s, uv_j, lod(∂uv_j/∂x, ∂uv_j/∂y))`, to the bit.
-    /// Lanes past `count` are left as they are. Eight lanes of a texture kept decoded go
-    /// through the AVX2 kernel (`sampler_avx2.rs`) when the tile loop runs its AVX2
-    /// instance, the rest through [`Texture::sample_lanes_portable`].
+    /// Lanes past `count` are left as they are. Eight lanes of a texture kept decoded are
+    /// filtered by the AVX2 kernel (`sampler_avx2.rs`) when the tile loop runs its AVX2
+    /// instance, the rest by [`Texture::filter_lanes`].
     #[inline(always)]
     pub(crate) fn sample_lanes<const N: usize, const C: usize>(
         &self,
@@ -349,23 +349,25 @@ impl Texture {
         count: usize,
         out: &mut [[f32; N]; C],
     ) {
+        let lambda = self.lod_lanes(uv, count);
         #[cfg(target_arch = "x86_64")]
         if N == 8 && crate::raster::cpu::isa() == crate::raster::cpu::Isa::Avx2 {
             // Eight lanes, by the test just above (the conversions cannot fail).
             let eight = |a: &[f32; N]| -> [f32; 8] { a[..].try_into().unwrap() };
-            let lanes = UvLanes {
-                u: eight(&uv.u),
-                v: eight(&uv.v),
-                dudx: eight(&uv.dudx),
-                dvdx: eight(&uv.dvdx),
-                dudy: eight(&uv.dudy),
-                dvdy: eight(&uv.dvdy),
-            };
             let mut o = out.map(|c| eight(&c));
             #[allow(unsafe_code)]
             // SAFETY: a `target_feature` function needs only the CPU to have the feature,
             // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
-            let done = unsafe { self.sample8_avx2(s, &lanes, count, &mut o) };
+            let done = unsafe {
+                self.filter8_avx2(
+                    s,
+                    &eight(&uv.u),
+                    &eight(&uv.v),
+                    &eight(&lambda),
+                    count,
+                    &mut o,
+                )
+            };
             if done {
                 for c in 0..C {
                     out[c][..].copy_from_slice(&o[c]);
@@ -373,19 +375,13 @@ impl Texture {
                 return;
             }
         }
-        self.sample_lanes_portable(s, uv, count, out);
+        self.filter_lanes(s, &uv.u, &uv.v, &lambda, count, out);
     }
 
-    /// [`Texture::sample_lanes`] on any instruction set.
+    /// [`Texture::lod`] of the first `count` of `N` lanes' derivatives (0 past them): `ρ²`
+    /// as a lane loop, then the logarithm (a call) lane by lane.
     #[inline(always)]
-    pub(crate) fn sample_lanes_portable<const N: usize, const C: usize>(
-        &self,
-        s: &Sampler,
-        uv: &UvLanes<N>,
-        count: usize,
-        out: &mut [[f32; N]; C],
-    ) {
-        // `ρ²` as a lane loop, then the logarithm (a call) lane by lane: `Texture::lod`.
+    pub(crate) fn lod_lanes<const N: usize>(&self, uv: &UvLanes<N>, count: usize) -> [f32; N] {
         let (w, h) = self.size_f32();
         let mut r = [0.0f32; N];
         for j in 0..N {
@@ -395,7 +391,7 @@ impl Texture {
         for j in 0..count.min(N) {
             lambda[j] = 0.5 * r[j].log2();
         }
-        self.filter_lanes(s, &uv.u, &uv.v, &lambda, count, out);
+        lambda
     }
 
     /// The first `C` channels of the filtered value at `(u_j, v_j)` for level of detail

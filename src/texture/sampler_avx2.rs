@@ -1,4 +1,4 @@
-//! [`Texture::sample_lanes`] of eight lanes in AVX2 registers, for a texture that keeps its
+//! [`Texture::filter_lanes`] of eight lanes in AVX2 registers, for a texture that keeps its
 //! texels decoded: the portable lane sampler's IEEE operations, in its order, one lane a
 //! register element, so the same bits (a test compares them for every sampler).
 //!
@@ -9,12 +9,11 @@
 //! one a corner and channel, ran fewer instructions but took longer on Zen 3.) A nearest
 //! footprint is its first texel four times with weights 0, which blends to that texel
 //! exactly (texels are finite and not −0: `t + (t − t)·0 = t`). Lanes whose two levels are
-//! one keep the first level's value, as the portable sampler does. The level of detail's
-//! logarithm stays libm's `log2f`, lane by lane.
+//! one keep the first level's value, as the portable sampler does.
 
 use std::arch::x86_64::*;
 
-use super::{floor_index_bits, Filter, Sampler, UvLanes, Wrap};
+use super::{floor_index_bits, Filter, Sampler, Wrap};
 use crate::texture::image::Texture;
 
 /// Eight `f32` lanes.
@@ -23,17 +22,19 @@ type F = __m256;
 type I = __m256i;
 
 impl Texture {
-    /// [`Texture::sample_lanes`] of eight lanes (the same bits), or `false`, having written
+    /// [`Texture::filter_lanes`] of eight lanes (the same bits), or `false`, having written
     /// nothing, when the texture does not keep its texels decoded (or a texel index were
     /// out of range, which the wrapping rules out: the portable sampler's bounds checks
     /// then say where).
     #[target_feature(enable = "avx2")]
     #[inline]
     #[allow(unsafe_code)]
-    pub(super) fn sample8_avx2<const C: usize>(
+    pub(super) fn filter8_avx2<const C: usize>(
         &self,
         s: &Sampler,
-        uv: &UvLanes<8>,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
         count: usize,
         out: &mut [[f32; 8]; C],
     ) -> bool {
@@ -56,27 +57,7 @@ impl Texture {
         let seti = _mm256_set1_epi32;
         let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
         let active = _mm256_cmpgt_epi32(seti(count as i32), lane);
-
-        // `ρ²` (`rho2`), its logarithm lane by lane (libm), `λ = ½ log2 ρ²`
-        // (`Texture::lod`); lanes past `count` read `λ = 0`.
-        let (w0, h0) = self.size_f32();
-        let (ax, ay) = (
-            _mm256_mul_ps(ld(&uv.dudx), set(w0)),
-            _mm256_mul_ps(ld(&uv.dvdx), set(h0)),
-        );
-        let (bx, by) = (
-            _mm256_mul_ps(ld(&uv.dudy), set(w0)),
-            _mm256_mul_ps(ld(&uv.dvdy), set(h0)),
-        );
-        let rx = _mm256_add_ps(_mm256_mul_ps(ax, ax), _mm256_mul_ps(ay, ay));
-        let ry = _mm256_add_ps(_mm256_mul_ps(bx, bx), _mm256_mul_ps(by, by));
-        let mut r = [0.0f32; 8];
-        unsafe { _mm256_storeu_ps(r.as_mut_ptr(), max_num(rx, ry)) };
-        let mut log = [0.0f32; 8];
-        for j in 0..count {
-            log[j] = r[j].log2();
-        }
-        let lambda = _mm256_mul_ps(set(0.5), ld(&log));
+        let lambda = ld(lambda);
 
         // `levels_lane`: the filter (a mask, true when linear), the two levels, their mix.
         let (linear, level_a, level_b, mix) = levels(s, lambda, self.levels.len() - 1);
@@ -85,7 +66,7 @@ impl Texture {
         unsafe { _mm256_storeu_si256(two.as_mut_ptr().cast(), differ) };
         let two = two.iter().any(|&d| d != 0);
 
-        let (ru, rv) = (reduce(s.wrap_s, ld(&uv.u)), reduce(s.wrap_t, ld(&uv.v)));
+        let (ru, rv) = (reduce(s.wrap_s, ld(u)), reduce(s.wrap_t, ld(v)));
         let total = texels.len() as i32;
         let halves = |t: &[i32; 16]| (ldi(&t[..8]), ldi(&t[8..]));
         let (start, width, height) = (
@@ -199,15 +180,6 @@ unsafe fn channels(texels: &[glam::Vec4], t: I) -> [F; 4] {
         _mm256_shuffle_ps::<0x44>(b, d),
         _mm256_shuffle_ps::<0xee>(b, d),
     ]
-}
-
-/// `a.max(b)` lane by lane (`f32::max`: the other one when one is NaN).
-#[target_feature(enable = "avx2")]
-#[inline]
-fn max_num(a: F, b: F) -> F {
-    // `b > a ? b : a` is `a` when either is NaN: `b` where `a` is.
-    let m = _mm256_max_ps(b, a);
-    _mm256_blendv_ps(m, b, _mm256_cmp_ps::<_CMP_UNORD_Q>(a, a))
 }
 
 /// `x ? a : b` of masks.

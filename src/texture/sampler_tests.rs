@@ -609,24 +609,27 @@ mod lanes {
                 (l.u[j], l.v[j]) = uv[j];
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
             }
+            let lambda = t.lod_lanes(&l, count);
             let (mut a, mut b) = ([[-7.0f32; 8]; 4], [[-7.0f32; 8]; 4]);
             #[allow(unsafe_code)]
             // SAFETY: the CPU has AVX2 (tested above).
-            let done = unsafe { t.sample8_avx2(&s, &l, count, &mut a) };
+            let done = unsafe { t.filter8_avx2(&s, &l.u, &l.v, &lambda, count, &mut a) };
             prop_assert!(done);
-            t.sample_lanes_portable(&s, &l, count, &mut b);
+            t.filter_lanes(&s, &l.u, &l.v, &lambda, count, &mut b);
             prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)));
             let (mut a3, mut b3) = ([[-7.0f32; 8]; 3], [[-7.0f32; 8]; 3]);
             #[allow(unsafe_code)]
             // SAFETY: as above.
-            let done = unsafe { t.sample8_avx2(&s, &l, count, &mut a3) };
+            let done = unsafe { t.filter8_avx2(&s, &l.u, &l.v, &lambda, count, &mut a3) };
             prop_assert!(done);
-            t.sample_lanes_portable(&s, &l, count, &mut b3);
+            t.filter_lanes(&s, &l.u, &l.v, &lambda, count, &mut b3);
             prop_assert_eq!(a3.map(|c| c.map(f32::to_bits)), b3.map(|c| c.map(f32::to_bits)));
             // A texture decoded per fetch is left to the portable sampler.
             #[allow(unsafe_code)]
             // SAFETY: as above.
-            let done = unsafe { t.without_predecoded().sample8_avx2(&s, &l, count, &mut a3) };
+            let done = unsafe {
+                t.without_predecoded().filter8_avx2(&s, &l.u, &l.v, &lambda, count, &mut a3)
+            };
             prop_assert!(!done);
         }
     }
