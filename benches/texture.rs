@@ -3,7 +3,8 @@
 //! with a 1024² sRGB texture under the default trilinear sampler, and the same frame with
 //! the texture removed (everything else equal). The requirement is textured ≤ 2 × untextured.
 //!
-//! `cargo bench --bench texture` (one worker thread: per-core figures)
+//! `cargo bench --bench texture` (one worker thread: per-core figures); with
+//! `TEXTURE_BENCH_PAIRS=N`, the two frames alternately, N times each (see `main`).
 
 use std::sync::Arc;
 
@@ -32,6 +33,41 @@ fn main() {
         let mut d = draw_list(which == "textured", &tex);
         let img = one_thread().install(|| rasterize(&mut d, &viewport(), &shading()));
         std::hint::black_box(img);
+        return;
+    }
+    // `TEXTURE_BENCH_PAIRS=N` renders the two frames alternately, N times each, and prints
+    // their fastest and median times and ratios: both frames under the same machine load,
+    // which divan's one-benchmark-after-the-other cannot promise on a shared machine.
+    if let Some(n) = std::env::var_os("TEXTURE_BENCH_PAIRS") {
+        let n: usize = n.to_str().and_then(|s| s.parse().ok()).unwrap_or(20);
+        let tex = Arc::new(vec![texture()]);
+        let lists = [draw_list(true, &tex), draw_list(false, &tex)];
+        let (vp, sh) = (viewport(), shading());
+        let pool = one_thread();
+        let mut ms = [Vec::new(), Vec::new()];
+        let mut ratios = Vec::new();
+        for _ in 0..n {
+            for (k, list) in lists.iter().enumerate() {
+                let mut d = list.clone();
+                let start = std::time::Instant::now();
+                std::hint::black_box(pool.install(|| rasterize(&mut d, &vp, &sh)));
+                ms[k].push(start.elapsed().as_secs_f64() * 1e3);
+            }
+            ratios.push(ms[0][ms[0].len() - 1] / ms[1][ms[1].len() - 1]);
+        }
+        let median = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            (v[0], v[v.len() / 2])
+        };
+        let ((t0, tm), (u0, um), (_, rm)) =
+            (median(&mut ms[0]), median(&mut ms[1]), median(&mut ratios));
+        println!(
+            "{n} pairs: textured fastest {t0:.2} ms, median {tm:.2} ms; untextured fastest \
+             {u0:.2} ms, median {um:.2} ms; ratio of fastest {:.3}, of medians {:.3}, median \
+             ratio within a pair {rm:.3}",
+            t0 / u0,
+            tm / um
+        );
         return;
     }
     divan::main();

@@ -310,18 +310,18 @@ fn mirrored_reduced(i: i32, n: i32) -> i32 {
 impl Texture {
     /// `λ = log2 ρ` for the screen-space UV derivatives `∂uv/∂x`, `∂uv/∂y` (per pixel);
     /// see the module docs. `−∞` when both are zero. (Computed as `½ log2 ρ²`: one
-    /// logarithm, no square root.)
+    /// logarithm, no square root, by [`log2`].)
     #[inline]
     #[must_use]
     pub fn lod(&self, duv_dx: Vec2, duv_dy: Vec2) -> f32 {
         let (w, h) = self.size_f32();
-        0.5 * rho2(w, h, duv_dx.x, duv_dx.y, duv_dy.x, duv_dy.y).log2()
+        0.5 * log2(rho2(w, h, duv_dx.x, duv_dx.y, duv_dy.x, duv_dy.y))
     }
 
     /// Width and height of the base level, as floats (exact: sides are at most
     /// [`crate::limits::MAX_SIDE`]).
     #[inline(always)]
-    fn size_f32(&self) -> (f32, f32) {
+    pub(super) fn size_f32(&self) -> (f32, f32) {
         let l = &self.levels[0];
         (l.width as i32 as f32, l.height as i32 as f32)
     }
@@ -349,24 +349,20 @@ impl Texture {
         count: usize,
         out: &mut [[f32; N]; C],
     ) {
-        let lambda = self.lod_lanes(uv, count);
         #[cfg(target_arch = "x86_64")]
         if N == 8 && crate::raster::cpu::isa() == crate::raster::cpu::Isa::Avx2 {
             // Eight lanes, by the test just above (the conversions cannot fail).
             let eight = |a: &[f32; N]| -> [f32; 8] { a[..].try_into().unwrap() };
             let mut o = out.map(|c| eight(&c));
+            let d = [&uv.dudx, &uv.dvdx, &uv.dudy, &uv.dvdy].map(eight);
             #[allow(unsafe_code)]
             // SAFETY: a `target_feature` function needs only the CPU to have the feature,
             // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
-            let done = unsafe {
-                self.filter8_avx2(
-                    s,
-                    &eight(&uv.u),
-                    &eight(&uv.v),
-                    &eight(&lambda),
-                    count,
-                    &mut o,
-                )
+            let (lambda, done) = unsafe {
+                let lambda = self.lod8_avx2(&d, count);
+                let done =
+                    self.filter8_avx2(s, &eight(&uv.u), &eight(&uv.v), &lambda, count, &mut o);
+                (lambda, done)
             };
             if done {
                 for c in 0..C {
@@ -374,22 +370,25 @@ impl Texture {
                 }
                 return;
             }
+            let mut l = [0.0; N];
+            l[..].copy_from_slice(&lambda);
+            self.filter_lanes(s, &uv.u, &uv.v, &l, count, out);
+            return;
         }
+        let lambda = self.lod_lanes(uv, count);
         self.filter_lanes(s, &uv.u, &uv.v, &lambda, count, out);
     }
 
-    /// [`Texture::lod`] of the first `count` of `N` lanes' derivatives (0 past them): `ρ²`
-    /// as a lane loop, then the logarithm (a call) lane by lane.
+    /// [`Texture::lod`] of the first `count` of `N` lanes' derivatives (0 past them), as one
+    /// lane loop (the logarithm is [`log2`], not a call).
     #[inline(always)]
     pub(crate) fn lod_lanes<const N: usize>(&self, uv: &UvLanes<N>, count: usize) -> [f32; N] {
         let (w, h) = self.size_f32();
-        let mut r = [0.0f32; N];
-        for j in 0..N {
-            r[j] = rho2(w, h, uv.dudx[j], uv.dvdx[j], uv.dudy[j], uv.dvdy[j]);
-        }
         let mut lambda = [0.0f32; N];
-        for j in 0..count.min(N) {
-            lambda[j] = 0.5 * r[j].log2();
+        for j in 0..N {
+            let r = rho2(w, h, uv.dudx[j], uv.dvdx[j], uv.dudy[j], uv.dvdy[j]);
+            let l = 0.5 * log2(r);
+            lambda[j] = if j < count { l } else { 0.0 };
         }
         lambda
     }
@@ -548,9 +547,57 @@ impl Footprint {
     }
 }
 
+/// The coefficients of [`log2`]'s series: `2 / ((2k + 1) ln 2)`, `k = 0 … 4`.
+pub(super) const LOG2_SERIES: [f32; 5] = [
+    2.0 / std::f32::consts::LN_2,
+    2.0 / 3.0 / std::f32::consts::LN_2,
+    2.0 / 5.0 / std::f32::consts::LN_2,
+    2.0 / 7.0 / std::f32::consts::LN_2,
+    2.0 / 9.0 / std::f32::consts::LN_2,
+];
+
+/// `log2 x` for `x ≥ 0` in `f32` arithmetic of its own (the same bits on every machine
+/// and in every lane loop, where a libm call would be neither), within 3 units in the last
+/// place:
+///
+/// ```text
+/// x = 2^e · m,  m ∈ [√½, √2]          (subnormal x scaled by 2^23 first)
+/// s = (m − 1) / (m + 1),  |s| ≤ 0.1716
+/// log2 m = 2/ln 2 · atanh s = 2/ln 2 · (s + s³/3 + s⁵/5 + s⁷/7 + s⁹/9 + …)
+/// log2 x = e + log2 m
+/// ```
+///
+/// The series' next term is below `2^−28` of the sum. Exact at powers of two (`m = 1`,
+/// `s = 0`); `log2 0 = −∞`, `log2 ∞ = ∞`, NaN (and a negative `x`) gives NaN.
+#[inline(always)]
+pub(crate) fn log2(x: f32) -> f32 {
+    const C: [f32; 5] = LOG2_SERIES;
+    let tiny = x < f32::MIN_POSITIVE;
+    let y = if tiny { x * 8_388_608.0 } else { x };
+    let b = y.to_bits();
+    let e = ((b >> 23) & 0xff) as i32 - 127 - if tiny { 23 } else { 0 };
+    // `m ∈ [1, 2)` from the fraction; above √2 (`0x3fb504f3`, √2 rounded up) halved.
+    let frac = (b & 0x007f_ffff) | 0x3f80_0000;
+    let big = frac > 0x3fb5_04f3;
+    let m = f32::from_bits(if big { frac - 0x0080_0000 } else { frac });
+    let e = (e + i32::from(big)) as f32;
+    let s = (m - 1.0) / (m + 1.0);
+    let z = s * s;
+    let r = e + s * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * C[4]))));
+    if x == 0.0 {
+        f32::NEG_INFINITY
+    } else if (0.0..f32::INFINITY).contains(&x) {
+        r
+    } else if x == f32::INFINITY {
+        x
+    } else {
+        f32::NAN
+    }
+}
+
 /// `ρ² = max(‖∂uv/∂x ⊙ (w, h)‖², ‖∂uv/∂y ⊙ (w, h)‖²)` (module docs).
 #[inline(always)]
-fn rho2(w: f32, h: f32, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32) -> f32 {
+pub(super) fn rho2(w: f32, h: f32, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32) -> f32 {
     let (ax, ay) = (dudx * w, dvdx * h);
     let (bx, by) = (dudy * w, dvdy * h);
     (ax * ax + ay * ay).max(bx * bx + by * by)

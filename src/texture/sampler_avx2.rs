@@ -141,6 +141,92 @@ impl Texture {
     }
 }
 
+impl Texture {
+    /// [`Texture::lod_lanes`] of eight lanes, from their derivatives `[∂u/∂x, ∂v/∂x, ∂u/∂y,
+    /// ∂v/∂y]`: `rho2` and [`log2`](super::log2) with the same IEEE operations in the same
+    /// order (so the same bits), lanes past `count` 0.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    #[allow(unsafe_code)]
+    pub(super) fn lod8_avx2(&self, d: &[[f32; 8]; 4], count: usize) -> [f32; 8] {
+        // SAFETY: the arrays loaded and stored are eight `f32`, what unaligned 256-bit
+        // loads and stores read and write.
+        let ld = |a: &[f32; 8]| unsafe { _mm256_loadu_ps(a.as_ptr()) };
+        let set = _mm256_set1_ps;
+        let (w, h) = self.size_f32();
+        // `rho2`: `f32::max(a, b)`, which returns the other operand where one is NaN (the
+        // sums are never −0).
+        let (ax, ay) = (
+            _mm256_mul_ps(ld(&d[0]), set(w)),
+            _mm256_mul_ps(ld(&d[1]), set(h)),
+        );
+        let (bx, by) = (
+            _mm256_mul_ps(ld(&d[2]), set(w)),
+            _mm256_mul_ps(ld(&d[3]), set(h)),
+        );
+        let a = _mm256_add_ps(_mm256_mul_ps(ax, ax), _mm256_mul_ps(ay, ay));
+        let b = _mm256_add_ps(_mm256_mul_ps(bx, bx), _mm256_mul_ps(by, by));
+        let a_nan = _mm256_cmp_ps::<_CMP_UNORD_Q>(a, a);
+        let x = _mm256_blendv_ps(_mm256_max_ps(b, a), b, a_nan);
+        let l = _mm256_mul_ps(set(0.5), log2(x));
+        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let active = _mm256_cmpgt_epi32(_mm256_set1_epi32(count as i32), lane);
+        let mut out = [0.0f32; 8];
+        let l = _mm256_and_ps(_mm256_castsi256_ps(active), l);
+        unsafe { _mm256_storeu_ps(out.as_mut_ptr(), l) };
+        out
+    }
+}
+
+/// [`log2`](super::log2) of every lane, operation by operation.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn log2(x: F) -> F {
+    let c = super::LOG2_SERIES;
+    let set = _mm256_set1_ps;
+    let seti = _mm256_set1_epi32;
+    let tiny = _mm256_cmp_ps::<_CMP_LT_OQ>(x, set(f32::MIN_POSITIVE));
+    let y = _mm256_blendv_ps(x, _mm256_mul_ps(x, set(8_388_608.0)), tiny);
+    let b = _mm256_castps_si256(y);
+    let e = _mm256_sub_epi32(
+        _mm256_and_si256(_mm256_srli_epi32::<23>(b), seti(0xff)),
+        seti(127),
+    );
+    let e = _mm256_sub_epi32(e, _mm256_and_si256(_mm256_castps_si256(tiny), seti(23)));
+    let frac = _mm256_or_si256(_mm256_and_si256(b, seti(0x007f_ffff)), seti(0x3f80_0000));
+    // Fractions are positive as `i32`: the signed compare is the unsigned one.
+    let big = _mm256_cmpgt_epi32(frac, seti(0x3fb5_04f3));
+    let m = _mm256_castsi256_ps(_mm256_sub_epi32(
+        frac,
+        _mm256_and_si256(big, seti(0x0080_0000)),
+    ));
+    // `big` is −1 where true.
+    let e = _mm256_cvtepi32_ps(_mm256_sub_epi32(e, big));
+    let one = set(1.0);
+    let s = _mm256_div_ps(_mm256_sub_ps(m, one), _mm256_add_ps(m, one));
+    let z = _mm256_mul_ps(s, s);
+    let mut p = _mm256_mul_ps(z, set(c[4]));
+    for k in (0..4).rev() {
+        p = _mm256_add_ps(set(c[k]), p);
+        if k > 0 {
+            p = _mm256_mul_ps(z, p);
+        }
+    }
+    let r = _mm256_add_ps(e, _mm256_mul_ps(s, p));
+    let inf = set(f32::INFINITY);
+    let finite = _mm256_and_ps(
+        _mm256_cmp_ps::<_CMP_GE_OQ>(x, _mm256_setzero_ps()),
+        _mm256_cmp_ps::<_CMP_LT_OQ>(x, inf),
+    );
+    let special = _mm256_blendv_ps(set(f32::NAN), inf, _mm256_cmp_ps::<_CMP_EQ_OQ>(x, inf));
+    let v = _mm256_blendv_ps(special, r, finite);
+    _mm256_blendv_ps(
+        v,
+        set(f32::NEG_INFINITY),
+        _mm256_cmp_ps::<_CMP_EQ_OQ>(x, _mm256_setzero_ps()),
+    )
+}
+
 /// The four channels of texels `t` (one index a lane) of `texels`, one register a channel:
 /// each lane's texel loaded whole, two lanes a register (lanes `j` and `j + 4`), transposed.
 ///

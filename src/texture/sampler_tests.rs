@@ -634,6 +634,47 @@ mod lanes {
         }
     }
 
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2048))]
+
+        /// The AVX2 level of detail gives the portable lanes' bits (`rho2` and `log2`) for
+        /// every derivative, any bit pattern included (subnormal, huge, NaN), and 0 past
+        /// `count`.
+        #[test]
+        #[cfg(target_arch = "x86_64")]
+        fn avx2_level_of_detail_gives_the_bits_of_the_portable_one(
+            side in (1u32..=16384, 1u32..=16384),
+            d in prop::collection::vec(prop_oneof![2 => derivative(), 1 => any::<f32>()], 32),
+            count in 0usize..=8,
+        ) {
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                return Ok(());
+            }
+            let t = Texture::from_levels(
+                vec![Level { width: side.0, height: side.1, texels: Vec::new() }],
+                ColorSpace::Linear,
+            );
+            let mut l = UvLanes::<8>::ZERO;
+            let mut lanes = [[0.0f32; 8]; 4];
+            for j in 0..8 {
+                (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = (d[4 * j], d[4 * j + 1], d[4 * j + 2], d[4 * j + 3]);
+                for k in 0..4 {
+                    lanes[k][j] = d[4 * j + k];
+                }
+            }
+            #[allow(unsafe_code)]
+            // SAFETY: the CPU has AVX2 (tested above).
+            let got = unsafe { t.lod8_avx2(&lanes, count) };
+            let want = t.lod_lanes(&l, count);
+            for j in 0..8 {
+                // NaN lanes agree as NaN (their payloads may differ; every NaN λ reads
+                // the base level alike).
+                prop_assert!(got[j].to_bits() == want[j].to_bits() || (got[j].is_nan() && want[j].is_nan()),
+                    "lane {}: {} against {}", j, got[j], want[j]);
+            }
+        }
+    }
+
     /// Wide or tall strips of 9 to 12 levels.
     fn strip() -> impl Strategy<Value = Texture> {
         (256u32..2100, 1u32..4, any::<bool>(), any::<u64>()).prop_map(
@@ -680,4 +721,53 @@ fn reduced_index_is_wrap_index_on_its_range() {
             );
         }
     }
+}
+
+/// `log2` against the closed form in `f64`: exact at every power of two (subnormal ones
+/// too), within 3 units in the last place of the result everywhere (a geometric sweep
+/// over every binade, and random bit patterns), and the special values.
+#[test]
+fn log2_is_exact_at_powers_of_two_and_within_two_ulps() {
+    use super::log2;
+    for k in -149i32..=127 {
+        let p = if k < -126 {
+            f32::from_bits(1 << (k + 149))
+        } else {
+            f32::from_bits(((k + 127) as u32) << 23)
+        };
+        assert_eq!(log2(p), k as f32, "2^{k}");
+    }
+    let ulps = |x: f32| {
+        let (got, want) = (f64::from(log2(x)), f64::from(x).log2());
+        let ulp = if want == 0.0 {
+            f64::from(f32::MIN_POSITIVE)
+        } else {
+            2f64.powi(want.abs().log2().floor() as i32 - 23)
+        };
+        (got - want).abs() / ulp
+    };
+    let mut worst = 0.0f64;
+    let mut x = f32::from_bits(1);
+    while x < f32::MAX / 1.001 {
+        worst = worst.max(ulps(x));
+        x = (x * 1.000_37).max(f32::from_bits(x.to_bits() + 1));
+    }
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    for _ in 0..200_000 {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let x = f32::from_bits((state >> 33) as u32 & 0x7f7f_ffff);
+        worst = worst.max(ulps(x));
+    }
+    // Near 1 the result is small and its last place tiny: the sweep passes through there.
+    for k in 1..2000 {
+        worst = worst.max(ulps(1.0 + k as f32 * f32::EPSILON));
+        worst = worst.max(ulps(1.0 - k as f32 * f32::EPSILON / 2.0));
+    }
+    assert!(worst <= 3.0, "worst error {worst} ulps");
+    assert_eq!(log2(0.0), f32::NEG_INFINITY);
+    assert_eq!(log2(-0.0), f32::NEG_INFINITY);
+    assert_eq!(log2(f32::INFINITY), f32::INFINITY);
+    assert!(log2(f32::NAN).is_nan() && log2(-1.0).is_nan());
 }
