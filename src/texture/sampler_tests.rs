@@ -727,7 +727,7 @@ fn reduced_index_is_wrap_index_on_its_range() {
 /// too), within 3 units in the last place of the result everywhere (a geometric sweep
 /// over every binade, and random bit patterns), and the special values.
 #[test]
-fn log2_is_exact_at_powers_of_two_and_within_two_ulps() {
+fn log2_is_exact_at_powers_of_two_and_within_three_ulps() {
     use super::log2;
     for k in -149i32..=127 {
         let p = if k < -126 {
