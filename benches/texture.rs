@@ -55,12 +55,15 @@ fn main() {
             }
             ratios.push(ms[0][ms[0].len() - 1] / ms[1][ms[1].len() - 1]);
         }
-        let median = |v: &mut Vec<f64>| {
+        let fastest_and_median = |v: &mut Vec<f64>| {
             v.sort_by(f64::total_cmp);
             (v[0], v[v.len() / 2])
         };
-        let ((t0, tm), (u0, um), (_, rm)) =
-            (median(&mut ms[0]), median(&mut ms[1]), median(&mut ratios));
+        let ((t0, tm), (u0, um), (_, rm)) = (
+            fastest_and_median(&mut ms[0]),
+            fastest_and_median(&mut ms[1]),
+            fastest_and_median(&mut ratios),
+        );
         println!(
             "{n} pairs: textured fastest {t0:.2} ms, median {tm:.2} ms; untextured fastest \
              {u0:.2} ms, median {um:.2} ms; ratio of fastest {:.3}, of medians {:.3}, median \

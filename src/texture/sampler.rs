@@ -597,7 +597,7 @@ pub(crate) fn log2(x: f32) -> f32 {
 
 /// `ρ² = max(‖∂uv/∂x ⊙ (w, h)‖², ‖∂uv/∂y ⊙ (w, h)‖²)` (module docs).
 #[inline(always)]
-pub(super) fn rho2(w: f32, h: f32, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32) -> f32 {
+fn rho2(w: f32, h: f32, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32) -> f32 {
     let (ax, ay) = (dudx * w, dvdx * h);
     let (bx, by) = (dudy * w, dvdy * h);
     (ax * ax + ay * ay).max(bx * bx + by * by)

@@ -55,16 +55,13 @@ impl Texture {
         };
         let set = _mm256_set1_ps;
         let seti = _mm256_set1_epi32;
-        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-        let active = _mm256_cmpgt_epi32(seti(count as i32), lane);
+        let active = active(count);
         let lambda = ld(lambda);
 
         // `levels_lane`: the filter (a mask, true when linear), the two levels, their mix.
         let (linear, level_a, level_b, mix) = levels(s, lambda, self.levels.len() - 1);
-        let mut two = [0i32; 8];
         let differ = _mm256_andnot_si256(_mm256_cmpeq_epi32(level_a, level_b), active);
-        unsafe { _mm256_storeu_si256(two.as_mut_ptr().cast(), differ) };
-        let two = two.iter().any(|&d| d != 0);
+        let two = _mm256_testz_si256(differ, differ) == 0;
 
         let (ru, rv) = (reduce(s.wrap_s, ld(u)), reduce(s.wrap_t, ld(v)));
         let total = texels.len() as i32;
@@ -139,9 +136,7 @@ impl Texture {
         }
         true
     }
-}
 
-impl Texture {
     /// [`Texture::lod_lanes`] of eight lanes, from their derivatives `[∂u/∂x, ∂v/∂x, ∂u/∂y,
     /// ∂v/∂y]`: `rho2` and [`log2`](super::log2) with the same IEEE operations in the same
     /// order (so the same bits), lanes past `count` 0.
@@ -169,13 +164,19 @@ impl Texture {
         let a_nan = _mm256_cmp_ps::<_CMP_UNORD_Q>(a, a);
         let x = _mm256_blendv_ps(_mm256_max_ps(b, a), b, a_nan);
         let l = _mm256_mul_ps(set(0.5), log2(x));
-        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-        let active = _mm256_cmpgt_epi32(_mm256_set1_epi32(count as i32), lane);
         let mut out = [0.0f32; 8];
-        let l = _mm256_and_ps(_mm256_castsi256_ps(active), l);
+        let l = _mm256_and_ps(_mm256_castsi256_ps(active(count)), l);
         unsafe { _mm256_storeu_ps(out.as_mut_ptr(), l) };
         out
     }
+}
+
+/// All ones in lanes `0 … count − 1`, zeros past them.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn active(count: usize) -> I {
+    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    _mm256_cmpgt_epi32(_mm256_set1_epi32(count as i32), lane)
 }
 
 /// [`log2`](super::log2) of every lane, operation by operation.

@@ -610,23 +610,29 @@ mod lanes {
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
             }
             let lambda = t.lod_lanes(&l, count);
-            let (mut a, mut b) = ([[-7.0f32; 8]; 4], [[-7.0f32; 8]; 4]);
+            // Both samplers with `C` channels: AVX2 done, and the same bits.
+            fn same<const C: usize>(
+                t: &Texture,
+                s: &Sampler,
+                l: &UvLanes<8>,
+                lambda: &[f32; 8],
+                count: usize,
+            ) -> Result<(), TestCaseError> {
+                let (mut a, mut b) = ([[-7.0f32; 8]; C], [[-7.0f32; 8]; C]);
+                #[allow(unsafe_code)]
+                // SAFETY: the CPU has AVX2 (tested by the caller).
+                let done = unsafe { t.filter8_avx2(s, &l.u, &l.v, lambda, count, &mut a) };
+                prop_assert!(done);
+                t.filter_lanes(s, &l.u, &l.v, lambda, count, &mut b);
+                prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)));
+                Ok(())
+            }
+            same::<4>(&t, &s, &l, &lambda, count)?;
+            same::<3>(&t, &s, &l, &lambda, count)?;
+            // A texture decoded per fetch is left to the portable sampler.
+            let mut a3 = [[-7.0f32; 8]; 3];
             #[allow(unsafe_code)]
             // SAFETY: the CPU has AVX2 (tested above).
-            let done = unsafe { t.filter8_avx2(&s, &l.u, &l.v, &lambda, count, &mut a) };
-            prop_assert!(done);
-            t.filter_lanes(&s, &l.u, &l.v, &lambda, count, &mut b);
-            prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)));
-            let (mut a3, mut b3) = ([[-7.0f32; 8]; 3], [[-7.0f32; 8]; 3]);
-            #[allow(unsafe_code)]
-            // SAFETY: as above.
-            let done = unsafe { t.filter8_avx2(&s, &l.u, &l.v, &lambda, count, &mut a3) };
-            prop_assert!(done);
-            t.filter_lanes(&s, &l.u, &l.v, &lambda, count, &mut b3);
-            prop_assert_eq!(a3.map(|c| c.map(f32::to_bits)), b3.map(|c| c.map(f32::to_bits)));
-            // A texture decoded per fetch is left to the portable sampler.
-            #[allow(unsafe_code)]
-            // SAFETY: as above.
             let done = unsafe {
                 t.without_predecoded().filter8_avx2(&s, &l.u, &l.v, &lambda, count, &mut a3)
             };
