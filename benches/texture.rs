@@ -86,14 +86,18 @@ fn one_thread() -> rayon::ThreadPool {
 const W: u32 = 1280;
 const H: u32 = 720;
 
-/// A 1024² texture: 64-texel checks with a fine per-texel pattern, so that neighbouring
-/// levels differ and filtering does real work.
+/// A 1024² texture (or `TEXTURE_BENCH_SIDE`², to see what the cache does): 64-texel checks
+/// with a fine per-texel pattern, so that neighbouring levels differ and filtering does real
+/// work.
 fn texture() -> Texture {
-    let n = 1024u32;
+    let n: u32 = std::env::var("TEXTURE_BENCH_SIDE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1024);
     let texels = (0..n * n)
         .map(|k| {
             let (i, j) = (k % n, k / n);
-            let on = ((i / 64) + (j / 64)).is_multiple_of(2);
+            let on = ((i * 16 / n) + (j * 16 / n)).is_multiple_of(2);
             let fine = ((i * 7 + j * 13) % 32) as u8;
             if on {
                 [220 - fine, 180, 120 + fine, 255]

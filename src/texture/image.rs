@@ -84,6 +84,8 @@ pub(crate) struct LevelTables {
     pub(crate) start: [i32; 16],
     pub(crate) width: [i32; 16],
     pub(crate) height: [i32; 16],
+    /// Every level's sides are powers of two (then wrapping by repeat is a mask).
+    pub(crate) pow2: bool,
 }
 
 /// Mip levels a texture has at most: sides up to [`MAX_SIDE`] = 2^14 halve 14 times.
@@ -151,6 +153,9 @@ impl Texture {
             start: [0; 16],
             width: [0; 16],
             height: [0; 16],
+            pow2: levels
+                .iter()
+                .all(|l| l.width.is_power_of_two() && l.height.is_power_of_two()),
         };
         let mut total = 0;
         for (k, l) in levels.iter().enumerate() {

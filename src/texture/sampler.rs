@@ -179,6 +179,7 @@ impl UvTransform {
     }
 
     /// Whether this is the identity (no work to do).
+    #[inline]
     #[must_use]
     pub fn is_identity(&self) -> bool {
         *self == UvTransform::IDENTITY

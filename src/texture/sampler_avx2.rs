@@ -65,6 +65,7 @@ impl Texture {
 
         let (ru, rv) = (reduce(s.wrap_s, ld(u)), reduce(s.wrap_t, ld(v)));
         let total = texels.len() as i32;
+        let pow2 = tables.pow2;
         let halves = |t: &[i32; 16]| (ldi(&t[..8]), ldi(&t[8..]));
         let (start, width, height) = (
             halves(&tables.start),
@@ -88,8 +89,8 @@ impl Texture {
             let step = _mm256_castps_si256(linear);
             // `i − (−1)` where linear, `i − 0` where not.
             let (nx, ny) = (_mm256_sub_epi32(ix, step), _mm256_sub_epi32(iy, step));
-            let (i0, i1) = (wrap(s.wrap_s, ix, w), wrap(s.wrap_s, nx, w));
-            let (j0, j1) = (wrap(s.wrap_t, iy, h), wrap(s.wrap_t, ny, h));
+            let (i0, i1) = (wrap(s.wrap_s, pow2, ix, w), wrap(s.wrap_s, pow2, nx, w));
+            let (j0, j1) = (wrap(s.wrap_t, pow2, iy, h), wrap(s.wrap_t, pow2, ny, h));
             let (r0, r1) = (_mm256_mullo_epi32(j0, w), _mm256_mullo_epi32(j1, w));
             let corner = [
                 _mm256_add_epi32(start, _mm256_add_epi32(i0, r0)),
@@ -100,12 +101,12 @@ impl Texture {
             // Every lane's texel index is in `0 … total − 1` (as unsigned), or the
             // portable sampler does the work (and its bounds checks).
             let last = seti(total - 1);
-            let mut outside = _mm256_setzero_si256();
-            for &t in &corner {
-                let within = _mm256_cmpeq_epi32(_mm256_max_epu32(t, last), last);
-                outside = _mm256_or_si256(outside, _mm256_xor_si256(within, seti(-1)));
-            }
-            if _mm256_testz_si256(outside, outside) == 0 {
+            let most = _mm256_max_epu32(
+                _mm256_max_epu32(corner[0], corner[1]),
+                _mm256_max_epu32(corner[2], corner[3]),
+            );
+            let within = _mm256_cmpeq_epi32(_mm256_max_epu32(most, last), last);
+            if _mm256_testc_si256(within, seti(-1)) == 0 {
                 return false;
             }
             let mut q = [[set(0.0); 4]; 4];
@@ -378,13 +379,17 @@ fn floor_index(x: F) -> (F, I) {
     (f, i)
 }
 
-/// `Wrap::reduced_lanes`: index `i` wrapped on a side of `n` texels.
+/// `Wrap::reduced_lanes`: index `i` (in the range the footprints give: `−1 … n` for
+/// REPEAT, `−1 … 2n` for MIRRORED_REPEAT) wrapped on a side of `n` texels; `pow2` when
+/// every `n` is a power of two.
 #[target_feature(enable = "avx2")]
 #[inline]
-fn wrap(w: Wrap, i: I, n: I) -> I {
+fn wrap(w: Wrap, pow2: bool, i: I, n: I) -> I {
     let zero = _mm256_setzero_si256();
     let one = _mm256_set1_epi32(1);
     match w {
+        // `i mod n` in two's complement: −1 → n − 1, n → 0, the same as below.
+        Wrap::Repeat if pow2 => _mm256_and_si256(i, _mm256_sub_epi32(n, one)),
         Wrap::Repeat => {
             // `i < 0 ? i + n : i`, then `i ≥ n ? i − n : i`.
             let i = _mm256_add_epi32(i, _mm256_and_si256(_mm256_cmpgt_epi32(zero, i), n));

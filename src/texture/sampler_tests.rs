@@ -590,12 +590,13 @@ mod lanes {
 
         /// The AVX2 lane sampler gives the portable lane sampler's bits in every lane
         /// below `count`, and leaves the others, for every sampler, size (up to 12 levels,
-        /// both halves of its level tables), colour space, coordinate and derivative, with
-        /// three channels and with four.
+        /// both halves of its level tables; sides that are all powers of two, where REPEAT
+        /// wraps by a mask), colour space, coordinate and derivative, with three channels
+        /// and with four.
         #[test]
         #[cfg(target_arch = "x86_64")]
         fn avx2_lanes_give_the_bits_of_the_portable_lanes(
-            t in prop_oneof![3 => texture(), 1 => strip()],
+            t in prop_oneof![3 => texture(), 1 => strip(), 1 => power_of_two()],
             s in sampler(),
             uv in prop::collection::vec((coord(), coord()), 8),
             d in prop::collection::vec((derivative(), derivative(), derivative(), derivative()), 8),
@@ -679,6 +680,25 @@ mod lanes {
                     "lane {}: {} against {}", j, got[j], want[j]);
             }
         }
+    }
+
+    /// Sides `2^a × 2^b` up to 256, the mip chain's sides powers of two as well.
+    fn power_of_two() -> impl Strategy<Value = Texture> {
+        (0u32..=8, 0u32..=8, any::<u64>(), any::<bool>()).prop_map(|(a, b, seed, srgb)| {
+            let (w, h) = (1 << a, 1 << b);
+            let texels = (0..u64::from(w * h))
+                .map(|k| ((k + seed).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 32) as u32)
+                .map(u32::to_le_bytes)
+                .collect();
+            let space = if srgb {
+                ColorSpace::Srgb
+            } else {
+                ColorSpace::Linear
+            };
+            let t = Texture::from_rgba8(w, h, texels, space);
+            assert!(t.decoded_levels().is_some_and(|(_, tables)| tables.pow2));
+            t
+        })
     }
 
     /// Wide or tall strips of 9 to 12 levels.
