@@ -86,14 +86,20 @@ fn one_thread() -> rayon::ThreadPool {
 const W: u32 = 1280;
 const H: u32 = 720;
 
-/// A 1024² texture (or `TEXTURE_BENCH_SIDE`², to see what the cache does): 64-texel checks
-/// with a fine per-texel pattern, so that neighbouring levels differ and filtering does real
-/// work.
+/// A 1024² texture (or `TEXTURE_BENCH_SIDE`², 1 to 4096, to see what the cache does):
+/// 16 × 16 checks (of 64 texels at 1024²) with a fine per-texel pattern, so that
+/// neighbouring levels differ and filtering does real work.
 fn texture() -> Texture {
-    let n: u32 = std::env::var("TEXTURE_BENCH_SIDE")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1024);
+    let n: u32 = match std::env::var("TEXTURE_BENCH_SIDE") {
+        Err(_) => 1024,
+        Ok(s) => match s.parse() {
+            Ok(n) if (1..=4096).contains(&n) => n,
+            _ => {
+                eprintln!("TEXTURE_BENCH_SIDE={s}: give a side from 1 to 4096");
+                std::process::exit(2)
+            }
+        },
+    };
     let texels = (0..n * n)
         .map(|k| {
             let (i, j) = (k % n, k / n);
