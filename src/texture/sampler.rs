@@ -352,17 +352,19 @@ impl Texture {
     ) {
         #[cfg(target_arch = "x86_64")]
         if N == 8 && crate::raster::cpu::isa() == crate::raster::cpu::Isa::Avx2 {
-            // Eight lanes, by the test just above (the conversions cannot fail).
-            let eight = |a: &[f32; N]| -> [f32; 8] { a[..].try_into().unwrap() };
-            let mut o = out.map(|c| eight(&c));
+            // Eight lanes, by the test just above (the conversions cannot fail): the inputs
+            // as they are, the outputs through a copy.
+            fn eight<const N: usize>(a: &[f32; N]) -> &[f32; 8] {
+                a[..].try_into().unwrap()
+            }
+            let mut o = out.map(|c| *eight(&c));
             let d = [&uv.dudx, &uv.dvdx, &uv.dudy, &uv.dvdy].map(eight);
             #[allow(unsafe_code)]
             // SAFETY: a `target_feature` function needs only the CPU to have the feature,
             // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
             let (lambda, done) = unsafe {
-                let lambda = self.lod8_avx2(&d, count);
-                let done =
-                    self.filter8_avx2(s, &eight(&uv.u), &eight(&uv.v), &lambda, count, &mut o);
+                let lambda = self.lod8_avx2(d, count);
+                let done = self.filter8_avx2(s, eight(&uv.u), eight(&uv.v), &lambda, count, &mut o);
                 (lambda, done)
             };
             if done {

@@ -144,7 +144,7 @@ impl Texture {
     #[target_feature(enable = "avx2")]
     #[inline]
     #[allow(unsafe_code)]
-    pub(super) fn lod8_avx2(&self, d: &[[f32; 8]; 4], count: usize) -> [f32; 8] {
+    pub(super) fn lod8_avx2(&self, d: [&[f32; 8]; 4], count: usize) -> [f32; 8] {
         // SAFETY: the arrays loaded and stored are eight `f32`, what unaligned 256-bit
         // loads and stores read and write.
         let ld = |a: &[f32; 8]| unsafe { _mm256_loadu_ps(a.as_ptr()) };
@@ -153,12 +153,12 @@ impl Texture {
         // `rho2`: `f32::max(a, b)`, which returns the other operand where one is NaN (the
         // sums are never −0).
         let (ax, ay) = (
-            _mm256_mul_ps(ld(&d[0]), set(w)),
-            _mm256_mul_ps(ld(&d[1]), set(h)),
+            _mm256_mul_ps(ld(d[0]), set(w)),
+            _mm256_mul_ps(ld(d[1]), set(h)),
         );
         let (bx, by) = (
-            _mm256_mul_ps(ld(&d[2]), set(w)),
-            _mm256_mul_ps(ld(&d[3]), set(h)),
+            _mm256_mul_ps(ld(d[2]), set(w)),
+            _mm256_mul_ps(ld(d[3]), set(h)),
         );
         let a = _mm256_add_ps(_mm256_mul_ps(ax, ax), _mm256_mul_ps(ay, ay));
         let b = _mm256_add_ps(_mm256_mul_ps(bx, bx), _mm256_mul_ps(by, by));

@@ -662,16 +662,12 @@ mod lanes {
                 ColorSpace::Linear,
             );
             let mut l = UvLanes::<8>::ZERO;
-            let mut lanes = [[0.0f32; 8]; 4];
             for j in 0..8 {
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = (d[4 * j], d[4 * j + 1], d[4 * j + 2], d[4 * j + 3]);
-                for k in 0..4 {
-                    lanes[k][j] = d[4 * j + k];
-                }
             }
             #[allow(unsafe_code)]
             // SAFETY: the CPU has AVX2 (tested above).
-            let got = unsafe { t.lod8_avx2(&lanes, count) };
+            let got = unsafe { t.lod8_avx2([&l.dudx, &l.dvdx, &l.dudy, &l.dvdy], count) };
             let want = t.lod_lanes(&l, count);
             for j in 0..8 {
                 // NaN lanes agree as NaN (their payloads may differ; every NaN λ reads
@@ -682,14 +678,19 @@ mod lanes {
         }
     }
 
+    /// `n` texels, each the top half of a multiplicative hash of its index plus `seed`.
+    fn hashed_texels(n: u32, seed: u64) -> Vec<[u8; 4]> {
+        (0..u64::from(n))
+            .map(|k| ((k + seed).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 32) as u32)
+            .map(u32::to_le_bytes)
+            .collect()
+    }
+
     /// Sides `2^a × 2^b` up to 256, the mip chain's sides powers of two as well.
     fn power_of_two() -> impl Strategy<Value = Texture> {
         (0u32..=8, 0u32..=8, any::<u64>(), any::<bool>()).prop_map(|(a, b, seed, srgb)| {
             let (w, h) = (1 << a, 1 << b);
-            let texels = (0..u64::from(w * h))
-                .map(|k| ((k + seed).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 32) as u32)
-                .map(u32::to_le_bytes)
-                .collect();
+            let texels = hashed_texels(w * h, seed);
             let space = if srgb {
                 ColorSpace::Srgb
             } else {
@@ -706,11 +707,7 @@ mod lanes {
         (256u32..2100, 1u32..4, any::<bool>(), any::<u64>()).prop_map(
             |(long, short, wide, seed)| {
                 let (w, h) = if wide { (long, short) } else { (short, long) };
-                let texels = (0..u64::from(w * h))
-                    .map(|k| ((k + seed).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> 32) as u32)
-                    .map(u32::to_le_bytes)
-                    .collect();
-                Texture::from_rgba8(w, h, texels, ColorSpace::Srgb)
+                Texture::from_rgba8(w, h, hashed_texels(w * h, seed), ColorSpace::Srgb)
             },
         )
     }
