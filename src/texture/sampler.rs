@@ -353,24 +353,22 @@ impl Texture {
         #[cfg(target_arch = "x86_64")]
         if N == 8 && crate::raster::cpu::isa() == crate::raster::cpu::Isa::Avx2 {
             // Eight lanes, by the test just above (the conversions cannot fail): the inputs
-            // as they are, the outputs through a copy.
+            // and the outputs seen in place as arrays of eight.
             fn eight<const N: usize>(a: &[f32; N]) -> &[f32; 8] {
                 a[..].try_into().unwrap()
             }
-            let mut o = out.map(|c| *eight(&c));
             let d = [&uv.dudx, &uv.dvdx, &uv.dudy, &uv.dvdy].map(eight);
+            let (o, _) = out.as_flattened_mut().as_chunks_mut::<8>();
+            let o: &mut [[f32; 8]; C] = o.try_into().unwrap();
             #[allow(unsafe_code)]
             // SAFETY: a `target_feature` function needs only the CPU to have the feature,
             // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
             let (lambda, done) = unsafe {
                 let lambda = self.lod8_avx2(d, count);
-                let done = self.filter8_avx2(s, eight(&uv.u), eight(&uv.v), &lambda, count, &mut o);
+                let done = self.filter8_avx2(s, eight(&uv.u), eight(&uv.v), &lambda, count, o);
                 (lambda, done)
             };
             if done {
-                for c in 0..C {
-                    out[c][..].copy_from_slice(&o[c]);
-                }
                 return;
             }
             let mut l = [0.0; N];
