@@ -710,14 +710,12 @@ mod avx2 {
                 _mm256_sub_ps(_mm256_set1_ps(sh.eye[c]), p[c])
             }))
         });
-        let albedo: [[__m256; 3]; N] = std::array::from_fn(|k| each(&s[k].albedo));
+        // The albedo and the material terms are loaded where they are used, not held:
+        // held, with the normals, view vectors and colours of both sets, they are more
+        // values than the 16 registers, and the compiler spills them to the stack.
         let ambient = _mm256_set1_ps(sh.ambient);
         let mut col: [[__m256; 3]; N] =
-            std::array::from_fn(|k| albedo[k].map(|a| _mm256_mul_ps(a, ambient)));
-        let terms: [[__m256; 3]; N] =
-            std::array::from_fn(|k| [load(&s[k].kd), load(&s[k].ks), load(&s[k].km)]);
-        let spec_cosine: [__m256; N] =
-            std::array::from_fn(|k| _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s[k].spec_cosine), zero));
+            std::array::from_fn(|k| each(&s[k].albedo).map(|a| _mm256_mul_ps(a, ambient)));
         // The whole exponent of each set that is raised by squaring.
         // (Loops, not `array::from_fn`: LLVM left these closures as calls.)
         let mut exponent: [Option<u32>; N] = [None; N];
@@ -769,12 +767,13 @@ mod avx2 {
                 }
             }
             for j in 0..N {
-                let [kd, ks, km] = terms[j];
+                let [kd, ks, km] = [load(&s[j].kd), load(&s[j].ks), load(&s[j].km)];
                 let (e, ndl) = (&le[j].1, ndl[j]);
-                let spec = _mm256_mul_ps(spec[j], _mm256_blendv_ps(one, ndl, spec_cosine[j]));
+                let spec_cosine = _mm256_cmp_ps::<_CMP_NEQ_OQ>(load(&s[j].spec_cosine), zero);
+                let spec = _mm256_mul_ps(spec[j], _mm256_blendv_ps(one, ndl, spec_cosine));
                 let lit = _mm256_cmp_ps::<_CMP_GT_OQ>(ndl, zero);
                 for c in 0..3 {
-                    let a = albedo[j][c];
+                    let a = load(&s[j].albedo[c]);
                     let d = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(kd, a), e[c]), ndl);
                     let sp = _mm256_mul_ps(
                         _mm256_mul_ps(_mm256_add_ps(ks, _mm256_mul_ps(km, a)), e[c]),
@@ -797,7 +796,7 @@ mod avx2 {
                 let x = _mm256_add_ps(col[j][c], emit[c]);
                 let mut y = _mm256_min_ps(one, _mm256_max_ps(zero, x));
                 if any_unlit {
-                    y = _mm256_blendv_ps(y, albedo[j][c], unlit);
+                    y = _mm256_blendv_ps(y, load(&s[j].albedo[c]), unlit);
                 }
                 out[j][c] = store(y);
             }
