@@ -233,11 +233,30 @@ impl<const N: usize> AttributeLanes<N> {
     /// Lane `i` set to lane `j` of `a`.
     #[inline(always)]
     pub(super) fn copy_lane<const M: usize>(&mut self, i: usize, a: &AttributeLanes<M>, j: usize) {
-        for (o, a) in self.uv.iter_mut().zip(&a.uv) {
-            o.set_lane(i, a, j);
+        self.copy_used(i, a, j, 0b11, true);
+    }
+
+    /// Lane `i` set to lane `j` of `a` in the UV sets `sets` (bit `k` for set `k`) and, when
+    /// `color`, the colour: what a material with those [`Material::uv_sets`] and
+    /// `vertex_color` reads; the rest of the lane is left as it is.
+    #[inline(always)]
+    pub(super) fn copy_used<const M: usize>(
+        &mut self,
+        i: usize,
+        a: &AttributeLanes<M>,
+        j: usize,
+        sets: u8,
+        color: bool,
+    ) {
+        for (k, (o, a)) in self.uv.iter_mut().zip(&a.uv).enumerate() {
+            if sets & (1 << k) != 0 {
+                o.set_lane(i, a, j);
+            }
         }
-        for c in 0..4 {
-            self.color[c][i] = a.color[c][j];
+        if color {
+            for c in 0..4 {
+                self.color[c][i] = a.color[c][j];
+            }
         }
     }
 }

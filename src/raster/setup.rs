@@ -247,13 +247,9 @@ impl Setup {
             batch.push(&Surface::flat(position, normal, m), target, weight);
             return;
         }
-        let a = terms.get(id, self, vs).lanes::<1>(
-            &mu.map(|m| [m]),
-            &[inv_q],
-            m.uv_sets(),
-            m.vertex_color,
-        );
-        batch.push_textured(position, normal, m, self.material, &a, target, weight);
+        let (t, sets) = terms.get(id, self, vs, m);
+        let a = t.lanes::<1>(&mu.map(|m| [m]), &[inv_q], sets, m.vertex_color);
+        batch.push_textured(position, normal, m, self.material, &a, sets, target, weight);
     }
 
     /// Whether the alpha test of a `MASK` material passes at sample position `(x, y)`:
@@ -403,6 +399,9 @@ impl AttributeTerms {
 pub(super) struct TermsCache {
     id: [u32; TERMS_CACHED],
     terms: [AttributeTerms; TERMS_CACHED],
+    /// The UV sets each entry's material reads ([`Material::uv_sets`], kept: it was a
+    /// sixth of an edge pixel's cost of queueing).
+    sets: [u8; TERMS_CACHED],
 }
 
 /// Entries of a [`TermsCache`] (a power of two).
@@ -414,19 +413,21 @@ impl TermsCache {
         TermsCache {
             id: [u32::MAX; TERMS_CACHED],
             terms: [AttributeTerms::ZERO; TERMS_CACHED],
+            sets: [0; TERMS_CACHED],
         }
     }
 
-    /// The terms of triangle `id` (setup `s`, vertices `vs`): [`AttributeTerms::new`],
-    /// computed unless they are cached.
+    /// The terms of triangle `id` (setup `s`, vertices `vs`, material `m`):
+    /// [`AttributeTerms::new`] and [`Material::uv_sets`], computed unless they are cached.
     #[inline(always)]
-    fn get(&mut self, id: u32, s: &Setup, vs: [&Vertex; 3]) -> &AttributeTerms {
+    fn get(&mut self, id: u32, s: &Setup, vs: [&Vertex; 3], m: &Material) -> (&AttributeTerms, u8) {
         let k = id as usize & (TERMS_CACHED - 1);
         if self.id[k] != id {
             self.id[k] = id;
             self.terms[k] = AttributeTerms::new(s, vs);
+            self.sets[k] = m.uv_sets();
         }
-        &self.terms[k]
+        (&self.terms[k], self.sets[k])
     }
 }
 

@@ -509,9 +509,9 @@ impl Batch {
     }
 
     /// Queues the surface of material `m` (number `material` in the draw list) at
-    /// `position` with `normal` and attributes `a`, whose albedo and emission
-    /// ([`Material::base_and_emit`]) are computed at the flush; as [`Batch::push`] of that
-    /// surface otherwise.
+    /// `position` with `normal` and attributes `a` (of the UV sets `sets`, `m`'s
+    /// [`Material::uv_sets`]), whose albedo and emission ([`Material::base_and_emit`]) are
+    /// computed at the flush; as [`Batch::push`] of that surface otherwise.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn push_textured(
@@ -521,12 +521,13 @@ impl Batch {
         m: &Material,
         material: u32,
         a: &AttributeLanes<1>,
+        sets: u8,
         target: usize,
         weight: f32,
     ) {
         let terms = [m.kd, m.ks, m.km, m.shininess];
         let (k, i) = self.place(position, normal, terms, m.spec_cosine, m.unlit);
-        self.attributes[k].copy_lane(i, a, 0);
+        self.attributes[k].copy_used(i, a, 0, sets, m.vertex_color);
         self.material[self.n] = material;
         self.textured |= 1 << self.n;
         self.target[self.n] = target;
@@ -552,26 +553,28 @@ impl Batch {
                 }
                 same &= left;
                 left &= !same;
-                // Lanes 0 … n−1 all of this material: in place; else gathered to the front.
-                let mut from: [usize; LANES] = std::array::from_fn(|i| i);
-                let mut gathered = AttributeLanes::ZERO;
-                let (a, k) = if same == (1u32 << n) - 1 {
-                    (&self.attributes[set], n)
-                } else {
-                    let mut k = 0;
-                    let mut bits = same;
-                    while bits != 0 {
-                        let i = bits.trailing_zeros() as usize;
-                        bits &= bits - 1;
-                        gathered.copy_lane(k, &self.attributes[set], i);
-                        from[k] = i;
-                        k += 1;
-                    }
-                    (&gathered, k)
-                };
-                let (mut albedo, mut emit) = ([[0.0; LANES]; 3], [[0.0; LANES]; 3]);
-                m.base_and_emit_lanes(a, &draw.textures, k, &mut albedo, &mut emit);
+                // Lanes 0 … n−1 all of this material: in place, the albedo and emission
+                // written straight into the set's lanes (those past n are not shaded);
+                // else gathered to the front, and the results scattered back.
                 let lanes = &mut self.lanes[set];
+                if same == (1u32 << n) - 1 {
+                    let (albedo, emit) = (&mut lanes.albedo, &mut lanes.emit);
+                    m.base_and_emit_lanes(&self.attributes[set], &draw.textures, n, albedo, emit);
+                    continue;
+                }
+                let mut from: [usize; LANES] = [0; LANES];
+                let mut gathered = AttributeLanes::ZERO;
+                let mut k = 0;
+                let mut bits = same;
+                while bits != 0 {
+                    let i = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    gathered.copy_lane(k, &self.attributes[set], i);
+                    from[k] = i;
+                    k += 1;
+                }
+                let (mut albedo, mut emit) = ([[0.0; LANES]; 3], [[0.0; LANES]; 3]);
+                m.base_and_emit_lanes(&gathered, &draw.textures, k, &mut albedo, &mut emit);
                 for (j, &i) in from[..k].iter().enumerate() {
                     for c in 0..3 {
                         lanes.albedo[c][i] = albedo[c][j];
