@@ -558,8 +558,10 @@ pub(super) struct Corners {
     material: u32,
     world: [glam::Vec3; 3],
     normal: [glam::Vec3; 3],
-    /// The loaded triangle's attribute terms, when its material reads attributes.
-    attributes: Option<AttributeTerms>,
+    /// The loaded triangle's attribute terms, when its material reads attributes, and the
+    /// UV sets that material reads ([`Material::uv_sets`], kept with the terms rather than
+    /// recomputed for every run).
+    attributes: Option<(AttributeTerms, u8)>,
     slots: [Slot; 2],
 }
 
@@ -606,9 +608,10 @@ impl Corners {
             let vs = s.v.map(|k| &draw.vertices[k as usize]);
             self.world = vs.map(|v| v.world);
             self.normal = vs.map(|v| v.normal);
-            self.attributes = draw.materials[s.material as usize]
+            let m = &draw.materials[s.material as usize];
+            self.attributes = m
                 .reads_attributes()
-                .then(|| AttributeTerms::new(s, vs));
+                .then(|| (AttributeTerms::new(s, vs), m.uv_sets()));
         }
     }
 
@@ -662,9 +665,9 @@ impl Corners {
             slot.flat = false;
             out.set_terms(m);
         }
-        if let Some(t) = &self.attributes {
+        if let Some((t, sets)) = &self.attributes {
             slot.flat = false;
-            let a = t.lanes(&mu, &inv_q, m.uv_sets(), m.vertex_color);
+            let a = t.lanes(&mu, &inv_q, *sets, m.vertex_color);
             m.base_and_emit_lanes(&a, &draw.textures, count, &mut out.albedo, &mut out.emit);
         } else if !slot.flat {
             slot.flat = true;
