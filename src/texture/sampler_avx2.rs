@@ -5,7 +5,10 @@
 //! Where the portable sampler blends each lane's texels with the four channels side by side,
 //! this one loads each footprint corner's texel of every lane whole (from all the levels'
 //! texels stored one after the other, so one base serves lanes of different levels),
-//! transposes them to one register a channel, and blends channel by channel. (AVX2 gathers,
+//! transposes them to one register a channel, and blends channel by channel, a footprint row
+//! as soon as its two corners are loaded. When every lane's footprint has the same shape (the
+//! usual case: no lane wraps differently), each lane's index is taken out of its register
+//! once and its four texels are read at offsets shared by all lanes. (AVX2 gathers,
 //! one a corner and channel, ran fewer instructions but took longer on Zen 3.) A nearest
 //! footprint is its first texel four times with weights 0, which blends to that texel
 //! exactly (texels are finite and not −0: `t + (t − t)·0 = t`). Lanes whose two levels are
@@ -56,6 +59,7 @@ impl Texture {
         let set = _mm256_set1_ps;
         let seti = _mm256_set1_epi32;
         let active = active(count);
+        let inactive = _mm256_xor_si256(active, seti(-1));
         let lambda = ld(lambda);
 
         // `levels_lane`: the filter (a mask, true when linear), the two levels, their mix.
@@ -109,15 +113,61 @@ impl Texture {
             if _mm256_testc_si256(within, seti(-1)) == 0 {
                 return false;
             }
-            let mut q = [[set(0.0); 4]; 4];
-            for m in 0..4 {
-                // SAFETY: every lane's index was checked to be one of `texels`' just above.
-                q[m] = unsafe { channels(texels, corner[m]) };
+            // When every lane's footprint has the same shape (the same steps from its
+            // first corner to the other three: no lane wraps differently, the common case),
+            // each lane's index is taken out of its register once, and its four texels are
+            // read at three offsets shared by all lanes. Lanes past `count` take lane 0's
+            // footprint (their results are not kept), so that they neither break the shape
+            // nor read outside `texels`.
+            let (dx, dy) = (
+                _mm256_sub_epi32(corner[1], corner[0]),
+                _mm256_sub_epi32(corner[2], corner[0]),
+            );
+            let (dx0, dy0) = (_mm256_cvtsi256_si32(dx), _mm256_cvtsi256_si32(dy));
+            let shaped = _mm256_and_si256(
+                _mm256_cmpeq_epi32(dx, seti(dx0)),
+                _mm256_cmpeq_epi32(dy, seti(dy0)),
+            );
+            let shared = _mm256_testc_si256(_mm256_or_si256(shaped, inactive), seti(-1)) != 0;
+            let mut first = [0i32; 8];
+            if shared {
+                let lane0 = _mm256_permutevar8x32_epi32(corner[0], _mm256_setzero_si256());
+                // SAFETY: `first` is eight `i32`s, what an unaligned 256-bit store writes.
+                unsafe {
+                    _mm256_storeu_si256(first.as_mut_ptr().cast(), select(active, corner[0], lane0))
+                };
             }
+            let offset = [0, dx0, dy0, dx0 + dy0];
+            // Each row of the footprint (corners 0 and 1, then 2 and 3) blended across,
+            // `q₀ + (q₁ − q₀)·a` per channel, as soon as its two corners are loaded (the four
+            // corners' channels held at once are more values than the 16 registers, and
+            // were spilled).
+            let mut rows = [[set(0.0); C]; 2];
+            for (r, row) in rows.iter_mut().enumerate() {
+                let left = 2 * r;
+                // SAFETY: every lane's index was checked to be one of `texels`' just
+                // above; with a shared shape, `first[j] + offset[m]` is lane `j`'s corner
+                // `m` (lane 0's for lanes past `count`).
+                let (l, r) = unsafe {
+                    if shared {
+                        (
+                            channels_at(texels, &first, offset[left]),
+                            channels_at(texels, &first, offset[left + 1]),
+                        )
+                    } else {
+                        (
+                            channels(texels, corner[left]),
+                            channels(texels, corner[left + 1]),
+                        )
+                    }
+                };
+                for c in 0..C {
+                    row[c] = _mm256_add_ps(l[c], _mm256_mul_ps(_mm256_sub_ps(r[c], l[c]), wa));
+                }
+            }
+            let [top, bottom] = rows;
             for c in 0..C {
-                let q = [q[0][c], q[1][c], q[2][c], q[3][c]];
-                let top = _mm256_add_ps(q[0], _mm256_mul_ps(_mm256_sub_ps(q[1], q[0]), wa));
-                let bottom = _mm256_add_ps(q[2], _mm256_mul_ps(_mm256_sub_ps(q[3], q[2]), wa));
+                let (top, bottom) = (top[c], bottom[c]);
                 value[k][c] = _mm256_add_ps(top, _mm256_mul_ps(_mm256_sub_ps(bottom, top), wb));
             }
         }
@@ -229,8 +279,8 @@ fn log2(x: F) -> F {
     )
 }
 
-/// The four channels of texels `t` (one index a lane) of `texels`, one register a channel:
-/// each lane's texel loaded whole, two lanes a register (lanes `j` and `j + 4`), transposed.
+/// The four channels of texels `t` (one index a lane) of `texels`, one register a channel
+/// ([`channels_at`] with offset 0).
 ///
 /// # Safety
 /// Every lane of `t` must be an index of `texels` (and the CPU have AVX2).
@@ -241,15 +291,29 @@ unsafe fn channels(texels: &[glam::Vec4], t: I) -> [F; 4] {
     let mut k = [0i32; 8];
     // SAFETY: `k` is eight `i32`s, what an unaligned 256-bit store writes.
     unsafe { _mm256_storeu_si256(k.as_mut_ptr().cast(), t) };
+    // SAFETY: the caller's promise.
+    unsafe { channels_at(texels, &k, 0) }
+}
+
+/// The four channels of texels `k[j] + offset` (lane `j`) of `texels`, one register a
+/// channel: each lane's texel loaded whole, two lanes a register (lanes `j` and `j + 4`),
+/// transposed.
+///
+/// # Safety
+/// Every `k[j] + offset` must be an index of `texels` (and the CPU have AVX2).
+#[target_feature(enable = "avx2")]
+#[inline]
+#[allow(unsafe_code)]
+unsafe fn channels_at(texels: &[glam::Vec4], k: &[i32; 8], offset: i32) -> [F; 4] {
     let base = texels.as_ptr().cast::<f32>();
     let mut y = [_mm256_setzero_ps(); 4];
     for j in 0..4 {
-        // SAFETY: `k[j]` and `k[j + 4]` are indices of `texels` (the caller's promise), and
-        // a `Vec4` is four `f32`s.
+        // SAFETY: `k[j] + offset` and `k[j + 4] + offset` are indices of `texels` (the
+        // caller's promise), and a `Vec4` is four `f32`s.
         let (lo, hi) = unsafe {
             (
-                _mm_loadu_ps(base.add(4 * k[j] as usize)),
-                _mm_loadu_ps(base.add(4 * k[j + 4] as usize)),
+                _mm_loadu_ps(base.add(4 * (k[j] + offset) as usize)),
+                _mm_loadu_ps(base.add(4 * (k[j + 4] + offset) as usize)),
             )
         };
         y[j] = _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(lo), hi);

@@ -642,6 +642,60 @@ mod lanes {
     }
 
     proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+
+        /// The same as the test above for the lanes of a run of pixels: coordinates a small
+        /// step apart and one set of derivatives, so that the lanes mostly share a level
+        /// and a footprint shape (the AVX2 sampler's shared-offset path), and the steps
+        /// cross texel and wrap boundaries between lanes (where a lane's shape differs).
+        #[test]
+        #[cfg(target_arch = "x86_64")]
+        fn avx2_lanes_of_a_run_give_the_bits_of_the_portable_lanes(
+            t in prop_oneof![3 => texture(), 1 => strip(), 1 => power_of_two()],
+            s in sampler(),
+            (u0, v0) in (coord(), coord()),
+            (du, dv) in prop_oneof![
+                3 => (-0.01f32..0.01, -0.01f32..0.01),
+                1 => (-0.3f32..0.3, -0.3f32..0.3),
+            ],
+            d in (derivative(), derivative(), derivative(), derivative()),
+            count in 0usize..=8,
+        ) {
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                return Ok(());
+            }
+            let mut l = UvLanes::<8>::ZERO;
+            for j in 0..8 {
+                (l.u[j], l.v[j]) = (u0 + du * j as f32, v0 + dv * j as f32);
+                (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d;
+            }
+            let lambda = t.lod_lanes(&l, count);
+            for c in [3, 4] {
+                let (mut a, mut b) = ([[-7.0f32; 8]; 4], [[-7.0f32; 8]; 4]);
+                #[allow(unsafe_code)]
+                // SAFETY: the CPU has AVX2 (tested above).
+                let done = unsafe {
+                    if c == 3 {
+                        let a3: &mut [[f32; 8]; 3] = (&mut a[..3]).try_into().unwrap();
+                        t.filter8_avx2(&s, &l.u, &l.v, &lambda, count, a3)
+                    } else {
+                        t.filter8_avx2(&s, &l.u, &l.v, &lambda, count, &mut a)
+                    }
+                };
+                prop_assert!(done);
+                if c == 3 {
+                    let b3: &mut [[f32; 8]; 3] = (&mut b[..3]).try_into().unwrap();
+                    t.filter_lanes(&s, &l.u, &l.v, &lambda, count, b3);
+                } else {
+                    t.filter_lanes(&s, &l.u, &l.v, &lambda, count, &mut b);
+                }
+                prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)),
+                    "{} channels", c);
+            }
+        }
+    }
+
+    proptest! {
         #![proptest_config(ProptestConfig::with_cases(2048))]
 
         /// The AVX2 level of detail gives the portable lanes' bits (`rho2` and `log2`) for
