@@ -479,6 +479,29 @@ mod lanes {
         ]
     }
 
+    /// Both samplers with `C` channels on lanes `l`: the AVX2 one done, and the same bits
+    /// (lanes past `count` and channels left as they were given).
+    #[cfg(target_arch = "x86_64")]
+    fn same<const C: usize>(
+        t: &Texture,
+        s: &Sampler,
+        l: &UvLanes<8>,
+        lambda: &[f32; 8],
+        count: usize,
+    ) -> Result<(), TestCaseError> {
+        let (mut a, mut b) = ([[-7.0f32; 8]; C], [[-7.0f32; 8]; C]);
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX2 (tested by the caller).
+        let done = unsafe { t.filter8_avx2(s, &l.u, &l.v, lambda, count, &mut a) };
+        prop_assert!(done);
+        t.filter_lanes(s, &l.u, &l.v, lambda, count, &mut b);
+        prop_assert_eq!(
+            a.map(|c| c.map(f32::to_bits)),
+            b.map(|c| c.map(f32::to_bits))
+        );
+        Ok(())
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(512))]
 
@@ -611,23 +634,6 @@ mod lanes {
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
             }
             let lambda = t.lod_lanes(&l, count);
-            // Both samplers with `C` channels: AVX2 done, and the same bits.
-            fn same<const C: usize>(
-                t: &Texture,
-                s: &Sampler,
-                l: &UvLanes<8>,
-                lambda: &[f32; 8],
-                count: usize,
-            ) -> Result<(), TestCaseError> {
-                let (mut a, mut b) = ([[-7.0f32; 8]; C], [[-7.0f32; 8]; C]);
-                #[allow(unsafe_code)]
-                // SAFETY: the CPU has AVX2 (tested by the caller).
-                let done = unsafe { t.filter8_avx2(s, &l.u, &l.v, lambda, count, &mut a) };
-                prop_assert!(done);
-                t.filter_lanes(s, &l.u, &l.v, lambda, count, &mut b);
-                prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)));
-                Ok(())
-            }
             same::<4>(&t, &s, &l, &lambda, count)?;
             same::<3>(&t, &s, &l, &lambda, count)?;
             // A texture decoded per fetch is left to the portable sampler.
@@ -670,28 +676,8 @@ mod lanes {
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d;
             }
             let lambda = t.lod_lanes(&l, count);
-            for c in [3, 4] {
-                let (mut a, mut b) = ([[-7.0f32; 8]; 4], [[-7.0f32; 8]; 4]);
-                #[allow(unsafe_code)]
-                // SAFETY: the CPU has AVX2 (tested above).
-                let done = unsafe {
-                    if c == 3 {
-                        let a3: &mut [[f32; 8]; 3] = (&mut a[..3]).try_into().unwrap();
-                        t.filter8_avx2(&s, &l.u, &l.v, &lambda, count, a3)
-                    } else {
-                        t.filter8_avx2(&s, &l.u, &l.v, &lambda, count, &mut a)
-                    }
-                };
-                prop_assert!(done);
-                if c == 3 {
-                    let b3: &mut [[f32; 8]; 3] = (&mut b[..3]).try_into().unwrap();
-                    t.filter_lanes(&s, &l.u, &l.v, &lambda, count, b3);
-                } else {
-                    t.filter_lanes(&s, &l.u, &l.v, &lambda, count, &mut b);
-                }
-                prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)),
-                    "{} channels", c);
-            }
+            same::<4>(&t, &s, &l, &lambda, count)?;
+            same::<3>(&t, &s, &l, &lambda, count)?;
         }
     }
 
