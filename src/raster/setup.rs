@@ -52,6 +52,10 @@ pub(super) struct Setup {
     pub(super) cutoff: Option<f32>,
     /// The material blends: composited after the opaque pass, not in the visibility buffer.
     pub(super) blend: bool,
+    /// The UV sets its material's textures read ([`Material::uv_sets`]), for the
+    /// interpolation of only those: a property of the material, set with `cutoff` and
+    /// `blend` once a frame, not looked up for every pixel or run.
+    pub(super) uv_sets: u8,
 }
 
 /// A vertex projected to the image and snapped: what [`snap`] reads of each corner.
@@ -168,6 +172,7 @@ pub(super) fn snap(
         flip,
         cutoff: None,
         blend: false,
+        uv_sets: 0,
     })
 }
 
@@ -247,8 +252,11 @@ impl Setup {
             batch.push(&Surface::flat(position, normal, m), target, weight);
             return;
         }
-        let (t, sets) = terms.get(id, self, vs, m);
-        let a = t.lanes::<1>(&mu.map(|m| [m]), &[inv_q], sets, m.vertex_color);
+        let sets = self.uv_sets;
+        let a =
+            terms
+                .get(id, self, vs)
+                .lanes::<1>(&mu.map(|m| [m]), &[inv_q], sets, m.vertex_color);
         batch.push_textured(position, normal, m, self.material, &a, sets, target, weight);
     }
 
@@ -399,9 +407,6 @@ impl AttributeTerms {
 pub(super) struct TermsCache {
     id: [u32; TERMS_CACHED],
     terms: [AttributeTerms; TERMS_CACHED],
-    /// The UV sets each entry's material reads ([`Material::uv_sets`], kept: it was a
-    /// sixth of an edge pixel's cost of queueing).
-    sets: [u8; TERMS_CACHED],
 }
 
 /// Entries of a [`TermsCache`] (a power of two).
@@ -413,21 +418,19 @@ impl TermsCache {
         TermsCache {
             id: [u32::MAX; TERMS_CACHED],
             terms: [AttributeTerms::ZERO; TERMS_CACHED],
-            sets: [0; TERMS_CACHED],
         }
     }
 
-    /// The terms of triangle `id` (setup `s`, vertices `vs`, material `m`):
-    /// [`AttributeTerms::new`] and [`Material::uv_sets`], computed unless they are cached.
+    /// The terms of triangle `id` (setup `s`, vertices `vs`): [`AttributeTerms::new`],
+    /// computed unless they are cached.
     #[inline(always)]
-    fn get(&mut self, id: u32, s: &Setup, vs: [&Vertex; 3], m: &Material) -> (&AttributeTerms, u8) {
+    fn get(&mut self, id: u32, s: &Setup, vs: [&Vertex; 3]) -> &AttributeTerms {
         let k = id as usize & (TERMS_CACHED - 1);
         if self.id[k] != id {
             self.id[k] = id;
             self.terms[k] = AttributeTerms::new(s, vs);
-            self.sets[k] = m.uv_sets();
         }
-        (&self.terms[k], self.sets[k])
+        &self.terms[k]
     }
 }
 
@@ -558,10 +561,8 @@ pub(super) struct Corners {
     material: u32,
     world: [glam::Vec3; 3],
     normal: [glam::Vec3; 3],
-    /// The loaded triangle's attribute terms, when its material reads attributes, and the
-    /// UV sets that material reads ([`Material::uv_sets`], kept with the terms rather than
-    /// recomputed for every run).
-    attributes: Option<(AttributeTerms, u8)>,
+    /// The loaded triangle's attribute terms, when its material reads attributes.
+    attributes: Option<AttributeTerms>,
     slots: [Slot; 2],
 }
 
@@ -609,9 +610,7 @@ impl Corners {
             self.world = vs.map(|v| v.world);
             self.normal = vs.map(|v| v.normal);
             let m = &draw.materials[s.material as usize];
-            self.attributes = m
-                .reads_attributes()
-                .then(|| (AttributeTerms::new(s, vs), m.uv_sets()));
+            self.attributes = m.reads_attributes().then(|| AttributeTerms::new(s, vs));
         }
     }
 
@@ -665,9 +664,9 @@ impl Corners {
             slot.flat = false;
             out.set_terms(m);
         }
-        if let Some((t, sets)) = &self.attributes {
+        if let Some(t) = &self.attributes {
             slot.flat = false;
-            let a = t.lanes(&mu, &inv_q, *sets, m.vertex_color);
+            let a = t.lanes(&mu, &inv_q, s.uv_sets, m.vertex_color);
             m.base_and_emit_lanes(&a, &draw.textures, count, &mut out.albedo, &mut out.emit);
         } else if !slot.flat {
             slot.flat = true;

@@ -395,8 +395,8 @@ pub(super) struct Prepared {
     pub(super) tiles_y: usize,
 }
 
-/// Clips and sets up every triangle, marks the alpha-tested and blended ones from their
-/// materials, and bins each into the tiles of its bounding box that it may cover
+/// Clips and sets up every triangle, marks the alpha-tested and blended ones and the UV
+/// sets each reads from their materials, and bins each into the tiles of its bounding box that it may cover
 /// ([`EdgeFunctions::touch`]).
 pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
     let triangles = std::mem::take(&mut draw.triangles);
@@ -413,11 +413,13 @@ pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
     super::reuse::with(|k| k.proj = super::reuse::emptied(proj));
     draw.triangles = triangles;
     for s in &mut setups {
-        match draw.materials[s.material as usize].alpha_mode {
+        let m = &draw.materials[s.material as usize];
+        match m.alpha_mode {
             AlphaMode::Opaque => {}
             AlphaMode::Mask(c) => s.cutoff = Some(c),
             AlphaMode::Blend => s.blend = true,
         }
+        s.uv_sets = m.uv_sets();
     }
     let tiles_x = (vp.width as usize).div_ceil(TILE);
     let tiles_y = (vp.height as usize).div_ceil(TILE);
