@@ -396,8 +396,8 @@ pub(super) struct Prepared {
 }
 
 /// Clips and sets up every triangle, marks the alpha-tested and blended ones and the UV
-/// sets each reads from their materials, and bins each into the tiles of its bounding box that it may cover
-/// ([`EdgeFunctions::touch`]).
+/// sets each reads from their materials, and bins each into the tiles of its bounding box
+/// that it may cover ([`EdgeFunctions::touch`]).
 pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
     let triangles = std::mem::take(&mut draw.triangles);
     let (mut setups, mut proj, bins, blend_bins) = super::reuse::with(|k| {
