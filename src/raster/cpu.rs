@@ -1,9 +1,11 @@
 //! Runtime CPU dispatch: the tile loop (coverage, depth, interpolation, shading, resolve)
-//! is compiled twice, once for the baseline instruction set and once with AVX2 enabled,
-//! and each frame band runs the AVX2 instance when the CPU has it.
+//! is compiled three times, for the baseline instruction set, with AVX2 enabled, and with
+//! AVX2 and AVX-512 enabled, and each frame band runs the widest instance the CPU has.
 //!
-//! Both instances are the same Rust code: the lane loops of eight `f32` become one 256-bit
-//! register instead of two 128-bit ones. Some kernels are also written out in AVX2
+//! The instances are the same Rust code: the lane loops of eight `f32` become one 256-bit
+//! register instead of two 128-bit ones; with AVX-512 the compiler also has 32 vector
+//! registers instead of 16, mask registers for the lane tests, and 512-bit registers for
+//! the longer loops. Some kernels are also written out in AVX2
 //! intrinsics, because the compiler vectorises their lane loops across the wrong axis
 //! (pairs of terms, channels) with shuffles between the steps, or not at all: a run's
 //! perspective weights (`setup::weights_avx2`), the shading kernel
@@ -22,8 +24,9 @@
 //! load and store the kernels' eight-lane arrays (the sampler also loads texels at indices
 //! it has checked to be in range first).
 //!
-//! `FLIPBOOK_SIMD=portable` in the environment forces the baseline instance (read once per
-//! process), for that comparison and for measuring what the dispatch gains.
+//! `FLIPBOOK_SIMD=portable` in the environment forces the baseline instance, and
+//! `FLIPBOOK_SIMD=avx2` the AVX2 instance on an AVX-512 CPU (read once per process), for
+//! those comparisons and for measuring what the dispatch gains.
 
 use std::sync::OnceLock;
 
@@ -34,19 +37,37 @@ pub(crate) enum Isa {
     Portable,
     /// x86-64 with AVX2.
     Avx2,
+    /// x86-64 with AVX2 and AVX-512 (F, BW, DQ, VL).
+    Avx512,
 }
 
-/// The instruction set to use: AVX2 when the CPU has it, unless `FLIPBOOK_SIMD=portable`.
+/// The instruction set to use: the widest the CPU has, unless `FLIPBOOK_SIMD` is
+/// `portable` (the baseline) or `avx2` (AVX2 even on an AVX-512 CPU).
 pub(crate) fn isa() -> Isa {
     static ISA: OnceLock<Isa> = OnceLock::new();
     *ISA.get_or_init(|| {
-        if std::env::var_os("FLIPBOOK_SIMD").is_some_and(|v| v == "portable") {
+        let forced = std::env::var_os("FLIPBOOK_SIMD");
+        if forced.as_ref().is_some_and(|v| v == "portable") {
             return Isa::Portable;
         }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
+            let avx512 = std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512bw")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+                && std::arch::is_x86_feature_detected!("avx512vl");
+            if avx512 && !forced.is_some_and(|v| v == "avx2") {
+                return Isa::Avx512;
+            }
             return Isa::Avx2;
         }
         Isa::Portable
     })
+}
+
+/// Whether the AVX2 kernels may run: [`isa`] is `Avx2` or `Avx512` only after
+/// `is_x86_feature_detected!("avx2")`.
+#[inline(always)]
+pub(crate) fn avx2() -> bool {
+    isa() != Isa::Portable
 }

@@ -108,15 +108,25 @@ fn rasterize_n<const S: usize>(
                     depth_out: depth_band,
                 };
                 #[cfg(target_arch = "x86_64")]
-                if matches!(S, 1 | 2 | 4 | 8) && cpu::isa() == cpu::Isa::Avx2 {
-                    #[allow(unsafe_code)]
-                    // SAFETY: a `target_feature` function needs only the CPU to have the
-                    // feature, and `cpu::isa()` is `Avx2` only after
-                    // `is_x86_feature_detected!("avx2")`.
-                    unsafe {
-                        band_tiles_avx2::<S>(draw, &p, vp, sh, band, &mut bufs);
+                if matches!(S, 1 | 2 | 4 | 8) {
+                    match cpu::isa() {
+                        #[allow(unsafe_code)]
+                        // SAFETY: a `target_feature` function needs only the CPU to have
+                        // the features, and `cpu::isa()` is `Avx512` only after
+                        // `is_x86_feature_detected!` found AVX2 and AVX-512 F, BW, DQ, VL.
+                        cpu::Isa::Avx512 => unsafe {
+                            band_tiles_avx512::<S>(draw, &p, vp, sh, band, &mut bufs);
+                            return;
+                        },
+                        #[allow(unsafe_code)]
+                        // SAFETY: as above; `Avx2` only after
+                        // `is_x86_feature_detected!("avx2")`.
+                        cpu::Isa::Avx2 => unsafe {
+                            band_tiles_avx2::<S>(draw, &p, vp, sh, band, &mut bufs);
+                            return;
+                        },
+                        cpu::Isa::Portable => {}
                     }
-                    return;
                 }
                 band_tiles::<S>(draw, &p, vp, sh, band, &mut bufs);
             },
@@ -148,8 +158,8 @@ struct TileBuffers<'a> {
 }
 
 /// Rasterizes, shades and resolves the tiles of one band, left to right. Inlined whole into
-/// its caller, so that its AVX2 instance ([`band_tiles_avx2`]) compiles all of it for
-/// AVX2.
+/// its caller, so that its AVX2 and AVX-512 instances ([`band_tiles_avx2`],
+/// [`band_tiles_avx512`]) compile all of it for their instruction sets.
 #[inline(always)]
 fn band_tiles<const S: usize>(
     draw: &DrawList,
@@ -218,6 +228,21 @@ fn fill_tile(tile: [i32; 4], width: usize, rgb: [u8; 3], pixels: &mut [u8]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn band_tiles_avx2<const S: usize>(
+    draw: &DrawList,
+    p: &Prepared,
+    vp: &Viewport,
+    sh: &Shading,
+    band: Band<'_>,
+    b: &mut TileBuffers<'_>,
+) {
+    band_tiles::<S>(draw, p, vp, sh, band, b);
+}
+
+/// [`band_tiles`] compiled for AVX2 and AVX-512 (module [`cpu`]): the same code, inlined
+/// whole.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+fn band_tiles_avx512<const S: usize>(
     draw: &DrawList,
     p: &Prepared,
     vp: &Viewport,

@@ -207,10 +207,10 @@ fn run_length<const S: usize>(ids: &[u32], local: usize, first: u32, max: usize)
 #[inline(always)]
 fn put_run(col: &[L; 3], n: usize, out: &mut [[f32; 3]]) {
     #[cfg(target_arch = "x86_64")]
-    if n == RUN && super::cpu::isa() == super::cpu::Isa::Avx2 {
+    if n == RUN && super::cpu::avx2() {
         #[allow(unsafe_code)]
         // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
-        // `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+        // `cpu::avx2()` is true only after `is_x86_feature_detected!("avx2")`.
         unsafe {
             store_run_avx2(col, &mut out[..RUN]);
         }

@@ -641,10 +641,10 @@ impl Corners {
         let x0 = px as f32;
         let flip = if s.flip { -1.0 } else { 1.0 };
         #[cfg(target_arch = "x86_64")]
-        if super::cpu::isa() == super::cpu::Isa::Avx2 {
+        if super::cpu::avx2() {
             #[allow(unsafe_code)]
             // SAFETY: a `target_feature` function needs only the CPU to have the feature,
-            // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+            // and `cpu::avx2()` is true only after `is_x86_feature_detected!("avx2")`.
             unsafe {
                 weights_avx2(s, x0, y, &mut mu, &mut inv_q);
                 interpolate_avx2(&self.world, &self.normal, flip, &mu, out);

@@ -276,10 +276,10 @@ fn normalize(v: &mut [L; 3]) {
 #[inline(always)]
 pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
     #[cfg(target_arch = "x86_64")]
-    if super::cpu::isa() == super::cpu::Isa::Avx2 {
+    if super::cpu::avx2() {
         #[allow(unsafe_code)]
         // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
-        // `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+        // `cpu::avx2()` is true only after `is_x86_feature_detected!("avx2")`.
         return unsafe { avx2::shade_lanes(s, used, sh) };
     }
     shade_lanes_portable(s, used, sh)
@@ -290,10 +290,10 @@ pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
 #[inline(always)]
 pub(super) fn shade_lanes2(s: [&Lanes; 2], used: [usize; 2], sh: &Shading) -> [[L; 3]; 2] {
     #[cfg(target_arch = "x86_64")]
-    if super::cpu::isa() == super::cpu::Isa::Avx2 {
+    if super::cpu::avx2() {
         #[allow(unsafe_code)]
         // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
-        // `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+        // `cpu::avx2()` is true only after `is_x86_feature_detected!("avx2")`.
         return unsafe { avx2::shade_lanes2(s, used, sh) };
     }
     [0, 1].map(|k| shade_lanes_portable(s[k], used[k], sh))

@@ -351,7 +351,7 @@ impl Texture {
         out: &mut [[f32; N]; C],
     ) {
         #[cfg(target_arch = "x86_64")]
-        if N == 8 && crate::raster::cpu::isa() == crate::raster::cpu::Isa::Avx2 {
+        if N == 8 && crate::raster::cpu::avx2() {
             // Eight lanes, by the test just above (the conversions cannot fail): the inputs
             // and the outputs seen in place as arrays of eight.
             fn eight<const N: usize>(a: &[f32; N]) -> &[f32; 8] {
@@ -362,7 +362,7 @@ impl Texture {
             let o: &mut [[f32; 8]; C] = o.try_into().unwrap();
             #[allow(unsafe_code)]
             // SAFETY: a `target_feature` function needs only the CPU to have the feature,
-            // and `cpu::isa()` is `Avx2` only after `is_x86_feature_detected!("avx2")`.
+            // and `cpu::avx2()` is true only after `is_x86_feature_detected!("avx2")`.
             let (lambda, done) = unsafe {
                 let lambda = self.lod8_avx2(d, count);
                 let done = self.filter8_avx2(s, eight(&uv.u), eight(&uv.v), &lambda, count, o);

@@ -354,10 +354,11 @@ fn example_scenes_render_their_first_frame() {
     }
 }
 
-/// The tile loop runs as an AVX2 instance on CPUs that have it and as the baseline instance
-/// with `FLIPBOOK_SIMD=portable`: the frames must be the same bytes, for every sample count
-/// that has an AVX2 instance (1, 2, 4, 8) and one that does not (3), for lit TOML scenes
-/// and, when the shared samples are there, a textured glTF file.
+/// The tile loop runs as an AVX-512 or AVX2 instance on CPUs that have them, as the AVX2
+/// instance with `FLIPBOOK_SIMD=avx2` and as the baseline instance with
+/// `FLIPBOOK_SIMD=portable`: the frames must be the same bytes, for every sample count that
+/// has SIMD instances (1, 2, 4, 8) and one that does not (3), for lit TOML scenes and, when
+/// the shared samples are there, a textured glTF file.
 #[test]
 fn portable_and_dispatched_tile_loops_give_the_same_bytes() {
     let t = tmp();
@@ -382,7 +383,7 @@ fn portable_and_dispatched_tile_loops_give_the_same_bytes() {
                 aa,
                 "-q",
             ];
-            for (dir, simd) in [("d", None), ("p", Some("portable"))] {
+            for (dir, simd) in [("d", None), ("a", Some("avx2")), ("p", Some("portable"))] {
                 let mut cmd = flipbook(t.path());
                 cmd.arg("render")
                     .arg(scene)
@@ -396,15 +397,15 @@ fn portable_and_dispatched_tile_loops_give_the_same_bytes() {
             }
             for k in 0..2 {
                 let f = format!("{n}-{aa}/frame_{k:04}.png");
-                let (d, p) = (
-                    fs::read(t.path().join(format!("d{f}"))).unwrap(),
-                    fs::read(t.path().join(format!("p{f}"))).unwrap(),
-                );
-                assert!(
-                    d == p,
-                    "{} at {aa} samples, frame {k}: bytes differ",
-                    scene.display()
-                );
+                let d = fs::read(t.path().join(format!("d{f}"))).unwrap();
+                for other in ["a", "p"] {
+                    let o = fs::read(t.path().join(format!("{other}{f}"))).unwrap();
+                    assert!(
+                        d == o,
+                        "{} at {aa} samples, frame {k}: bytes differ ({other})",
+                        scene.display()
+                    );
+                }
                 // Not a blank frame: shading, edges and background make many colours.
                 let img = png(&t.path().join(format!("d{f}")));
                 let colours: std::collections::HashSet<&[u8]> = img.2.chunks(3).collect();
