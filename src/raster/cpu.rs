@@ -56,7 +56,7 @@ pub(crate) fn isa() -> Isa {
                 && std::arch::is_x86_feature_detected!("avx512bw")
                 && std::arch::is_x86_feature_detected!("avx512dq")
                 && std::arch::is_x86_feature_detected!("avx512vl");
-            if avx512 && !forced.is_some_and(|v| v == "avx2") {
+            if avx512 && forced.is_none_or(|v| v != "avx2") {
                 return Isa::Avx512;
             }
             return Isa::Avx2;
