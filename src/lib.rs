@@ -39,8 +39,8 @@
 //! Source of the interpolation method: S. Gortler, *Foundations of 3D Computer Graphics*
 //! (MIT Press, 2012), chapter 9.
 
-// One exception, in `raster::cpu`: calling the AVX2 instance of the tile loop after
-// checking at run time that the CPU has AVX2.
+// One exception, in `raster::cpu`: calling the AVX2 or AVX-512 instance of the tile loop
+// after checking at run time that the CPU has those instruction sets.
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 

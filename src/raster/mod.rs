@@ -10,7 +10,7 @@
 //!   shade.rs     Blinn-Phong, scalar and eight-lane SIMD side by side
 //!   resolve.rs   per-pixel shading of distinct triangles, averaging, rounding
 //!   dispatch.rs  runtime sample count → const-generic instance
-//!   cpu.rs       runtime instruction set: the tile loop's AVX2 instance
+//!   cpu.rs       runtime instruction set: the tile loop's AVX2 and AVX-512 instances
 //!   reuse.rs     a frame's buffers kept by its thread for the next frame
 //! overlay.rs   motion paths over the frame: depth-tested, antialiased, a dot per frame, keys
 //! ```

@@ -35,7 +35,7 @@
 //! shade.rs     Blinn-Phong: scalar reference and eight-lane SIMD batches
 //! resolve.rs   per pixel: shade distinct triangles, average by sample share, round to 8 bits
 //! dispatch.rs  runtime sample count → const-generic instance
-//! cpu.rs       runtime instruction set: the tile loop's AVX2 instance
+//! cpu.rs       runtime instruction set: the tile loop's AVX2 and AVX-512 instances
 //! pipeline.rs  this driver: rows of tiles in parallel, and the test hooks
 //! ```
 

@@ -54,7 +54,7 @@ fn to8_reference(c: f32) -> u8 {
 }
 
 /// Shades and resolves one tile into `pixels` (RGB8, the band of image rows the tile is in).
-/// (Inlined into the band loop, for its AVX2 instance.)
+/// (Inlined into the band loop, for its AVX2 and AVX-512 instances.)
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn resolve_tile<const S: usize>(

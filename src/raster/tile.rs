@@ -534,7 +534,7 @@ pub(super) fn tile_rect(tx: usize, ty: usize, vp: &Viewport) -> [i32; 4] {
 }
 
 /// Clears a tile's visibility buffer and rasterizes its triangles, in draw-list order.
-/// (Inlined into the band loop, for its AVX2 instance.)
+/// (Inlined into the band loop, for its AVX2 and AVX-512 instances.)
 #[inline(always)]
 pub(super) fn draw_tile<const S: usize>(
     setups: &[Setup],
