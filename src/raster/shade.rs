@@ -286,15 +286,21 @@ pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
 }
 
 /// [`shade_lanes`] for two sets of lanes at once (the resolve stage's runs, in pairs): the
-/// same colours, bit for bit, as two calls; with AVX2 the two sets go side by side.
+/// same colours, bit for bit, as two calls; with AVX2 the two sets go side by side, with
+/// AVX-512 in one register of sixteen lanes.
 #[inline(always)]
 pub(super) fn shade_lanes2(s: [&Lanes; 2], used: [usize; 2], sh: &Shading) -> [[L; 3]; 2] {
     #[cfg(target_arch = "x86_64")]
-    if super::cpu::avx2() {
+    match super::cpu::isa() {
         #[allow(unsafe_code)]
-        // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
-        // `cpu::avx2()` is true only after `is_x86_feature_detected!("avx2")`.
-        return unsafe { avx2::shade_lanes2(s, used, sh) };
+        // SAFETY: a `target_feature` function needs only the CPU to have the features, and
+        // `cpu::isa()` is `Avx512` only after `is_x86_feature_detected!` found AVX2 and
+        // AVX-512 F, BW, DQ, VL.
+        super::cpu::Isa::Avx512 => return unsafe { avx512::shade_lanes2(s, used, sh) },
+        #[allow(unsafe_code)]
+        // SAFETY: as above; `Avx2` only after `is_x86_feature_detected!("avx2")`.
+        super::cpu::Isa::Avx2 => return unsafe { avx2::shade_lanes2(s, used, sh) },
+        super::cpu::Isa::Portable => {}
     }
     [0, 1].map(|k| shade_lanes_portable(s[k], used[k], sh))
 }
@@ -803,6 +809,149 @@ mod avx2 {
                 }
                 out[j][c] = store(y);
             }
+        }
+        out
+    }
+}
+
+/// [`shade_lanes2`] in 512-bit registers: the two sets of [`LANES`] side by side in one
+/// register of sixteen lanes (the first set in the low half), operation by operation as
+/// [`avx2::shade_lanes2`] and so as [`shade_lanes_portable`] (the same IEEE operations in
+/// the same order, no fused multiply-add). Lane masks are mask registers here: a blend by a
+/// mask and a zeroing move give the bits that the AVX2 kernel's blend and `and` give. Sets
+/// that are not raised to one whole exponent together go to the AVX2 kernel.
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use std::arch::x86_64::*;
+
+    use super::{incident_lanes, same_int_exponent, Lanes, Shading, L, LANES};
+
+    /// The two sets' lane arrays `a` (low half) and `b` (high half) as one register.
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    #[inline]
+    fn load(a: &L, b: &L) -> __m512 {
+        #[allow(unsafe_code)]
+        // SAFETY: `a` and `b` are eight `f32`s each, what unaligned 256-bit loads read.
+        unsafe {
+            _mm512_insertf32x8::<1>(
+                _mm512_castps256_ps512(_mm256_loadu_ps(a.as_ptr())),
+                _mm256_loadu_ps(b.as_ptr()),
+            )
+        }
+    }
+
+    /// A register's two halves as lane arrays.
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    #[inline]
+    fn store(v: __m512) -> [L; 2] {
+        let mut a = [[0.0; LANES]; 2];
+        #[allow(unsafe_code)]
+        // SAFETY: `a` is sixteen `f32`s, what an unaligned 512-bit store writes.
+        unsafe {
+            _mm512_storeu_ps(a.as_mut_ptr().cast(), v);
+        }
+        a
+    }
+
+    /// `(a₀·b₀ + a₁·b₁) + a₂·b₂` per lane.
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    #[inline]
+    fn dot(a: &[__m512; 3], b: &[__m512; 3]) -> __m512 {
+        _mm512_add_ps(
+            _mm512_add_ps(_mm512_mul_ps(a[0], b[0]), _mm512_mul_ps(a[1], b[1])),
+            _mm512_mul_ps(a[2], b[2]),
+        )
+    }
+
+    /// `super::normalize`, as `avx2::normalize`: `v · r` with `r = 1/√(v·v)` where that
+    /// is finite and positive, else 0.
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    #[inline]
+    fn normalize(v: [__m512; 3]) -> [__m512; 3] {
+        let len = _mm512_sqrt_ps(dot(&v, &v));
+        let inv = _mm512_div_ps(_mm512_set1_ps(1.0), len);
+        let top = _mm512_set1_epi32(i32::MIN);
+        let b = _mm512_xor_si512(
+            _mm512_sub_epi32(_mm512_castps_si512(inv), _mm512_set1_epi32(1)),
+            top,
+        );
+        let limit = _mm512_xor_si512(_mm512_set1_epi32(0x7f7f_ffff), top);
+        let keep = _mm512_cmpgt_epi32_mask(limit, b);
+        let r = _mm512_maskz_mov_ps(keep, inv);
+        v.map(|c| _mm512_mul_ps(c, r))
+    }
+
+    /// [`super::shade_lanes2`] for two sets of lanes in one register.
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    pub(super) fn shade_lanes2(s: [&Lanes; 2], used: [usize; 2], sh: &Shading) -> [[L; 3]; 2] {
+        let e0 = same_int_exponent(s[0], used[0]).then_some(s[0].shininess[0] as u32);
+        let e1 = same_int_exponent(s[1], used[1]).then_some(s[1].shininess[0] as u32);
+        let Some(exponent) = e0.filter(|_| e0 == e1) else {
+            return super::avx2::shade_lanes2(s, used, sh);
+        };
+        let zero = _mm512_setzero_ps();
+        let one = _mm512_set1_ps(1.0);
+        let each = |a: &[L; 3], b: &[L; 3]| [0, 1, 2].map(|c| load(&a[c], &b[c]));
+        let n = normalize(each(&s[0].nrm, &s[1].nrm));
+        let p = each(&s[0].p, &s[1].p);
+        let v = normalize(std::array::from_fn(|c| {
+            _mm512_sub_ps(_mm512_set1_ps(sh.eye[c]), p[c])
+        }));
+        let ambient = _mm512_set1_ps(sh.ambient);
+        let mut col = each(&s[0].albedo, &s[1].albedo).map(|a| _mm512_mul_ps(a, ambient));
+        for light in &sh.lights {
+            let (l0, e0) = incident_lanes(light, s[0], used[0]);
+            let (l1, e1) = incident_lanes(light, s[1], used[1]);
+            let (l, e) = (each(&l0, &l1), each(&e0, &e1));
+            let ndl = dot(&n, &l);
+            let h = normalize(std::array::from_fn(|c| _mm512_add_ps(l[c], v[c])));
+            // `max(x, 0)`: the second operand where either is NaN, as `f32::max`.
+            let nh = _mm512_max_ps(dot(&n, &h), zero);
+            let (mut k, mut base, mut spec) = (exponent, nh, one);
+            while k > 0 {
+                if k & 1 == 1 {
+                    spec = _mm512_mul_ps(spec, base);
+                }
+                base = _mm512_mul_ps(base, base);
+                k >>= 1;
+            }
+            let (kd, ks, km) = (
+                load(&s[0].kd, &s[1].kd),
+                load(&s[0].ks, &s[1].ks),
+                load(&s[0].km, &s[1].km),
+            );
+            let spec_cosine = load(&s[0].spec_cosine, &s[1].spec_cosine);
+            let spec_cosine = _mm512_cmp_ps_mask::<_CMP_NEQ_OQ>(spec_cosine, zero);
+            let spec = _mm512_mul_ps(spec, _mm512_mask_blend_ps(spec_cosine, one, ndl));
+            let lit = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(ndl, zero);
+            let albedo = each(&s[0].albedo, &s[1].albedo);
+            for c in 0..3 {
+                let a = albedo[c];
+                let d = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(kd, a), e[c]), ndl);
+                let sp = _mm512_mul_ps(
+                    _mm512_mul_ps(_mm512_add_ps(ks, _mm512_mul_ps(km, a)), e[c]),
+                    spec,
+                );
+                let d = _mm512_maskz_mov_ps(lit, d);
+                let sp = _mm512_maskz_mov_ps(lit, sp);
+                col[c] = _mm512_add_ps(_mm512_add_ps(col[c], d), sp);
+            }
+        }
+        let emit = each(&s[0].emit, &s[1].emit);
+        let unlit = _mm512_cmp_ps_mask::<_CMP_NEQ_OQ>(load(&s[0].unlit, &s[1].unlit), zero);
+        let mut out = [[[0.0; LANES]; 3]; 2];
+        let albedo = (unlit != 0).then(|| each(&s[0].albedo, &s[1].albedo));
+        for c in 0..3 {
+            // `clamp(x, 0, 1)`, NaN kept: `max(0, x)` and `min(1, x)` return `x` when it is
+            // NaN (their second operand).
+            let x = _mm512_add_ps(col[c], emit[c]);
+            let mut y = _mm512_min_ps(one, _mm512_max_ps(zero, x));
+            if let Some(a) = &albedo {
+                y = _mm512_mask_blend_ps(unlit, y, a[c]);
+            }
+            let [lo, hi] = store(y);
+            out[0][c] = lo;
+            out[1][c] = hi;
         }
         out
     }

@@ -137,8 +137,9 @@ fn weights_scale_the_shaded_colour_into_the_accumulator() {
 }
 
 proptest! {
-    /// The AVX2 kernel gives the bits of the portable one: random batches, mixed or shared
-    /// exponents, all light kinds, unlit lanes, and zero normals (normalised to 0).
+    /// The AVX2 kernel, and the AVX-512 one where the CPU has it, give the bits of the
+    /// portable one: random batches, mixed or shared exponents, all light kinds, unlit
+    /// lanes, and zero normals (normalised to 0).
     #[test]
     fn avx2_kernel_matches_the_portable_one_bit_for_bit(
         mut surfaces in prop::collection::vec(surface(), 1..=LANES),
@@ -191,6 +192,27 @@ proptest! {
                     prop_assert_eq!(a[c][i].to_bits(), want[c][i].to_bits(), "pair, first set");
                     prop_assert_eq!(b[c][i].to_bits(), want2[c][i].to_bits(), "pair, second set");
                 }
+            }
+            // The same pair in one 512-bit register, where the CPU has AVX-512.
+            let avx512 = ["avx512f", "avx512bw", "avx512dq", "avx512vl"];
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512bw")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                #[allow(unsafe_code)]
+                // SAFETY: the CPU has AVX2 and AVX-512 F, BW, DQ, VL (checked above).
+                let [a, b] = unsafe {
+                    avx512::shade_lanes2([&batch.lanes[0], &other.lanes[0]], [used, used], &sh)
+                };
+                for c in 0..3 {
+                    for i in 0..used {
+                        prop_assert_eq!(a[c][i].to_bits(), want[c][i].to_bits(), "512, first set");
+                        prop_assert_eq!(b[c][i].to_bits(), want2[c][i].to_bits(), "512, second set");
+                    }
+                }
+            } else {
+                eprintln!("AVX-512 kernel skipped: this CPU lacks one of {avx512:?}");
             }
         }
     }
