@@ -9,18 +9,19 @@
 //! intrinsics, because the compiler vectorises their lane loops across the wrong axis
 //! (pairs of terms, channels) with shuffles between the steps, or not at all: a run's
 //! perspective weights (`setup::weights_avx2`), the shading kernel
-//! (`shade::avx2::shade_lanes`), the store of a run's colours into its pixels
+//! (`shade::avx2::shade_lanes`; with AVX-512, `shade::avx512::shade_lanes2` shades two
+//! sets of eight lanes in one 512-bit register), the store of a run's colours into its pixels
 //! (`resolve::store_run_avx2`), and the eight-lane texture sampler
 //! (`texture::sampler::avx2`, whose level choice and `as i32` conversions stayed scalar
 //! calls and lane-by-lane code in the portable loops). They follow the portable code
 //! operation by operation; tests compare their bits with it. No
 //! fused multiply-add is enabled and Rust never contracts `a · b + c` on its own, so every
-//! IEEE operation is the same in both and the frames are the same bytes (a test renders
-//! with both and compares).
+//! IEEE operation is the same in every instance and the frames are the same bytes (a test
+//! renders with each and compares).
 //!
-//! The `unsafe` blocks call `target_feature` functions (the AVX2 instance
-//! `pipeline::band_tiles_avx2` and the kernels) after [`isa`] has found AVX2 with
-//! `is_x86_feature_detected!`, the only requirement of a `target_feature` function, and
+//! The `unsafe` blocks call `target_feature` functions (the instances
+//! `pipeline::band_tiles_avx2` and `pipeline::band_tiles_avx512` and the kernels) after
+//! [`isa`] has found their instruction sets with `is_x86_feature_detected!`, the only requirement of a `target_feature` function, and
 //! load and store the kernels' eight-lane arrays (the sampler also loads texels at indices
 //! it has checked to be in range first).
 //!
