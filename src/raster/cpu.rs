@@ -21,7 +21,8 @@
 //!
 //! The `unsafe` blocks call `target_feature` functions (the instances
 //! `pipeline::band_tiles_avx2` and `pipeline::band_tiles_avx512` and the kernels) after
-//! [`isa`] has found their instruction sets with `is_x86_feature_detected!`, the only requirement of a `target_feature` function, and
+//! [`isa`] has found their instruction sets with `is_x86_feature_detected!`, the only
+//! requirement of a `target_feature` function, and
 //! load and store the kernels' eight-lane arrays (the sampler also loads texels at indices
 //! it has checked to be in range first).
 //!
@@ -53,17 +54,23 @@ pub(crate) fn isa() -> Isa {
         }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
-            let avx512 = std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512bw")
-                && std::arch::is_x86_feature_detected!("avx512dq")
-                && std::arch::is_x86_feature_detected!("avx512vl");
-            if avx512 && forced.is_none_or(|v| v != "avx2") {
+            if avx512_detected() && forced.is_none_or(|v| v != "avx2") {
                 return Isa::Avx512;
             }
             return Isa::Avx2;
         }
         Isa::Portable
     })
+}
+
+/// Whether the CPU has the AVX-512 subsets the AVX-512 instance and kernel are compiled
+/// with (F, BW, DQ, VL), whatever `FLIPBOOK_SIMD` says.
+#[cfg(target_arch = "x86_64")]
+pub(crate) fn avx512_detected() -> bool {
+    std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512bw")
+        && std::arch::is_x86_feature_detected!("avx512dq")
+        && std::arch::is_x86_feature_detected!("avx512vl")
 }
 
 /// Whether the AVX2 kernels may run: [`isa`] is `Avx2` or `Avx512` only after

@@ -594,8 +594,8 @@ impl Batch {
 
     /// Shades the queued lanes ([`shade_lanes`], or [`shade_lanes2`] past the first
     /// [`LANES`]) and adds `weight · colour` to their pixels in `acc`. Inlined into the tile
-    /// loop, so that its AVX2 and AVX-512 instances shade with AVX2 too (as a function of its own, it
-    /// was compiled for the baseline only). Lanes queued by [`Batch::push_textured`] get
+    /// loop, so that its AVX2 and AVX-512 instances shade with their kernels (as a function
+    /// of its own, it was compiled for the baseline only). Lanes queued by [`Batch::push_textured`] get
     /// their albedo and emission first, from `draw`'s materials and textures.
     #[inline(always)]
     pub(super) fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]], draw: &DrawList) {

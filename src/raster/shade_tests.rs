@@ -194,12 +194,7 @@ proptest! {
                 }
             }
             // The same pair in one 512-bit register, where the CPU has AVX-512.
-            let avx512 = ["avx512f", "avx512bw", "avx512dq", "avx512vl"];
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512bw")
-                && std::arch::is_x86_feature_detected!("avx512dq")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if crate::raster::cpu::avx512_detected() {
                 #[allow(unsafe_code)]
                 // SAFETY: the CPU has AVX2 and AVX-512 F, BW, DQ, VL (checked above).
                 let [a, b] = unsafe {
@@ -212,7 +207,7 @@ proptest! {
                     }
                 }
             } else {
-                eprintln!("AVX-512 kernel skipped: this CPU lacks one of {avx512:?}");
+                eprintln!("AVX-512 kernel skipped: this CPU lacks one of AVX-512 F, BW, DQ, VL");
             }
         }
     }
