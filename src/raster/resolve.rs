@@ -22,8 +22,8 @@
 //! would), instead of blending per sample.
 
 use super::draw::{DrawList, Viewport};
-use super::setup::{Corners, Setup, TermsCache, RUN};
-use super::shade::{blinn_phong, shade_lanes, shade_lanes2, Batch, Shading, L};
+use super::setup::{Corners, Setup, TermsCache, RUN, SLOTS};
+use super::shade::{blinn_phong, shade_lanes, shade_lanes2, shade_lanes4, Batch, Shading, L};
 use super::tile::{covered, BACKGROUND, TILE};
 use crate::texture::ENCODE8;
 
@@ -73,11 +73,11 @@ pub(super) fn resolve_tile<const S: usize>(
     let offsets: [(f32, f32); S] = std::array::from_fn(|k| vp.pattern.offset(k));
     let bg = sh.background.to_array();
     let tw = (tile[2] - tile[0]) as usize;
-    // Runs are shaded in pairs (`shade_lanes2`): each of a pair is interpolated into its own
-    // slot of `corners`, and the first waits in `pending` (its slot, length and first pixel).
+    // Runs are shaded four at a time (`shade_lanes4`): the k-th of a group is interpolated
+    // into slot k of `corners`, and waits, with its length and first pixel, in `pending`.
     let mut corners = Corners::new();
-    let mut slot = 0;
-    let mut pending: Option<(usize, usize, usize)> = None;
+    let mut pending = [(0usize, 0usize); SLOTS];
+    let mut waiting = 0;
     let mut terms = TermsCache::new();
     let full = |local: usize| {
         let samples = &ids[local * S..local * S + S];
@@ -106,15 +106,16 @@ pub(super) fn resolve_tile<const S: usize>(
                 let n = run_length::<S>(ids, local, first, (tile[2] - px) as usize);
                 let s = &setups[first as usize];
                 corners.load(first, s, draw);
-                corners.lanes(slot, s, px, py, n, draw);
-                if let Some((k, pn, pt)) = pending.take() {
-                    let [a, b] =
-                        shade_lanes2([corners.shaded(k), corners.shaded(slot)], [pn, n], sh);
-                    put_run(&a, pn, &mut acc[pt..]);
-                    put_run(&b, n, &mut acc[target..]);
-                } else {
-                    pending = Some((slot, n, target));
-                    slot ^= 1;
+                corners.lanes(waiting, s, px, py, n, draw);
+                pending[waiting] = (n, target);
+                waiting += 1;
+                if waiting == SLOTS {
+                    let used = pending.map(|(n, _)| n);
+                    let cols = shade_lanes4(std::array::from_fn(|k| corners.shaded(k)), used, sh);
+                    for (col, (n, target)) in cols.iter().zip(pending) {
+                        put_run(col, n, &mut acc[target..]);
+                    }
+                    waiting = 0;
                 }
                 px += n as i32;
                 continue;
@@ -157,9 +158,20 @@ pub(super) fn resolve_tile<const S: usize>(
             px += 1;
         }
     }
-    if let Some((k, n, target)) = pending {
-        let col = shade_lanes(corners.shaded(k), n, sh);
-        put_run(&col, n, &mut acc[target..]);
+    // The runs still waiting: a pair, and one alone.
+    let mut k = 0;
+    while k < waiting {
+        let ((n, target), shaded) = (pending[k], corners.shaded(k));
+        if k + 1 < waiting {
+            let (n1, target1) = pending[k + 1];
+            let [a, b] = shade_lanes2([shaded, corners.shaded(k + 1)], [n, n1], sh);
+            put_run(&a, n, &mut acc[target..]);
+            put_run(&b, n1, &mut acc[target1..]);
+            k += 2;
+        } else {
+            put_run(&shade_lanes(shaded, n, sh), n, &mut acc[target..]);
+            k += 1;
+        }
     }
     batch.flush(sh, acc, draw);
     if !blend_bin.is_empty() {

@@ -551,8 +551,8 @@ pub(super) const RUN: usize = LANES;
 
 /// The shading inputs of one triangle, fetched once for the runs of pixels that it covers
 /// (its material and its vertices' world positions and normals, in [`Setup::v`] order),
-/// and two slots of lanes, each holding a run being shaded (runs are shaded in pairs, and
-/// consecutive runs are often of one triangle, which is then loaded once). A slot keeps
+/// and [`SLOTS`] slots of lanes, each holding a run being shaded (runs are shaded four at a
+/// time, and consecutive runs are often of one triangle, which is then loaded once). A slot keeps
 /// its material's terms (and a flat material's colours) between runs of triangles of the
 /// same material.
 #[derive(Clone, Copy)]
@@ -563,8 +563,11 @@ pub(super) struct Corners {
     normal: [glam::Vec3; 3],
     /// The loaded triangle's attribute terms, when its material reads attributes.
     attributes: Option<AttributeTerms>,
-    slots: [Slot; 2],
+    slots: [Slot; SLOTS],
 }
+
+/// Slots of [`Corners`]: the runs shaded together ([`super::shade::shade_lanes4`]).
+pub(super) const SLOTS: usize = 4;
 
 /// A slot of [`Corners`]: the lanes of a run, the material whose terms they hold in every
 /// lane, and whether its flat colours are there too.
@@ -589,7 +592,7 @@ impl Corners {
             world: [glam::Vec3::ZERO; 3],
             normal: [glam::Vec3::ZERO; 3],
             attributes: None,
-            slots: [slot; 2],
+            slots: [slot; SLOTS],
         }
     }
 

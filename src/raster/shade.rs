@@ -305,6 +305,25 @@ pub(super) fn shade_lanes2(s: [&Lanes; 2], used: [usize; 2], sh: &Shading) -> [[
     [0, 1].map(|k| shade_lanes_portable(s[k], used[k], sh))
 }
 
+/// [`shade_lanes`] for four sets of lanes at once: the same colours, bit for bit, as four
+/// calls. With AVX-512 they go in two registers of sixteen lanes, side by side, so that the
+/// processor overlaps the two chains of dependent operations (square roots, divisions,
+/// powers) that one register leaves it waiting on; otherwise as two [`shade_lanes2`].
+#[inline(always)]
+pub(super) fn shade_lanes4(s: [&Lanes; 4], used: [usize; 4], sh: &Shading) -> [[L; 3]; 4] {
+    #[cfg(target_arch = "x86_64")]
+    if super::cpu::isa() == super::cpu::Isa::Avx512 {
+        #[allow(unsafe_code)]
+        // SAFETY: a `target_feature` function needs only the CPU to have the features, and
+        // `cpu::isa()` is `Avx512` only after `is_x86_feature_detected!` found AVX2 and
+        // AVX-512 F, BW, DQ, VL.
+        return unsafe { avx512::shade_lanes4(s, used, sh) };
+    }
+    let [a, b] = shade_lanes2([s[0], s[1]], [used[0], used[1]], sh);
+    let [c, d] = shade_lanes2([s[2], s[3]], [used[2], used[3]], sh);
+    [a, b, c, d]
+}
+
 /// Whether every used lane of `s` has the same shininess, a whole number in 0..=1024 (then
 /// `x^e` is computed by squaring, side by side; else per lane by [`pow`]). Bits, not values:
 /// they differ only for NaN (not a whole number either way) and ±0 (x⁰ = 1 by either path).
@@ -438,8 +457,8 @@ fn shade_lanes_portable(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
 }
 
 /// Pending shading requests of one tile: for each lane the target pixel (index into the
-/// tile's accumulator), its weight (share of the pixel's samples), and the surface. Two sets
-/// of [`LANES`], shaded side by side ([`shade_lanes2`]) when full.
+/// tile's accumulator), its weight (share of the pixel's samples), and the surface.
+/// [`SETS`] sets of [`LANES`], shaded side by side ([`shade_lanes4`]) when full.
 ///
 /// A surface whose material reads attributes (textures, vertex colours) can be queued
 /// before its albedo and emission are known ([`Batch::push_textured`]): its attributes wait
@@ -448,33 +467,36 @@ fn shade_lanes_portable(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
 /// lanes), instead of one point at a time.
 pub(super) struct Batch {
     n: usize,
-    target: [usize; 2 * LANES],
-    weight: [f32; 2 * LANES],
-    lanes: [Lanes; 2],
+    target: [usize; SETS * LANES],
+    weight: [f32; SETS * LANES],
+    lanes: [Lanes; SETS],
     /// Bit `i`: lane `i` (of both sets, in order) waits for its albedo and emission, from
     /// material `material[i]` at its set's attributes.
     textured: u32,
-    material: [u32; 2 * LANES],
-    attributes: [AttributeLanes<LANES>; 2],
+    material: [u32; SETS * LANES],
+    attributes: [AttributeLanes<LANES>; SETS],
 }
+
+/// Sets of lanes in a [`Batch`].
+const SETS: usize = 4;
 
 impl Batch {
     pub(super) fn new() -> Batch {
         Batch {
             n: 0,
-            target: [0; 2 * LANES],
-            weight: [0.0; 2 * LANES],
-            lanes: [Lanes::new(), Lanes::new()],
+            target: [0; SETS * LANES],
+            weight: [0.0; SETS * LANES],
+            lanes: [Lanes::new(); SETS],
             textured: 0,
-            material: [0; 2 * LANES],
-            attributes: [AttributeLanes::ZERO, AttributeLanes::ZERO],
+            material: [0; SETS * LANES],
+            attributes: [AttributeLanes::ZERO; SETS],
         }
     }
 
     /// Whether every lane is taken: [`flush`](Batch::flush) before the next push.
     #[inline]
     pub(super) fn is_full(&self) -> bool {
-        self.n == 2 * LANES
+        self.n == SETS * LANES
     }
 
     /// Queues `s`, whose colour times `weight` is to be added to pixel `target` of the
@@ -546,7 +568,7 @@ impl Batch {
     /// front when other lanes are in between.
     #[inline(always)]
     fn texture(&mut self, draw: &DrawList) {
-        for set in 0..2 {
+        for set in 0..SETS {
             let n = self.n.saturating_sub(set * LANES).min(LANES);
             let mut left = (self.textured >> (set * LANES)) & ((1u32 << LANES) - 1);
             let material = &self.material[set * LANES..][..LANES];
@@ -592,8 +614,8 @@ impl Batch {
         self.textured = 0;
     }
 
-    /// Shades the queued lanes ([`shade_lanes`], or [`shade_lanes2`] past the first
-    /// [`LANES`]) and adds `weight · colour` to their pixels in `acc`. Inlined into the tile
+    /// Shades the queued lanes ([`shade_lanes`], [`shade_lanes2`] past the first [`LANES`],
+    /// [`shade_lanes4`] past the first two sets) and adds `weight · colour` to their pixels in `acc`. Inlined into the tile
     /// loop, so that its AVX2 and AVX-512 instances shade with their kernels (as a function
     /// of its own, it was compiled for the baseline only). Lanes queued by [`Batch::push_textured`] get
     /// their albedo and emission first, from `draw`'s materials and textures.
@@ -605,14 +627,19 @@ impl Batch {
         if self.textured != 0 {
             self.texture(draw);
         }
-        let cols = if self.n > LANES {
-            shade_lanes2(
+        let none = [[0.0; LANES]; 3];
+        let cols = if self.n > 2 * LANES {
+            let used = std::array::from_fn(|k| self.n.saturating_sub(k * LANES).min(LANES));
+            shade_lanes4(self.lanes.each_ref(), used, sh)
+        } else if self.n > LANES {
+            let [a, b] = shade_lanes2(
                 [&self.lanes[0], &self.lanes[1]],
                 [LANES, self.n - LANES],
                 sh,
-            )
+            );
+            [a, b, none, none]
         } else {
-            [shade_lanes(&self.lanes[0], self.n, sh), [[0.0; LANES]; 3]]
+            [shade_lanes(&self.lanes[0], self.n, sh), none, none, none]
         };
         for i in 0..self.n {
             let (col, j) = (&cols[i / LANES], i % LANES);
@@ -824,7 +851,9 @@ mod avx2 {
 mod avx512 {
     use std::arch::x86_64::*;
 
-    use super::{incident_lanes, same_int_exponent, Lanes, Shading, L, LANES};
+    use glam::Vec3;
+
+    use super::{incident_lanes, same_int_exponent, Lanes, LightKind, Shading, L, LANES};
 
     /// The two sets' lane arrays `a` (low half) and `b` (high half) as one register.
     #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
@@ -884,74 +913,139 @@ mod avx512 {
     /// [`super::shade_lanes2`] for two sets of lanes in one register.
     #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
     pub(super) fn shade_lanes2(s: [&Lanes; 2], used: [usize; 2], sh: &Shading) -> [[L; 3]; 2] {
-        let e0 = same_int_exponent(s[0], used[0]).then_some(s[0].shininess[0] as u32);
-        let e1 = same_int_exponent(s[1], used[1]).then_some(s[1].shininess[0] as u32);
-        let Some(exponent) = e0.filter(|_| e0 == e1) else {
-            return super::avx2::shade_lanes2(s, used, sh);
+        let [out] = shade([s], [used], sh);
+        out
+    }
+
+    /// [`super::shade_lanes4`]: four sets of lanes in two registers, whose chains of
+    /// dependent operations the processor overlaps.
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    pub(super) fn shade_lanes4(s: [&Lanes; 4], used: [usize; 4], sh: &Shading) -> [[L; 3]; 4] {
+        let pairs = [[s[0], s[1]], [s[2], s[3]]];
+        let [[a, b], [c, d]] = shade(pairs, [[used[0], used[1]], [used[2], used[3]]], sh);
+        [a, b, c, d]
+    }
+
+    /// The kernel for `M` pairs of sets, a register of sixteen lanes each, step by step side
+    /// by side. Unless every set with a used lane is raised to one whole exponent, each pair
+    /// goes to the AVX2 kernel.
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    #[inline]
+    fn shade<const M: usize>(
+        s: [[&Lanes; 2]; M],
+        used: [[usize; 2]; M],
+        sh: &Shading,
+    ) -> [[[L; 3]; 2]; M] {
+        let mut exponent: Option<Option<u32>> = None;
+        for m in 0..M {
+            for h in 0..2 {
+                if used[m][h] > 0 {
+                    let e = same_int_exponent(s[m][h], used[m][h])
+                        .then_some(s[m][h].shininess[0] as u32);
+                    if *exponent.get_or_insert(e) != e {
+                        exponent = Some(None);
+                    }
+                }
+            }
+        }
+        // No used lane at all: any exponent gives the (ignored) colours.
+        let Some(exponent) = exponent.unwrap_or(Some(0)) else {
+            let mut out = [[[[0.0; LANES]; 3]; 2]; M];
+            for m in 0..M {
+                out[m] = super::avx2::shade_lanes2(s[m], used[m], sh);
+            }
+            return out;
         };
         let zero = _mm512_setzero_ps();
         let one = _mm512_set1_ps(1.0);
         let each = |a: &[L; 3], b: &[L; 3]| [0, 1, 2].map(|c| load(&a[c], &b[c]));
-        let n = normalize(each(&s[0].nrm, &s[1].nrm));
-        let p = each(&s[0].p, &s[1].p);
-        let v = normalize(std::array::from_fn(|c| {
-            _mm512_sub_ps(_mm512_set1_ps(sh.eye[c]), p[c])
-        }));
         let ambient = _mm512_set1_ps(sh.ambient);
-        let mut col = each(&s[0].albedo, &s[1].albedo).map(|a| _mm512_mul_ps(a, ambient));
+        let mut n = [[zero; 3]; M];
+        let mut v = [[zero; 3]; M];
+        let mut col = [[zero; 3]; M];
+        for m in 0..M {
+            let [a, b] = s[m];
+            n[m] = normalize(each(&a.nrm, &b.nrm));
+            let p = each(&a.p, &b.p);
+            v[m] = normalize(std::array::from_fn(|c| {
+                _mm512_sub_ps(_mm512_set1_ps(sh.eye[c]), p[c])
+            }));
+            col[m] = each(&a.albedo, &b.albedo).map(|x| _mm512_mul_ps(x, ambient));
+        }
         for light in &sh.lights {
-            let (l0, e0) = incident_lanes(light, s[0], used[0]);
-            let (l1, e1) = incident_lanes(light, s[1], used[1]);
-            let (l, e) = (each(&l0, &l1), each(&e0, &e1));
-            let ndl = dot(&n, &l);
-            let h = normalize(std::array::from_fn(|c| _mm512_add_ps(l[c], v[c])));
-            // `max(x, 0)`: the second operand where either is NaN, as `f32::max`.
-            let nh = _mm512_max_ps(dot(&n, &h), zero);
-            let (mut k, mut base, mut spec) = (exponent, nh, one);
-            while k > 0 {
-                if k & 1 == 1 {
-                    spec = _mm512_mul_ps(spec, base);
+            let mut le = [([zero; 3], [zero; 3]); M];
+            if light.kind == LightKind::Directional {
+                // What `incident_lanes` gives a directional light, the same in every lane,
+                // as broadcasts rather than through lane arrays on the stack.
+                let (ld, ed) = (-light.direction, light.color);
+                let b = |x: Vec3| [0, 1, 2].map(|c| _mm512_set1_ps(x[c]));
+                le = [(b(ld), b(ed)); M];
+            } else {
+                for m in 0..M {
+                    let (l0, e0) = incident_lanes(light, s[m][0], used[m][0]);
+                    let (l1, e1) = incident_lanes(light, s[m][1], used[m][1]);
+                    le[m] = (each(&l0, &l1), each(&e0, &e1));
                 }
-                base = _mm512_mul_ps(base, base);
+            }
+            let mut ndl = [zero; M];
+            let mut base = [zero; M];
+            for m in 0..M {
+                let l = &le[m].0;
+                ndl[m] = dot(&n[m], l);
+                let h = normalize(std::array::from_fn(|c| _mm512_add_ps(l[c], v[m][c])));
+                // `max(x, 0)`: the second operand where either is NaN, as `f32::max`.
+                base[m] = _mm512_max_ps(dot(&n[m], &h), zero);
+            }
+            let (mut k, mut spec) = (exponent, [one; M]);
+            while k > 0 {
+                for m in 0..M {
+                    if k & 1 == 1 {
+                        spec[m] = _mm512_mul_ps(spec[m], base[m]);
+                    }
+                    base[m] = _mm512_mul_ps(base[m], base[m]);
+                }
                 k >>= 1;
             }
-            let (kd, ks, km) = (
-                load(&s[0].kd, &s[1].kd),
-                load(&s[0].ks, &s[1].ks),
-                load(&s[0].km, &s[1].km),
-            );
-            let spec_cosine = load(&s[0].spec_cosine, &s[1].spec_cosine);
-            let spec_cosine = _mm512_cmp_ps_mask::<_CMP_NEQ_OQ>(spec_cosine, zero);
-            let spec = _mm512_mul_ps(spec, _mm512_mask_blend_ps(spec_cosine, one, ndl));
-            let lit = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(ndl, zero);
-            let albedo = each(&s[0].albedo, &s[1].albedo);
-            for c in 0..3 {
-                let a = albedo[c];
-                let d = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(kd, a), e[c]), ndl);
-                let sp = _mm512_mul_ps(
-                    _mm512_mul_ps(_mm512_add_ps(ks, _mm512_mul_ps(km, a)), e[c]),
-                    spec,
-                );
-                let d = _mm512_maskz_mov_ps(lit, d);
-                let sp = _mm512_maskz_mov_ps(lit, sp);
-                col[c] = _mm512_add_ps(_mm512_add_ps(col[c], d), sp);
+            for m in 0..M {
+                let [a, b] = s[m];
+                let (kd, ks, km) = (load(&a.kd, &b.kd), load(&a.ks, &b.ks), load(&a.km, &b.km));
+                let spec_cosine = load(&a.spec_cosine, &b.spec_cosine);
+                let spec_cosine = _mm512_cmp_ps_mask::<_CMP_NEQ_OQ>(spec_cosine, zero);
+                let (e, ndl) = (&le[m].1, ndl[m]);
+                let spec = _mm512_mul_ps(spec[m], _mm512_mask_blend_ps(spec_cosine, one, ndl));
+                let lit = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(ndl, zero);
+                let albedo = each(&a.albedo, &b.albedo);
+                for c in 0..3 {
+                    let x = albedo[c];
+                    let d = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(kd, x), e[c]), ndl);
+                    let sp = _mm512_mul_ps(
+                        _mm512_mul_ps(_mm512_add_ps(ks, _mm512_mul_ps(km, x)), e[c]),
+                        spec,
+                    );
+                    let d = _mm512_maskz_mov_ps(lit, d);
+                    let sp = _mm512_maskz_mov_ps(lit, sp);
+                    col[m][c] = _mm512_add_ps(_mm512_add_ps(col[m][c], d), sp);
+                }
             }
         }
-        let emit = each(&s[0].emit, &s[1].emit);
-        let unlit = _mm512_cmp_ps_mask::<_CMP_NEQ_OQ>(load(&s[0].unlit, &s[1].unlit), zero);
-        let mut out = [[[0.0; LANES]; 3]; 2];
-        let albedo = (unlit != 0).then(|| each(&s[0].albedo, &s[1].albedo));
-        for c in 0..3 {
-            // `clamp(x, 0, 1)`, NaN kept: `max(0, x)` and `min(1, x)` return `x` when it is
-            // NaN (their second operand).
-            let x = _mm512_add_ps(col[c], emit[c]);
-            let mut y = _mm512_min_ps(one, _mm512_max_ps(zero, x));
-            if let Some(a) = &albedo {
-                y = _mm512_mask_blend_ps(unlit, y, a[c]);
+        let mut out = [[[[0.0; LANES]; 3]; 2]; M];
+        for m in 0..M {
+            let [a, b] = s[m];
+            let emit = each(&a.emit, &b.emit);
+            let unlit = _mm512_cmp_ps_mask::<_CMP_NEQ_OQ>(load(&a.unlit, &b.unlit), zero);
+            let albedo = (unlit != 0).then(|| each(&a.albedo, &b.albedo));
+            for c in 0..3 {
+                // `clamp(x, 0, 1)`, NaN kept: `max(0, x)` and `min(1, x)` return `x` when
+                // it is NaN (their second operand).
+                let x = _mm512_add_ps(col[m][c], emit[c]);
+                let mut y = _mm512_min_ps(one, _mm512_max_ps(zero, x));
+                if let Some(a) = &albedo {
+                    y = _mm512_mask_blend_ps(unlit, y, a[c]);
+                }
+                let [lo, hi] = store(y);
+                out[m][0][c] = lo;
+                out[m][1][c] = hi;
             }
-            let [lo, hi] = store(y);
-            out[0][c] = lo;
-            out[1][c] = hi;
         }
         out
     }

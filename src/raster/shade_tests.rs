@@ -84,7 +84,7 @@ fn level(c: f32) -> i32 {
 proptest! {
     #[test]
     fn simd_batch_matches_scalar_blinn_phong(
-        mut surfaces in prop::collection::vec(surface(), 1..=2 * LANES),
+        mut surfaces in prop::collection::vec(surface(), 1..=SETS * LANES),
         same_exponent in any::<bool>(),
         sh in shading(),
     ) {
@@ -191,6 +191,25 @@ proptest! {
                 for i in 0..used {
                     prop_assert_eq!(a[c][i].to_bits(), want[c][i].to_bits(), "pair, first set");
                     prop_assert_eq!(b[c][i].to_bits(), want2[c][i].to_bits(), "pair, second set");
+                }
+            }
+            // Four sets (the second pair reversed), the last with no used lane (an edge-pixel
+            // batch of 17 to 24 lanes): through the dispatch, and so with AVX-512 where the
+            // CPU has it, each used set gets its own colours.
+            // (A fractional exponent there, which no used lane is raised to.)
+            let unused = Lanes { shininess: [0.5; LANES], ..Lanes::new() };
+            let (sets, four) = (
+                [&batch.lanes[0], &other.lanes[0], &other.lanes[0], &unused],
+                [used, used, used, 0],
+            );
+            let want4 = [&want, &want2, &want2];
+            let got4 = shade_lanes4(sets, four, &sh);
+            for (k, want) in want4.iter().enumerate() {
+                for c in 0..3 {
+                    for i in 0..used {
+                        prop_assert_eq!(got4[k][c][i].to_bits(), want[c][i].to_bits(),
+                            "four sets, set {}", k);
+                    }
                 }
             }
             // The same pair in one 512-bit register, where the CPU has AVX-512.
