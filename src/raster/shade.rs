@@ -853,7 +853,7 @@ mod avx512 {
 
     use glam::Vec3;
 
-    use super::{incident_lanes, same_int_exponent, Lanes, LightKind, Shading, L, LANES};
+    use super::{incident_lanes, Lanes, LightKind, Shading, L, LANES};
 
     /// The two sets' lane arrays `a` (low half) and `b` (high half) as one register.
     #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
@@ -926,9 +926,31 @@ mod avx512 {
         [a, b, c, d]
     }
 
+    /// The whole exponent that every used lane of the `M` pairs of sets is raised to by
+    /// squaring, if there is one: [`super::same_int_exponent`] of each set, and one exponent
+    /// for all, in a compare a pair. It asks for the bits of the first set's lane 0 in every
+    /// used lane, as `same_int_exponent` asks of each set; sets of other bits but one
+    /// exponent (0 and −0) go to the AVX2 kernel, which gives the same colours.
+    #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    #[inline]
+    fn one_int_exponent<const M: usize>(s: [[&Lanes; 2]; M], used: [[usize; 2]; M]) -> Option<u32> {
+        let e = s[0][0].shininess[0];
+        if used[0][0] == 0 || !((0.0..=1024.0).contains(&e) && (e as u32) as f32 == e) {
+            return None;
+        }
+        let first = _mm512_set1_epi32(e.to_bits() as i32);
+        let mut differ = 0;
+        for m in 0..M {
+            let bits = _mm512_castps_si512(load(&s[m][0].shininess, &s[m][1].shininess));
+            let lanes = ((1u32 << used[m][0]) - 1) | (((1u32 << used[m][1]) - 1) << LANES);
+            differ |= _mm512_mask_cmpneq_epi32_mask(lanes as u16, bits, first);
+        }
+        (differ == 0).then_some(e as u32)
+    }
+
     /// The kernel for `M` pairs of sets, a register of sixteen lanes each, step by step side
-    /// by side. Unless every set with a used lane is raised to one whole exponent, each pair
-    /// goes to the AVX2 kernel.
+    /// by side. Unless every used lane is raised to one whole exponent, each pair goes to
+    /// the AVX2 kernel.
     #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
     #[inline]
     fn shade<const M: usize>(
@@ -936,20 +958,7 @@ mod avx512 {
         used: [[usize; 2]; M],
         sh: &Shading,
     ) -> [[[L; 3]; 2]; M] {
-        let mut exponent: Option<Option<u32>> = None;
-        for m in 0..M {
-            for h in 0..2 {
-                if used[m][h] > 0 {
-                    let e = same_int_exponent(s[m][h], used[m][h])
-                        .then_some(s[m][h].shininess[0] as u32);
-                    if *exponent.get_or_insert(e) != e {
-                        exponent = Some(None);
-                    }
-                }
-            }
-        }
-        // No used lane at all: any exponent gives the (ignored) colours.
-        let Some(exponent) = exponent.unwrap_or(Some(0)) else {
+        let Some(exponent) = one_int_exponent(s, used) else {
             let mut out = [[[[0.0; LANES]; 3]; 2]; M];
             for m in 0..M {
                 out[m] = super::avx2::shade_lanes2(s[m], used[m], sh);
