@@ -30,6 +30,7 @@ fn raster_tile<const S: usize, const MASK: bool>(
     depth: &mut [f32],
     ids: &mut [u32],
     draw: &DrawList,
+    wide: bool,
 ) {
     let x0 = s.bbox[0].max(tile[0]);
     let y0 = s.bbox[1].max(tile[1]);
@@ -115,6 +116,7 @@ fn raster_tile<const S: usize, const MASK: bool>(
                 sz: &sz,
                 id,
                 pass: &pass,
+                wide,
             };
             if full {
                 block.fill(depth, ids, Inside);
@@ -159,6 +161,18 @@ trait Coverage<const S: usize>: Copy {
     fn step_x<const G: usize>(&mut self);
     /// To the pixel below.
     fn step_y(&mut self);
+    /// `n` pixels to the right.
+    fn step_n(&mut self, n: usize);
+    /// The coverage as [`quads_avx512`] takes it, where it can.
+    fn wide(&self) -> Option<Wide<S>>;
+}
+
+/// A block's coverage at the current pixel for [`quads_avx512`]: every sample inside, or
+/// the edge functions in wrapping `i32` and their steps by one pixel.
+#[derive(Clone, Copy)]
+enum Wide<const S: usize> {
+    Inside,
+    Edges { e: [[i32; S]; 3], sx: [i32; 3] },
 }
 
 /// A block inside all three edges.
@@ -174,6 +188,12 @@ impl<const S: usize> Coverage<S> for Inside {
     fn step_x<const G: usize>(&mut self) {}
     #[inline(always)]
     fn step_y(&mut self) {}
+    #[inline(always)]
+    fn step_n(&mut self, _: usize) {}
+    #[inline(always)]
+    fn wide(&self) -> Option<Wide<S>> {
+        Some(Wide::Inside)
+    }
 }
 
 /// The integer an edge function is evaluated in: `i64`, or wrapping `i32` where every
@@ -185,6 +205,8 @@ trait EdgeInt: Copy {
     fn times(self, n: usize) -> Self;
     /// All ones where the sign bits of `a`, `b` and `c` are all clear (`E + bias ≥ 0`).
     fn inside(a: Self, b: Self, c: Self) -> u32;
+    /// The value, if the type is `i32`.
+    fn as_i32(self) -> Option<i32>;
 }
 
 impl EdgeInt for i64 {
@@ -200,6 +222,10 @@ impl EdgeInt for i64 {
     fn inside(a: i64, b: i64, c: i64) -> u32 {
         !(((a | b | c) >> 63) as u32)
     }
+    #[inline(always)]
+    fn as_i32(self) -> Option<i32> {
+        None
+    }
 }
 
 impl EdgeInt for i32 {
@@ -214,6 +240,10 @@ impl EdgeInt for i32 {
     #[inline(always)]
     fn inside(a: i32, b: i32, c: i32) -> u32 {
         !((a | b | c) >> 31) as u32
+    }
+    #[inline(always)]
+    fn as_i32(self) -> Option<i32> {
+        Some(self)
     }
 }
 
@@ -245,6 +275,23 @@ impl<T: EdgeInt, const S: usize> Coverage<S> for Edges<T, S> {
             self.e[i] = std::array::from_fn(|k| self.e[i][k].add(self.sy[i]));
         }
     }
+    #[inline(always)]
+    fn step_n(&mut self, n: usize) {
+        for i in 0..3 {
+            let d = self.sx[i].times(n);
+            self.e[i] = std::array::from_fn(|k| self.e[i][k].add(d));
+        }
+    }
+    #[inline(always)]
+    fn wide(&self) -> Option<Wide<S>> {
+        // Both are i32 or neither (one type).
+        self.sx[0].as_i32()?;
+        let i32_of = |v: T| v.as_i32().unwrap_or(0);
+        Some(Wide::Edges {
+            e: self.e.map(|e| e.map(i32_of)),
+            sx: self.sx.map(i32_of),
+        })
+    }
 }
 
 /// One block of one triangle's pass over a tile: pixels `x[0]..x[1]` × `y[0]..y[1]`.
@@ -266,6 +313,8 @@ struct Block<
     id: u32,
     /// With `MASK`: whether the alpha test passes at sample `k` of pixel `(px, py)`.
     pass: &'a P,
+    /// Whether [`quads_avx512`] may run (the CPU has AVX-512, [`cpu::isa`]).
+    wide: bool,
 }
 
 impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize) -> bool>
@@ -281,19 +330,41 @@ impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize)
         let [cx0, cx1] = self.x;
         let n = (cx1 - cx0) as usize;
         let zcol = &self.zcol[(cx0 - self.x0) as usize..][..n];
-        let (zcol2, zcol1) = zcol.as_chunks::<2>();
+        // With AVX-512 at four samples a pixel, the row's first pixels go four at a time
+        // (a 512-bit register), the rest as below.
+        let quads = if self.wide && S == 4 && !MASK {
+            n / 4 * 4
+        } else {
+            0
+        };
         let mut row = cover;
         for py in self.y[0]..self.y[1] {
             let zr = (self.z_row)(py);
             let base = ((py - self.tile[1]) as usize * TILE + (cx0 - self.tile[0]) as usize) * S;
             let (dst, _) = depth[base..base + n * S].as_chunks_mut::<S>();
             let (idst, _) = ids[base..base + n * S].as_chunks_mut::<S>();
-            let (dst2, dst1) = dst.as_chunks_mut::<2>();
-            let (idst2, idst1) = idst.as_chunks_mut::<2>();
+            let mut done = 0;
+            #[cfg(target_arch = "x86_64")]
+            if quads > 0 {
+                if let Some(w) = row.wide() {
+                    let (d, i) = (&mut dst[..quads], &mut idst[..quads]);
+                    #[allow(unsafe_code)]
+                    // SAFETY: `self.wide` is true only where `cpu::isa()` is `Avx512`, after
+                    // `is_x86_feature_detected!` found AVX2 and AVX-512 F, BW, DQ, VL.
+                    unsafe {
+                        quads_avx512(w, d, i, &zcol[..quads], zr, self.sz, self.id);
+                    }
+                    done = quads;
+                }
+            }
+            let (zcol2, zcol1) = zcol[done..].as_chunks::<2>();
+            let (dst2, dst1) = dst[done..].as_chunks_mut::<2>();
+            let (idst2, idst1) = idst[done..].as_chunks_mut::<2>();
             // The coverage at the even and at the odd pixels of the row, each stepped by two.
             let (mut c0, mut c1) = (row, row);
-            c1.step_x::<1>();
-            let mut px = cx0;
+            c0.step_n(done);
+            c1.step_n(done + 1);
+            let mut px = cx0 + done as i32;
             for ((dst, idst), zc) in dst2.iter_mut().zip(idst2).zip(zcol2) {
                 self.pixels([c0.mask(), c1.mask()], dst, idst, *zc, zr, px, py);
                 c0.step_x::<2>();
@@ -359,6 +430,87 @@ impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize)
         *idst = std::array::from_fn(|g| {
             std::array::from_fn(|k| (self.id & win[g][k]) | (oi[g][k] & !win[g][k]))
         });
+    }
+}
+
+/// [`Block::fill`] of four pixels at a time at four samples a pixel, in 512-bit registers:
+/// `dst` and `idst` are a row's pixels from the coverage `w` on (a multiple of four),
+/// `zcol` their column depth terms. Lane `4g + k` is sample `k` of pixel `g`: the edge
+/// functions there are `e + g·sx` (wrapping, as stepping by one pixel `g` times gives), the
+/// depth `(zcol[g] + zr) + sz[k]`, in that order, and the merges are [`Block::pixels`]'s:
+/// the same values and bits, sixteen lanes an instruction.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+#[inline]
+fn quads_avx512<const S: usize>(
+    w: Wide<S>,
+    dst: &mut [[f32; S]],
+    idst: &mut [[u32; S]],
+    zcol: &[f32],
+    zr: f32,
+    sz: &[f32; S],
+    id: u32,
+) {
+    use std::arch::x86_64::*;
+    assert!(
+        S == 4 && dst.len().is_multiple_of(4) && idst.len() == dst.len() && zcol.len() == dst.len()
+    );
+    let pixel = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+    let sample = _mm512_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3);
+    let from4 = |v: [i32; 4]| {
+        _mm512_permutexvar_epi32(
+            sample,
+            _mm512_castsi128_si512(_mm_setr_epi32(v[0], v[1], v[2], v[3])),
+        )
+    };
+    let szv = _mm512_castsi512_ps(from4(std::array::from_fn(|k| sz[k].to_bits() as i32)));
+    let zrv = _mm_set1_ps(zr);
+    let idv = _mm512_set1_epi32(id as i32);
+    // The edge functions at the quad's sixteen samples, and their step by four pixels.
+    let (mut e, step, edges) = match w {
+        Wide::Inside => (
+            [_mm512_setzero_si512(); 3],
+            [_mm512_setzero_si512(); 3],
+            false,
+        ),
+        Wide::Edges { e, sx } => (
+            std::array::from_fn(|i| {
+                let at = from4(std::array::from_fn(|k| e[i][k]));
+                _mm512_add_epi32(at, _mm512_mullo_epi32(pixel, _mm512_set1_epi32(sx[i])))
+            }),
+            std::array::from_fn(|i| _mm512_set1_epi32(sx[i].wrapping_mul(4))),
+            true,
+        ),
+    };
+    let (d4, _) = dst.as_chunks_mut::<4>();
+    let (i4, _) = idst.as_chunks_mut::<4>();
+    let (z4, _) = zcol.as_chunks::<4>();
+    for ((d, i), z) in d4.iter_mut().zip(i4).zip(z4) {
+        let (dp, ip) = (d.as_mut_ptr().cast::<f32>(), i.as_mut_ptr().cast::<i32>());
+        #[allow(unsafe_code)]
+        // SAFETY: `d` and `i` are four pixels of four samples, sixteen `f32`s and `u32`s,
+        // and `z` four `f32`s: what the unaligned loads and stores read and write.
+        unsafe {
+            let zq = _mm_add_ps(_mm_loadu_ps(z.as_ptr()), zrv);
+            let depth = _mm512_add_ps(
+                _mm512_permutexvar_ps(pixel, _mm512_castps128_ps512(zq)),
+                szv,
+            );
+            let cover = if edges {
+                // Inside where the sign bits of all three are clear.
+                !_mm512_movepi32_mask(_mm512_or_si512(_mm512_or_si512(e[0], e[1]), e[2]))
+            } else {
+                u16::MAX
+            };
+            let od = _mm512_loadu_ps(dp);
+            let win = _mm512_mask_cmp_ps_mask::<_CMP_GT_OQ>(cover, depth, od);
+            _mm512_storeu_ps(dp, _mm512_mask_blend_ps(win, od, depth));
+            let oi = _mm512_loadu_si512(ip.cast());
+            _mm512_storeu_si512(ip.cast(), _mm512_mask_blend_epi32(win, oi, idv));
+        }
+        for j in 0..3 {
+            e[j] = _mm512_add_epi32(e[j], step[j]);
+        }
     }
 }
 
@@ -548,12 +700,16 @@ pub(super) fn draw_tile<const S: usize>(
     depth.fill(0.0);
     ids.fill(BACKGROUND);
     let pattern = &vp.pattern.fixed;
+    #[cfg(target_arch = "x86_64")]
+    let wide = super::cpu::isa() == super::cpu::Isa::Avx512;
+    #[cfg(not(target_arch = "x86_64"))]
+    let wide = false;
     for &i in bin {
         let s = &setups[i as usize];
         if s.cutoff.is_some() {
-            raster_tile::<S, true>(s, pattern, tile, i, depth, ids, draw);
+            raster_tile::<S, true>(s, pattern, tile, i, depth, ids, draw, wide);
         } else {
-            raster_tile::<S, false>(s, pattern, tile, i, depth, ids, draw);
+            raster_tile::<S, false>(s, pattern, tile, i, depth, ids, draw, wide);
         }
     }
 }
