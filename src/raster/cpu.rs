@@ -9,8 +9,10 @@
 //! intrinsics, because the compiler vectorises their lane loops across the wrong axis
 //! (pairs of terms, channels) with shuffles between the steps, or not at all: a run's
 //! perspective weights (`setup::weights_avx2`), the shading kernel
-//! (`shade::avx2::shade_lanes`; with AVX-512, `shade::avx512::shade_lanes2` shades two
-//! sets of eight lanes in one 512-bit register), the store of a run's colours into its pixels
+//! (`shade::avx2::shade_lanes`; with AVX-512, `shade::avx512` shades two sets of eight
+//! lanes in one 512-bit register, and four sets in two), the coverage and depth tests of
+//! four pixels at four samples with AVX-512 (`tile::quads_avx512`), the store of a run's
+//! colours into its pixels
 //! (`resolve::store_run_avx2`), and the eight-lane texture sampler
 //! (`texture::sampler::avx2`, whose level choice and `as i32` conversions stayed scalar
 //! calls and lane-by-lane code in the portable loops). They follow the portable code

@@ -285,9 +285,9 @@ pub(super) fn shade_lanes(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
     shade_lanes_portable(s, used, sh)
 }
 
-/// [`shade_lanes`] for two sets of lanes at once (the resolve stage's runs, in pairs): the
-/// same colours, bit for bit, as two calls; with AVX2 the two sets go side by side, with
-/// AVX-512 in one register of sixteen lanes.
+/// [`shade_lanes`] for two sets of lanes at once (a pair of runs, and the batches of edge
+/// pixels that fill two sets): the same colours, bit for bit, as two calls; with AVX2 the
+/// two sets go side by side, with AVX-512 in one register of sixteen lanes.
 #[inline(always)]
 pub(super) fn shade_lanes2(s: [&Lanes; 2], used: [usize; 2], sh: &Shading) -> [[L; 3]; 2] {
     #[cfg(target_arch = "x86_64")]
@@ -615,10 +615,11 @@ impl Batch {
     }
 
     /// Shades the queued lanes ([`shade_lanes`], [`shade_lanes2`] past the first [`LANES`],
-    /// [`shade_lanes4`] past the first two sets) and adds `weight · colour` to their pixels in `acc`. Inlined into the tile
-    /// loop, so that its AVX2 and AVX-512 instances shade with their kernels (as a function
-    /// of its own, it was compiled for the baseline only). Lanes queued by [`Batch::push_textured`] get
-    /// their albedo and emission first, from `draw`'s materials and textures.
+    /// [`shade_lanes4`] past the first two sets) and adds `weight · colour` to their pixels
+    /// in `acc`. Inlined into the tile loop, so that its AVX2 and AVX-512 instances shade
+    /// with their kernels (as a function of its own, it was compiled for the baseline
+    /// only). Lanes queued by [`Batch::push_textured`] get their albedo and emission first,
+    /// from `draw`'s materials and textures.
     #[inline(always)]
     pub(super) fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]], draw: &DrawList) {
         if self.n == 0 {
@@ -841,8 +842,9 @@ mod avx2 {
     }
 }
 
-/// [`shade_lanes2`] in 512-bit registers: the two sets of [`LANES`] side by side in one
-/// register of sixteen lanes (the first set in the low half), operation by operation as
+/// [`shade_lanes2`] and [`shade_lanes4`] in 512-bit registers: each pair of sets of
+/// [`LANES`] side by side in one register of sixteen lanes (the first set in the low half),
+/// and two such registers step by step side by side for four sets, operation by operation as
 /// [`avx2::shade_lanes2`] and so as [`shade_lanes_portable`] (the same IEEE operations in
 /// the same order, no fused multiply-add). Lane masks are mask registers here: a blend by a
 /// mask and a zeroing move give the bits that the AVX2 kernel's blend and `and` give. Sets
