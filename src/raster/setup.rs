@@ -551,10 +551,10 @@ pub(super) const RUN: usize = LANES;
 
 /// The shading inputs of one triangle, fetched once for the runs of pixels that it covers
 /// (its material and its vertices' world positions and normals, in [`Setup::v`] order),
-/// and [`SLOTS`] slots of lanes, each holding a run being shaded (runs are shaded four at a
-/// time, and consecutive runs are often of one triangle, which is then loaded once). A slot keeps
-/// its material's terms (and a flat material's colours) between runs of triangles of the
-/// same material.
+/// and [`SLOTS`] slots of lanes, each holding a run being shaded (runs are shaded four at
+/// a time, and consecutive runs are often of one triangle, which is then loaded once). A
+/// slot keeps its material's terms (and a flat material's colours) between runs of
+/// triangles of the same material.
 #[derive(Clone, Copy)]
 pub(super) struct Corners {
     id: u32,
