@@ -1,15 +1,19 @@
 #!/usr/bin/env python3
-"""Two threads against one: W1's steady-state frame at each thread count, interleaved.
+"""Two threads against one: W1's steady-state frame at each thread count, paired by round.
 
 usage: [FLIPBOOK=binary] python3 benches/scaling.py ROUNDS [SCENE]
 
-Each round runs, in turn, `render SCENE --threads 1` on all frames and with `--frames 0`,
-then the same with `--threads 2`, so that machine load hits both thread counts alike. The
-steady-state frame at each count is (whole process, all N frames − whole process,
-`--frames 0`) / (N − 1), as in steady.py; printed with the ratio one thread / two threads,
-of the medians and of the minima over the rounds (after one warm-up round). CPU time (user +
-system, of the children) is printed too: a ratio below 2 with equal CPU time is idle time,
-with more CPU time at two threads it is work that two threads do twice or slower.
+The steady-state frame at a thread count is (whole process, all N frames − whole process,
+`--frames 0`) / (N − 1), as in steady.py. Each round measures it at one thread and at two
+threads, back to back, in the order 1, 2, 2, 1 (even rounds) or 2, 1, 1, 2 (odd rounds), and
+averages the two measurements of each count, so that a host whose speed drifts within a round
+hits both counts alike; the round's ratio is one thread's frame over two threads'. Printed:
+the median of the rounds' ratios with its quartiles (the figure to report: each ratio is taken
+within one second of host time), the ratio of the two counts' median frames over all rounds
+(the older, unpaired figure), and the CPU time (user + system, of the children) of the
+all-frames runs: a ratio below 2 with equal CPU time is idle time, with more CPU time at two
+threads it is work that two threads do twice or slower (shared cache, memory or host). The
+first round warms the caches and is not counted.
 """
 import os, resource, statistics as st, subprocess, sys, time
 
@@ -30,26 +34,42 @@ def run(args):
     return t, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
 
 
-res = {}
-for r in range(rounds + 1):  # the first round warms the caches and is not counted
+def measure(t):
+    """One steady-state measurement at `t` threads: (all-frames wall, --frames 0 wall, CPU)."""
+    base = [fb, "render", scene, "-o", out, "-q", "--threads", str(t)]
+    whole, cpu = run(base)
+    zero, _ = run(base + ["--frames", "0"])
+    return whole, zero, cpu
+
+
+samples = {1: [], 2: []}  # (whole, zero, cpu) per measurement
+ratios = []
+for r in range(rounds + 1):
+    order = (1, 2, 2, 1) if r % 2 == 0 else (2, 1, 1, 2)
+    got = {1: [], 2: []}
+    for t in order:
+        got[t].append(measure(t))
+    if r == 0:
+        n = len([f for f in os.listdir(out) if f.endswith(".png")])
+        continue
+    frame = {}
     for t in (1, 2):
-        for zero in (False, True):
-            base = [fb, "render", scene, "-o", out, "-q", "--threads", str(t)]
-            x = run(base + (["--frames", "0"] if zero else []))
-            if r:
-                res.setdefault((t, zero), []).append(x)
-n = len([f for f in os.listdir(out) if f.endswith(".png")])
-steady = {}
+        samples[t] += got[t]
+        frame[t] = st.mean((w - z) / (n - 1) for w, z, _ in got[t])
+    ratios.append(frame[1] / frame[2])
+
+med = {}
 for t in (1, 2):
-    w_all = [x[0] for x in res[(t, False)]]
-    w_zero = [x[0] for x in res[(t, True)]]
-    cpu = [x[1] for x in res[(t, False)]]
-    med = (st.median(w_all) - st.median(w_zero)) / (n - 1)
-    low = (min(w_all) - min(w_zero)) / (n - 1)
-    steady[t] = (med, low)
-    print(f"threads {t}, {rounds} rounds, {n} frames: whole process median {st.median(w_all) * 1e3:.0f} ms "
-          f"(min {min(w_all) * 1e3:.0f}), --frames 0 median {st.median(w_zero) * 1e3:.1f} ms, "
-          f"CPU time median {st.median(cpu) * 1e3:.0f} ms; steady-state frame median {med * 1e3:.2f} ms "
-          f"(from minima {low * 1e3:.2f} ms)")
-print(f"1 thread / 2 threads: {steady[1][0] / steady[2][0]:.2f}x by medians, "
-      f"{steady[1][1] / steady[2][1]:.2f}x by minima")
+    whole = [s[0] for s in samples[t]]
+    zero = [s[1] for s in samples[t]]
+    cpu = [s[2] for s in samples[t]]
+    med[t] = (st.median(whole) - st.median(zero)) / (n - 1)
+    print(f"threads {t}, {len(whole)} runs, {n} frames: whole process median "
+          f"{st.median(whole) * 1e3:.0f} ms (min {min(whole) * 1e3:.0f}), --frames 0 median "
+          f"{st.median(zero) * 1e3:.1f} ms, CPU time median {st.median(cpu) * 1e3:.0f} ms; "
+          f"steady-state frame median {med[t] * 1e3:.2f} ms")
+q = st.quantiles(ratios, n=4) if len(ratios) > 1 else [ratios[0]] * 3
+print(f"1 thread / 2 threads, paired by round: median {st.median(ratios):.2f}x over "
+      f"{len(ratios)} rounds (quartiles {q[0]:.2f}x-{q[2]:.2f}x); by the medians of all "
+      f"rounds {med[1] / med[2]:.2f}x; CPU time 2 threads / 1 thread "
+      f"{st.median(s[2] for s in samples[2]) / st.median(s[2] for s in samples[1]):.3f}")
