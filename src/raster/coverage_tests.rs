@@ -220,7 +220,7 @@ fn huge_tiles_match<const S: usize>(
     for &(tx, ty) in tiles {
         let tile = tile_rect(tx, ty, &vp);
         let bin = &p.bins[ty * p.tiles_x + tx];
-        draw_tile::<S>(&p.setups, bin, tile, &vp, &mut depth, &mut ids, &draw);
+        draw_tile::<S, true>(&p.setups, bin, tile, &vp, &mut depth, &mut ids, &draw);
         let mut want_depth = vec![0f32; TILE * TILE * S];
         let mut want = vec![BACKGROUND; TILE * TILE * S];
         for (i, s) in p.setups.iter().enumerate() {

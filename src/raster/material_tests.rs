@@ -586,13 +586,13 @@ fn queued_edge_surfaces_shade_to_the_bits_of_the_per_point_surface() {
         let w = 0.25 * (1 + k % 4) as f32;
         s.queue(id as u32, px, py, &d, &mut terms, &mut queued, k, w);
         whole.push(&s.surface(px, py, &d), k, w);
-        if queued.is_full() {
-            queued.flush(&sh, &mut got, &d);
-            whole.flush(&sh, &mut want, &d);
+        if queued.is_full::<true>() {
+            queued.flush::<true>(&sh, &mut got, &d);
+            whole.flush::<true>(&sh, &mut want, &d);
         }
     }
-    queued.flush(&sh, &mut got, &d);
-    whole.flush(&sh, &mut want, &d);
+    queued.flush::<true>(&sh, &mut got, &d);
+    whole.flush::<true>(&sh, &mut want, &d);
     let bits = |v: &Vec<[f32; 3]>| v.iter().map(|c| c.map(f32::to_bits)).collect::<Vec<_>>();
     assert_eq!(bits(&got), bits(&want));
     // Not all black: the points were inside the triangles and lit.

@@ -128,7 +128,7 @@ fn rasterize_n<const S: usize>(
                         cpu::Isa::Portable => {}
                     }
                 }
-                band_tiles::<S>(draw, &p, vp, sh, band, &mut bufs);
+                band_tiles::<S, false>(draw, &p, vp, sh, band, &mut bufs);
             },
         );
     p.recycle();
@@ -159,9 +159,12 @@ struct TileBuffers<'a> {
 
 /// Rasterizes, shades and resolves the tiles of one band, left to right. Inlined whole into
 /// its caller, so that its AVX2 and AVX-512 instances ([`band_tiles_avx2`],
-/// [`band_tiles_avx512`]) compile all of it for their instruction sets.
+/// [`band_tiles_avx512`]) compile all of it for their instruction sets. `WIDE`, in the
+/// AVX-512 instance only, shapes the work for 512-bit registers: coverage four pixels at a
+/// time, runs shaded four at a time, batches of four sets (the AVX2 instance was 4–6 %
+/// slower with the last two); the same bytes either way.
 #[inline(always)]
-fn band_tiles<const S: usize>(
+fn band_tiles<const S: usize, const WIDE: bool>(
     draw: &DrawList,
     p: &Prepared,
     vp: &Viewport,
@@ -180,12 +183,12 @@ fn band_tiles<const S: usize>(
             fill_tile(tile, width, bg, band.pixels);
             continue;
         }
-        draw_tile::<S>(&p.setups, &p.bins[bin], tile, vp, b.depth, b.ids, draw);
+        draw_tile::<S, WIDE>(&p.setups, &p.bins[bin], tile, vp, b.depth, b.ids, draw);
         if !band.depth_out.is_empty() {
             eye_depth::<S>(tile, band.ty, width, vp, b.depth, band.depth_out);
         }
         let blend = &p.blend_bins[bin];
-        resolve_tile::<S>(
+        resolve_tile::<S, WIDE>(
             draw,
             &p.setups,
             tile,
@@ -235,7 +238,7 @@ fn band_tiles_avx2<const S: usize>(
     band: Band<'_>,
     b: &mut TileBuffers<'_>,
 ) {
-    band_tiles::<S>(draw, p, vp, sh, band, b);
+    band_tiles::<S, false>(draw, p, vp, sh, band, b);
 }
 
 /// [`band_tiles`] compiled for AVX2 and AVX-512 (module [`cpu`]): the same code, inlined
@@ -250,7 +253,7 @@ fn band_tiles_avx512<const S: usize>(
     band: Band<'_>,
     b: &mut TileBuffers<'_>,
 ) {
-    band_tiles::<S>(draw, p, vp, sh, band, b);
+    band_tiles::<S, true>(draw, p, vp, sh, band, b);
 }
 
 /// One tile's per-pixel eye depth: the nearest depth `z = max_k z_k` over the pixel's

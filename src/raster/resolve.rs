@@ -54,10 +54,12 @@ fn to8_reference(c: f32) -> u8 {
 }
 
 /// Shades and resolves one tile into `pixels` (RGB8, the band of image rows the tile is in).
-/// (Inlined into the band loop, for its AVX2 and AVX-512 instances.)
+/// (Inlined into the band loop, for its AVX2 and AVX-512 instances.) `WIDE` (the AVX-512
+/// instance) shades runs four at a time and fills batches of four sets; else pairs and two
+/// sets: the same colours, bit for bit.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(super) fn resolve_tile<const S: usize>(
+pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
     draw: &DrawList,
     setups: &[Setup],
     tile: [i32; 4],
@@ -73,11 +75,13 @@ pub(super) fn resolve_tile<const S: usize>(
     let offsets: [(f32, f32); S] = std::array::from_fn(|k| vp.pattern.offset(k));
     let bg = sh.background.to_array();
     let tw = (tile[2] - tile[0]) as usize;
-    // Runs are shaded four at a time (`shade_lanes4`): the k-th of a group is interpolated
+    // Runs are shaded in groups, four with `WIDE` (`shade_lanes4`, two 512-bit registers
+    // side by side) and else pairs (`shade_lanes2`): the k-th of a group is interpolated
     // into slot k of `corners`, and waits, with its length and first pixel, in `pending`.
     let mut corners = Corners::new();
     let mut pending = [(0usize, 0usize); SLOTS];
     let mut waiting = 0;
+    let group = if WIDE { SLOTS } else { 2 };
     let mut terms = TermsCache::new();
     let full = |local: usize| {
         let samples = &ids[local * S..local * S + S];
@@ -109,11 +113,20 @@ pub(super) fn resolve_tile<const S: usize>(
                 corners.lanes(waiting, s, px, py, n, draw);
                 pending[waiting] = (n, target);
                 waiting += 1;
-                if waiting == SLOTS {
-                    let used = pending.map(|(n, _)| n);
-                    let cols = shade_lanes4(std::array::from_fn(|k| corners.shaded(k)), used, sh);
-                    for (col, (n, target)) in cols.iter().zip(pending) {
-                        put_run(col, n, &mut acc[target..]);
+                if waiting == group {
+                    if WIDE {
+                        let used = pending.map(|(n, _)| n);
+                        let cols =
+                            shade_lanes4(std::array::from_fn(|k| corners.shaded(k)), used, sh);
+                        for (col, (n, target)) in cols.iter().zip(pending) {
+                            put_run(col, n, &mut acc[target..]);
+                        }
+                    } else {
+                        let [(n0, t0), (n1, t1), ..] = pending;
+                        let [a, b] =
+                            shade_lanes2([corners.shaded(0), corners.shaded(1)], [n0, n1], sh);
+                        put_run(&a, n0, &mut acc[t0..]);
+                        put_run(&b, n1, &mut acc[t1..]);
                     }
                     waiting = 0;
                 }
@@ -149,8 +162,8 @@ pub(super) fn resolve_tile<const S: usize>(
                         let s = &setups[id as usize];
                         let (x, y) = (px as f32 + cx / n, py as f32 + cy / n);
                         s.queue(id, x, y, draw, &mut terms, batch, target, w);
-                        if batch.is_full() {
-                            batch.flush(sh, acc, draw);
+                        if batch.is_full::<WIDE>() {
+                            batch.flush::<WIDE>(sh, acc, draw);
                         }
                     }
                 }
@@ -173,7 +186,7 @@ pub(super) fn resolve_tile<const S: usize>(
             k += 1;
         }
     }
-    batch.flush(sh, acc, draw);
+    batch.flush::<WIDE>(sh, acc, draw);
     if !blend_bin.is_empty() {
         blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
     }

@@ -458,7 +458,9 @@ fn shade_lanes_portable(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
 
 /// Pending shading requests of one tile: for each lane the target pixel (index into the
 /// tile's accumulator), its weight (share of the pixel's samples), and the surface.
-/// [`SETS`] sets of [`LANES`], shaded side by side ([`shade_lanes4`]) when full.
+/// Up to [`SETS`] sets of [`LANES`], shaded side by side when full: with `WIDE` (the
+/// tile loop's AVX-512 instance) four ([`shade_lanes4`], two 512-bit registers), else two
+/// ([`shade_lanes2`], what the AVX2 kernel's registers hold; four cost it 4–6 %).
 ///
 /// A surface whose material reads attributes (textures, vertex colours) can be queued
 /// before its albedo and emission are known ([`Batch::push_textured`]): its attributes wait
@@ -493,10 +495,11 @@ impl Batch {
         }
     }
 
-    /// Whether every lane is taken: [`flush`](Batch::flush) before the next push.
+    /// Whether every lane of the batch's sets (four with `WIDE`, else two) is taken:
+    /// [`flush`](Batch::flush) before the next push.
     #[inline]
-    pub(super) fn is_full(&self) -> bool {
-        self.n == SETS * LANES
+    pub(super) fn is_full<const WIDE: bool>(&self) -> bool {
+        self.n == if WIDE { SETS } else { 2 } * LANES
     }
 
     /// Queues `s`, whose colour times `weight` is to be added to pixel `target` of the
@@ -615,21 +618,31 @@ impl Batch {
     }
 
     /// Shades the queued lanes ([`shade_lanes`], [`shade_lanes2`] past the first [`LANES`],
-    /// [`shade_lanes4`] past the first two sets) and adds `weight · colour` to their pixels
+    /// with `WIDE` [`shade_lanes4`] past the first two sets) and adds `weight · colour` to their pixels
     /// in `acc`. Inlined into the tile loop, so that its AVX2 and AVX-512 instances shade
     /// with their kernels (as a function of its own, it was compiled for the baseline
     /// only). Lanes queued by [`Batch::push_textured`] get their albedo and emission first,
     /// from `draw`'s materials and textures.
     #[inline(always)]
-    pub(super) fn flush(&mut self, sh: &Shading, acc: &mut [[f32; 3]], draw: &DrawList) {
+    pub(super) fn flush<const WIDE: bool>(
+        &mut self,
+        sh: &Shading,
+        acc: &mut [[f32; 3]],
+        draw: &DrawList,
+    ) {
         if self.n == 0 {
             return;
         }
         if self.textured != 0 {
             self.texture(draw);
         }
+        debug_assert!(
+            WIDE || self.n <= 2 * LANES,
+            "a two-set batch holds {} lanes",
+            self.n
+        );
         let none = [[0.0; LANES]; 3];
-        let cols = if self.n > 2 * LANES {
+        let cols = if WIDE && self.n > 2 * LANES {
             let used = std::array::from_fn(|k| self.n.saturating_sub(k * LANES).min(LANES));
             shade_lanes4(self.lanes.each_ref(), used, sh)
         } else if self.n > LANES {

@@ -100,7 +100,19 @@ proptest! {
             batch.push(s, i, 1.0);
         }
         let mut acc = vec![[0.0f32; 3]; surfaces.len()];
-        batch.flush(&sh, &mut acc, &Default::default());
+        batch.flush::<true>(&sh, &mut acc, &Default::default());
+        // The AVX2 and baseline instances' batches hold two sets, the AVX-512 one's four:
+        // the same colours, bit for bit, where both hold the lanes.
+        if surfaces.len() <= 2 * LANES {
+            let mut pair = Batch::new();
+            for (i, s) in surfaces.iter().enumerate() {
+                pair.push(s, i, 1.0);
+            }
+            let mut two = vec![[0.0f32; 3]; surfaces.len()];
+            pair.flush::<false>(&sh, &mut two, &Default::default());
+            let bits = |v: &[[f32; 3]]| v.iter().map(|c| c.map(f32::to_bits)).collect::<Vec<_>>();
+            prop_assert_eq!(bits(&two), bits(&acc));
+        }
         for (i, s) in surfaces.iter().enumerate() {
             let want = blinn_phong(s, &sh);
             for c in 0..3 {
@@ -130,7 +142,7 @@ fn weights_scale_the_shaded_colour_into_the_accumulator() {
     batch.push(&s, 0, 0.25);
     batch.push(&s, 0, 0.5);
     let mut acc = vec![[0.0f32; 3]];
-    batch.flush(&sh, &mut acc, &Default::default());
+    batch.flush::<false>(&sh, &mut acc, &Default::default());
     for c in 0..3 {
         assert!((acc[0][c] - 0.75 * m.color[c]).abs() < 1e-6);
     }

@@ -528,7 +528,7 @@ pub(super) fn for_each_tile<const S: usize>(
         for tx in 0..p.tiles_x {
             let tile = tile_rect(tx, ty, vp);
             let bin = &p.bins[ty * p.tiles_x + tx];
-            draw_tile::<S>(&p.setups, bin, tile, vp, &mut depth, &mut ids, draw);
+            draw_tile::<S, false>(&p.setups, bin, tile, vp, &mut depth, &mut ids, draw);
             resolve(draw, &p.setups, tile, &ids);
         }
     }
@@ -686,9 +686,11 @@ pub(super) fn tile_rect(tx: usize, ty: usize, vp: &Viewport) -> [i32; 4] {
 }
 
 /// Clears a tile's visibility buffer and rasterizes its triangles, in draw-list order.
-/// (Inlined into the band loop, for its AVX2 and AVX-512 instances.)
+/// (Inlined into the band loop, for its AVX2 and AVX-512 instances.) With `WIDE` (the
+/// AVX-512 instance), and where [`cpu::isa`](super::cpu::isa) is `Avx512`, four pixels at a
+/// time ([`quads_avx512`]); the same depths and visibility either way.
 #[inline(always)]
-pub(super) fn draw_tile<const S: usize>(
+pub(super) fn draw_tile<const S: usize, const WIDE: bool>(
     setups: &[Setup],
     bin: &[u32],
     tile: [i32; 4],
@@ -701,7 +703,7 @@ pub(super) fn draw_tile<const S: usize>(
     ids.fill(BACKGROUND);
     let pattern = &vp.pattern.fixed;
     #[cfg(target_arch = "x86_64")]
-    let wide = super::cpu::isa() == super::cpu::Isa::Avx512;
+    let wide = WIDE && super::cpu::isa() == super::cpu::Isa::Avx512;
     #[cfg(not(target_arch = "x86_64"))]
     let wide = false;
     for &i in bin {
