@@ -618,11 +618,11 @@ impl Batch {
     }
 
     /// Shades the queued lanes ([`shade_lanes`], [`shade_lanes2`] past the first [`LANES`],
-    /// with `WIDE` [`shade_lanes4`] past the first two sets) and adds `weight · colour` to their pixels
-    /// in `acc`. Inlined into the tile loop, so that its AVX2 and AVX-512 instances shade
-    /// with their kernels (as a function of its own, it was compiled for the baseline
-    /// only). Lanes queued by [`Batch::push_textured`] get their albedo and emission first,
-    /// from `draw`'s materials and textures.
+    /// with `WIDE` [`shade_lanes4`] past the first two sets) and adds `weight · colour` to
+    /// their pixels in `acc`. Inlined into the tile loop, so that its AVX2 and AVX-512
+    /// instances shade with their kernels (as a function of its own, it was compiled for
+    /// the baseline only). Lanes queued by [`Batch::push_textured`] get their albedo and
+    /// emission first, from `draw`'s materials and textures.
     #[inline(always)]
     pub(super) fn flush<const WIDE: bool>(
         &mut self,
