@@ -18,6 +18,8 @@ first round warms the caches and is not counted.
 import os, resource, statistics as st, subprocess, sys, time
 
 rounds = int(sys.argv[1])
+if rounds < 1:
+    sys.exit("scaling.py: ROUNDS must be at least 1 (the first round, which warms the caches, is not counted)")
 scene = sys.argv[2] if len(sys.argv) > 2 else os.path.join(
     os.path.dirname(os.path.abspath(__file__)), "..", "scenes", "bench-w1.toml")
 fb = os.environ.get("FLIPBOOK") or os.path.join(

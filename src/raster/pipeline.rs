@@ -161,8 +161,8 @@ struct TileBuffers<'a> {
 /// its caller, so that its AVX2 and AVX-512 instances ([`band_tiles_avx2`],
 /// [`band_tiles_avx512`]) compile all of it for their instruction sets. `WIDE`, in the
 /// AVX-512 instance only, shapes the work for 512-bit registers: coverage four pixels at a
-/// time, runs shaded four at a time, batches of four sets (the AVX2 instance was 4–6 %
-/// slower with the last two); the same bytes either way.
+/// time, runs shaded four at a time, batches of four sets (the AVX2 instance, whose kernel
+/// holds a pair, is slower with the last two); the same bytes either way.
 #[inline(always)]
 fn band_tiles<const S: usize, const WIDE: bool>(
     draw: &DrawList,

@@ -23,7 +23,9 @@
 
 use super::draw::{DrawList, Viewport};
 use super::setup::{Corners, Setup, TermsCache, RUN, SLOTS};
-use super::shade::{blinn_phong, shade_lanes, shade_lanes2, shade_lanes4, Batch, Shading, L};
+use super::shade::{
+    blinn_phong, group, shade_lanes, shade_lanes2, shade_lanes4, Batch, Shading, L,
+};
 use super::tile::{covered, BACKGROUND, TILE};
 use crate::texture::ENCODE8;
 
@@ -81,7 +83,7 @@ pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
     let mut corners = Corners::new();
     let mut pending = [(0usize, 0usize); SLOTS];
     let mut waiting = 0;
-    let group = if WIDE { SLOTS } else { 2 };
+    let group = group::<WIDE>();
     let mut terms = TermsCache::new();
     let full = |local: usize| {
         let samples = &ids[local * S..local * S + S];
@@ -122,11 +124,7 @@ pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
                             put_run(col, n, &mut acc[target..]);
                         }
                     } else {
-                        let [(n0, t0), (n1, t1), ..] = pending;
-                        let [a, b] =
-                            shade_lanes2([corners.shaded(0), corners.shaded(1)], [n0, n1], sh);
-                        put_run(&a, n0, &mut acc[t0..]);
-                        put_run(&b, n1, &mut acc[t1..]);
+                        shade_waiting(&corners, &pending[..group], sh, acc);
                     }
                     waiting = 0;
                 }
@@ -171,11 +169,30 @@ pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
             px += 1;
         }
     }
-    // The runs still waiting: a pair, and one alone.
+    shade_waiting(&corners, &pending[..waiting], sh, acc);
+    batch.flush::<WIDE>(sh, acc, draw);
+    if !blend_bin.is_empty() {
+        blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
+    }
+    store_tile(tile, vp, sh.srgb, acc, pixels);
+}
+
+// A group of runs fills slots of `corners`.
+const _: () = assert!(group::<true>() <= SLOTS && group::<false>() <= SLOTS);
+
+/// Shades the runs waiting in `pending` (run k in slot k of `corners`: its length and first
+/// pixel) in pairs, and a last one alone, and puts their colours into `acc`.
+#[inline(always)]
+fn shade_waiting(
+    corners: &Corners,
+    pending: &[(usize, usize)],
+    sh: &Shading,
+    acc: &mut [[f32; 3]],
+) {
     let mut k = 0;
-    while k < waiting {
+    while k < pending.len() {
         let ((n, target), shaded) = (pending[k], corners.shaded(k));
-        if k + 1 < waiting {
+        if k + 1 < pending.len() {
             let (n1, target1) = pending[k + 1];
             let [a, b] = shade_lanes2([shaded, corners.shaded(k + 1)], [n, n1], sh);
             put_run(&a, n, &mut acc[target..]);
@@ -186,11 +203,6 @@ pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
             k += 1;
         }
     }
-    batch.flush::<WIDE>(sh, acc, draw);
-    if !blend_bin.is_empty() {
-        blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
-    }
-    store_tile(tile, vp, sh.srgb, acc, pixels);
 }
 
 /// The number of pixels from `local` on, at most `max` and [`RUN`], whose samples are all

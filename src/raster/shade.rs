@@ -460,7 +460,7 @@ fn shade_lanes_portable(s: &Lanes, used: usize, sh: &Shading) -> [L; 3] {
 /// tile's accumulator), its weight (share of the pixel's samples), and the surface.
 /// Up to [`SETS`] sets of [`LANES`], shaded side by side when full: with `WIDE` (the
 /// tile loop's AVX-512 instance) four ([`shade_lanes4`], two 512-bit registers), else two
-/// ([`shade_lanes2`], what the AVX2 kernel's registers hold; four cost it 4–6 %).
+/// ([`shade_lanes2`], what the AVX2 kernel's registers hold): see [`group`].
 ///
 /// A surface whose material reads attributes (textures, vertex colours) can be queued
 /// before its albedo and emission are known ([`Batch::push_textured`]): its attributes wait
@@ -482,6 +482,19 @@ pub(super) struct Batch {
 /// Sets of lanes in a [`Batch`].
 const SETS: usize = 4;
 
+/// How many sets of [`LANES`] the band loop's instance shades side by side: four with
+/// `WIDE` (the AVX-512 instance, [`shade_lanes4`]), else two ([`shade_lanes2`]). The size
+/// of a full [`Batch`] in sets, and of a group of runs in [`resolve_tile`].
+///
+/// [`resolve_tile`]: super::resolve::resolve_tile
+pub(super) const fn group<const WIDE: bool>() -> usize {
+    if WIDE {
+        SETS
+    } else {
+        2
+    }
+}
+
 impl Batch {
     pub(super) fn new() -> Batch {
         Batch {
@@ -499,7 +512,7 @@ impl Batch {
     /// [`flush`](Batch::flush) before the next push.
     #[inline]
     pub(super) fn is_full<const WIDE: bool>(&self) -> bool {
-        self.n == if WIDE { SETS } else { 2 } * LANES
+        self.n == group::<WIDE>() * LANES
     }
 
     /// Queues `s`, whose colour times `weight` is to be added to pixel `target` of the
