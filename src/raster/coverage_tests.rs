@@ -30,7 +30,7 @@ fn inside(s: &Setup, sx: i128, sy: i128) -> bool {
 /// The depth of `s` at offset `(ox, oy)` (1/4096 px) of pixel `(px, py)`, by the formula of
 /// the tile loop.
 fn depth_at(s: &Setup, px: i32, py: i32, (ox, oy): (i64, i64)) -> f32 {
-    let z = (s.z[0] + s.dz[0] * (px as f32 - s.origin[0])) + s.dz[1] * (py as f32 - s.origin[1]);
+    let z = (s.z0 + s.dz[0] * (px as f32 - s.origin[0])) + s.dz[1] * (py as f32 - s.origin[1]);
     z + (s.dz[0] * (ox as f32 / ONE as f32) + s.dz[1] * (oy as f32 / ONE as f32))
 }
 
@@ -50,8 +50,8 @@ fn oracle(draw: &mut DrawList, vp: &Viewport) -> Vec<u32> {
     let mut depth = vec![0f32; w * h * n];
     let mut ids = vec![BACKGROUND; w * h * n];
     for s in &setups {
-        for py in s.bbox[1]..s.bbox[3] {
-            for px in s.bbox[0]..s.bbox[2] {
+        for py in s.bbox()[1]..s.bbox()[3] {
+            for px in s.bbox()[0]..s.bbox()[2] {
                 for k in 0..n {
                     let (sx, sy) = sample(vp, px, py, k);
                     let d = depth_at(s, px, py, vp.pattern.fixed[k]);
@@ -147,8 +147,8 @@ proptest! {
                 let tile = tile_rect(tx, ty, &vp);
                 let bin = &p.bins[ty * p.tiles_x + tx];
                 for (i, s) in p.setups.iter().enumerate() {
-                    let covers = (tile[1].max(s.bbox[1])..tile[3].min(s.bbox[3])).any(|py| {
-                        (tile[0].max(s.bbox[0])..tile[2].min(s.bbox[2])).any(|px| {
+                    let covers = (tile[1].max(s.bbox()[1])..tile[3].min(s.bbox()[3])).any(|py| {
+                        (tile[0].max(s.bbox()[0])..tile[2].min(s.bbox()[2])).any(|px| {
                             (0..8).any(|k| {
                                 let (sx, sy) = sample(&vp, px, py, k);
                                 inside(s, sx, sy)
@@ -174,7 +174,7 @@ fn binning_leaves_out_tiles_outside_an_edge() {
     let mut draw = draw_list(&[tri], vp.width, vp.height);
     let p = prepare(&mut draw, &vp);
     let s = &p.setups[0];
-    assert_eq!(s.bbox, [0, 0, 256, 256]);
+    assert_eq!(s.bbox(), [0, 0, 256, 256]);
     let n = (vp.width as usize) / TILE;
     for ty in 0..n {
         for tx in 0..n {

@@ -352,8 +352,8 @@ fn blend_tile<const S: usize>(
     let tw = (tile[2] - tile[0]) as usize;
     for &i in bin {
         let s = &setups[i as usize];
-        let (x0, y0) = (s.bbox[0].max(tile[0]), s.bbox[1].max(tile[1]));
-        let (x1, y1) = (s.bbox[2].min(tile[2]), s.bbox[3].min(tile[3]));
+        let (x0, y0) = (s.bbox()[0].max(tile[0]), s.bbox()[1].max(tile[1]));
+        let (x1, y1) = (s.bbox()[2].min(tile[2]), s.bbox()[3].min(tile[3]));
         for py in y0..y1 {
             for px in x0..x1 {
                 let local = (py - tile[1]) as usize * TILE + (px - tile[0]) as usize;

@@ -17,45 +17,78 @@ pub(super) const ONE: i64 = 1 << SUB_BITS;
 // functions (products of two differences under 2^30) fit an `i64`.
 const _: () = assert!(
     MAX_SIDE <= 16384,
-    "the guard band and i64 edge functions assume it"
+    "the guard band, the i32 vertices and i16 bounds of `Setup`, and i64 edge functions assume it"
 );
 
 /// A triangle ready for the tile loop.
+///
+/// Two cache lines (128 bytes, aligned): the first holds everything the coverage pass
+/// reads for each triangle of a tile's bin (vertices, top-left bias, bounding box, depth
+/// plane, whether it is alpha-tested), the second what shading reads. A W1 frame stores
+/// ≈ 12 k of them, which the band loop reads once per tile they touch.
 #[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
 pub(super) struct Setup {
     /// Snapped vertices (1/4096 px), ordered so that `(v1 − v0) × (v2 − v0) > 0` with `y`
-    /// growing downward.
-    pub(super) x: [i64; 3],
-    pub(super) y: [i64; 3],
+    /// growing downward. Within the guard band (`|x|, |y| ≤ 4 w` in clip space) a vertex
+    /// lies under 2.5 · 16384 px from the image, ≈ 2^27.3 in 1/4096 px: an `i32` holds it.
+    /// Edge functions are computed from them in `i64`.
+    pub(super) x: [i32; 3],
+    pub(super) y: [i32; 3],
+    /// Pixel bounding box, clamped to the image: `[x0, x1) × [y0, y1)`, read with
+    /// [`Setup::bbox`] (a side is at most 16384 px, so `i16` holds it).
+    bounds: [i16; 4],
+    /// Vertex 0 in pixels: the origin of the depth plane and of the barycentrics.
+    pub(super) origin: [f32; 2],
+    /// Depth at vertex 0 (larger is nearer: `1/w`, or `2 − d/far` when orthographic, affine
+    /// in screen space either way) and its screen-space gradient.
+    pub(super) z0: f32,
+    pub(super) dz: [f32; 2],
     /// Edge `i` runs from vertex `i+1` to `i+2` (it is opposite vertex `i`); its function
     /// `E_i(p) = (b − a) × (p − a)` is ≥ 0 inside. `bias` is 0 on top and left edges and −1
     /// on the others, so that `E + bias ≥ 0` is the top-left rule.
-    pub(super) bias: [i64; 3],
-    /// Pixel bounding box, clamped to the image: `[x0, x1) × [y0, y1)`.
-    pub(super) bbox: [i32; 4],
-    /// Vertex 0 in pixels, and the screen-space barycentrics `λ1`, `λ2` as
-    /// `(∂/∂x, ∂/∂y)` from it.
-    pub(super) origin: [f32; 2],
+    pub(super) bias: [i8; 3],
+    /// The material's alpha is tested per sample (`MASK`): its cutoff.
+    pub(super) cutoff: Option<f32>,
+    // Second line: shading.
+    /// The screen-space barycentrics `λ1`, `λ2` as `(∂/∂x, ∂/∂y)` from [`Setup::origin`].
     pub(super) l1: [f32; 2],
     pub(super) l2: [f32; 2],
     /// `1/w` at the vertices (the perspective-correct weights; 1 when orthographic).
     pub(super) iw: [f32; 3],
-    /// Depth at the vertices (larger is nearer: `1/w`, or `2 − d/far` when orthographic,
-    /// affine in screen space either way) and its screen-space gradient.
-    pub(super) z: [f32; 3],
-    pub(super) dz: [f32; 2],
     /// Vertex indices (same order as `x`, `y`), material, and whether the normal flips.
     pub(super) v: [u32; 3],
     pub(super) material: u32,
     pub(super) flip: bool,
-    /// The material's alpha is tested per sample (`MASK`): its cutoff.
-    pub(super) cutoff: Option<f32>,
     /// The material blends: composited after the opaque pass, not in the visibility buffer.
     pub(super) blend: bool,
     /// The UV sets its material's textures read ([`Material::uv_sets`]), for the
     /// interpolation of only those: a property of the material, set with `cutoff` and
     /// `blend` once a frame, not looked up for every pixel or run.
     pub(super) uv_sets: u8,
+}
+
+// Two cache lines, and the coverage pass's fields in the first.
+const _: () = assert!(std::mem::size_of::<Setup>() == 128);
+const _: () = assert!(std::mem::offset_of!(Setup, l1) == 64);
+
+impl Setup {
+    /// The pixel bounding box, clamped to the image: `[x0, y0, x1, y1]`, `[x0, x1) × [y0, y1)`.
+    #[inline(always)]
+    pub(super) fn bbox(&self) -> [i32; 4] {
+        self.bounds.map(i32::from)
+    }
+
+    /// The snapped vertices and the top-left bias (see [`Setup::x`], [`Setup::bias`]) in the
+    /// `i64` the edge functions are computed in.
+    #[inline(always)]
+    pub(super) fn fixed(&self) -> ([i64; 3], [i64; 3], [i64; 3]) {
+        (
+            self.x.map(i64::from),
+            self.y.map(i64::from),
+            self.bias.map(i64::from),
+        )
+    }
 }
 
 /// A vertex projected to the image and snapped: what [`snap`] reads of each corner.
@@ -156,16 +189,18 @@ pub(super) fn snap(
     let l2 = [-(fy[1] - fy[0]) / area_f, (fx[1] - fx[0]) / area_f];
     let (d1, d2) = (f64::from(z[1] - z[0]), f64::from(z[2] - z[0]));
     let dz = [l1[0] * d1 + l2[0] * d2, l1[1] * d1 + l2[1] * d2];
+    // In the guard band (see `Setup::x`); a side of at most 16384 px (`MAX_SIDE`).
+    debug_assert!(x.iter().chain(&y).all(|&c| i32::try_from(c).is_ok()));
     Some(Setup {
-        x,
-        y,
-        bias,
-        bbox,
+        x: x.map(|c| c as i32),
+        y: y.map(|c| c as i32),
+        bias: bias.map(|b| b as i8),
+        bounds: bbox.map(|b| b as i16),
         origin: [fx[0] as f32, fy[0] as f32],
         l1: l1.map(|v| v as f32),
         l2: l2.map(|v| v as f32),
         iw,
-        z,
+        z0: z[0],
         dz: dz.map(|v| v as f32),
         v,
         material,

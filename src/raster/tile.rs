@@ -32,10 +32,10 @@ fn raster_tile<const S: usize, const MASK: bool>(
     draw: &DrawList,
     wide: bool,
 ) {
-    let x0 = s.bbox[0].max(tile[0]);
-    let y0 = s.bbox[1].max(tile[1]);
-    let x1 = s.bbox[2].min(tile[2]);
-    let y1 = s.bbox[3].min(tile[3]);
+    let x0 = s.bbox()[0].max(tile[0]);
+    let y0 = s.bbox()[1].max(tile[1]);
+    let x1 = s.bbox()[2].min(tile[2]);
+    let y1 = s.bbox()[3].min(tile[3]);
     if x0 >= x1 || y0 >= y1 {
         return;
     }
@@ -44,11 +44,12 @@ fn raster_tile<const S: usize, const MASK: bool>(
     let mut eb = [0i64; 3];
     let mut row = [0i64; 3];
     let (ox, oy) = (i64::from(x0) << SUB_BITS, i64::from(y0) << SUB_BITS);
+    let (sx, sy, bias) = s.fixed();
     for i in 0..3 {
         let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-        ea[i] = -(s.y[b] - s.y[a]);
-        eb[i] = s.x[b] - s.x[a];
-        row[i] = ea[i] * (ox - s.x[a]) + eb[i] * (oy - s.y[a]) + s.bias[i];
+        ea[i] = -(sy[b] - sy[a]);
+        eb[i] = sx[b] - sx[a];
+        row[i] = ea[i] * (ox - sx[a]) + eb[i] * (oy - sy[a]) + bias[i];
     }
     // Per-sample offsets of each edge function and of the depth.
     let mut so = [[0i64; S]; 3];
@@ -66,7 +67,7 @@ fn raster_tile<const S: usize, const MASK: bool>(
     // column terms once per triangle and tile, the row term once per row.
     let mut zcol = [0f32; TILE];
     for px in x0..x1 {
-        zcol[(px - x0) as usize] = s.z[0] + s.dz[0] * (px as f32 - s.origin[0]);
+        zcol[(px - x0) as usize] = s.z0 + s.dz[0] * (px as f32 - s.origin[0]);
     }
     let z_row = |py: i32| s.dz[1] * (py as f32 - s.origin[1]);
     let pass = |px: i32, py: i32, k: usize| {
@@ -578,10 +579,10 @@ pub(super) fn prepare(draw: &mut DrawList, vp: &Viewport) -> Prepared {
     let mut bins = super::reuse::bins(bins, tiles_x * tiles_y);
     let mut blend_bins = super::reuse::bins(blend_bins, tiles_x * tiles_y);
     for (i, s) in setups.iter().enumerate() {
-        let tx0 = s.bbox[0] as usize / TILE;
-        let ty0 = s.bbox[1] as usize / TILE;
-        let tx1 = (s.bbox[2] as usize - 1) / TILE;
-        let ty1 = (s.bbox[3] as usize - 1) / TILE;
+        let tx0 = s.bbox()[0] as usize / TILE;
+        let ty0 = s.bbox()[1] as usize / TILE;
+        let tx1 = (s.bbox()[2] as usize - 1) / TILE;
+        let ty1 = (s.bbox()[3] as usize - 1) / TILE;
         let target = if s.blend { &mut blend_bins } else { &mut bins };
         // A triangle within one row or column of tiles touches each tile of its box; a
         // larger one is tested tile by tile.
@@ -638,11 +639,12 @@ impl EdgeFunctions {
             b: [0; 3],
             c: [0; 3],
         };
+        let (x, y, bias) = s.fixed();
         for i in 0..3 {
             let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-            e.a[i] = -(s.y[b] - s.y[a]);
-            e.b[i] = s.x[b] - s.x[a];
-            e.c[i] = s.bias[i] - e.a[i] * s.x[a] - e.b[i] * s.y[a];
+            e.a[i] = -(y[b] - y[a]);
+            e.b[i] = x[b] - x[a];
+            e.c[i] = bias[i] - e.a[i] * x[a] - e.b[i] * y[a];
         }
         e
     }
@@ -655,10 +657,10 @@ impl EdgeFunctions {
     /// changes nothing but the time.
     #[inline]
     fn touch(&self, s: &Setup, tile: [i32; 4]) -> bool {
-        let x0 = s.bbox[0].max(tile[0]);
-        let y0 = s.bbox[1].max(tile[1]);
-        let x1 = s.bbox[2].min(tile[2]);
-        let y1 = s.bbox[3].min(tile[3]);
+        let x0 = s.bbox()[0].max(tile[0]);
+        let y0 = s.bbox()[1].max(tile[1]);
+        let x1 = s.bbox()[2].min(tile[2]);
+        let y1 = s.bbox()[3].min(tile[3]);
         if x0 >= x1 || y0 >= y1 {
             return false;
         }
@@ -728,16 +730,16 @@ pub(super) fn covered<const S: usize>(
     depth: &[f32],
 ) -> u32 {
     let (ox, oy) = (i64::from(px) << SUB_BITS, i64::from(py) << SUB_BITS);
-    let z = s.z[0] + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1]);
+    let z = s.z0 + s.dz[0] * (px as f32 - s.origin[0]) + s.dz[1] * (py as f32 - s.origin[1]);
     let mut mask = 0u32;
+    let (vx, vy, bias) = s.fixed();
     for k in 0..S {
         let (sx, sy) = pattern[k];
         let (x, y) = (ox + sx, oy + sy);
         let mut inside = true;
         for i in 0..3 {
             let (a, b) = ((i + 1) % 3, (i + 2) % 3);
-            let e =
-                -(s.y[b] - s.y[a]) * (x - s.x[a]) + (s.x[b] - s.x[a]) * (y - s.y[a]) + s.bias[i];
+            let e = -(vy[b] - vy[a]) * (x - vx[a]) + (vx[b] - vx[a]) * (y - vy[a]) + bias[i];
             inside &= e >= 0;
         }
         let sz = s.dz[0] * (sx as f32 / ONE as f32) + s.dz[1] * (sy as f32 / ONE as f32);
