@@ -31,7 +31,8 @@ const _: () = assert!(
 pub(super) struct Setup {
     /// Snapped vertices (1/4096 px), ordered so that `(v1 − v0) × (v2 − v0) > 0` with `y`
     /// growing downward. Within the guard band (`|x|, |y| ≤ 4 w` in clip space) a vertex
-    /// lies under 2.5 · 16384 px from the image, ≈ 2^27.3 in 1/4096 px: an `i32` holds it.
+    /// lies under 2.5 · 16384 px from the image's top-left corner, ≈ 2^27.3 in 1/4096 px: an
+    /// `i32` holds it.
     /// Edge functions are computed from them in `i64`.
     pub(super) x: [i32; 3],
     pub(super) y: [i32; 3],
