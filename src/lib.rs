@@ -39,8 +39,8 @@
 //! Source of the interpolation method: S. Gortler, *Foundations of 3D Computer Graphics*
 //! (MIT Press, 2012), chapter 9.
 
-// One exception, in `raster::cpu`: calling the AVX2 or AVX-512 instance of the tile loop
-// after checking at run time that the CPU has those instruction sets.
+// One exception, `simd`: the intrinsics of the lane types, allowed there (and in the texture
+// sampler's AVX2 kernel, which is to move there).
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -58,6 +58,7 @@ mod plot;
 mod raster;
 mod render;
 mod scene;
+mod simd;
 mod spline;
 mod texture;
 
