@@ -12,9 +12,9 @@ use super::draw::{DrawList, Triangle, Vertex, Viewport};
 use super::material::Material;
 use super::pipeline::visibility;
 use super::samples::SamplePattern;
-use super::setup::Setup;
-use super::setup::ONE;
-use super::tile::{draw_tile, prepare, tile_rect, touches, BACKGROUND, TILE};
+use super::setup::{perspective_weights, weights, Setup, ONE};
+use super::tile::{draw_tile, prepare, tile_rect, touches, Prepared, BACKGROUND, TILE};
+use crate::simd::{each_backend, F32s, Isa, WithIsa};
 
 /// Whether sample `(sx, sy)` (1/4096 px) is inside `s`'s three edges, top-left rule
 /// included, in 128-bit integers.
@@ -206,8 +206,35 @@ fn huge_triangle() -> impl Strategy<Value = [(f64, f64, f64); 3]> {
         })
 }
 
-/// Rasterizes the tiles `tiles` of a `HUGE` × `HUGE` image with the tile loop and compares
-/// each with the per-sample test in 128-bit integers.
+/// The visibility buffers of tiles `tiles` drawn by the tile loop of an instruction set.
+#[derive(Clone)]
+struct Tiles<'a, const S: usize> {
+    p: &'a Prepared,
+    tiles: &'a [(usize, usize)],
+    vp: &'a Viewport,
+    draw: &'a DrawList,
+}
+
+impl<const S: usize> WithIsa for Tiles<'_, S> {
+    type Out = Vec<Vec<u32>>;
+    fn run<I: Isa>(self, isa: I) -> Self::Out {
+        let mut depth = vec![0f32; TILE * TILE * S];
+        let mut ids = vec![BACKGROUND; TILE * TILE * S];
+        let p = self.p;
+        let out = self.tiles.iter().map(|&(tx, ty)| {
+            let tile = tile_rect(tx, ty, self.vp);
+            let bin = &p.bins[ty * p.tiles_x + tx];
+            draw_tile::<S, I>(
+                isa, &p.setups, bin, tile, self.vp, &mut depth, &mut ids, self.draw,
+            );
+            ids.clone()
+        });
+        out.collect()
+    }
+}
+
+/// Rasterizes the tiles `tiles` of a `HUGE` × `HUGE` image with the tile loop of every
+/// backend the CPU has and compares each with the per-sample test in 128-bit integers.
 fn huge_tiles_match<const S: usize>(
     tris: &[[(f64, f64, f64); 3]],
     tiles: &[(usize, usize)],
@@ -215,12 +242,15 @@ fn huge_tiles_match<const S: usize>(
     let vp = viewport(HUGE, HUGE, S as u32);
     let mut draw = draw_list(tris, vp.width, vp.height);
     let p = prepare(&mut draw, &vp);
-    let mut depth = vec![0f32; TILE * TILE * S];
-    let mut ids = vec![BACKGROUND; TILE * TILE * S];
-    for &(tx, ty) in tiles {
+    let job = Tiles::<S> {
+        p: &p,
+        tiles,
+        vp: &vp,
+        draw: &draw,
+    };
+    let runs = each_backend("tile_loop_matches_brute_force_at_guard_band_scale", job);
+    for (n, &(tx, ty)) in tiles.iter().enumerate() {
         let tile = tile_rect(tx, ty, &vp);
-        let bin = &p.bins[ty * p.tiles_x + tx];
-        draw_tile::<S, true>(&p.setups, bin, tile, &vp, &mut depth, &mut ids, &draw);
         let mut want_depth = vec![0f32; TILE * TILE * S];
         let mut want = vec![BACKGROUND; TILE * TILE * S];
         for (i, s) in p.setups.iter().enumerate() {
@@ -238,13 +268,17 @@ fn huge_tiles_match<const S: usize>(
                 }
             }
         }
-        prop_assert!(
-            ids == want,
-            "tile ({}, {}) differs at {} samples",
-            tx,
-            ty,
-            ids.iter().zip(&want).filter(|(a, b)| a != b).count()
-        );
+        for (name, got) in &runs {
+            let ids = &got[n];
+            prop_assert!(
+                *ids == want,
+                "{}: tile ({}, {}) differs at {} samples",
+                name,
+                tx,
+                ty,
+                ids.iter().zip(&want).filter(|(a, b)| a != b).count()
+            );
+        }
     }
     Ok(())
 }
@@ -281,40 +315,59 @@ proptest! {
     }
 }
 
+/// The perspective weights of runs at `at` of every set-up in `p`, with an instruction
+/// set's eight lanes: the bits of `1/Q` and the three `μ`.
+#[derive(Clone)]
+struct Weights<'a> {
+    setups: &'a [Setup],
+    at: &'a [(i32, i32)],
+}
+
+impl WithIsa for Weights<'_> {
+    type Out = Vec<u32>;
+    fn run<I: Isa>(self, isa: I) -> Self::Out {
+        let mut out = Vec::new();
+        for s in self.setups {
+            for &(px, py) in self.at {
+                let (mu, inv) = weights::<I::F8>(isa.f8(), s, px as f32, py as f32 + 0.5);
+                for v in [inv, mu[0], mu[1], mu[2]] {
+                    v.scatter(|_, l| out.extend(l.map(f32::to_bits)));
+                }
+            }
+        }
+        out
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
-    /// A run's perspective weights in AVX registers are the bits of the lane loop, for the
-    /// set-ups of random triangles (slivers to several hundred pixels, near and far).
+    /// A run's perspective weights are the same bits in every backend, and the weights of
+    /// each pixel are the scalar ones of its centre, for the set-ups of random triangles
+    /// (slivers to several hundred pixels, near and far).
     #[test]
-    fn avx2_run_weights_match_the_lane_loop_bit_for_bit(
+    fn run_weights_are_the_same_bits_in_every_backend(
         tris in proptest::collection::vec(triangle(), 1..8),
         at in proptest::collection::vec((-50i32..250, -50i32..150), 4),
     ) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            use super::setup::{weights, weights_avx2};
-            use super::shade::L;
-            if !std::arch::is_x86_feature_detected!("avx2") {
-                eprintln!("skipped: this CPU has no AVX2");
-                return Ok(());
-            }
-            let vp = viewport(160, 90, 1);
-            let mut draw = draw_list(&tris, vp.width, vp.height);
-            let p = prepare(&mut draw, &vp);
-            for s in &p.setups {
-                for &(px, py) in &at {
-                    let y = py as f32 + 0.5;
-                    let (mut mu, mut inv) = ([[0.0; 8]; 3], [0.0; 8]);
-                    let (mut mu2, mut inv2): ([L; 3], L) = ([[0.0; 8]; 3], [0.0; 8]);
-                    weights(s, px as f32, y, &mut mu, &mut inv);
-                    #[allow(unsafe_code)]
-                    // SAFETY: the CPU has AVX2 (checked above).
-                    unsafe { weights_avx2(s, px as f32, y, &mut mu2, &mut inv2) };
-                    let bits = |a: &[f32]| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                    prop_assert_eq!(bits(&inv), bits(&inv2));
-                    for k in 0..3 {
-                        prop_assert_eq!(bits(&mu[k]), bits(&mu2[k]));
-                    }
+        let vp = viewport(160, 90, 1);
+        let mut draw = draw_list(&tris, vp.width, vp.height);
+        let p = prepare(&mut draw, &vp);
+        let job = Weights { setups: &p.setups, at: &at };
+        let runs = each_backend("run_weights_are_the_same_bits_in_every_backend", job);
+        for (name, got) in &runs[1..] {
+            prop_assert_eq!(got, &runs[0].1, "{} against portable", name);
+        }
+        // Portable lanes against the scalar weights of each pixel centre: the same
+        // operations on the same values (`x0 + j + ½` is exact), so the same bits.
+        let mut k = 0;
+        for s in &p.setups {
+            for &(px, py) in &at {
+                let lanes = &runs[0].1[k..k + 32];
+                k += 32;
+                for j in 0..8 {
+                    let w = perspective_weights(s, (px + j) as f32 + 0.5, py as f32 + 0.5);
+                    let mu: [u32; 3] = std::array::from_fn(|c| lanes[8 * (c + 1) + j as usize]);
+                    prop_assert_eq!(mu, w.map(f32::to_bits), "pixel ({}, {})", px + j, py);
                 }
             }
         }

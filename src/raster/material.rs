@@ -46,6 +46,7 @@
 use glam::{Vec2, Vec3, Vec4};
 
 use crate::texture::{Sampler, Texture, UvLanes, UvTransform};
+use crate::simd::{Isa, Portable};
 
 /// How a surface's alpha is used (glTF `alphaMode`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -198,7 +199,7 @@ impl Material {
     pub fn base_and_emit(&self, a: &Attributes, textures: &[Texture]) -> (Vec4, Vec3) {
         let a = AttributeLanes::from(a);
         let (mut base, mut emit) = ([[0.0; 1]; 4], [[0.0; 1]; 3]);
-        self.base_and_emit_lanes(&a, textures, 1, &mut base, &mut emit);
+        self.base_and_emit_lanes(Portable, &a, textures, 1, &mut base, &mut emit);
         (
             Vec4::from_array(base.map(|c| c[0])),
             Vec3::from_array(emit.map(|c| c[0])),
@@ -209,7 +210,7 @@ impl Material {
     #[must_use]
     pub fn alpha_at(&self, a: &Attributes, textures: &[Texture]) -> f32 {
         let mut base = [[0.0; 1]; 4];
-        self.base_lanes(&AttributeLanes::from(a), textures, 1, &mut base);
+        self.base_lanes(Portable, &AttributeLanes::from(a), textures, 1, &mut base);
         base[3][0]
     }
 }
@@ -291,29 +292,31 @@ impl Material {
     /// `count` of `N` shading points side by side (the module docs' formulas, lane by lane).
     /// Lanes past `count` hold anything.
     #[inline(always)]
-    pub(super) fn base_and_emit_lanes<const N: usize, const C: usize>(
+    pub(super) fn base_and_emit_lanes<I: Isa, const N: usize, const C: usize>(
         &self,
+        isa: I,
         a: &AttributeLanes<N>,
         textures: &[Texture],
         count: usize,
         base: &mut [[f32; N]; C],
         emit: &mut [[f32; N]; 3],
     ) {
-        self.base_lanes(a, textures, count, base);
+        self.base_lanes(isa, a, textures, count, base);
         for c in 0..3 {
             emit[c] = [self.emissive[c]; N];
         }
         if let Some(t) = &self.emissive_texture {
             if self.emissive != Vec3::ZERO {
-                sample_lanes(t, a, textures, count, emit);
+                sample_lanes(isa, t, a, textures, count, emit);
             }
         }
     }
 
     /// The first `C` channels of the base: `color_factor · vertex colour · texture`.
     #[inline(always)]
-    fn base_lanes<const N: usize, const C: usize>(
+    fn base_lanes<I: Isa, const N: usize, const C: usize>(
         &self,
+        isa: I,
         a: &AttributeLanes<N>,
         textures: &[Texture],
         count: usize,
@@ -331,7 +334,7 @@ impl Material {
             }
         }
         if let Some(t) = &self.base_texture {
-            sample_lanes(t, a, textures, count, base);
+            sample_lanes(isa, t, a, textures, count, base);
         }
     }
 }
@@ -340,7 +343,8 @@ impl Material {
 /// set it names, after its transform, at the level of detail of the transformed
 /// derivatives. A texture index past the table reads white (`x · 1 = x`: nothing to do).
 #[inline(always)]
-fn sample_lanes<const N: usize, const C: usize>(
+fn sample_lanes<I: Isa, const N: usize, const C: usize>(
+    isa: I,
     t: &TextureRef,
     a: &AttributeLanes<N>,
     textures: &[Texture],
@@ -353,9 +357,9 @@ fn sample_lanes<const N: usize, const C: usize>(
     let uv = &a.uv[usize::from(t.tex_coord.min(1))];
     let mut s = [[0.0; N]; C];
     if t.transform.is_identity() {
-        tex.sample_lanes(&t.sampler, uv, count, &mut s);
+        tex.sample_lanes(isa, &t.sampler, uv, count, &mut s);
     } else {
-        tex.sample_lanes(&t.sampler, &t.transform.apply_lanes(uv), count, &mut s);
+        tex.sample_lanes(isa, &t.sampler, &t.transform.apply_lanes(uv), count, &mut s);
     }
     for c in 0..C {
         for j in 0..N {

@@ -9,6 +9,7 @@ use glam::{DVec4, Vec2, Vec3, Vec4};
 
 use super::*;
 use crate::output::Image;
+use crate::simd::{Isa, Portable};
 use crate::texture::{srgb_to_linear, ColorSpace, Filter, Sampler, Texture, UvTransform, Wrap};
 
 fn viewport(w: u32, h: u32, samples: u32) -> Viewport {
@@ -472,7 +473,7 @@ fn runs_of_textured_pixels_equal_the_per_pixel_surface_bit_for_bit() {
             for px0 in (5..50).step_by(7) {
                 let run = super::setup::RUN;
                 // Both slots, in turn (they share the loaded triangle).
-                let got = *corners.lanes((px0 + py) as usize % 2, s, px0, py, run, &d);
+                let got = *corners.lanes(Portable, (px0 + py) as usize % 2, s, px0, py, run, &d);
                 for j in 0..run {
                     let x = (px0 + j as i32) as f32 + 0.5;
                     let want = s.surface(x, py as f32 + 0.5, &d);
@@ -586,13 +587,13 @@ fn queued_edge_surfaces_shade_to_the_bits_of_the_per_point_surface() {
         let w = 0.25 * (1 + k % 4) as f32;
         s.queue(id as u32, px, py, &d, &mut terms, &mut queued, k, w);
         whole.push(&s.surface(px, py, &d), k, w);
-        if queued.is_full::<true>() {
-            queued.flush::<true>(&sh, &mut got, &d);
-            whole.flush::<true>(&sh, &mut want, &d);
+        if queued.is_full(<Portable as Isa>::GROUP) {
+            queued.flush(Portable, &sh, &mut got, &d);
+            whole.flush(Portable, &sh, &mut want, &d);
         }
     }
-    queued.flush::<true>(&sh, &mut got, &d);
-    whole.flush::<true>(&sh, &mut want, &d);
+    queued.flush(Portable, &sh, &mut got, &d);
+    whole.flush(Portable, &sh, &mut want, &d);
     let bits = |v: &Vec<[f32; 3]>| v.iter().map(|c| c.map(f32::to_bits)).collect::<Vec<_>>();
     assert_eq!(bits(&got), bits(&want));
     // Not all black: the points were inside the triangles and lit.

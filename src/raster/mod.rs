@@ -7,13 +7,14 @@
 //!   clip.rs      homogeneous clipping, back-face culling
 //!   setup.rs     projection, snapping, top-left rule, gradients, interpolation
 //!   tile.rs      binning and the half-space tile rasterizer (visibility buffer)
-//!   shade.rs     Blinn-Phong, scalar and eight-lane SIMD side by side
+//!   shade/       Blinn-Phong: the scalar oracle, the one lane kernel, the edge batch
 //!   resolve.rs   per-pixel shading of distinct triangles, averaging, rounding
 //!   dispatch.rs  runtime sample count → const-generic instance
-//!   cpu.rs       runtime instruction set: the tile loop's AVX2 and AVX-512 instances
 //!   reuse.rs     a frame's buffers kept by its thread for the next frame
 //! overlay.rs   motion paths over the frame: depth-tested, antialiased, a dot per frame, keys
 //! ```
+//!
+//! The instruction set the tile loop runs with, and its lane types, are `crate::simd`'s.
 //!
 //! Conventions: the camera looks along its local `−z`; OpenGL-style clip space; pixel
 //! `(px, py)` has its origin top-left and its single sample at `(px + ½, py + ½)`; colours
@@ -25,7 +26,6 @@
 mod clip;
 #[cfg(test)]
 mod coverage_tests;
-pub(crate) mod cpu;
 mod dispatch;
 mod draw;
 mod light;

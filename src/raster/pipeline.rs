@@ -23,7 +23,6 @@
 //!
 //! Depth is `1/w` (`1/distance` along the view axis), which is affine in screen space and
 //! keeps its precision far away (larger is nearer); geometry beyond `far` is clipped.
-
 //!
 //! # Stages
 //!
@@ -32,18 +31,33 @@
 //! clip.rs      homogeneous clipping against near, far and the guard band; back-face culling
 //! setup.rs     projection, snapping, orientation, top-left bias, gradients, interpolation
 //! tile.rs      binning into tiles; the half-space tile rasterizer and its visibility buffer
-//! shade.rs     Blinn-Phong: scalar reference and eight-lane SIMD batches
+//! shade/       Blinn-Phong: the scalar reference, the one lane kernel, the edge batch
 //! resolve.rs   per pixel: shade distinct triangles, average by sample share, round to 8 bits
 //! dispatch.rs  runtime sample count → const-generic instance
-//! cpu.rs       runtime instruction set: the tile loop's AVX2 and AVX-512 instances
 //! pipeline.rs  this driver: rows of tiles in parallel, and the test hooks
 //! ```
+//!
+//! The instruction set is a type parameter of the tile loop ([`crate::simd::Isa`]), picked
+//! once per process by [`crate::simd::dispatch`]: a band of tiles runs as a
+//! [`WithIsa`] job, compiled for each instruction set and inlined whole into it, so no
+//! kernel asks the CPU what it has. The per-ISA shapes (four shading sets side by side
+//! with AVX-512, two elsewhere; coverage four pixels at a time) follow the lane types.
+//!
+//! # Where a new shading input goes
+//!
+//! A per-point input (a texture channel, a tangent, a material term) is a field of
+//! `Lanes` (`shade/mod.rs`) — filled by the run path in `setup.rs` (`Corners::lanes`) and by
+//! the edge batch (`shade/batch.rs`) — and, for the scalar oracle, of `Surface`. A
+//! per-frame input (an environment, a tone map) is a field of `Shading`. The term itself
+//! is written once, in `shade/kernel.rs`, as lane arithmetic over [`crate::simd::F32s`],
+//! with its scalar form in `shade/mod.rs`'s `blinn_phong`; an operation the lane types lack
+//! is added to `F32s` and each backend of `crate::simd`, where the tests compare the
+//! backends bit for bit.
 
 #[cfg(test)]
 use glam::Vec3;
 use rayon::prelude::*;
 
-use super::cpu;
 use super::dispatch::dispatch_samples;
 use super::draw::{DrawList, Viewport};
 use super::resolve::{resolve_tile, store_pixel};
@@ -54,6 +68,7 @@ use super::shade::{Batch, Shading};
 use super::tile::for_each_tile;
 use super::tile::{draw_tile, prepare, tile_rect, Prepared, BACKGROUND, TILE};
 use crate::output::{Image, PixelFormat};
+use crate::simd::{self, Isa, WithIsa};
 
 fn rasterize_n<const S: usize>(
     draw: &mut DrawList,
@@ -107,28 +122,22 @@ fn rasterize_n<const S: usize>(
                     pixels: band,
                     depth_out: depth_band,
                 };
-                #[cfg(target_arch = "x86_64")]
+                let job = BandJob::<S> {
+                    draw,
+                    p: &p,
+                    vp,
+                    sh,
+                    band,
+                    b: &mut bufs,
+                };
+                // The sample counts of the standard patterns run with the widest
+                // instruction set the CPU has; the others with the portable one (fewer
+                // instances of the tile loop to compile).
                 if matches!(S, 1 | 2 | 4 | 8) {
-                    match cpu::isa() {
-                        #[allow(unsafe_code)]
-                        // SAFETY: a `target_feature` function needs only the CPU to have
-                        // the features, and `cpu::isa()` is `Avx512` only after
-                        // `is_x86_feature_detected!` found AVX2 and AVX-512 F, BW, DQ, VL.
-                        cpu::Isa::Avx512 => unsafe {
-                            band_tiles_avx512::<S>(draw, &p, vp, sh, band, &mut bufs);
-                            return;
-                        },
-                        #[allow(unsafe_code)]
-                        // SAFETY: as above; `Avx2` only after
-                        // `is_x86_feature_detected!("avx2")`.
-                        cpu::Isa::Avx2 => unsafe {
-                            band_tiles_avx2::<S>(draw, &p, vp, sh, band, &mut bufs);
-                            return;
-                        },
-                        cpu::Isa::Portable => {}
-                    }
+                    simd::dispatch(job);
+                } else {
+                    job.run(simd::Portable);
                 }
-                band_tiles::<S, false>(draw, &p, vp, sh, band, &mut bufs);
             },
         );
     p.recycle();
@@ -157,14 +166,33 @@ struct TileBuffers<'a> {
     batch: &'a mut Batch,
 }
 
-/// Rasterizes, shades and resolves the tiles of one band, left to right. Inlined whole into
-/// its caller, so that its AVX2 and AVX-512 instances ([`band_tiles_avx2`],
-/// [`band_tiles_avx512`]) compile all of it for their instruction sets. `WIDE`, in the
-/// AVX-512 instance only, shapes the work for 512-bit registers: coverage four pixels at a
-/// time, runs shaded four at a time, batches of four sets (the AVX2 instance, whose kernel
-/// holds a pair, is slower with the last two); the same bytes either way.
+/// One band's work for [`simd::dispatch`], which runs it with an instruction set.
+struct BandJob<'a, 'b, const S: usize> {
+    draw: &'a DrawList,
+    p: &'a Prepared,
+    vp: &'a Viewport,
+    sh: &'a Shading,
+    band: Band<'a>,
+    b: &'a mut TileBuffers<'b>,
+}
+
+impl<const S: usize> WithIsa for BandJob<'_, '_, S> {
+    type Out = ();
+    /// [`band_tiles`], inlined whole, so that each instruction set's instance compiles all
+    /// of it for its registers.
+    #[inline(always)]
+    fn run<I: Isa>(self, isa: I) {
+        band_tiles::<S, I>(isa, self.draw, self.p, self.vp, self.sh, self.band, self.b);
+    }
+}
+
+/// Rasterizes, shades and resolves the tiles of one band, left to right, with instruction
+/// set `isa`. Its shapes follow the lane types: where the shading register holds two sets
+/// (AVX-512), runs are shaded four at a time, batches hold four sets and coverage is
+/// tested four pixels at a time; the same bytes either way.
 #[inline(always)]
-fn band_tiles<const S: usize, const WIDE: bool>(
+fn band_tiles<const S: usize, I: Isa>(
+    isa: I,
     draw: &DrawList,
     p: &Prepared,
     vp: &Viewport,
@@ -183,12 +211,13 @@ fn band_tiles<const S: usize, const WIDE: bool>(
             fill_tile(tile, width, bg, band.pixels);
             continue;
         }
-        draw_tile::<S, WIDE>(&p.setups, &p.bins[bin], tile, vp, b.depth, b.ids, draw);
+        draw_tile::<S, I>(isa, &p.setups, &p.bins[bin], tile, vp, b.depth, b.ids, draw);
         if !band.depth_out.is_empty() {
             eye_depth::<S>(tile, band.ty, width, vp, b.depth, band.depth_out);
         }
         let blend = &p.blend_bins[bin];
-        resolve_tile::<S, WIDE>(
+        resolve_tile::<S, I>(
+            isa,
             draw,
             &p.setups,
             tile,
@@ -225,35 +254,6 @@ fn fill_tile(tile: [i32; 4], width: usize, rgb: [u8; 3], pixels: &mut [u8]) {
         let row = (py * width + tile[0] as usize) * 3;
         pixels[row..row + tw * 3].copy_from_slice(&line[..tw * 3]);
     }
-}
-
-/// [`band_tiles`] compiled for AVX2 (module [`cpu`]): the same code, inlined whole.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn band_tiles_avx2<const S: usize>(
-    draw: &DrawList,
-    p: &Prepared,
-    vp: &Viewport,
-    sh: &Shading,
-    band: Band<'_>,
-    b: &mut TileBuffers<'_>,
-) {
-    band_tiles::<S, false>(draw, p, vp, sh, band, b);
-}
-
-/// [`band_tiles`] compiled for AVX2 and AVX-512 (module [`cpu`]): the same code, inlined
-/// whole.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
-fn band_tiles_avx512<const S: usize>(
-    draw: &DrawList,
-    p: &Prepared,
-    vp: &Viewport,
-    sh: &Shading,
-    band: Band<'_>,
-    b: &mut TileBuffers<'_>,
-) {
-    band_tiles::<S, true>(draw, p, vp, sh, band, b);
 }
 
 /// One tile's per-pixel eye depth: the nearest depth `z = max_k z_k` over the pixel's

@@ -23,10 +23,9 @@
 
 use super::draw::{DrawList, Viewport};
 use super::setup::{Corners, Setup, TermsCache, RUN, SLOTS};
-use super::shade::{
-    blinn_phong, group, shade_lanes, shade_lanes2, shade_lanes4, Batch, Shading, L,
-};
+use super::shade::{blinn_phong, shade_lanes, shade_lanes2, shade_lanes4, Batch, Shading};
 use super::tile::{covered, BACKGROUND, TILE};
+use crate::simd::{Isa, StoreRun, L};
 use crate::texture::ENCODE8;
 
 /// `round(255 · c)` for `c` in [0, 1] (NaN as 0): `⌊x⌋` of `x = clamp(c, 0, 1)·255 + ½`,
@@ -56,12 +55,13 @@ fn to8_reference(c: f32) -> u8 {
 }
 
 /// Shades and resolves one tile into `pixels` (RGB8, the band of image rows the tile is in).
-/// (Inlined into the band loop, for its AVX2 and AVX-512 instances.) `WIDE` (the AVX-512
-/// instance) shades runs four at a time and fills batches of four sets; else pairs and two
-/// sets: the same colours, bit for bit.
+/// (Inlined into the band loop, for each instruction set's instance.) Runs are shaded and
+/// batches filled [`Isa::GROUP`] sets at a time: four where the shading register holds two
+/// sets (AVX-512), else pairs: the same colours, bit for bit.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
+pub(super) fn resolve_tile<const S: usize, I: Isa>(
+    isa: I,
     draw: &DrawList,
     setups: &[Setup],
     tile: [i32; 4],
@@ -77,13 +77,13 @@ pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
     let offsets: [(f32, f32); S] = std::array::from_fn(|k| vp.pattern.offset(k));
     let bg = sh.background.to_array();
     let tw = (tile[2] - tile[0]) as usize;
-    // Runs are shaded in groups, four with `WIDE` (`shade_lanes4`, two 512-bit registers
-    // side by side) and else pairs (`shade_lanes2`): the k-th of a group is interpolated
-    // into slot k of `corners`, and waits, with its length and first pixel, in `pending`.
+    // Runs are shaded in groups of `I::GROUP`, four (`shade_lanes4`, two 512-bit registers
+    // side by side) or pairs (`shade_lanes2`): the k-th of a group is interpolated into
+    // slot k of `corners`, and waits, with its length and first pixel, in `pending`.
     let mut corners = Corners::new();
     let mut pending = [(0usize, 0usize); SLOTS];
     let mut waiting = 0;
-    let group = group::<WIDE>();
+    let group = I::GROUP;
     let mut terms = TermsCache::new();
     let full = |local: usize| {
         let samples = &ids[local * S..local * S + S];
@@ -112,19 +112,19 @@ pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
                 let n = run_length::<S>(ids, local, first, (tile[2] - px) as usize);
                 let s = &setups[first as usize];
                 corners.load(first, s, draw);
-                corners.lanes(waiting, s, px, py, n, draw);
+                corners.lanes(isa, waiting, s, px, py, n, draw);
                 pending[waiting] = (n, target);
                 waiting += 1;
                 if waiting == group {
-                    if WIDE {
+                    if group == SLOTS {
                         let used = pending.map(|(n, _)| n);
-                        let cols =
-                            shade_lanes4(std::array::from_fn(|k| corners.shaded(k)), used, sh);
+                        let sets = std::array::from_fn(|k| corners.shaded(k));
+                        let cols = shade_lanes4(isa, sets, used, sh);
                         for (col, (n, target)) in cols.iter().zip(pending) {
-                            put_run(col, n, &mut acc[target..]);
+                            put_run(isa, col, n, &mut acc[target..]);
                         }
                     } else {
-                        shade_waiting(&corners, &pending[..group], sh, acc);
+                        shade_waiting(isa, &corners, &pending[..group], sh, acc);
                     }
                     waiting = 0;
                 }
@@ -160,8 +160,8 @@ pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
                         let s = &setups[id as usize];
                         let (x, y) = (px as f32 + cx / n, py as f32 + cy / n);
                         s.queue(id, x, y, draw, &mut terms, batch, target, w);
-                        if batch.is_full::<WIDE>() {
-                            batch.flush::<WIDE>(sh, acc, draw);
+                        if batch.is_full(group) {
+                            batch.flush(isa, sh, acc, draw);
                         }
                     }
                 }
@@ -169,8 +169,8 @@ pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
             px += 1;
         }
     }
-    shade_waiting(&corners, &pending[..waiting], sh, acc);
-    batch.flush::<WIDE>(sh, acc, draw);
+    shade_waiting(isa, &corners, &pending[..waiting], sh, acc);
+    batch.flush(isa, sh, acc, draw);
     if !blend_bin.is_empty() {
         blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
     }
@@ -178,12 +178,17 @@ pub(super) fn resolve_tile<const S: usize, const WIDE: bool>(
 }
 
 // A group of runs fills slots of `corners`.
-const _: () = assert!(group::<true>() <= SLOTS && group::<false>() <= SLOTS);
+const _: () = assert!(<crate::simd::Portable as Isa>::GROUP <= SLOTS);
+#[cfg(target_arch = "x86_64")]
+const _: () = assert!(
+    <crate::simd::Avx2 as Isa>::GROUP <= SLOTS && <crate::simd::Avx512 as Isa>::GROUP <= SLOTS
+);
 
 /// Shades the runs waiting in `pending` (run k in slot k of `corners`: its length and first
 /// pixel) in pairs, and a last one alone, and puts their colours into `acc`.
 #[inline(always)]
-fn shade_waiting(
+fn shade_waiting<I: Isa>(
+    isa: I,
     corners: &Corners,
     pending: &[(usize, usize)],
     sh: &Shading,
@@ -194,12 +199,12 @@ fn shade_waiting(
         let ((n, target), shaded) = (pending[k], corners.shaded(k));
         if k + 1 < pending.len() {
             let (n1, target1) = pending[k + 1];
-            let [a, b] = shade_lanes2([shaded, corners.shaded(k + 1)], [n, n1], sh);
-            put_run(&a, n, &mut acc[target..]);
-            put_run(&b, n1, &mut acc[target1..]);
+            let [a, b] = shade_lanes2(isa, [shaded, corners.shaded(k + 1)], [n, n1], sh);
+            put_run(isa, &a, n, &mut acc[target..]);
+            put_run(isa, &b, n1, &mut acc[target1..]);
             k += 2;
         } else {
-            put_run(&shade_lanes(shaded, n, sh), n, &mut acc[target..]);
+            put_run(isa, &shade_lanes(isa, shaded, n, sh), n, &mut acc[target..]);
             k += 1;
         }
     }
@@ -240,67 +245,16 @@ fn run_length<const S: usize>(ids: &[u32], local: usize, first: u32, max: usize)
 }
 
 /// Writes the colours of a run of `n` pixels (channels by lane) into its pixels, the
-/// first `n` of `out`, `[r, g, b]` each; a full run with AVX2 as three stores.
+/// first `n` of `out`, `[r, g, b]` each; a full run by the instruction set's run store
+/// ([`StoreRun`]).
 #[inline(always)]
-fn put_run(col: &[L; 3], n: usize, out: &mut [[f32; 3]]) {
-    #[cfg(target_arch = "x86_64")]
-    if n == RUN && super::cpu::avx2() {
-        #[allow(unsafe_code)]
-        // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
-        // `cpu::avx2()` is true only after `is_x86_feature_detected!("avx2")`.
-        unsafe {
-            store_run_avx2(col, &mut out[..RUN]);
-        }
+fn put_run<I: Isa>(isa: I, col: &[L; 3], n: usize, out: &mut [[f32; 3]]) {
+    if let Some(run) = out.first_chunk_mut::<RUN>().filter(|_| n == RUN) {
+        I::F8::store_rgb(isa.f8(), col, run);
         return;
     }
     for (j, o) in out[..n].iter_mut().enumerate() {
         *o = [col[0][j], col[1][j], col[2][j]];
-    }
-}
-
-/// A full run of [`put_run`] as three 256-bit stores: the eight lanes of each channel permuted into
-/// their places in the interleaved `r g b` sequence and blended (the compiler, given the
-/// loop, moved the 24 values one or two at a time).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn store_run_avx2(col: &[L; 3], out: &mut [[f32; 3]]) {
-    use std::arch::x86_64::*;
-    assert_eq!(out.len(), RUN);
-    #[allow(unsafe_code)]
-    // SAFETY: `col` is three arrays of eight `f32`s, and `out` 24 contiguous `f32`s (its
-    // length is checked): what the unaligned loads and stores read and write.
-    unsafe {
-        let [r, g, b] = col.each_ref().map(|c| _mm256_loadu_ps(c.as_ptr()));
-        let idx = |a: [i32; 8]| _mm256_setr_epi32(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
-        let perm = |v: __m256, a: [i32; 8]| _mm256_permutevar8x32_ps(v, idx(a));
-        // Output k holds floats 8k..8k+8 of r0 g0 b0 r1 g1 b1 …; lane j of it is channel
-        // (8k + j) mod 3 of pixel ⌊(8k + j)/3⌋. Blend masks select g (0x92, 0x24, 0x49) and
-        // b (0x24, 0x49, 0x92) lanes.
-        let o0 = _mm256_blend_ps::<0x24>(
-            _mm256_blend_ps::<0x92>(
-                perm(r, [0, 0, 0, 1, 0, 0, 2, 0]),
-                perm(g, [0, 0, 0, 0, 1, 0, 0, 2]),
-            ),
-            perm(b, [0, 0, 0, 0, 0, 1, 0, 0]),
-        );
-        let o1 = _mm256_blend_ps::<0x49>(
-            _mm256_blend_ps::<0x24>(
-                perm(r, [0, 3, 0, 0, 4, 0, 0, 5]),
-                perm(g, [0, 0, 3, 0, 0, 4, 0, 0]),
-            ),
-            perm(b, [2, 0, 0, 3, 0, 0, 4, 0]),
-        );
-        let o2 = _mm256_blend_ps::<0x92>(
-            _mm256_blend_ps::<0x49>(
-                perm(r, [0, 0, 6, 0, 0, 7, 0, 0]),
-                perm(g, [5, 0, 0, 6, 0, 0, 7, 0]),
-            ),
-            perm(b, [0, 5, 0, 0, 6, 0, 0, 7]),
-        );
-        let p = out.as_mut_ptr().cast::<f32>();
-        _mm256_storeu_ps(p, o0);
-        _mm256_storeu_ps(p.add(8), o1);
-        _mm256_storeu_ps(p.add(16), o2);
     }
 }
 
@@ -396,17 +350,39 @@ fn blend_tile<const S: usize>(
 #[cfg(test)]
 mod tests {
     use super::{put_run, to8, to8_reference, RUN};
+    use crate::simd::{each_backend, Isa, WithIsa};
 
-    /// A full run's colours land in their pixels, every channel of every lane in its place
-    /// (24 distinct values), with AVX2 when the CPU has it and with the loop otherwise.
+    /// A run of `n` pixels stored by [`put_run`].
+    #[derive(Clone, Copy)]
+    struct Store(usize);
+
+    impl WithIsa for Store {
+        type Out = [[f32; 3]; RUN];
+        fn run<I: Isa>(self, isa: I) -> Self::Out {
+            let col: [[f32; RUN]; 3] =
+                std::array::from_fn(|c| std::array::from_fn(|j| (10 * j + c) as f32));
+            let mut out = [[-1.0f32; 3]; RUN];
+            put_run(isa, &col, self.0, &mut out);
+            out
+        }
+    }
+
+    /// A run's colours land in their pixels, every channel of every lane in its place (24
+    /// distinct values), and a partial run's only in its first pixels: with every backend's
+    /// run store the CPU has.
     #[test]
     fn store_run_interleaves_channels_by_pixel() {
-        let col: [[f32; RUN]; 3] =
-            std::array::from_fn(|c| std::array::from_fn(|j| (10 * j + c) as f32));
-        let mut out = [[-1.0f32; 3]; RUN];
-        put_run(&col, RUN, &mut out);
-        for (j, px) in out.iter().enumerate() {
-            assert_eq!(*px, [0, 1, 2].map(|c| (10 * j + c) as f32), "pixel {j}");
+        for n in [RUN, 5, 1] {
+            for (name, out) in each_backend("store_run_interleaves_channels_by_pixel", Store(n)) {
+                for (j, px) in out.iter().enumerate() {
+                    let want = if j < n {
+                        [0, 1, 2].map(|c| (10 * j + c) as f32)
+                    } else {
+                        [-1.0; 3]
+                    };
+                    assert_eq!(*px, want, "{name}: run of {n}, pixel {j}");
+                }
+            }
         }
     }
 

@@ -5,8 +5,11 @@ use glam::Vec2;
 
 use super::draw::{DrawList, Vertex, Viewport};
 use super::material::{AttributeLanes, Attributes, Material};
-use super::shade::{Batch, Lanes, Surface, L, LANES};
+use std::ops::{Add, Div, Mul, Sub};
+
+use super::shade::{Batch, Lanes, Surface};
 use crate::limits::MAX_SIDE;
+use crate::simd::{F32s, Isa, LANES};
 use crate::texture::UvLanes;
 
 /// Sub-pixel bits of the fixed-point vertex positions: a vertex snaps to 1/4096 px.
@@ -216,20 +219,33 @@ pub(super) fn snap(
 /// `μ_i = (λ_i / w_i) / Σ_j (λ_j / w_j)` with `λ` the screen-space barycentrics.
 #[cfg(test)]
 pub(super) fn perspective_weights(s: &Setup, x: f32, y: f32) -> [f32; 3] {
-    perspective(s, x, y).0
+    perspective_at(s, x, y).0
 }
 
 /// [`perspective_weights`] and the `1/Q = 1/Σ_j (λ_j / w_j)` they divide by (which the
-/// attributes' derivatives need too).
-#[inline]
-fn perspective(s: &Setup, x: f32, y: f32) -> ([f32; 3], f32) {
-    let (dx, dy) = (x - s.origin[0], y - s.origin[1]);
-    let l1 = s.l1[0] * dx + s.l1[1] * dy;
-    let l2 = s.l2[0] * dx + s.l2[1] * dy;
-    let l0 = 1.0 - l1 - l2;
-    let q = [l0 * s.iw[0], l1 * s.iw[1], l2 * s.iw[2]];
-    let inv = 1.0 / (q[0] + q[1] + q[2]);
+/// attributes' derivatives need too), at `(dx, dy)` from the setup's origin, for one point
+/// (`T = f32`) or a lane of each (`splat` makes a `T` of a number).
+#[inline(always)]
+fn perspective<T>(s: &Setup, dx: T, dy: f32, splat: impl Fn(f32) -> T) -> ([T; 3], T)
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Div<Output = T>,
+{
+    let l1 = splat(s.l1[0]) * dx + splat(s.l1[1] * dy);
+    let l2 = splat(s.l2[0]) * dx + splat(s.l2[1] * dy);
+    let l0 = splat(1.0) - l1 - l2;
+    let q = [
+        l0 * splat(s.iw[0]),
+        l1 * splat(s.iw[1]),
+        l2 * splat(s.iw[2]),
+    ];
+    let inv = splat(1.0) / (q[0] + q[1] + q[2]);
     (q.map(|q| q * inv), inv)
+}
+
+/// [`perspective`] at pixel position `(x, y)`.
+#[inline]
+fn perspective_at(s: &Setup, x: f32, y: f32) -> ([f32; 3], f32) {
+    perspective(s, x - s.origin[0], y - s.origin[1], |x| x)
 }
 
 impl Setup {
@@ -240,7 +256,7 @@ impl Setup {
     #[inline(always)]
     pub(super) fn surface(&self, x: f32, y: f32, draw: &DrawList) -> Surface {
         let m = &draw.materials[self.material as usize];
-        let (mu, inv_q) = perspective(self, x, y);
+        let (mu, inv_q) = perspective_at(self, x, y);
         let vs = self.v.map(|k| &draw.vertices[k as usize]);
         let (position, normal) = self.position_normal(vs, mu);
         if !m.reads_attributes() {
@@ -281,7 +297,7 @@ impl Setup {
         weight: f32,
     ) {
         let m = &draw.materials[self.material as usize];
-        let (mu, inv_q) = perspective(self, x, y);
+        let (mu, inv_q) = perspective_at(self, x, y);
         let vs = self.v.map(|k| &draw.vertices[k as usize]);
         let (position, normal) = self.position_normal(vs, mu);
         if !m.reads_attributes() {
@@ -304,7 +320,7 @@ impl Setup {
             return true;
         };
         let m: &Material = &draw.materials[self.material as usize];
-        let (mu, inv_q) = perspective(self, x, y);
+        let (mu, inv_q) = perspective_at(self, x, y);
         let vs = self.v.map(|k| &draw.vertices[k as usize]);
         let alpha = if m.reads_attributes() {
             m.alpha_at(&AttributeTerms::new(self, vs).at(mu, inv_q), &draw.textures)
@@ -471,113 +487,38 @@ impl TermsCache {
 }
 
 /// `(v₀·μ₀ + v₁·μ₁ + v₂·μ₂)·f` per lane: one channel of a vertex attribute interpolated
-/// with the weights `mu`, in the operation order of [`Setup::surface`] (`f` is 1 or −1, exact).
+/// with the weights `mu`, in the operation order of [`Setup::surface`] (`f` is 1 or −1,
+/// exact).
 #[inline(always)]
-fn weigh(v: [f32; 3], mu: &[L; 3], f: f32) -> L {
-    std::array::from_fn(|j| (v[0] * mu[0][j] + v[1] * mu[1][j] + v[2] * mu[2][j]) * f)
+fn weigh<V: F32s>(t: V::Token, v: [f32; 3], mu: &[V; 3], f: f32) -> V {
+    let s = |x| V::splat(t, x);
+    (s(v[0]) * mu[0] + s(v[1]) * mu[1] + s(v[2]) * mu[2]) * s(f)
 }
 
 /// The perspective weights `μ_k` and `1/Q` of a run's pixel centres `(x0 + j + ½, y)`:
-/// [`perspective`] lane by lane.
+/// [`perspective`] lane by lane (the row terms `l·dy`, the same in every lane, computed
+/// once: the same values).
 #[inline(always)]
-pub(super) fn weights(s: &Setup, x0: f32, y: f32, mu: &mut [L; 3], inv_q: &mut L) {
-    for j in 0..RUN {
-        let (m, inv) = perspective(s, (x0 + j as f32) + 0.5, y);
-        inv_q[j] = inv;
-        for k in 0..3 {
-            mu[k][j] = m[k];
-        }
-    }
+pub(super) fn weights<V: F32s>(t: V::Token, s: &Setup, x0: f32, y: f32) -> ([V; 3], V) {
+    let dx = V::splat(t, x0) + V::iota(t) + V::splat(t, 0.5) - V::splat(t, s.origin[0]);
+    perspective(s, dx, y - s.origin[1], |x| V::splat(t, x))
 }
 
-/// [`weights`] in AVX registers, written out: the compiler, given the lane loop, vectorises
-/// across the pairs `l1`, `l2` instead of the lanes, with a shuffle for every other
-/// instruction. The same operations (no fused multiply-add; the row terms `l·dy`, the same
-/// in every lane, computed once), so the same bits.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-pub(super) fn weights_avx2(s: &Setup, x0: f32, y: f32, mu: &mut [L; 3], inv_q: &mut L) {
-    use std::arch::x86_64::*;
-    let dy = y - s.origin[1];
-    let set = _mm256_set1_ps;
-    let (c1, c2) = (set(s.l1[1] * dy), set(s.l2[1] * dy));
-    let j = _mm256_setr_ps(0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0);
-    let dx = _mm256_sub_ps(
-        _mm256_add_ps(_mm256_add_ps(set(x0), j), set(0.5)),
-        set(s.origin[0]),
-    );
-    let l1 = _mm256_add_ps(_mm256_mul_ps(set(s.l1[0]), dx), c1);
-    let l2 = _mm256_add_ps(_mm256_mul_ps(set(s.l2[0]), dx), c2);
-    let l0 = _mm256_sub_ps(_mm256_sub_ps(set(1.0), l1), l2);
-    let q0 = _mm256_mul_ps(l0, set(s.iw[0]));
-    let q1 = _mm256_mul_ps(l1, set(s.iw[1]));
-    let q2 = _mm256_mul_ps(l2, set(s.iw[2]));
-    let inv = _mm256_div_ps(set(1.0), _mm256_add_ps(_mm256_add_ps(q0, q1), q2));
-    let store = |out: &mut L, v: __m256| {
-        #[allow(unsafe_code)]
-        // SAFETY: `out` is eight `f32`s, what an unaligned 256-bit store writes.
-        unsafe {
-            _mm256_storeu_ps(out.as_mut_ptr(), v);
-        }
-    };
-    store(inv_q, inv);
-    store(&mut mu[0], _mm256_mul_ps(q0, inv));
-    store(&mut mu[1], _mm256_mul_ps(q1, inv));
-    store(&mut mu[2], _mm256_mul_ps(q2, inv));
-}
-
-/// A run's world positions and normals from its corners' with the weights `mu`, one
-/// channel at a time into a whole lane array ([`weigh`]; written as one loop over channels
-/// and lanes, the compiler vectorises across the three channels instead of the lanes). The
-/// normal is multiplied by `flip` (±1: negation is exact, the bits of `−n`).
+/// A run's world positions and normals from its corners' with the weights `mu`
+/// ([`weigh`]), into `out`. The normal is multiplied by `flip` (±1: negation is exact, the
+/// bits of `−n`).
 #[inline(always)]
-fn interpolate(
+fn interpolate<V: F32s>(
+    t: V::Token,
     world: &[glam::Vec3; 3],
     normal: &[glam::Vec3; 3],
     flip: f32,
-    mu: &[L; 3],
+    mu: &[V; 3],
     out: &mut Lanes,
 ) {
     for c in 0..3 {
-        out.p[c] = weigh(world.map(|v| v[c]), mu, 1.0);
-        out.nrm[c] = weigh(normal.map(|v| v[c]), mu, flip);
-    }
-}
-
-/// [`interpolate`] in AVX registers: the same operations.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[inline]
-fn interpolate_avx2(
-    world: &[glam::Vec3; 3],
-    normal: &[glam::Vec3; 3],
-    flip: f32,
-    mu: &[L; 3],
-    out: &mut Lanes,
-) {
-    use std::arch::x86_64::*;
-    #[allow(unsafe_code)]
-    // SAFETY: `mu` and the channels of `out` are arrays of eight `f32`s, what unaligned
-    // 256-bit loads and stores read and write.
-    unsafe {
-        let m = mu.each_ref().map(|m| _mm256_loadu_ps(m.as_ptr()));
-        let weigh = |v: [f32; 3], f: f32| {
-            let t = _mm256_add_ps(
-                _mm256_add_ps(
-                    _mm256_mul_ps(_mm256_set1_ps(v[0]), m[0]),
-                    _mm256_mul_ps(_mm256_set1_ps(v[1]), m[1]),
-                ),
-                _mm256_mul_ps(_mm256_set1_ps(v[2]), m[2]),
-            );
-            _mm256_mul_ps(t, _mm256_set1_ps(f))
-        };
-        for c in 0..3 {
-            let p = weigh(world.map(|v| v[c]), 1.0);
-            let n = weigh(normal.map(|v| v[c]), flip);
-            _mm256_storeu_ps(out.p[c].as_mut_ptr(), p);
-            _mm256_storeu_ps(out.nrm[c].as_mut_ptr(), n);
-        }
+        weigh(t, world.map(|v| v[c]), mu, 1.0).scatter(|_, l| out.p[c] = l);
+        weigh(t, normal.map(|v| v[c]), mu, flip).scatter(|_, l| out.nrm[c] = l);
     }
 }
 
@@ -661,8 +602,10 @@ impl Corners {
     /// computed once when it is loaded), and its textures sampled lane by lane
     /// ([`Material::base_and_emit_lanes`]): again the bits of [`Setup::surface`].
     #[inline(always)]
-    pub(super) fn lanes(
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn lanes<I: Isa>(
         &mut self,
+        isa: I,
         slot: usize,
         s: &Setup,
         px: i32,
@@ -673,30 +616,13 @@ impl Corners {
         let slot = &mut self.slots[slot];
         let out = &mut slot.lanes;
         let y = py as f32 + 0.5;
-        let mut mu: [L; 3] = [[0.0; RUN]; 3];
-        let mut inv_q: L = [0.0; RUN];
         // `(px + j) as f32`, exactly (both are integers below 2^24), without a conversion
         // per lane.
         let x0 = px as f32;
         let flip = if s.flip { -1.0 } else { 1.0 };
-        #[cfg(target_arch = "x86_64")]
-        if super::cpu::avx2() {
-            #[allow(unsafe_code)]
-            // SAFETY: a `target_feature` function needs only the CPU to have the feature,
-            // and `cpu::avx2()` is true only after `is_x86_feature_detected!("avx2")`.
-            unsafe {
-                weights_avx2(s, x0, y, &mut mu, &mut inv_q);
-                interpolate_avx2(&self.world, &self.normal, flip, &mu, out);
-            }
-        } else {
-            weights(s, x0, y, &mut mu, &mut inv_q);
-            interpolate(&self.world, &self.normal, flip, &mu, out);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            weights(s, x0, y, &mut mu, &mut inv_q);
-            interpolate(&self.world, &self.normal, flip, &mu, out);
-        }
+        let t = isa.f8();
+        let (mu, inv_q) = weights::<I::F8>(t, s, x0, y);
+        interpolate(t, &self.world, &self.normal, flip, &mu, out);
         let m = &draw.materials[self.material as usize];
         if slot.terms != self.material {
             slot.terms = self.material;
@@ -705,8 +631,13 @@ impl Corners {
         }
         if let Some(t) = &self.attributes {
             slot.flat = false;
-            let a = t.lanes(&mu, &inv_q, s.uv_sets, m.vertex_color);
-            m.base_and_emit_lanes(&a, &draw.textures, count, &mut out.albedo, &mut out.emit);
+            let mut weights = ([[0.0; RUN]; 3], [0.0; RUN]);
+            for k in 0..3 {
+                mu[k].scatter(|_, l| weights.0[k] = l);
+            }
+            inv_q.scatter(|_, l| weights.1 = l);
+            let a = t.lanes(&weights.0, &weights.1, s.uv_sets, m.vertex_color);
+            m.base_and_emit_lanes(isa, &a, &draw.textures, count, &mut out.albedo, &mut out.emit);
         } else if !slot.flat {
             slot.flat = true;
             for c in 0..3 {

@@ -6,6 +6,7 @@ use super::clip::setup_all;
 use super::draw::{DrawList, Viewport};
 use super::material::AlphaMode;
 use super::setup::{Setup, ONE, SUB_BITS};
+use crate::simd::{depth_quads, Isa, Quads};
 
 /// Tile side in pixels.
 pub const TILE: usize = 32;
@@ -30,7 +31,7 @@ fn raster_tile<const S: usize, const MASK: bool>(
     depth: &mut [f32],
     ids: &mut [u32],
     draw: &DrawList,
-    wide: bool,
+    wide: Option<Quads>,
 ) {
     let x0 = s.bbox()[0].max(tile[0]);
     let y0 = s.bbox()[1].max(tile[1]);
@@ -164,11 +165,11 @@ trait Coverage<const S: usize>: Copy {
     fn step_y(&mut self);
     /// `n` pixels to the right.
     fn step_n(&mut self, n: usize);
-    /// The coverage as [`quads_avx512`] takes it, where it can.
+    /// The coverage as [`depth_quads`] takes it, where it can.
     fn wide(&self) -> Option<Wide<S>>;
 }
 
-/// A block's coverage at the current pixel for [`quads_avx512`]: every sample inside, or
+/// A block's coverage at the current pixel for [`depth_quads`]: every sample inside, or
 /// the edge functions in wrapping `i32` and their steps by one pixel.
 #[derive(Clone, Copy)]
 enum Wide<const S: usize> {
@@ -314,8 +315,9 @@ struct Block<
     id: u32,
     /// With `MASK`: whether the alpha test passes at sample `k` of pixel `(px, py)`.
     pass: &'a P,
-    /// Whether [`quads_avx512`] may run (the CPU has AVX-512, [`cpu::isa`]).
-    wide: bool,
+    /// The token of [`depth_quads`](crate::simd::depth_quads), where the tile loop runs
+    /// with AVX-512.
+    wide: Option<Quads>,
 }
 
 impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize) -> bool>
@@ -333,7 +335,7 @@ impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize)
         let zcol = &self.zcol[(cx0 - self.x0) as usize..][..n];
         // With AVX-512 at four samples a pixel, the row's first pixels go four at a time
         // (a 512-bit register), the rest as below.
-        let quads = if self.wide && S == 4 && !MASK {
+        let quads = if self.wide.is_some() && S == 4 && !MASK {
             n / 4 * 4
         } else {
             0
@@ -345,18 +347,18 @@ impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize)
             let (dst, _) = depth[base..base + n * S].as_chunks_mut::<S>();
             let (idst, _) = ids[base..base + n * S].as_chunks_mut::<S>();
             let mut done = 0;
-            #[cfg(target_arch = "x86_64")]
-            if quads > 0 {
-                if let Some(w) = row.wide() {
-                    let (d, i) = (&mut dst[..quads], &mut idst[..quads]);
-                    #[allow(unsafe_code)]
-                    // SAFETY: `self.wide` is true only where `cpu::isa()` is `Avx512`, after
-                    // `is_x86_feature_detected!` found AVX2 and AVX-512 F, BW, DQ, VL.
-                    unsafe {
-                        quads_avx512(w, d, i, &zcol[..quads], zr, self.sz, self.id);
-                    }
-                    done = quads;
-                }
+            if let (Some(t), Some(w), true) = (self.wide, row.wide(), quads > 0) {
+                // S is 4 here: the quads' arrays are the pixels' own.
+                let four = |a: &[i32; S]| -> [i32; 4] { std::array::from_fn(|k| a[k]) };
+                let edges = match w {
+                    Wide::Inside => None,
+                    Wide::Edges { e, sx } => Some((e.each_ref().map(four), sx)),
+                };
+                let d = dst[..quads].as_flattened_mut().as_chunks_mut::<4>().0;
+                let i = idst[..quads].as_flattened_mut().as_chunks_mut::<4>().0;
+                let sz = std::array::from_fn(|k| self.sz[k]);
+                depth_quads(t, edges, d, i, &zcol[..quads], zr, &sz, self.id);
+                done = quads;
             }
             let (zcol2, zcol1) = zcol[done..].as_chunks::<2>();
             let (dst2, dst1) = dst[done..].as_chunks_mut::<2>();
@@ -434,87 +436,6 @@ impl<const S: usize, const MASK: bool, Z: Fn(i32) -> f32, P: Fn(i32, i32, usize)
     }
 }
 
-/// [`Block::fill`] of four pixels at a time at four samples a pixel, in 512-bit registers:
-/// `dst` and `idst` are a row's pixels from the coverage `w` on (a multiple of four),
-/// `zcol` their column depth terms. Lane `4g + k` is sample `k` of pixel `g`: the edge
-/// functions there are `e + g·sx` (wrapping, as stepping by one pixel `g` times gives), the
-/// depth `(zcol[g] + zr) + sz[k]`, in that order, and the merges are [`Block::pixels`]'s:
-/// the same values and bits, sixteen lanes an instruction.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
-#[inline]
-fn quads_avx512<const S: usize>(
-    w: Wide<S>,
-    dst: &mut [[f32; S]],
-    idst: &mut [[u32; S]],
-    zcol: &[f32],
-    zr: f32,
-    sz: &[f32; S],
-    id: u32,
-) {
-    use std::arch::x86_64::*;
-    assert!(
-        S == 4 && dst.len().is_multiple_of(4) && idst.len() == dst.len() && zcol.len() == dst.len()
-    );
-    let pixel = _mm512_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
-    let sample = _mm512_setr_epi32(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3);
-    let from4 = |v: [i32; 4]| {
-        _mm512_permutexvar_epi32(
-            sample,
-            _mm512_castsi128_si512(_mm_setr_epi32(v[0], v[1], v[2], v[3])),
-        )
-    };
-    let szv = _mm512_castsi512_ps(from4(std::array::from_fn(|k| sz[k].to_bits() as i32)));
-    let zrv = _mm_set1_ps(zr);
-    let idv = _mm512_set1_epi32(id as i32);
-    // The edge functions at the quad's sixteen samples, and their step by four pixels.
-    let (mut e, step, edges) = match w {
-        Wide::Inside => (
-            [_mm512_setzero_si512(); 3],
-            [_mm512_setzero_si512(); 3],
-            false,
-        ),
-        Wide::Edges { e, sx } => (
-            std::array::from_fn(|i| {
-                let at = from4(std::array::from_fn(|k| e[i][k]));
-                _mm512_add_epi32(at, _mm512_mullo_epi32(pixel, _mm512_set1_epi32(sx[i])))
-            }),
-            std::array::from_fn(|i| _mm512_set1_epi32(sx[i].wrapping_mul(4))),
-            true,
-        ),
-    };
-    let (d4, _) = dst.as_chunks_mut::<4>();
-    let (i4, _) = idst.as_chunks_mut::<4>();
-    let (z4, _) = zcol.as_chunks::<4>();
-    for ((d, i), z) in d4.iter_mut().zip(i4).zip(z4) {
-        let (dp, ip) = (d.as_mut_ptr().cast::<f32>(), i.as_mut_ptr().cast::<i32>());
-        #[allow(unsafe_code)]
-        // SAFETY: `d` and `i` are four pixels of four samples, sixteen `f32`s and `u32`s,
-        // and `z` four `f32`s: what the unaligned loads and stores read and write.
-        unsafe {
-            let zq = _mm_add_ps(_mm_loadu_ps(z.as_ptr()), zrv);
-            let depth = _mm512_add_ps(
-                _mm512_permutexvar_ps(pixel, _mm512_castps128_ps512(zq)),
-                szv,
-            );
-            let cover = if edges {
-                // Inside where the sign bits of all three are clear.
-                !_mm512_movepi32_mask(_mm512_or_si512(_mm512_or_si512(e[0], e[1]), e[2]))
-            } else {
-                u16::MAX
-            };
-            let od = _mm512_loadu_ps(dp);
-            let win = _mm512_mask_cmp_ps_mask::<_CMP_GT_OQ>(cover, depth, od);
-            _mm512_storeu_ps(dp, _mm512_mask_blend_ps(win, od, depth));
-            let oi = _mm512_loadu_si512(ip.cast());
-            _mm512_storeu_si512(ip.cast(), _mm512_mask_blend_epi32(win, oi, idv));
-        }
-        for j in 0..3 {
-            e[j] = _mm512_add_epi32(e[j], step[j]);
-        }
-    }
-}
-
 /// Runs the tile loop, calling `resolve` with each tile's rectangle and visibility buffer.
 #[cfg(test)]
 pub(super) fn for_each_tile<const S: usize>(
@@ -522,6 +443,7 @@ pub(super) fn for_each_tile<const S: usize>(
     vp: &Viewport,
     mut resolve: impl FnMut(&DrawList, &[Setup], [i32; 4], &[u32]),
 ) {
+    use crate::simd::Portable;
     let p = prepare(draw, vp);
     let mut depth = vec![0f32; TILE * TILE * S];
     let mut ids = vec![BACKGROUND; TILE * TILE * S];
@@ -529,7 +451,9 @@ pub(super) fn for_each_tile<const S: usize>(
         for tx in 0..p.tiles_x {
             let tile = tile_rect(tx, ty, vp);
             let bin = &p.bins[ty * p.tiles_x + tx];
-            draw_tile::<S, false>(&p.setups, bin, tile, vp, &mut depth, &mut ids, draw);
+            draw_tile::<S, _>(
+                Portable, &p.setups, bin, tile, vp, &mut depth, &mut ids, draw,
+            );
             resolve(draw, &p.setups, tile, &ids);
         }
     }
@@ -688,11 +612,12 @@ pub(super) fn tile_rect(tx: usize, ty: usize, vp: &Viewport) -> [i32; 4] {
 }
 
 /// Clears a tile's visibility buffer and rasterizes its triangles, in draw-list order.
-/// (Inlined into the band loop, for its AVX2 and AVX-512 instances.) With `WIDE` (the
-/// AVX-512 instance), and where [`cpu::isa`](super::cpu::isa) is `Avx512`, four pixels at a
-/// time ([`quads_avx512`]); the same depths and visibility either way.
+/// (Inlined into the band loop, for each instruction set's instance.) With AVX-512, four
+/// pixels at a time ([`depth_quads`]); the same depths and visibility either way.
 #[inline(always)]
-pub(super) fn draw_tile<const S: usize, const WIDE: bool>(
+#[allow(clippy::too_many_arguments)]
+pub(super) fn draw_tile<const S: usize, I: Isa>(
+    isa: I,
     setups: &[Setup],
     bin: &[u32],
     tile: [i32; 4],
@@ -704,10 +629,7 @@ pub(super) fn draw_tile<const S: usize, const WIDE: bool>(
     depth.fill(0.0);
     ids.fill(BACKGROUND);
     let pattern = &vp.pattern.fixed;
-    #[cfg(target_arch = "x86_64")]
-    let wide = WIDE && super::cpu::isa() == super::cpu::Isa::Avx512;
-    #[cfg(not(target_arch = "x86_64"))]
-    let wide = false;
+    let wide = isa.quads();
     for &i in bin {
         let s = &setups[i as usize];
         if s.cutoff.is_some() {

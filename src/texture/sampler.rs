@@ -22,6 +22,7 @@
 use glam::{Vec2, Vec4};
 
 use super::image::Texture;
+use crate::simd::Isa;
 
 /// `⌊x⌋`, exactly `f32::floor`, without a call: the baseline x86-64 instruction set has no
 /// rounding instruction, so `f32::floor` is a call into libm there (6 % of a textured
@@ -340,18 +341,19 @@ impl Texture {
     /// [`Texture::lod`], for the first `count` of `N` shading points side by side:
     /// `out[c][j]` is channel `c` of `sample(s, uv_j, lod(∂uv_j/∂x, ∂uv_j/∂y))`, to the bit.
     /// Lanes past `count` are left as they are. Eight lanes of a texture kept decoded are
-    /// filtered by the AVX2 kernel (`sampler_avx2.rs`) when the tile loop runs its AVX2
-    /// instance, the rest by [`Texture::filter_lanes`].
+    /// filtered by the AVX2 kernel (`sampler_avx2.rs`) when `isa` has AVX2 (the tile
+    /// loop's AVX2 and AVX-512 instances), the rest by [`Texture::filter_lanes`].
     #[inline(always)]
-    pub(crate) fn sample_lanes<const N: usize, const C: usize>(
+    pub(crate) fn sample_lanes<I: Isa, const N: usize, const C: usize>(
         &self,
+        isa: I,
         s: &Sampler,
         uv: &UvLanes<N>,
         count: usize,
         out: &mut [[f32; N]; C],
     ) {
         #[cfg(target_arch = "x86_64")]
-        if N == 8 && crate::raster::cpu::avx2() {
+        if let Some(_avx2) = isa.avx2().filter(|_| N == 8) {
             // Eight lanes, by the test just above (the conversions cannot fail): the inputs
             // and the outputs seen in place as arrays of eight.
             fn eight<const N: usize>(a: &[f32; N]) -> &[f32; 8] {
@@ -362,7 +364,7 @@ impl Texture {
             let o: &mut [[f32; 8]; C] = o.try_into().unwrap();
             #[allow(unsafe_code)]
             // SAFETY: a `target_feature` function needs only the CPU to have the feature,
-            // and `cpu::avx2()` is true only after `is_x86_feature_detected!("avx2")`.
+            // and an `Avx2` token exists only after `is_x86_feature_detected!("avx2")`.
             let (lambda, done) = unsafe {
                 let lambda = self.lod8_avx2(d, count);
                 let done = self.filter8_avx2(s, eight(&uv.u), eight(&uv.v), &lambda, count, o);

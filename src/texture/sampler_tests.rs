@@ -343,6 +343,7 @@ fn floor_index_is_floor_in_its_range() {
 mod lanes {
     use super::*;
     use crate::texture::UvLanes;
+    use crate::simd::{each_backend, Isa, Portable, WithIsa};
     use proptest::prelude::*;
 
     /// Coordinates: ordinary, far outside the unit square, huge, and not finite.
@@ -502,6 +503,25 @@ mod lanes {
         Ok(())
     }
 
+    /// [`Texture::sample_lanes`] of three channels with an instruction set (lanes past
+    /// `count` start at −7).
+    #[derive(Clone, Copy)]
+    struct SampleLanes<'a> {
+        t: &'a Texture,
+        s: &'a Sampler,
+        l: &'a UvLanes<8>,
+        count: usize,
+    }
+
+    impl WithIsa for SampleLanes<'_> {
+        type Out = [[f32; 8]; 3];
+        fn run<I: Isa>(self, isa: I) -> Self::Out {
+            let mut out = [[-7.0f32; 8]; 3];
+            self.t.sample_lanes(isa, self.s, self.l, self.count, &mut out);
+            out
+        }
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(512))]
 
@@ -572,8 +592,13 @@ mod lanes {
                 (l.u[j], l.v[j]) = uv[j];
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
             }
-            let mut out = [[-7.0f32; 8]; 3];
-            t.sample_lanes(&s, &l, count, &mut out);
+            let job = SampleLanes { t: &t, s: &s, l: &l, count };
+            let runs = each_backend("lanes_give_the_bits_of_the_scalar_sampler", job);
+            for (name, out) in &runs[1..] {
+                prop_assert_eq!(out.map(|c| c.map(f32::to_bits)), runs[0].1.map(|c| c.map(f32::to_bits)),
+                    "{} against portable", name);
+            }
+            let out = runs[0].1;
             for j in 0..8 {
                 let p = Vec2::new(l.u[j], l.v[j]);
                 let lambda = t.lod(Vec2::new(l.dudx[j], l.dvdx[j]), Vec2::new(l.dudy[j], l.dvdy[j]));
@@ -606,8 +631,8 @@ mod lanes {
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
             }
             let (mut a, mut b) = ([[0.0f32; 8]; 4], [[0.0f32; 8]; 4]);
-            t.sample_lanes(&s, &l, 8, &mut a);
-            table.sample_lanes(&s, &l, 8, &mut b);
+            t.sample_lanes(Portable, &s, &l, 8, &mut a);
+            table.sample_lanes(Portable, &s, &l, 8, &mut b);
             prop_assert_eq!(a.map(|c| c.map(f32::to_bits)), b.map(|c| c.map(f32::to_bits)));
         }
 
