@@ -1,4 +1,4 @@
-//! The README's farm and CI examples, run as those systems would run them: the same
+//! The guide's farm and CI examples, run as those systems would run them: the same
 //! environment variables, the commands as written, and the frames compared byte for byte
 //! with a single-machine render.
 
@@ -30,13 +30,13 @@ keys = [
 ]
 "##;
 
-/// The fenced block after `<!-- example: NAME -->` in the README.
+/// The fenced block after `<!-- example: NAME -->` in GUIDE.md.
 fn readme_block(name: &str) -> String {
-    let text = fs::read_to_string(repo("README.md")).unwrap();
+    let text = fs::read_to_string(repo("GUIDE.md")).unwrap();
     let marker = format!("<!-- example: {name} -->");
     let at = text
         .find(&marker)
-        .unwrap_or_else(|| panic!("README has no {marker}"));
+        .unwrap_or_else(|| panic!("GUIDE.md has no {marker}"));
     let rest = &text[at..];
     let open = rest.find("```").unwrap();
     let body = &rest[open..];
