@@ -3,6 +3,7 @@
 mod check;
 mod diff;
 mod encode;
+mod generate;
 mod plot;
 mod poses;
 mod render;
@@ -64,6 +65,8 @@ enum Command {
     Check(check::Args),
     /// Accept or reject the pending golden changes (NAME.new.png) a failing check left.
     Review(review::Args),
+    /// Write the man page or a shell's completion script to standard output.
+    Generate(generate::Args),
 }
 
 /// Runs the parsed command.
@@ -76,6 +79,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Diff(a) => diff::run(a),
         Command::Check(a) => check::run(a),
         Command::Review(a) => review::run(a),
+        Command::Generate(a) => generate::run(a),
     }
 }
 

@@ -11,6 +11,7 @@ mod encode;
 mod farm;
 mod farm_examples;
 mod flip;
+mod generate;
 mod gltf;
 mod golden;
 mod lights;
