@@ -19,6 +19,7 @@
 //! plot/   curves → tiny-skia
 //! output/ PNG encoding, frame names, atomic writes
 //! diff/   golden-image comparison (and the crate's one PNG decoder, `read_png`)
+//! view/   a frame directory → the flipbook page, one HTML file that plays it
 //! ```
 //!
 //! Beside the flow: `limits` (every limit refused up front), the colour grammar of scene
@@ -60,6 +61,7 @@ mod render;
 mod scene;
 mod spline;
 mod texture;
+mod view;
 
 // Scene files → the validated model.
 pub use scene::{
@@ -155,3 +157,6 @@ pub use diff::{
 
 // Errors located in a source file.
 pub use diag::{line_col, SourceError};
+
+// A frame directory → the flipbook page (one HTML file that plays it).
+pub use view::{write_view_page, ViewError, ViewJob, MAX_EMBED_BYTES};

@@ -9,6 +9,7 @@ mod poses;
 mod render;
 mod review;
 mod scene_args;
+mod view;
 
 use std::process::ExitCode;
 
@@ -65,6 +66,9 @@ enum Command {
     Check(check::Args),
     /// Accept or reject the pending golden changes (NAME.new.png) a failing check left.
     Review(review::Args),
+    /// Write one HTML page that plays a directory of frames (beside their goldens, with a
+    /// channel plot).
+    View(view::Args),
     /// Write the man page or a shell's completion script to standard output.
     Generate(generate::Args),
 }
@@ -79,6 +83,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Diff(a) => diff::run(a),
         Command::Check(a) => check::run(a),
         Command::Review(a) => review::run(a),
+        Command::View(a) => view::run(a),
         Command::Generate(a) => generate::run(a),
     }
 }

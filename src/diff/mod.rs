@@ -26,7 +26,7 @@ mod golden;
 mod load;
 mod pairs;
 mod pixel;
-mod report;
+pub(crate) mod report;
 mod result;
 pub mod review;
 mod settings;

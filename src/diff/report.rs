@@ -24,7 +24,7 @@ pub(crate) struct Files {
     pub diff: Option<Vec<u8>>,
 }
 
-const STYLE: &str = "\
+pub(crate) const STYLE: &str = "\
 body{font:14px/1.4 system-ui,sans-serif;margin:1.5em;background:#fafafa;color:#222;\
 display:flex;flex-direction:column}\
 h1{font-size:1.3em;margin:0 0 .3em}#summary{order:-1;margin-bottom:1em}\

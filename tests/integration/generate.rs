@@ -24,8 +24,8 @@ fn subcommands(dir: &std::path::Path) -> Vec<String> {
 fn the_man_page_has_a_section_for_every_subcommand() {
     let t = tmp();
     let subs = subcommands(t.path());
-    assert!(subs.len() >= 8, "{subs:?}");
-    for expected in ["render", "plot", "diff", "check", "review", "generate"] {
+    assert!(subs.len() >= 9, "{subs:?}");
+    for expected in ["render", "plot", "diff", "check", "view", "generate"] {
         assert!(subs.iter().any(|s| s == expected), "{expected} in {subs:?}");
     }
     let o = run(flipbook(t.path()).args(["generate", "man"]));

@@ -30,3 +30,4 @@ mod surfaces;
 mod textures;
 mod translucent;
 mod tube;
+mod view;
