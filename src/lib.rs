@@ -25,6 +25,39 @@
 //! Beside the flow: `limits` (every limit refused up front), the colour grammar of scene
 //! and plot files, and `SourceError` (file:line:column errors).
 //!
+//! # Example
+//!
+//! Load a scene, take the pose of its objects at a frame's time, render that frame, and
+//! check it against its golden image (the same check `cargo test` and `flipbook check`
+//! make):
+//!
+//! ```
+//! use std::path::Path;
+//! use flipbook::{assert_golden, RenderOptions, Renderer, Scene, Tolerance};
+//!
+//! let scene = Scene::load(Path::new("scenes/robot-arm.toml"))?;
+//! let k = 36; // frame 36 shows t = 36/24 s
+//! let t = scene.frame_time(k);
+//! assert_eq!(t, 1.5);
+//!
+//! // World poses (RBTs), one per object in file order: the hand rides on its parents.
+//! let mut poses = Vec::new();
+//! scene.world_poses(t, &mut poses);
+//! let hand = scene.objects().iter().position(|o| o.name == "hand").unwrap();
+//! println!("the hand is at {} at t = {t} s", poses[hand].t);
+//!
+//! // The golden images of the repository are rendered at 160×90.
+//! let options = RenderOptions { size: Some((160, 90)), ..RenderOptions::default() };
+//! let image = Renderer::new(&scene, &options)?.render_frame(k);
+//! assert_eq!((image.width, image.height), (160, 90));
+//! assert_golden(
+//!     &image,
+//!     Path::new("golden/scenes/robot-arm/frame_0036.png"),
+//!     &Tolerance::for_renders(),
+//! );
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! # Conventions
 //!
 //! - World and object frames are right-handed, `+y` up. The camera looks along its local
