@@ -3,11 +3,13 @@
 mod check;
 mod diff;
 mod encode;
+mod generate;
 mod plot;
 mod poses;
 mod render;
 mod review;
 mod scene_args;
+mod view;
 
 use std::process::ExitCode;
 
@@ -64,6 +66,11 @@ enum Command {
     Check(check::Args),
     /// Accept or reject the pending golden changes (NAME.new.png) a failing check left.
     Review(review::Args),
+    /// Write one HTML page that plays a directory of frames (beside their goldens, with a
+    /// channel plot).
+    View(view::Args),
+    /// Write the man page or a shell's completion script to standard output.
+    Generate(generate::Args),
 }
 
 /// Runs the parsed command.
@@ -76,6 +83,8 @@ pub fn run(cli: Cli) -> Result<ExitCode, Error> {
         Command::Diff(a) => diff::run(a),
         Command::Check(a) => check::run(a),
         Command::Review(a) => review::run(a),
+        Command::View(a) => view::run(a),
+        Command::Generate(a) => generate::run(a),
     }
 }
 
