@@ -8,6 +8,22 @@ mod hierarchy;
 
 pub use hierarchy::{Hierarchy, HierarchyError};
 
+/// The number of frames of a sequence `span` seconds long at `fps`:
+/// `N = floor(span·fps + 1e-9) + 1`, frames `k = 0 … N−1` at `start + k/fps`. The `1e-9`
+/// keeps a span that is a whole number of frames (`2.5 s` at 24 fps) from losing its last
+/// frame to rounding. In `f64`, so that a limit can be checked before the count is cast.
+#[must_use]
+pub fn frame_count_f64(span: f64, fps: f64) -> f64 {
+    (span * fps + 1e-9).floor() + 1.0
+}
+
+/// [`frame_count_f64`] as a count (saturating: callers refuse more than
+/// [`crate::limits::MAX_FRAMES`] when the scene is loaded).
+#[must_use]
+pub fn frame_count(span: f64, fps: f64) -> u64 {
+    frame_count_f64(span, fps) as u64
+}
+
 /// A rigid body transform: rotation `r` (unit quaternion) then translation `t`;
 /// maps a point `p` to `t + r·p`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -503,6 +503,6 @@ impl Model {
     /// Number of frames at `fps`: `floor(end·fps + 1e-9) + 1`.
     #[must_use]
     pub fn frame_count(&self, fps: f64) -> u64 {
-        (self.end * fps + 1e-9).floor() as u64 + 1
+        crate::anim::frame_count(self.end, fps)
     }
 }

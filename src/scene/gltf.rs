@@ -44,7 +44,7 @@ impl Scene {
             .map_err(|e| io(std::io::Error::new(std::io::ErrorKind::InvalidData, e)))?;
         let mut scene = Scene::parse(&src, path)?;
         if let Some(fps) = opts.fps {
-            scene.render.fps = check_fps(fps, scene.render.end - scene.render.start)?;
+            scene.render.fps = check_fps(path, fps, scene.render.end - scene.render.start)?;
         }
         Ok(scene)
     }
@@ -54,7 +54,7 @@ impl Scene {
     /// selected animations.
     pub fn from_gltf(path: &Path, opts: &SceneOptions) -> Result<Scene, LoadError> {
         let model = Arc::new(Model::load(path, &opts.gltf)?);
-        let fps = check_fps(opts.fps.unwrap_or(24.0), model.end)?;
+        let fps = check_fps(path, opts.fps.unwrap_or(24.0), model.end)?;
         let render = RenderSettings {
             width: 640,
             height: 360,
@@ -216,18 +216,20 @@ fn fixed_camera(t: DVec3, r: glam::DQuat) -> Camera {
     }
 }
 
-/// `--fps`: above 0, at most 10000, and not so many frames that the sequence is absurd.
-fn check_fps(fps: f64, span: f64) -> Result<f64, LoadError> {
-    let bad = |message: String| LoadError::Option(message);
+/// `--fps`: above 0, at most [`MAX_FPS`], and not so many frames that the sequence is absurd
+/// (at most [`MAX_FRAMES`]); the message names the scene file.
+fn check_fps(path: &Path, fps: f64, span: f64) -> Result<f64, LoadError> {
+    let file = path.display();
+    let bad = |message: String| LoadError::Option(format!("{file}: {message}"));
     if !(fps > 0.0 && fps <= MAX_FPS) {
         return Err(bad(format!(
-            "--fps {fps}: must be above 0 and at most 10000"
+            "--fps {fps}: must be above 0 and at most {MAX_FPS}"
         )));
     }
-    let frames = (span * fps + 1e-9).floor() + 1.0;
+    let frames = crate::anim::frame_count_f64(span, fps);
     if frames.is_nan() || frames > MAX_FRAMES as f64 {
         return Err(bad(format!(
-            "--fps {fps}: {span} s at {fps} fps is {frames} frames, more than 10000000"
+            "--fps {fps}: the animation lasts {span} s, which at {fps} fps is {frames} frames, more than {MAX_FRAMES}; lower --fps"
         )));
     }
     Ok(fps)

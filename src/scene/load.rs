@@ -342,13 +342,15 @@ impl Loader<'_> {
                 "start must not be after end (by default they are the earliest and latest key times)",
             ));
         }
-        let frames = ((end - start) * fps + 1e-9).floor() + 1.0;
+        let frames = crate::anim::frame_count_f64(end - start, fps);
         if frames.is_nan() || frames > MAX_FRAMES as f64 {
             let at = r.fps.as_ref().map_or(at, |v| v.span());
             return Err(self.err(
                 at,
                 format!("{start} s to {end} s at {fps} fps is {frames} frames, too many"),
-                "a scene may have at most 10000000 frames: shorten start..end or lower fps",
+                format!(
+                    "a scene may have at most {MAX_FRAMES} frames: shorten start..end or lower fps"
+                ),
             ));
         }
         Ok(RenderSettings {

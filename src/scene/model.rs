@@ -267,7 +267,7 @@ impl Scene {
     /// `N = floor((end − start)·fps + 1e-9) + 1`.
     #[must_use]
     pub fn frame_count(&self) -> u64 {
-        ((self.render.end - self.render.start) * self.render.fps + 1e-9).floor() as u64 + 1
+        crate::anim::frame_count(self.render.end - self.render.start, self.render.fps)
     }
 
     /// The time frame `k` shows: `start + k / fps`, computed directly in f64.
