@@ -11,6 +11,7 @@ use base64::Engine as _;
 
 use super::error::{GltfError, GltfErrorKind, Result};
 use super::raw;
+use super::validate::check_indices;
 
 /// The largest buffer, image or file read (1 GiB), refused before anything is allocated.
 pub const MAX_BYTES: u64 = 1 << 30;
@@ -85,25 +86,13 @@ impl Document {
         if bytes.is_empty() {
             return Err(GltfErrorKind::Empty);
         }
-        let (json, bin) = if bytes.starts_with(GLB_MAGIC) {
+        let glb = matches!(container(path, bytes)?, Container::Glb);
+        let (json, bin) = if glb {
             split_glb(bytes)?
         } else {
             (bytes, None)
         };
-        let json = json.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(json);
-        let root: raw::Root = serde_json::from_slice(json).map_err(|e| GltfErrorKind::Json {
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })?;
-        if !root.asset.version.starts_with("2.") {
-            return Err(GltfErrorKind::Version(root.asset.version.clone()));
-        }
-        for ext in &root.extensions_required {
-            if !SUPPORTED_REQUIRED.contains(&ext.as_str()) {
-                return Err(GltfErrorKind::UnsupportedExtension(ext.clone()));
-            }
-        }
+        let root = parse_json(json, glb)?;
         let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
         let mut buffers = Vec::with_capacity(root.buffers.len());
         for (i, b) in root.buffers.iter().enumerate() {
@@ -151,6 +140,90 @@ impl Document {
         let (buf, start, len, _) = super::accessor::view_range(self, index)?;
         Ok(&self.buffers[buf][start..start + len])
     }
+}
+
+/// How a glTF file's bytes are held.
+enum Container {
+    /// The binary container: a header, a JSON chunk, a BIN chunk.
+    Glb,
+    /// A JSON text.
+    Json,
+}
+
+/// Which container `bytes` are: a GLB when they start with its magic; an error when the name
+/// says `.glb` but the magic is not there; JSON when they start (after a byte order mark and
+/// white space) with `{`; otherwise an error that shows the first bytes.
+fn container(path: &Path, bytes: &[u8]) -> Result<Container> {
+    if bytes.starts_with(GLB_MAGIC) {
+        return Ok(Container::Glb);
+    }
+    let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let json = text.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{');
+    let glb_name = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("glb"));
+    if glb_name {
+        return Err(GltfErrorKind::NotGlb {
+            found: first_bytes(bytes),
+            hint: if json {
+                "; it looks like glTF JSON: name it .gltf"
+            } else {
+                ""
+            },
+        });
+    }
+    if json {
+        Ok(Container::Json)
+    } else {
+        Err(GltfErrorKind::NotGltf {
+            found: first_bytes(bytes),
+        })
+    }
+}
+
+/// The first four bytes in hex and as text: `7b 0a 20 20 ("{\n  ")`.
+fn first_bytes(bytes: &[u8]) -> String {
+    let head = &bytes[..bytes.len().min(4)];
+    let hex: Vec<String> = head.iter().map(|b| format!("{b:02x}")).collect();
+    format!("{} ({:?})", hex.join(" "), String::from_utf8_lossy(head))
+}
+
+/// The JSON text (a `.gltf` file, or a GLB's JSON chunk when `in_glb`), checked in this
+/// order: syntax, `asset.version`, `extensionsRequired`, every index ([`check_indices`]),
+/// then the typed read.
+fn parse_json(json: &[u8], in_glb: bool) -> Result<raw::Root> {
+    let json = json.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(json);
+    let syntax = |e: serde_json::Error| {
+        // serde_json's text ends with " at line L column C", which the message already leads with.
+        let text = e.to_string();
+        let at = format!(" at line {} column {}", e.line(), e.column());
+        GltfErrorKind::Json {
+            in_glb,
+            line: e.line(),
+            column: e.column(),
+            message: text.strip_suffix(&at).unwrap_or(&text).to_string(),
+        }
+    };
+    let value: serde_json::Value = serde_json::from_slice(json).map_err(syntax)?;
+    if let Some(v) = value.pointer("/asset/version").and_then(|v| v.as_str()) {
+        if !v.starts_with("2.") {
+            return Err(GltfErrorKind::Version(v.to_string()));
+        }
+    }
+    let required = value.get("extensionsRequired").and_then(|v| v.as_array());
+    for ext in required.into_iter().flatten().filter_map(|e| e.as_str()) {
+        if !SUPPORTED_REQUIRED.contains(&ext) {
+            return Err(GltfErrorKind::UnsupportedExtension(ext.to_string()));
+        }
+    }
+    check_indices(&value)?;
+    // Read again from the text (not from `value`) so that schema errors keep their line.
+    let root: raw::Root = serde_json::from_slice(json).map_err(syntax)?;
+    if !root.asset.version.starts_with("2.") {
+        return Err(GltfErrorKind::Version(root.asset.version.clone()));
+    }
+    Ok(root)
 }
 
 /// Required extensions that flipbook reads (the shading ones are read by the shading stage).

@@ -30,6 +30,7 @@ mod model;
 mod raw;
 mod select;
 mod trs;
+mod validate;
 mod weights;
 
 #[cfg(test)]

@@ -12,6 +12,7 @@ mod farm;
 mod farm_examples;
 mod flip;
 mod gltf;
+mod gltf_refusals;
 mod golden;
 mod lights;
 mod materials;

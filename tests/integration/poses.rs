@@ -292,6 +292,7 @@ fn broken_scenes_are_refused_with_file_line_column_and_nothing_on_stdout() {
         let o = run(flipbook(dir.path()).arg("poses").arg(&path));
         let err = stderr(&o);
         let at = format!("{name}:{line}:{col}: error: ");
+        crate::util::assert_no_repeated_clause(&err);
         if o.status.code() != Some(2)
             || !o.stdout.is_empty()
             || !err.contains(&at)

@@ -53,6 +53,26 @@ pub fn assert_status(o: &Output, code: i32) {
         stdout(o),
         stderr(o)
     );
+    if code == 2 {
+        // Every refusal of the suite: its message says each thing once.
+        assert_no_repeated_clause(&stderr(o));
+    }
+}
+
+/// Asserts that no line of `text` says the same clause twice: clauses are the pieces of a
+/// line between `: ` and `; ` (an error printed again by its own source would repeat one).
+/// Pieces shorter than 12 characters (`error`, a line number) may repeat.
+#[track_caller]
+pub fn assert_no_repeated_clause(text: &str) {
+    for line in text.lines() {
+        let mut seen = std::collections::HashSet::new();
+        for clause in line.split(": ").flat_map(|c| c.split("; ")) {
+            let clause = clause.trim();
+            if clause.chars().count() >= 12 && !seen.insert(clause) {
+                panic!("this line says `{clause}` twice:\n{line}");
+            }
+        }
+    }
 }
 
 /// Writes `text` to `dir/name` and returns the path.
