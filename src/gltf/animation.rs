@@ -16,7 +16,32 @@ use glam::{DQuat, DVec3, DVec4};
 use super::accessor;
 use super::error::{GltfErrorKind, Result};
 use super::file::Document;
-use crate::spline::{hermite_keys, Channel, Ends, HermiteKey, Interpolation, Key};
+use crate::spline::{hermite_keys, Channel, Ends, HermiteKey, Interpolation, Key, SplineValue};
+
+/// A glTF channel's value at the frame time `t` (seconds, `f64`), by the clock rule:
+///
+/// - the sampler is read at `t` itself, not at `t` rounded to `f32`;
+/// - a key time `t_k` (an `f32` widened to `f64`) counts as reached when `t` rounds to it in
+///   `f32`, that is when `|t − t_k|` is within half an `f32` ulp of `t_k`: then the key's own
+///   value is returned (a frame at `k/24` shows key `k/24` stored as `f32`, STEP keys
+///   included);
+/// - only the parameter inside a segment, `u = (t − t_k)/(t_{k+1} − t_k)`, is rounded to
+///   `f32` (the precision of the key times it is computed from).
+///
+/// At `t = 27 s` the `f32` rounding of `t` itself is up to 9.5 · 10⁻⁷ s, which on a segment
+/// of one frame moves `u` by 2 · 10⁻⁵; the rounding of `u` is at most 3 · 10⁻⁸ at any `t`.
+#[must_use]
+pub fn eval_at_frame<T: SplineValue>(c: &Channel<T>, t: f64) -> Option<T> {
+    let keys = c.keys();
+    let i = keys.partition_point(|k| k.t <= t);
+    let reached = |k: usize| keys.get(k).is_some_and(|k| f64::from(t as f32) == k.t);
+    let t = match (i.checked_sub(1), i) {
+        (Some(before), _) if reached(before) => keys[before].t,
+        (_, after) if reached(after) => keys[after].t,
+        _ => t,
+    };
+    c.eval_with(t, |u| f64::from(u as f32))
+}
 
 /// glTF's three interpolation modes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,12 +68,13 @@ pub enum RotationChannel {
 }
 
 impl RotationChannel {
-    /// The unit rotation at `t` (a zero 4-vector result gives the identity).
+    /// The unit rotation at the frame time `t` by the clock rule of [`eval_at_frame`] (a zero
+    /// 4-vector result gives the identity).
     #[must_use]
     pub fn eval(&self, t: f64) -> Option<DQuat> {
         match self {
-            RotationChannel::Slerp(c) => c.eval(t),
-            RotationChannel::Components(c) => c.eval(t).map(|v| {
+            RotationChannel::Slerp(c) => eval_at_frame(c, t),
+            RotationChannel::Components(c) => eval_at_frame(c, t).map(|v| {
                 let n = v.length();
                 if n > 0.0 && n.is_finite() {
                     DQuat::from_vec4(v / n)

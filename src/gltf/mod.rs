@@ -39,7 +39,7 @@ mod tests;
 mod tests_input;
 
 pub use accessor::{decode, Decoded};
-pub use animation::{RotationChannel, SamplerMode, VecChannel};
+pub use animation::{eval_at_frame, RotationChannel, SamplerMode, VecChannel};
 pub use deform::{MeshDeform, PrimitiveDeform};
 pub use deformed::{DeformScratch, Deformation, Space};
 pub use error::{GltfError, GltfErrorKind};

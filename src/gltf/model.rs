@@ -7,7 +7,9 @@ use glam::{DMat4, DQuat, DVec3};
 
 use crate::raster::PunctualLight;
 
-use super::animation::{read_sampler, rotation_channel, vec_channel, RotationChannel, VecChannel};
+use super::animation::{
+    eval_at_frame, read_sampler, rotation_channel, vec_channel, RotationChannel, VecChannel,
+};
 use super::deformed::Deformation;
 use super::error::{GltfError, GltfErrorKind, Result};
 use super::file::Document;
@@ -439,14 +441,11 @@ impl Model {
         })
     }
 
-    /// The local T, R, S of node `i` at time `t` (animated values replacing static ones);
-    /// `None` for a `matrix` node. Channels are sampled at `t` rounded to `f32`, the
-    /// precision of sampler inputs.
+    /// The local T, R, S of node `i` at the frame time `t` (animated values replacing static
+    /// ones); `None` for a `matrix` node. Channels follow the clock rule of
+    /// [`super::animation::eval_at_frame`].
     #[must_use]
     pub fn local_trs(&self, i: usize, t: f64) -> Option<Trs> {
-        // Sampler inputs are float32: the clock is read at that precision, so a frame whose
-        // time is a key time (k/24 in float32) shows that key.
-        let t = t as f32 as f64;
         let node = &self.nodes[i];
         match node.local {
             Local::Matrix(_) => None,
@@ -458,10 +457,14 @@ impl Model {
                 t: node
                     .translation
                     .as_ref()
-                    .and_then(|c| c.eval(t))
+                    .and_then(|c| eval_at_frame(c, t))
                     .unwrap_or(t0),
                 r: node.rotation.as_ref().and_then(|c| c.eval(t)).unwrap_or(r0),
-                s: node.scale.as_ref().and_then(|c| c.eval(t)).unwrap_or(s0),
+                s: node
+                    .scale
+                    .as_ref()
+                    .and_then(|c| eval_at_frame(c, t))
+                    .unwrap_or(s0),
             }),
         }
     }

@@ -489,3 +489,75 @@ fn resample_turns_linear_channels_into_catmull_rom_through_the_same_keys() {
     assert!((mid.length() - 1.0).abs() < 1e-12);
     assert!(!qclose(mid, crate::spline::slerp(keys[1], keys[2], 0.5)));
 }
+
+/// The clock: a LINEAR translation keyed near t = 27 s and near t = 3600 s, sampled at every
+/// frame time `k/24` in `f64`, against `(1−u) v_a + u v_b` with `u` from the `f64` time and the
+/// key times widened from `f32`. The only rounding allowed is `u`'s to `f32`: at most
+/// `2⁻²⁵ |v_b − v_a|`. Reading the sampler at the frame time rounded to `f32` (the former
+/// rule) misses by far more, which the test checks too, so that it would catch a return to it.
+#[test]
+fn linear_translation_at_27_s_and_3600_s_follows_the_f64_formula() {
+    for start in [27.0f64, 3600.0] {
+        // Keys a third of a second apart, none of them a frame time except the first (a
+        // whole second is k/24); values that jump, so a time error shows.
+        let times: Vec<f32> = (0..7)
+            .map(|j| (start + f64::from(j) / 3.0) as f32)
+            .collect();
+        let xs = [0.0f32, 400.0, -250.0, 1000.0, 3.0, -7.5, 120.0];
+        let vals: Vec<f32> = xs.iter().flat_map(|&x| [x, -x, 0.5]).collect();
+        let m = model(&animated("translation", "LINEAR", &times, &vals)).unwrap();
+        let keys: Vec<f64> = times.iter().map(|&t| f64::from(t)).collect();
+        let formula = |t: f64| {
+            let i = keys.partition_point(|&k| k <= t).clamp(1, keys.len() - 1) - 1;
+            let u = (t - keys[i]) / (keys[i + 1] - keys[i]);
+            let (a, b) = (f64::from(xs[i]), f64::from(xs[i + 1]));
+            ((1.0 - u) * a + u * b, (b - a).abs())
+        };
+        let (mut worst, mut worst_f32_time) = (0.0f64, 0.0f64);
+        let first = (start * 24.0) as u64;
+        for k in first + 1..first + 48 {
+            let t = k as f64 / 24.0;
+            let (want, jump) = formula(t);
+            let got = m.local_trs(0, t).unwrap().t;
+            let err = (got.x - want).abs();
+            assert!(
+                err <= jump * 2f64.powi(-25) + 1e-12,
+                "t = {t}: x = {}, the f64 formula gives {want} (error {err:e})",
+                got.x
+            );
+            assert_eq!((got.y, got.z), (-got.x, 0.5));
+            worst = worst.max(err);
+            worst_f32_time = worst_f32_time.max((formula(f64::from(t as f32)).0 - want).abs());
+        }
+        assert!(
+            worst_f32_time > 50.0 * worst.max(1e-9),
+            "at {start} s the f32 time would miss by {worst_f32_time:e}, this clock by {worst:e}"
+        );
+    }
+}
+
+/// A frame whose `f64` time is within half an `f32` ulp of a key time shows that key's own
+/// value, in LINEAR and STEP channels alike: frame 650 at 24 fps against a key at
+/// `650/24` stored as `f32` (27.083334, 6.4 · 10⁻⁷ s after the frame time).
+#[test]
+fn a_frame_on_a_key_time_stored_as_f32_shows_that_key() {
+    let key = (650.0f64 / 24.0) as f32;
+    assert_ne!(
+        f64::from(key),
+        650.0 / 24.0,
+        "the key time is not the frame time"
+    );
+    let times = [26.0f32, key, 28.0];
+    let vals = [0.0f32, 0.0, 0.0, 5.0, 6.0, 7.0, -1.0, 2.0, 3.0];
+    for mode in ["LINEAR", "STEP"] {
+        let m = model(&animated("translation", mode, &times, &vals)).unwrap();
+        assert_eq!(
+            m.local_trs(0, 650.0 / 24.0).unwrap().t,
+            DVec3::new(5.0, 6.0, 7.0),
+            "{mode}"
+        );
+        // One frame earlier is inside the first segment (STEP: still the first key).
+        let before = m.local_trs(0, 649.0 / 24.0).unwrap().t;
+        assert_ne!(before, DVec3::new(5.0, 6.0, 7.0), "{mode}");
+    }
+}

@@ -88,13 +88,14 @@ impl WeightsTrack {
         self.channels.get(i)
     }
 
-    /// The weights at time `t` into `out`, one per target.
+    /// The weights at the frame time `t` into `out`, one per target (the clock rule of
+    /// [`super::animation::eval_at_frame`]).
     pub fn eval(&self, t: f64, out: &mut Vec<f32>) {
         out.clear();
         out.extend(
             self.channels
                 .iter()
-                .map(|c| c.eval(t).unwrap_or(0.0) as f32),
+                .map(|c| super::animation::eval_at_frame(c, t).unwrap_or(0.0) as f32),
         );
     }
 }

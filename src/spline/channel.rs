@@ -345,6 +345,15 @@ impl<T: SplineValue> Channel<T> {
     #[must_use]
     #[inline]
     pub fn eval(&self, t: f64) -> Option<T> {
+        self.eval_with(t, |u| u)
+    }
+
+    /// [`Channel::eval`] with the segment parameter `u = (t − t_i) / h_i` passed through
+    /// `param` before it is used (glTF's clock rounds it to `f32`, see
+    /// [`crate::gltf::eval_at_frame`]); a time outside the segments does not call it.
+    #[must_use]
+    #[inline]
+    pub fn eval_with(&self, t: f64, param: impl Fn(f64) -> f64) -> Option<T> {
         let (lo, hi) = self.bounds.as_ref()?;
         let t = match self.period {
             // Wrap only outside [t_0, t_n]: `t_0 + (t − t_0)` need not be `t` in floating point.
@@ -363,9 +372,9 @@ impl<T: SplineValue> Channel<T> {
         let b = &seg.bezier;
         Some(match self.interpolation {
             Interpolation::Step => b.c0,
-            Interpolation::Linear => T::lerp(b.c0, b.c1, (t - seg.t0) / (seg.t1 - seg.t0)),
+            Interpolation::Linear => T::lerp(b.c0, b.c1, param((t - seg.t0) / (seg.t1 - seg.t0))),
             Interpolation::CatmullRom | Interpolation::Bezier => {
-                let u = (t - seg.t0) / (seg.t1 - seg.t0);
+                let u = param((t - seg.t0) / (seg.t1 - seg.t0));
                 if self.fitted[i] {
                     let m = &self.fits[i * self.fit_len..(i + 1) * self.fit_len];
                     return Some(T::from_fit(fit::estrin(m, u), m[0]));

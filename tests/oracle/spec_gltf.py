@@ -153,6 +153,11 @@ def decompose(m):
 def sample(times, values, interp, t, path):
     """One sampler at time t. values: (count, n); CUBICSPLINE as triplets a, v, b."""
     n = len(times)
+    # A key counts as reached when t is within half an f32 ulp of it (t rounds to it in f32).
+    t32 = float(np.float32(t))
+    j = int(np.searchsorted(times, t32))
+    if j < n and times[j] == t32:
+        t = times[j]
     if interp == "CUBICSPLINE":
         vv = values[1::3]
     else:
@@ -302,7 +307,7 @@ def node_vals(w, l, i, space, matrix):
 
 
 def oracle_gltf(path, animation="all", scene=None, camera=None, fps=24.0, space="world",
-                matrix=False, time_f32=True, size=(640, 360)):
+                matrix=False, time_f32=False, size=(640, 360)):
     md = model(path, animation, scene)
     doc, buffers, nodes, objs, names, end, worlds = (
         md["doc"], md["buffers"], md["nodes"], md["objs"], md["names"], md["end"], md["worlds"])

@@ -90,8 +90,8 @@ def main():
     ap.add_argument("--samples", default=os.path.join(root, "..", "shared", "gltf-samples"))
     ap.add_argument("-k", default="", help="only cases whose label contains this")
     ap.add_argument("-v", action="store_true")
-    ap.add_argument("--f64-time", action="store_true",
-                    help="sample glTF animations at the f64 frame time, not its f32 rounding")
+    ap.add_argument("--f32-time", action="store_true",
+                    help="sample glTF animations at the frame time rounded to f32 (the former rule)")
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="flipbook-oracle-")
     bad = 0
@@ -113,7 +113,7 @@ def main():
                     scene, animation=opts.get("animation", "all"), scene=opts.get("gltf_scene"),
                     camera=opts.get("camera"), fps=float(opts.get("fps", 24)),
                     space=opts.get("space", "world"), matrix=opts.get("matrix", False),
-                    time_f32=not a.f64_time)
+                    time_f32=a.f32_time)
             else:
                 want = spec_toml.oracle_toml(
                     scene, fps=opts.get("fps"), space=opts.get("space", "world"),
