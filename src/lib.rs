@@ -130,11 +130,11 @@ pub use output::{
 // Golden-image comparison.
 pub use diff::{
     artifact_path, assert_golden, brightness_delta, brightness_delta_on, channel_gap, color_delta,
-    color_delta_on, compare_images, decode_png, faded_grey, is_lfs_pointer, pair_line, read_png,
-    run_diff, summary_line, update_requested, write_golden_report, Blend, DiffError, DiffJob,
-    DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng, PairOutcome,
-    PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, Unwritable, AA_YELLOW,
-    DIFF_RED, EDGE_CONTRAST, MAX_YIQ_DELTA, UPDATE_ENV,
+    color_delta_on, compare_images, decode_png, faded_grey, is_lfs_pointer, pair_line, png_size,
+    read_png, run_diff, summary_line, update_requested, write_golden_report, Blend, DiffError,
+    DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng,
+    PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, Unwritable,
+    AA_YELLOW, DIFF_RED, EDGE_CONTRAST, MAX_YIQ_DELTA, UPDATE_ENV,
 };
 
 // FLIP (NVIDIA's perceptual metric, LDR).

@@ -97,6 +97,46 @@ fn golden_frames(dir: &Path, name: &NamePattern, total: u64) -> Vec<u64> {
     frames
 }
 
+/// The size to render at when `--size` is not given, and the note that says so: the goldens'
+/// own size when every golden of the run that exists has one size and it is not the scene's
+/// (`None`: the scene's size). Goldens of several sizes get a note that names `--size`.
+fn golden_size(goldens: &[PathBuf], scene: (u32, u32)) -> (Option<(u32, u32)>, Option<String>) {
+    let mut sizes: Vec<((u32, u32), &Path)> = Vec::new();
+    for g in goldens.iter().filter(|g| g.is_file()) {
+        // An unreadable golden is reported by its own check, with the others.
+        if let Ok(size) = flipbook::png_size(g) {
+            if !sizes.iter().any(|(s, _)| *s == size) {
+                sizes.push((size, g));
+            }
+        }
+    }
+    let (w, h) = scene;
+    match sizes.as_slice() {
+        [] => (None, None),
+        [(size, _)] if *size == scene => (None, None),
+        [((gw, gh), _)] => (
+            Some((*gw, *gh)),
+            Some(format!(
+                "note: rendering at {gw}x{gh}, the goldens' size (the scene's is {w}x{h}; --size overrides)"
+            )),
+        ),
+        [(a, first), (b, second), ..] => (
+            None,
+            Some(format!(
+                "note: the goldens have several sizes ({} is {}x{}, {} is {}x{}); rendering at the scene's {w}x{h}: pass --size {}x{} (with --frames) to check the others",
+                first.display(),
+                a.0,
+                a.1,
+                second.display(),
+                b.0,
+                b.1,
+                a.0,
+                a.1
+            )),
+        ),
+    }
+}
+
 /// True when the TOML file is a plot file ([figure] or [[series]] at the top level).
 fn is_plot(path: &Path) -> Result<bool, super::Error> {
     let bytes = std::fs::read(path).map_err(|source| match source.kind() {
@@ -165,13 +205,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
     } else {
         let scene = Scene::load_with(&args.subject, &args.select.options())?;
         super::warn(&scene);
-        let opts = RenderOptions {
-            antialias: args.antialias,
-            size: args.size,
-            ..RenderOptions::default()
-        };
-        let renderer = Renderer::new(&scene, &opts)?;
-        let total = renderer.frame_count();
+        let total = scene.frame_count();
         let frames = match &args.frames {
             Some(list) => parse_frames(list, total)?,
             None => {
@@ -183,8 +217,27 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
                 }
             }
         };
+        let size = match args.size {
+            Some(size) => Some(size),
+            None => {
+                let goldens: Vec<PathBuf> = frames
+                    .iter()
+                    .map(|&k| args.golden.join(args.name.name(k)))
+                    .collect();
+                let (size, note) = golden_size(&goldens, (scene.render.width, scene.render.height));
+                if let (Some(note), false) = (note, args.quiet) {
+                    println!("{note}");
+                }
+                size
+            }
+        };
+        let opts = RenderOptions {
+            antialias: args.antialias,
+            size,
+            ..RenderOptions::default()
+        };
         Subject::Scene {
-            renderer: Box::new(renderer),
+            renderer: Box::new(Renderer::new(&scene, &opts)?),
             frames,
         }
     };

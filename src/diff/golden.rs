@@ -148,8 +148,8 @@ impl GoldenOutcome {
                 None => format!("{g}: differs"),
             },
             GoldenStatus::SizeMismatch(m) => format!(
-                "{g}: size differs: golden {}×{}, actual {}×{}",
-                m.expected.0, m.expected.1, m.actual.0, m.actual.1
+                "{g}: size differs: golden {}×{}, actual {}×{} (a scene renders at the golden's size with --size {}x{})",
+                m.expected.0, m.expected.1, m.actual.0, m.actual.1, m.expected.0, m.expected.1
             ),
             GoldenStatus::Missing => format!(
                 "{g}: no golden image; run again with {UPDATE_ENV}=1 (or --update) to create it, \

@@ -180,6 +180,20 @@ pub fn read_png(path: &Path) -> Result<LoadedPng, DiffError> {
     Ok(LoadedPng { image, bytes })
 }
 
+/// The width and height a PNG file's header gives, read without decoding its pixels.
+pub fn png_size(path: &Path) -> Result<(u32, u32), DiffError> {
+    let file = std::fs::File::open(path).map_err(|source| DiffError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut decoder = png::Decoder::new(io::BufReader::new(file));
+    let info = decoder.read_header_info().map_err(|e| DiffError::BadPng {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    })?;
+    Ok((info.width, info.height))
+}
+
 /// A Git LFS pointer file (what a checkout without `git lfs pull` holds in place of the
 /// image): small text starting with the spec line `version https://git-lfs…`.
 #[must_use]
