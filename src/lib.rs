@@ -17,8 +17,8 @@
 //!         preview, contact sheet, stale temporary files, video while rendering
 //! encode/ frames → one file: APNG and GIF in pure Rust, mp4/webm through ffmpeg
 //! plot/   curves → tiny-skia
-//! output/ PNG encoding, frame names, atomic writes
-//! diff/   golden-image comparison (and the crate's one PNG decoder, `read_png`)
+//! output/ PNG encoding and the crate's one PNG decoder (`read_png`), frame names, atomic writes
+//! diff/   golden-image comparison
 //! ```
 //!
 //! Beside the flow: `limits` (every limit refused up front), the colour grammar of scene
@@ -123,17 +123,17 @@ pub use plot::{
 
 // Images → PNG files.
 pub use output::{
-    encode_png, frame_file_name, remove_stale_temps, sync_dir, temp_owner, temp_path, write_atomic,
-    write_atomic_with, write_png_atomic, Image, PixelFormat, PngLevel,
+    decode_png, encode_png, frame_file_name, is_lfs_pointer, png_size, read_png,
+    remove_stale_temps, sync_dir, temp_owner, temp_path, write_atomic, write_atomic_with,
+    write_png_atomic, Image, LoadedPng, PixelFormat, PngError, PngLevel,
 };
 
 // Golden-image comparison.
 pub use diff::{
     artifact_path, assert_golden, brightness_delta, brightness_delta_on, channel_gap, color_delta,
-    color_delta_on, compare_images, decode_png, faded_grey, is_lfs_pointer, pair_line, png_size,
-    read_png, run_diff, summary_line, update_requested, write_golden_report, Blend, DiffError,
-    DiffJob, DiffMode, DiffSummary, GoldenCheck, GoldenOutcome, GoldenStatus, LoadedPng,
-    PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, Unwritable,
+    color_delta_on, compare_images, faded_grey, pair_line, run_diff, summary_line,
+    update_requested, write_golden_report, Blend, DiffError, DiffJob, DiffMode, DiffSummary,
+    GoldenCheck, GoldenOutcome, GoldenStatus, PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, Unwritable,
     AA_YELLOW, DIFF_RED, EDGE_CONTRAST, MAX_YIQ_DELTA, UPDATE_ENV,
 };
 

@@ -46,6 +46,28 @@ const _: () = assert!(MAX_DIFF_PIXELS == MAX_SIDE as u64 * MAX_SIDE as u64);
 /// The most frames one `flipbook check --frames` item may name.
 pub const MAX_CHECK_FRAMES: u64 = 100_000;
 
+/// The largest file, glTF buffer, image or `data:` URI read: 2³⁰ bytes (1 GiB), refused
+/// before anything is allocated.
+pub const MAX_BYTES: u64 = 1 << 30;
+
+/// The largest frame rate `flipbook encode` writes into a video or an animated image.
+pub const MAX_ENCODE_FPS: f64 = 1000.0;
+
+/// The most samples a plotted patch's iso-curve may have (`samples`).
+pub const MAX_PATCH_SAMPLES: i64 = 4096;
+
+/// `n` in binary units when it is a whole number of them (`1 Gi`, `64 Mi`, `16 Ki`), else
+/// `n` itself: how limit messages show [`MAX_BYTES`] and [`MAX_PIXELS`].
+#[must_use]
+pub fn binary_units(n: u64) -> String {
+    for (shift, unit) in [(30, "Gi"), (20, "Mi"), (10, "Ki")] {
+        if n >= 1 << shift && n % (1 << shift) == 0 {
+            return format!("{} {unit}", n >> shift);
+        }
+    }
+    n.to_string()
+}
+
 /// Why an image size is refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum SizeError {
@@ -64,7 +86,7 @@ pub enum SizeError {
         height: u32,
     },
     /// More than [`MAX_PIXELS`] pixels.
-    #[error("image size {width}×{height}: more than {MAX_PIXELS} pixels (64 Mpx) a frame")]
+    #[error("image size {width}×{height}: more than {MAX_PIXELS} pixels ({}) a frame", binary_units(MAX_PIXELS))]
     Pixels {
         /// Requested width.
         width: u32,
@@ -120,5 +142,14 @@ mod tests {
             Err(SizeError::Pixels { .. })
         ));
         assert_eq!(check_size(8192, 8192), Ok(()));
+    }
+
+    #[test]
+    fn binary_units_name_whole_multiples_only() {
+        assert_eq!(binary_units(MAX_BYTES), "1 Gi");
+        assert_eq!(binary_units(MAX_PIXELS), "64 Mi");
+        assert_eq!(binary_units(3 << 10), "3 Ki");
+        assert_eq!(binary_units(1025), "1025");
+        assert_eq!(binary_units(0), "0");
     }
 }

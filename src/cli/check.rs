@@ -236,8 +236,10 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
             size,
             ..RenderOptions::default()
         };
+        let renderer = Renderer::new(&scene, &opts)?;
+        super::warn_renderer(&renderer);
         Subject::Scene {
-            renderer: Box::new(Renderer::new(&scene, &opts)?),
+            renderer: Box::new(renderer),
             frames,
         }
     };

@@ -88,6 +88,13 @@ pub fn warn(scene: &flipbook::Scene) {
     }
 }
 
+/// Prints the renderer's warnings (what the glTF materials use that is not drawn).
+pub fn warn_renderer(renderer: &flipbook::Renderer) {
+    for w in renderer.warnings() {
+        eprintln!("warning: {w}");
+    }
+}
+
 /// `--png fast|best`, shared by `render` and `plot`.
 pub fn parse_png(s: &str) -> Result<flipbook::PngLevel, String> {
     match s {

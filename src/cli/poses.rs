@@ -76,7 +76,7 @@ fn write_poses(
         .iter()
         .map(|n| match format {
             Format::Csv => csv_field(n),
-            Format::Json => json_string(n),
+            Format::Json => n.clone(),
         })
         .collect();
     let fields: &[&str] = if matrix { &MATRIX } else { &TRS };
@@ -101,13 +101,16 @@ fn write_poses(
                     writeln!(out)?;
                 }
                 Format::Json => {
-                    let sep = if first { "\n" } else { ",\n" };
+                    out.write_all(if first { b"\n" } else { b",\n" })?;
                     first = false;
-                    write!(out, "{sep}{{\"frame\":{k},\"time\":{t},\"object\":{name}")?;
-                    for (f, v) in fields.iter().zip(&values) {
-                        write!(out, ",\"{f}\":{v}")?;
-                    }
-                    out.write_all(b"}")?;
+                    let row = JsonRow {
+                        frame: k,
+                        time: t,
+                        object: name,
+                        fields,
+                        values: &values,
+                    };
+                    serde_json::to_writer(&mut *out, &row)?;
                 }
             }
         }
@@ -144,18 +147,26 @@ fn csv_field(s: &str) -> String {
     }
 }
 
-/// A JSON string literal.
-fn json_string(s: &str) -> String {
-    let mut o = String::with_capacity(s.len() + 2);
-    o.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => o.push_str("\\\""),
-            '\\' => o.push_str("\\\\"),
-            c if (c as u32) < 0x20 => o.push_str(&format!("\\u{:04x}", c as u32)),
-            c => o.push(c),
+/// One row of `--format json`: `{"frame": k, "time": t, "object": name, "tx": …}`, the
+/// fields in the order of the CSV header.
+struct JsonRow<'a> {
+    frame: u64,
+    time: f64,
+    object: &'a str,
+    fields: &'a [&'a str],
+    values: &'a [f32],
+}
+
+impl serde::Serialize for JsonRow<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap as _;
+        let mut m = s.serialize_map(Some(3 + self.fields.len()))?;
+        m.serialize_entry("frame", &self.frame)?;
+        m.serialize_entry("time", &self.time)?;
+        m.serialize_entry("object", self.object)?;
+        for (f, v) in self.fields.iter().zip(self.values) {
+            m.serialize_entry(f, v)?;
         }
+        m.end()
     }
-    o.push('"');
-    o
 }

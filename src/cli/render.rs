@@ -125,6 +125,7 @@ pub fn run(args: Args) -> Result<ExitCode, super::Error> {
         motion_paths: args.motion_paths,
     };
     let renderer = Renderer::new(&scene, &opts)?;
+    super::warn_renderer(&renderer);
     let (frames, shard) = job_frames(&args, renderer.frame_count())?;
     if let Some(out) = &args.output {
         if out.exists() && !out.is_dir() {

@@ -18,7 +18,8 @@ use std::path::{Path, PathBuf};
 
 use super::compare::{PixelDiff, SizeMismatch, Tolerance};
 use super::flip::FlipStats;
-use super::load::{read_png, DiffError};
+use super::load::DiffError;
+use crate::output::{read_png, PngError};
 use super::pairs::encode;
 use super::report;
 use super::settings::{compare_resolved, Compared, GoldenSettings, Resolved};
@@ -206,9 +207,9 @@ impl GoldenCheck {
         let tolerance = resolved.tolerance;
         let loaded = match read_png(golden) {
             Ok(g) => Some(g.image),
-            Err(DiffError::Missing { .. }) => None,
-            Err(DiffError::NotPng { .. } | DiffError::BadPng { .. }) if self.update => None,
-            Err(e) => return Err(e),
+            Err(PngError::Missing { .. }) => None,
+            Err(PngError::NotPng { .. } | PngError::BadPng { .. }) if self.update => None,
+            Err(e) => return Err(e.into()),
         };
         let mut diff_image = None;
         if let Some(expected) = &loaded {
@@ -474,7 +475,7 @@ mod tests {
         fs::write(&g, b"garbage").unwrap();
         assert!(matches!(
             check(false).check(&small, &g),
-            Err(DiffError::NotPng { .. })
+            Err(DiffError::Png(PngError::NotPng { .. }))
         ));
         assert_eq!(
             check(true).check(&small, &g).unwrap().status,

@@ -46,7 +46,7 @@ pub use golden::{
     artifact_path, assert_golden, update_requested, write_golden_report, GoldenCheck,
     GoldenOutcome, GoldenStatus, UPDATE_ENV,
 };
-pub use load::{decode_png, is_lfs_pointer, png_size, read_png, DiffError, LoadedPng, Unwritable};
+pub use load::{DiffError, Unwritable};
 pub use pairs::{run_diff, DiffJob, DiffMode};
 pub use pixel::{
     brightness_delta, brightness_delta_on, channel_gap, color_delta, color_delta_on, faded_grey,

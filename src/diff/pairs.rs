@@ -10,7 +10,8 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use super::compare::{compare_images, Tolerance};
-use super::load::{read_png, DiffError, LoadedPng};
+use super::load::DiffError;
+use crate::output::{read_png, LoadedPng};
 use super::report;
 use super::result::{DiffSummary, PairOutcome, PairResult};
 use crate::{write_atomic, Image, PngLevel};

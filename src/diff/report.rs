@@ -247,27 +247,12 @@ pub(crate) fn escape(s: &str) -> String {
     out
 }
 
-/// Standard base64 (RFC 4648, with padding), written in chunks.
-pub(crate) fn base64(w: &mut dyn Write, bytes: &[u8]) -> io::Result<()> {
-    const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut buf = Vec::with_capacity(4096);
-    for chunk in bytes.chunks(3) {
-        let n = match chunk.len() {
-            3 => u32::from(chunk[0]) << 16 | u32::from(chunk[1]) << 8 | u32::from(chunk[2]),
-            2 => u32::from(chunk[0]) << 16 | u32::from(chunk[1]) << 8,
-            _ => u32::from(chunk[0]) << 16,
-        };
-        let sextet = |k: u32| ABC[((n >> (18 - 6 * k)) & 63) as usize];
-        buf.push(sextet(0));
-        buf.push(sextet(1));
-        buf.push(if chunk.len() > 1 { sextet(2) } else { b'=' });
-        buf.push(if chunk.len() > 2 { sextet(3) } else { b'=' });
-        if buf.len() >= 4092 {
-            w.write_all(&buf)?;
-            buf.clear();
-        }
-    }
-    w.write_all(&buf)
+/// Writes `bytes` as standard base64 (RFC 4648 §4, with padding), streaming.
+fn base64(w: &mut dyn Write, bytes: &[u8]) -> io::Result<()> {
+    let mut enc =
+        base64::write::EncoderWriter::new(w, &base64::engine::general_purpose::STANDARD);
+    enc.write_all(bytes)?;
+    enc.finish().map(|_| ())
 }
 
 #[cfg(test)]

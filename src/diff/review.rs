@@ -16,7 +16,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::compare::{compare_images, PixelDiff, Tolerance};
-use super::load::{read_png, DiffError};
+use super::load::DiffError;
+use crate::output::read_png;
 use crate::write_atomic;
 
 /// One proposed change.

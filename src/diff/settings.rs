@@ -24,7 +24,8 @@ use serde::Deserialize;
 
 use super::compare::{compare_images, PixelDiff, SizeMismatch, Tolerance};
 use super::flip::{flip_ldr, FlipLimits, FlipStats, DEFAULT_PPD};
-use super::load::{read_png, DiffError};
+use super::load::DiffError;
+use crate::output::read_png;
 use super::pixel::Blend;
 use crate::{Image, SourceError};
 

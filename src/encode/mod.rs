@@ -160,7 +160,7 @@ pub enum EncodeError {
         path: PathBuf,
         /// The cause.
         #[source]
-        source: crate::diff::DiffError,
+        source: crate::output::PngError,
     },
     /// A frame whose PNG header cannot be read.
     #[error("{}: cannot read the frame's PNG header", path.display())]
@@ -169,7 +169,7 @@ pub enum EncodeError {
         path: PathBuf,
         /// The cause.
         #[source]
-        source: png::DecodingError,
+        source: crate::output::PngError,
     },
     /// The GIF encoder failed.
     #[error("{}: writing the GIF failed", path.display())]

@@ -173,17 +173,10 @@ pub fn scan_frames(
 
 /// The size of the PNG at `path`, from its header alone.
 pub fn frame_size(path: &Path) -> Result<(u32, u32), EncodeError> {
-    let file = std::fs::File::open(path).map_err(|source| EncodeError::Io {
+    crate::output::png_size(path).map_err(|source| EncodeError::Header {
         path: path.to_path_buf(),
         source,
-    })?;
-    let r = png::Decoder::new(std::io::BufReader::new(file))
-        .read_info()
-        .map_err(|source| EncodeError::Header {
-            path: path.to_path_buf(),
-            source,
-        })?;
-    Ok((r.info().width, r.info().height))
+    })
 }
 
 #[cfg(test)]

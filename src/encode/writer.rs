@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use super::ffmpeg::Ffmpeg;
 use super::{apng, quantize as gifq, EncodeError, VideoFormat, VideoSettings};
+use crate::limits::MAX_ENCODE_FPS;
 use crate::output::Image;
 
 /// A frame ready to be pushed: RGB bytes, or a quantized and compressed GIF frame.
@@ -153,8 +154,11 @@ impl VideoWriter {
                 message,
             })
         };
-        if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= 1000.0) {
-            return bad(format!("--fps {}: use a rate from 0 to 1000", settings.fps));
+        if !(settings.fps.is_finite() && settings.fps > 0.0 && settings.fps <= MAX_ENCODE_FPS) {
+            return bad(format!(
+                "--fps {}: use a rate above 0 and at most {MAX_ENCODE_FPS}",
+                settings.fps
+            ));
         }
         match (format, settings.crf) {
             (VideoFormat::Mp4, Some(c)) if c > 51 => bad(format!("--crf {c}: H.264 takes 0 to 51")),

@@ -254,11 +254,7 @@ pub fn vec_channel(s: &Sampler, resample: bool) -> VecChannel {
         m => mode_of(m),
     };
     // Times were checked above, so the channel accepts the keys.
-    Channel::new(keys, mode, Ends::Reflect).unwrap_or_else(|_| empty())
-}
-
-fn empty<T: crate::spline::SplineValue>() -> Channel<T> {
-    Channel::new(Vec::new(), Interpolation::Linear, Ends::Reflect).expect("no keys is valid")
+    Channel::new(keys, mode, Ends::Reflect).unwrap_or_else(|_| Channel::empty(mode))
 }
 
 /// The channel of a rotation sampler; `Err(k)` when key `k` is the zero quaternion. With
@@ -287,7 +283,7 @@ pub fn rotation_channel(s: &Sampler, resample: bool) -> Result<RotationChannel, 
                 .collect();
             RotationChannel::Components(
                 Channel::new(hermite_keys(&keys), Interpolation::Bezier, Ends::Reflect)
-                    .unwrap_or_else(|_| empty()),
+                    .unwrap_or_else(|_| Channel::empty(Interpolation::Bezier)),
             )
         }
         SamplerMode::Step => {
@@ -302,7 +298,8 @@ pub fn rotation_channel(s: &Sampler, resample: bool) -> Result<RotationChannel, 
                 })
                 .collect::<Result<Vec<_>, usize>>()?;
             RotationChannel::Components(
-                Channel::new(keys, Interpolation::Step, Ends::Reflect).unwrap_or_else(|_| empty()),
+                Channel::new(keys, Interpolation::Step, Ends::Reflect)
+                    .unwrap_or_else(|_| Channel::empty(Interpolation::Step)),
             )
         }
         SamplerMode::Linear => {
@@ -322,7 +319,7 @@ pub fn rotation_channel(s: &Sampler, resample: bool) -> Result<RotationChannel, 
                 Interpolation::Linear
             };
             RotationChannel::Slerp(
-                Channel::new(keys, mode, Ends::Reflect).unwrap_or_else(|_| empty()),
+                Channel::new(keys, mode, Ends::Reflect).unwrap_or_else(|_| Channel::empty(mode)),
             )
         }
     };

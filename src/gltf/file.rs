@@ -10,11 +10,11 @@ use std::path::{Component, Path, PathBuf};
 use base64::Engine as _;
 
 use super::error::{GltfError, GltfErrorKind, Result};
+use crate::limits::binary_units;
 use super::raw;
 use super::validate::check_indices;
 
-/// The largest buffer, image or file read (1 GiB), refused before anything is allocated.
-pub const MAX_BYTES: u64 = 1 << 30;
+pub use crate::limits::MAX_BYTES;
 
 const GLB_MAGIC: &[u8; 4] = b"glTF";
 const CHUNK_JSON: u32 = 0x4E4F_534A;
@@ -72,8 +72,9 @@ impl Document {
                 chunk: "header",
                 offset: 0,
                 message: format!(
-                    "the file has {} bytes, more than the limit of 1 GiB",
-                    meta.len()
+                    "the file has {} bytes, more than the limit of {}B",
+                    meta.len(),
+                    binary_units(MAX_BYTES)
                 ),
             }));
         }
@@ -99,8 +100,9 @@ impl Document {
             let err = |message: String| GltfErrorKind::Buffer { index: i, message };
             if b.byte_length > MAX_BYTES {
                 return Err(err(format!(
-                    "byteLength {} is more than the limit of 1 GiB",
-                    b.byte_length
+                    "byteLength {} is more than the limit of {}B",
+                    b.byte_length,
+                    binary_units(MAX_BYTES)
                 )));
             }
             let data = match &b.uri {
@@ -344,7 +346,10 @@ fn read_uri(dir: &Path, uri: &str) -> Result<Vec<u8>> {
         };
         if meta.ends_with(";base64") {
             if (data.len() as u64) / 4 * 3 > MAX_BYTES {
-                return Err(err("the data is larger than the limit of 1 GiB"));
+                return Err(err(&format!(
+                    "the data is larger than the limit of {}B",
+                    binary_units(MAX_BYTES)
+                )));
             }
             return base64::engine::general_purpose::STANDARD
                 .decode(data.trim_end())
@@ -389,7 +394,10 @@ fn read_uri(dir: &Path, uri: &str) -> Result<Vec<u8>> {
     };
     let meta = std::fs::metadata(&path).map_err(io)?;
     if meta.len() > MAX_BYTES {
-        return Err(err("the file is larger than the limit of 1 GiB"));
+        return Err(err(&format!(
+            "the file is larger than the limit of {}B",
+            binary_units(MAX_BYTES)
+        )));
     }
     std::fs::read(&path).map_err(io)
 }

@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use glam::{DMat4, DQuat, DVec3};
 
+use crate::anim::{Hierarchy, HierarchyError};
 use crate::raster::PunctualLight;
 
 use super::animation::{
@@ -159,19 +160,16 @@ impl Model {
                 parent[c] = Some(i);
             }
         }
-        for start in 0..n {
-            let mut cur = parent[start];
-            let mut steps = 0;
-            while let Some(p) = cur {
-                steps += 1;
-                if p == start || steps > n {
-                    return Err(GltfErrorKind::at(
-                        format!("nodes[{start}]"),
-                        "is its own ancestor: the node hierarchy has a cycle",
-                    ));
-                }
-                cur = parent[p];
-            }
+        // No node is its own ancestor: the scene graph's check, one walk of each chain.
+        if let Err(HierarchyError::Loop { cycle }) = Hierarchy::new(parent.clone()) {
+            let chain: Vec<String> = cycle.iter().rev().map(usize::to_string).collect();
+            return Err(GltfErrorKind::at(
+                format!("nodes[{}]", cycle[0]),
+                format!(
+                    "is its own ancestor: the node hierarchy has a cycle (children {})",
+                    chain.join(" → ")
+                ),
+            ));
         }
         // The scene.
         let roots: Vec<usize> = if root.scenes.is_empty() {

@@ -76,10 +76,12 @@ fn bad_files_are_refused_with_what_is_wrong() {
         assert!(e.contains("URI"), "{uri}: {e}");
     }
     // Hierarchy: cycles and two parents.
-    let e = refused(
-        &json!({"asset": {"version": "2.0"}, "nodes": [{"children": [1]}, {"children": [0]}]}),
+    let e = refused(&json!({"asset": {"version": "2.0"},
+        "nodes": [{"children": [1]}, {"children": [0, 2]}, {}]}));
+    assert!(
+        e.contains("nodes[0]: is its own ancestor") && e.contains("(children 0 → 1 → 0)"),
+        "{e}"
     );
-    assert!(e.contains("parent") || e.contains("cycle"), "{e}");
     let e = refused(
         &json!({"asset": {"version": "2.0"}, "nodes": [{"children": [2]}, {"children": [2]}, {}]}),
     );
@@ -144,4 +146,29 @@ fn json_errors_name_line_and_column_and_glb_errors_the_chunk_and_offset() {
     ));
     assert!(!is_gltf(Path::new("x.toml"), b"[render]\nwidth = 3\n"));
     assert!(is_gltf(Path::new("x.GLB"), b""));
+}
+
+/// The supported required extensions are listed once, in `SUPPORTED_REQUIRED`: the refusal
+/// message prints that list, and the README's table says the same.
+#[test]
+fn the_readme_lists_the_supported_required_extensions() {
+    let readme = include_str!("../../README.md");
+    let row = readme
+        .lines()
+        .find(|l| l.starts_with("| extensions | required: "))
+        .expect("the README's glTF table has an extensions row");
+    let listed = row["| extensions | required: ".len()..]
+        .split(" | ")
+        .next()
+        .unwrap_or("");
+    let want: Vec<String> = super::file::SUPPORTED_REQUIRED
+        .iter()
+        .map(|e| format!("`{e}`"))
+        .collect();
+    assert_eq!(listed, want.join(", "), "README: {row}");
+    let e = refused(&json!({"asset": {"version": "2.0"}, "extensionsRequired": ["EXT_x"]}));
+    assert!(
+        e.contains(&format!("(supported: {})", super::file::SUPPORTED_REQUIRED.join(", "))),
+        "{e}"
+    );
 }

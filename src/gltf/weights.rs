@@ -62,9 +62,7 @@ impl WeightsTrack {
                     ),
                 };
                 // The sampler's times were checked, so the channel accepts its keys.
-                Channel::new(keys, mode, Ends::Reflect).unwrap_or_else(|_| {
-                    Channel::new(Vec::new(), mode, Ends::Reflect).expect("no keys is valid")
-                })
+                Channel::new(keys, mode, Ends::Reflect).unwrap_or_else(|_| Channel::empty(mode))
             })
             .collect();
         WeightsTrack { channels }

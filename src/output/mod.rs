@@ -7,8 +7,11 @@ use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
 
+mod png_read;
 mod temp;
 
+pub use png_read::{decode_png, is_lfs_pointer, png_size, read_png, LoadedPng, PngError};
+pub(crate) use png_read::{decode_png_within, PNG_SIGNATURE};
 pub use temp::{remove_stale_temps, temp_owner, temp_path};
 
 /// How hard the PNG encoder works.

@@ -109,7 +109,7 @@ pub enum RenderError {
         path: PathBuf,
         /// The cause.
         #[source]
-        source: crate::diff::DiffError,
+        source: crate::output::PngError,
     },
     /// Encoding the video (`--video`) failed.
     #[error(transparent)]

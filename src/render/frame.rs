@@ -52,6 +52,8 @@ pub struct Renderer {
     models: Vec<super::gltf_draw::ModelDraw>,
     /// The decoded textures: the TOML objects' (one per image file), then the glTF models'.
     textures: Arc<Vec<Texture>>,
+    /// What the scene's glTF materials use that is not drawn, one line per file.
+    warnings: Vec<String>,
 }
 
 impl Renderer {
@@ -193,15 +195,25 @@ impl Renderer {
             paths: Vec::new(),
             background: lin(scene.render.background),
             models: Vec::new(),
+            warnings: Vec::new(),
             textures: Default::default(),
         };
         let mut textures: Vec<Texture> = images.iter().map(|i| Texture::clone(i)).collect();
-        r.models = super::gltf_draw::prepare(scene, &mut r.materials, &mut textures)?;
+        r.models =
+            super::gltf_draw::prepare(scene, &mut r.materials, &mut textures, &mut r.warnings)?;
         r.textures = Arc::new(textures);
         r.paths = super::paths::motion_paths(&r.scene, opts.motion_paths, |i| {
             scene.objects()[i].motion_handles
         });
         Ok(r)
+    }
+
+    /// What the scene's glTF materials use that is not drawn (normal or occlusion textures,
+    /// say), one line per file that names it: for the caller to show (the library does not
+    /// print). The scene's own warnings are in each model's [`crate::gltf::Model::warnings`].
+    #[must_use]
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// Frames in the scene: `floor((end − start)·fps + 1e-9) + 1`.

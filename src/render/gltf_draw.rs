@@ -53,11 +53,13 @@ fn image_bytes(
 }
 
 /// Reads the materials (and decodes the textures) of every glTF model of `scene`, appending
-/// them to `materials` and `textures`. Prints one warning per model for what it ignores.
+/// them to `materials` and `textures`. Appends to `warnings` one line per model for what it
+/// ignores (`FILE: ignored: …`).
 pub fn prepare(
     scene: &Scene,
     materials: &mut Vec<Material>,
     textures: &mut Vec<Texture>,
+    warnings: &mut Vec<String>,
 ) -> Result<Vec<ModelDraw>, RenderError> {
     let mut out = Vec::with_capacity(scene.models.len());
     for inst in &scene.models {
@@ -77,11 +79,11 @@ pub fn prepare(
                 }
             })?;
         if !table.ignored.is_empty() {
-            eprintln!(
-                "warning: {}: ignored: {}",
+            warnings.push(format!(
+                "{}: ignored: {}",
                 doc.path.display(),
                 table.ignored.join(", ")
-            );
+            ));
         }
         let tex_base = textures.len() as u32;
         textures.append(&mut table.textures);

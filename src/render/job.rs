@@ -75,7 +75,7 @@ pub struct JobReport {
 /// A frame kept by `resume`, read back as RGB.
 fn read_back(path: &Path) -> Result<Image, RenderError> {
     // The one PNG decoder of the crate; frames flipbook wrote are RGB.
-    let d = crate::diff::read_png(path)
+    let d = crate::output::read_png(path)
         .map_err(|source| RenderError::Resume {
             path: path.to_path_buf(),
             source,

@@ -289,7 +289,10 @@ impl Loader<'_> {
             return Err(self.err(
                 at,
                 format!("{width}×{height} is {} pixels, too many", width * height),
-                format!("width × height may be at most {MAX_PIXELS} (64 Mi) pixels"),
+                format!(
+                    "width × height may be at most {MAX_PIXELS} ({}) pixels",
+                    crate::limits::binary_units(MAX_PIXELS)
+                ),
             ));
         }
         let fps = match &r.fps {
@@ -297,7 +300,7 @@ impl Loader<'_> {
                 v,
                 "fps",
                 |x| x > 0.0 && x <= MAX_FPS,
-                "above 0 and at most 10000",
+                &format!("above 0 and at most {MAX_FPS}"),
             )?,
             None => 24.0,
         };

@@ -171,12 +171,13 @@ impl Loader<'_> {
                 format!("{WHERE}; give a PNG or JPEG image"),
             ));
         }
-        if meta.len() > crate::gltf::MAX_BYTES {
+        if meta.len() > crate::limits::MAX_BYTES {
             return Err(self.err(
                 span,
                 format!(
-                    "texture file `{name}` is {} bytes, larger than the limit of 1 GiB",
-                    meta.len()
+                    "texture file `{name}` is {} bytes, larger than the limit of {}B",
+                    meta.len(),
+                    crate::limits::binary_units(crate::limits::MAX_BYTES)
                 ),
                 "scale the image down or compress it",
             ));

@@ -100,6 +100,25 @@ pub struct Channel<T: SplineValue> {
 type Neighbour<T> = Option<(f64, T)>;
 
 impl<T: SplineValue> Channel<T> {
+    /// A channel with no keys: [`Channel::eval`] gives `None` at every time (a property
+    /// keeps its static value). The end rule does not matter without keys; it is `Reflect`.
+    #[must_use]
+    pub fn empty(interpolation: Interpolation) -> Channel<T> {
+        Channel {
+            keys: Vec::new(),
+            interpolation,
+            ends: Ends::Reflect,
+            segments: Vec::new(),
+            starts: Vec::new(),
+            prepared: Vec::new(),
+            fits: Vec::new(),
+            fitted: Vec::new(),
+            fit_len: 0,
+            bounds: None,
+            period: None,
+        }
+    }
+
     /// Validates the keys and precomputes the segments' control values
     /// (`d_i`, `e_i` of the spec, per mode and end rule).
     ///
@@ -168,17 +187,8 @@ impl<T: SplineValue> Channel<T> {
 
         let Some(&first) = c.first() else {
             return Ok(Channel {
-                keys,
-                interpolation,
                 ends,
-                segments: Vec::new(),
-                starts: Vec::new(),
-                prepared: Vec::new(),
-                fits: Vec::new(),
-                fitted: Vec::new(),
-                fit_len: 0,
-                bounds: None,
-                period: None,
+                ..Channel::empty(interpolation)
             });
         };
         let n = c.len() - 1;

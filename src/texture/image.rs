@@ -1,7 +1,5 @@
 //! Decoded textures: PNG or JPEG bytes → a mip chain of 8-bit RGBA levels.
 
-use std::io::Cursor;
-
 use glam::Vec4;
 
 use super::color::{encode_srgb8, DECODE8};
@@ -25,14 +23,14 @@ pub enum TextureError {
         height: u32,
     },
     /// The PNG decoder refused the bytes.
-    #[error("the PNG image cannot be decoded")]
-    Png(#[source] png::DecodingError),
+    #[error("the PNG image cannot be decoded: {0}")]
+    Png(String),
     /// The JPEG decoder refused the bytes.
     #[error("the JPEG image cannot be decoded")]
     Jpeg(#[source] zune_jpeg::errors::DecodeErrors),
 }
 
-const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
+use crate::output::PNG_SIGNATURE;
 const JPEG_SOI: [u8; 3] = [0xff, 0xd8, 0xff];
 
 /// How a texture's 8-bit values map to the 0–1 values shading uses.
@@ -109,9 +107,9 @@ fn lut(space: ColorSpace) -> &'static [f32; 256] {
 
 impl Texture {
     /// Decodes a PNG or JPEG image (recognised by its signature, not by a name). The size is
-    /// read from the header and checked against the limits before any pixel is decoded.
+    /// read from the header, and its pixel count checked against the limit before any pixel is decoded.
     ///
-    /// PNG goes through the `png` crate (the crate's PNG decoder everywhere), every colour
+    /// PNG goes through the crate's one PNG decoder ([`crate::decode_png`]), every colour
     /// type and depth normalised to 8 bits (16-bit samples keep their high byte); JPEG through
     /// `zune-jpeg` (baseline and progressive, converted to RGBA).
     pub fn decode(bytes: &[u8], space: ColorSpace) -> Result<Texture, TextureError> {
@@ -254,40 +252,28 @@ impl Texture {
     }
 }
 
-/// A PNG's texels, RGBA.
+/// A PNG's texels, RGBA, through the crate's PNG decoder ([`crate::read_png`]'s).
 fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<[u8; 4]>), TextureError> {
-    let mut decoder = png::Decoder::new(Cursor::new(bytes));
-    decoder.set_transformations(png::Transformations::normalize_to_color8());
-    decoder.set_limits(png::Limits {
-        bytes: (MAX_TEXELS * 8) as usize,
-    });
-    let header = decoder.read_header_info().map_err(TextureError::Png)?;
-    let (width, height) = (header.width, header.height);
+    use crate::output::PngError;
+    let image = crate::output::decode_png_within(std::path::Path::new(""), bytes, MAX_TEXELS)
+        .map_err(|e| match e {
+            PngError::TooLarge { width, height, .. } => TextureError::TooLarge { width, height },
+            PngError::BadPng { reason, .. } => TextureError::Png(reason),
+            other => TextureError::Png(other.to_string()),
+        })?;
+    let (width, height) = (image.width, image.height);
     check_texture_size(width, height)?;
-    let mut reader = decoder.read_info().map_err(TextureError::Png)?;
-    let size = reader
-        .output_buffer_size()
-        .ok_or(TextureError::TooLarge { width, height })?;
-    let mut buf = vec![0u8; size];
-    let info = reader.next_frame(&mut buf).map_err(TextureError::Png)?;
-    buf.truncate(info.buffer_size());
-    let texels = match info.color_type {
-        png::ColorType::Rgba => buf
+    let texels = match image.format {
+        crate::PixelFormat::Rgba8 => image
+            .pixels
             .chunks_exact(4)
             .map(|p| [p[0], p[1], p[2], p[3]])
             .collect(),
-        png::ColorType::Rgb => buf
+        crate::PixelFormat::Rgb8 => image
+            .pixels
             .chunks_exact(3)
             .map(|p| [p[0], p[1], p[2], 255])
             .collect(),
-        png::ColorType::GrayscaleAlpha => buf
-            .chunks_exact(2)
-            .map(|p| [p[0], p[0], p[0], p[1]])
-            .collect(),
-        // Palettes are expanded by the normalising transformation.
-        png::ColorType::Grayscale | png::ColorType::Indexed => {
-            buf.iter().map(|&g| [g, g, g, 255]).collect()
-        }
     };
     Ok((width, height, texels))
 }
@@ -440,7 +426,7 @@ mod tests {
         // A flat mid-grey JPEG encoded by the `image` crate decodes back to (nearly) it.
         let img = image::RgbImage::from_pixel(16, 8, image::Rgb([128, 64, 32]));
         let mut bytes = Vec::new();
-        img.write_to(&mut Cursor::new(&mut bytes), image::ImageFormat::Jpeg)
+        img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Jpeg)
             .unwrap();
         let t = Texture::decode(&bytes, ColorSpace::Linear).unwrap();
         assert_eq!(t.size(), (16, 8));

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use super::{flip_ldr, FlipStats, MAX_PPD};
 use crate::diff::compare::SizeMismatch;
-use crate::diff::load::{read_png, DiffError};
+use crate::diff::load::DiffError;
+use crate::output::read_png;
 use crate::diff::pairs::{list_pngs, DiffMode};
 use crate::{write_atomic, PngLevel};
 

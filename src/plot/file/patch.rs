@@ -18,6 +18,7 @@ use toml::Spanned;
 
 use super::{Ctx, MarkerSet, PolygonKind, RawSeries};
 use crate::diag::SourceError;
+use crate::limits::MAX_PATCH_SAMPLES;
 use crate::plot::geometry::View;
 use crate::plot::{Curve, Marker, MarkerKind, Series, TAB10};
 use crate::spline::{de_casteljau, BezierPatch, CubicBezier, MAX_PATCH_DEGREE};
@@ -226,10 +227,10 @@ pub(super) fn patch_series(
         None => 32,
         Some(v) => {
             let x = *v.get_ref();
-            if !(2..=4096).contains(&x) {
+            if !(2..=MAX_PATCH_SAMPLES).contains(&x) {
                 return Err(cx
                     .at(v.span(), format!("samples = {x} is out of range"))
-                    .with_help("use 2 to 4096 samples per iso-curve"));
+                    .with_help(format!("use 2 to {MAX_PATCH_SAMPLES} samples per iso-curve")));
             }
             x as usize
         }
