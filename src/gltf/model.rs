@@ -5,9 +5,12 @@ use std::sync::Arc;
 
 use glam::{DMat4, DQuat, DVec3};
 
+use crate::anim::{Hierarchy, HierarchyError};
 use crate::raster::PunctualLight;
 
-use super::animation::{read_sampler, rotation_channel, vec_channel, RotationChannel, VecChannel};
+use super::animation::{
+    eval_at_frame, read_sampler, rotation_channel, vec_channel, RotationChannel, VecChannel,
+};
 use super::deformed::Deformation;
 use super::error::{GltfError, GltfErrorKind, Result};
 use super::file::Document;
@@ -157,19 +160,16 @@ impl Model {
                 parent[c] = Some(i);
             }
         }
-        for start in 0..n {
-            let mut cur = parent[start];
-            let mut steps = 0;
-            while let Some(p) = cur {
-                steps += 1;
-                if p == start || steps > n {
-                    return Err(GltfErrorKind::at(
-                        format!("nodes[{start}]"),
-                        "is its own ancestor: the node hierarchy has a cycle",
-                    ));
-                }
-                cur = parent[p];
-            }
+        // No node is its own ancestor: the scene graph's check, one walk of each chain.
+        if let Err(HierarchyError::Loop { cycle }) = Hierarchy::new(parent.clone()) {
+            let chain: Vec<String> = cycle.iter().rev().map(usize::to_string).collect();
+            return Err(GltfErrorKind::at(
+                format!("nodes[{}]", cycle[0]),
+                format!(
+                    "is its own ancestor: the node hierarchy has a cycle (children {})",
+                    chain.join(" → ")
+                ),
+            ));
         }
         // The scene.
         let roots: Vec<usize> = if root.scenes.is_empty() {
@@ -439,14 +439,11 @@ impl Model {
         })
     }
 
-    /// The local T, R, S of node `i` at time `t` (animated values replacing static ones);
-    /// `None` for a `matrix` node. Channels are sampled at `t` rounded to `f32`, the
-    /// precision of sampler inputs.
+    /// The local T, R, S of node `i` at the frame time `t` (animated values replacing static
+    /// ones); `None` for a `matrix` node. Channels follow the clock rule of
+    /// [`super::animation::eval_at_frame`].
     #[must_use]
     pub fn local_trs(&self, i: usize, t: f64) -> Option<Trs> {
-        // Sampler inputs are float32: the clock is read at that precision, so a frame whose
-        // time is a key time (k/24 in float32) shows that key.
-        let t = t as f32 as f64;
         let node = &self.nodes[i];
         match node.local {
             Local::Matrix(_) => None,
@@ -458,10 +455,14 @@ impl Model {
                 t: node
                     .translation
                     .as_ref()
-                    .and_then(|c| c.eval(t))
+                    .and_then(|c| eval_at_frame(c, t))
                     .unwrap_or(t0),
                 r: node.rotation.as_ref().and_then(|c| c.eval(t)).unwrap_or(r0),
-                s: node.scale.as_ref().and_then(|c| c.eval(t)).unwrap_or(s0),
+                s: node
+                    .scale
+                    .as_ref()
+                    .and_then(|c| eval_at_frame(c, t))
+                    .unwrap_or(s0),
             }),
         }
     }
@@ -503,6 +504,6 @@ impl Model {
     /// Number of frames at `fps`: `floor(end·fps + 1e-9) + 1`.
     #[must_use]
     pub fn frame_count(&self, fps: f64) -> u64 {
-        (self.end * fps + 1e-9).floor() as u64 + 1
+        crate::anim::frame_count(self.end, fps)
     }
 }

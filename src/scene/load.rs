@@ -289,7 +289,10 @@ impl Loader<'_> {
             return Err(self.err(
                 at,
                 format!("{width}×{height} is {} pixels, too many", width * height),
-                format!("width × height may be at most {MAX_PIXELS} (64 Mi) pixels"),
+                format!(
+                    "width × height may be at most {MAX_PIXELS} ({}) pixels",
+                    crate::limits::binary_units(MAX_PIXELS)
+                ),
             ));
         }
         let fps = match &r.fps {
@@ -297,7 +300,7 @@ impl Loader<'_> {
                 v,
                 "fps",
                 |x| x > 0.0 && x <= MAX_FPS,
-                "above 0 and at most 10000",
+                &format!("above 0 and at most {MAX_FPS}"),
             )?,
             None => 24.0,
         };
@@ -342,13 +345,15 @@ impl Loader<'_> {
                 "start must not be after end (by default they are the earliest and latest key times)",
             ));
         }
-        let frames = ((end - start) * fps + 1e-9).floor() + 1.0;
+        let frames = crate::anim::frame_count_f64(end - start, fps);
         if frames.is_nan() || frames > MAX_FRAMES as f64 {
             let at = r.fps.as_ref().map_or(at, |v| v.span());
             return Err(self.err(
                 at,
                 format!("{start} s to {end} s at {fps} fps is {frames} frames, too many"),
-                "a scene may have at most 10000000 frames: shorten start..end or lower fps",
+                format!(
+                    "a scene may have at most {MAX_FRAMES} frames: shorten start..end or lower fps"
+                ),
             ));
         }
         Ok(RenderSettings {

@@ -100,6 +100,25 @@ pub struct Channel<T: SplineValue> {
 type Neighbour<T> = Option<(f64, T)>;
 
 impl<T: SplineValue> Channel<T> {
+    /// A channel with no keys: [`Channel::eval`] gives `None` at every time (a property
+    /// keeps its static value). The end rule does not matter without keys; it is `Reflect`.
+    #[must_use]
+    pub fn empty(interpolation: Interpolation) -> Channel<T> {
+        Channel {
+            keys: Vec::new(),
+            interpolation,
+            ends: Ends::Reflect,
+            segments: Vec::new(),
+            starts: Vec::new(),
+            prepared: Vec::new(),
+            fits: Vec::new(),
+            fitted: Vec::new(),
+            fit_len: 0,
+            bounds: None,
+            period: None,
+        }
+    }
+
     /// Validates the keys and precomputes the segments' control values
     /// (`d_i`, `e_i` of the spec, per mode and end rule).
     ///
@@ -168,17 +187,8 @@ impl<T: SplineValue> Channel<T> {
 
         let Some(&first) = c.first() else {
             return Ok(Channel {
-                keys,
-                interpolation,
                 ends,
-                segments: Vec::new(),
-                starts: Vec::new(),
-                prepared: Vec::new(),
-                fits: Vec::new(),
-                fitted: Vec::new(),
-                fit_len: 0,
-                bounds: None,
-                period: None,
+                ..Channel::empty(interpolation)
             });
         };
         let n = c.len() - 1;
@@ -345,6 +355,15 @@ impl<T: SplineValue> Channel<T> {
     #[must_use]
     #[inline]
     pub fn eval(&self, t: f64) -> Option<T> {
+        self.eval_with(t, |u| u)
+    }
+
+    /// [`Channel::eval`] with the segment parameter `u = (t − t_i) / h_i` passed through
+    /// `param` before it is used (glTF's clock rounds it to `f32`, see
+    /// [`crate::gltf::eval_at_frame`]); a time outside the segments does not call it.
+    #[must_use]
+    #[inline]
+    pub fn eval_with(&self, t: f64, param: impl Fn(f64) -> f64) -> Option<T> {
         let (lo, hi) = self.bounds.as_ref()?;
         let t = match self.period {
             // Wrap only outside [t_0, t_n]: `t_0 + (t − t_0)` need not be `t` in floating point.
@@ -363,9 +382,9 @@ impl<T: SplineValue> Channel<T> {
         let b = &seg.bezier;
         Some(match self.interpolation {
             Interpolation::Step => b.c0,
-            Interpolation::Linear => T::lerp(b.c0, b.c1, (t - seg.t0) / (seg.t1 - seg.t0)),
+            Interpolation::Linear => T::lerp(b.c0, b.c1, param((t - seg.t0) / (seg.t1 - seg.t0))),
             Interpolation::CatmullRom | Interpolation::Bezier => {
-                let u = (t - seg.t0) / (seg.t1 - seg.t0);
+                let u = param((t - seg.t0) / (seg.t1 - seg.t0));
                 if self.fitted[i] {
                     let m = &self.fits[i * self.fit_len..(i + 1) * self.fit_len];
                     return Some(T::from_fit(fit::estrin(m, u), m[0]));

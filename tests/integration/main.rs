@@ -13,6 +13,7 @@ mod farm_examples;
 mod flip;
 mod generate;
 mod gltf;
+mod gltf_refusals;
 mod golden;
 mod lights;
 mod materials;
