@@ -58,7 +58,7 @@ pub enum GltfErrorKind {
     #[error("asset.version is `{0}`: only glTF 2.x is supported")]
     /// `asset.version` is not 2.x.
     Version(String),
-    #[error("required extension `{0}` is not supported (supported: KHR_mesh_quantization, KHR_materials_unlit, KHR_texture_transform, KHR_lights_punctual); re-export the file without it")]
+    #[error("required extension `{0}` is not supported (supported: {list}); re-export the file without it", list = super::file::SUPPORTED_REQUIRED.join(", "))]
     /// A required extension flipbook does not read.
     UnsupportedExtension(String),
     /// An accessor problem: its index and what is out of range.

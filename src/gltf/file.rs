@@ -114,6 +114,12 @@ impl Document {
                     b.byte_length
                 )));
             }
+            if super::compressed::is_fallback(b) {
+                // Only compressed views point into a fallback buffer, and they are decoded
+                // from their own streams below: its data is never read.
+                buffers.push(Vec::new());
+                continue;
+            }
             let data = match &b.uri {
                 Some(uri) => read_uri(&dir, uri)?,
                 None if i == 0 => match bin {
@@ -133,6 +139,8 @@ impl Document {
             data.truncate(b.byte_length as usize);
             buffers.push(data);
         }
+        let mut root = root;
+        super::compressed::decode_views(&mut root, &mut buffers)?;
         Ok(Document {
             path: path.to_path_buf(),
             root,
@@ -154,8 +162,12 @@ impl Document {
 }
 
 /// Required extensions that flipbook reads (the shading ones are read by the shading stage).
+/// The refusal message and the README's list are this list.
 pub const SUPPORTED_REQUIRED: &[&str] = &[
     "KHR_mesh_quantization",
+    "EXT_meshopt_compression",
+    "KHR_meshopt_compression",
+    "EXT_texture_webp",
     "KHR_materials_unlit",
     "KHR_texture_transform",
     "KHR_lights_punctual",

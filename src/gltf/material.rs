@@ -46,6 +46,15 @@ pub enum MaterialError {
         #[source]
         source: TextureError,
     },
+    /// An `EXT_texture_webp` image that cannot be decoded or is too large.
+    #[error("images[{index}]")]
+    Webp {
+        /// Index into `images`.
+        index: usize,
+        /// Why it cannot be decoded.
+        #[source]
+        source: super::compressed::webp::WebpError,
+    },
     /// An image whose bytes cannot be read (its URI or buffer view).
     #[error("images[{index}]: cannot read its data")]
     ImageData {
@@ -128,6 +137,8 @@ struct RawTransform {
 struct RawTexture {
     sampler: Option<usize>,
     source: Option<usize>,
+    /// `EXT_texture_webp`'s `source`, used before the plain one.
+    extensions: Option<Map<String, Value>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -314,9 +325,10 @@ impl MaterialTable {
         })?;
         let tat = format!("textures[{}]", info.index);
         let tex: RawTexture = parse(tv, &tat)?;
-        let Some(image) = tex.source else {
-            // A texture whose only source is an extension (WebP, KTX2) that is not read.
-            self.ignore("textures without a PNG/JPEG `source`");
+        let Some(image) = super::compressed::texture_source(tex.extensions.as_ref()).or(tex.source)
+        else {
+            // A texture whose only source is an extension (KTX2) that is not read.
+            self.ignore("textures without a PNG, JPEG or WebP `source`");
             return Ok(None);
         };
         let iv = src.images.get(image).ok_or_else(|| {
@@ -370,10 +382,16 @@ impl MaterialTable {
             None => {
                 let raw: RawImage = parse(iv, &format!("images[{image}]"))?;
                 let bytes = image_bytes(image, &raw)?;
-                let t = Texture::decode(&bytes, space).map_err(|source| MaterialError::Image {
-                    index: image,
-                    source,
-                })?;
+                let t = if super::compressed::webp::is_webp(&bytes) {
+                    let (w, h, texels) = super::compressed::webp::decode(&bytes)
+                        .map_err(|source| MaterialError::Webp { index: image, source })?;
+                    Texture::from_rgba8(w, h, texels, space)
+                } else {
+                    Texture::decode(&bytes, space).map_err(|source| MaterialError::Image {
+                        index: image,
+                        source,
+                    })?
+                };
                 self.textures.push(t);
                 let k = (self.textures.len() - 1) as u32;
                 decoded.insert((image, space), k);

@@ -15,10 +15,12 @@
 //! deform.rs     skins, JOINTS_n/WEIGHTS_n and morph targets, read and checked
 //! deformed.rs   which nodes deform their mesh, and the deformed vertices at a time
 //! weights.rs    `weights` samplers → one scalar channel per morph target
+//! compressed/   decoders of compressed buffer views, meshes and images (meshopt, …)
 //! ```
 
 mod accessor;
 mod animation;
+mod compressed;
 mod deform;
 mod deformed;
 mod error;

@@ -125,6 +125,8 @@ pub struct Sampler {
 pub struct Buffer {
     pub uri: Option<String>,
     pub byte_length: u64,
+    /// A meshopt fallback buffer is flagged here.
+    pub extensions: Option<Value>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -135,6 +137,8 @@ pub struct BufferView {
     pub byte_offset: u64,
     pub byte_length: u64,
     pub byte_stride: Option<u64>,
+    /// A meshopt-compressed view's stream is described here.
+    pub extensions: Option<Value>,
 }
 
 #[derive(Debug, Deserialize)]
