@@ -167,6 +167,7 @@ pub const SUPPORTED_REQUIRED: &[&str] = &[
     "KHR_mesh_quantization",
     "EXT_meshopt_compression",
     "KHR_meshopt_compression",
+    "KHR_draco_mesh_compression",
     "EXT_texture_webp",
     "KHR_materials_unlit",
     "KHR_texture_transform",

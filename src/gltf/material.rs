@@ -383,8 +383,13 @@ impl MaterialTable {
                 let raw: RawImage = parse(iv, &format!("images[{image}]"))?;
                 let bytes = image_bytes(image, &raw)?;
                 let t = if super::compressed::webp::is_webp(&bytes) {
-                    let (w, h, texels) = super::compressed::webp::decode(&bytes)
-                        .map_err(|source| MaterialError::Webp { index: image, source })?;
+                    let (w, h, texels) =
+                        super::compressed::webp::decode(&bytes).map_err(|source| {
+                            MaterialError::Webp {
+                                index: image,
+                                source,
+                            }
+                        })?;
                     Texture::from_rgba8(w, h, texels, space)
                 } else {
                     Texture::decode(&bytes, space).map_err(|source| MaterialError::Image {

@@ -184,6 +184,8 @@ pub struct Primitive {
     pub mode: Option<u32>,
     #[serde(default)]
     pub targets: Vec<Value>,
+    /// `KHR_draco_mesh_compression` is read from here.
+    pub extensions: Option<Value>,
 }
 
 #[derive(Debug, Deserialize)]

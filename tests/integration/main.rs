@@ -6,6 +6,7 @@ mod util;
 
 mod audit;
 mod ci;
+mod compressed;
 mod diff;
 mod encode;
 mod farm;

@@ -216,7 +216,16 @@ pub fn decode_vertices(source: &[u8], count: usize, stride: usize) -> Result<Vec
     let mut done = 0;
     while done < count {
         let n = block.min(count - done);
-        decode_block(&mut r, &mut deltas, &mut out, n, stride, &mut last, channels, version)?;
+        decode_block(
+            &mut r,
+            &mut deltas,
+            &mut out,
+            n,
+            stride,
+            &mut last,
+            channels,
+            version,
+        )?;
         done += n;
     }
     if r.remaining() != tail_padded {
@@ -317,8 +326,7 @@ fn decode_block(
                 for i in 0..n {
                     let v = u32::from_le_bytes([d(k, i), d(k + 1, i), d(k + 2, i), d(k + 3, i)]);
                     p ^= v.rotate_right(rot);
-                    block_out[i * stride + k..i * stride + k + 4]
-                        .copy_from_slice(&p.to_le_bytes());
+                    block_out[i * stride + k..i * stride + k + 4].copy_from_slice(&p.to_le_bytes());
                 }
                 last[k..k + 4].copy_from_slice(&p.to_le_bytes());
             }
@@ -601,10 +609,8 @@ pub fn apply_filter(data: &mut [u8], stride: usize, filter: Filter) -> Result<()
             need(stride == 4 || stride == 8, "OCTAHEDRAL needs 4 or 8")?;
             if stride == 4 {
                 for e in data.chunks_exact_mut(4) {
-                    let [x, y, z] = octahedral(
-                        [e[0] as i8, e[1] as i8, e[2] as i8].map(f32::from),
-                        127.0,
-                    );
+                    let [x, y, z] =
+                        octahedral([e[0] as i8, e[1] as i8, e[2] as i8].map(f32::from), 127.0);
                     e[0] = x as i8 as u8;
                     e[1] = y as i8 as u8;
                     e[2] = z as i8 as u8;
@@ -630,7 +636,10 @@ pub fn apply_filter(data: &mut [u8], stride: usize, filter: Filter) -> Result<()
             }
         }
         Filter::Exponential => {
-            need(stride.is_multiple_of(4), "EXPONENTIAL needs a multiple of 4")?;
+            need(
+                stride.is_multiple_of(4),
+                "EXPONENTIAL needs a multiple of 4",
+            )?;
             for e in data.chunks_exact_mut(4) {
                 let v = u32::from_le_bytes([e[0], e[1], e[2], e[3]]);
                 e.copy_from_slice(&exponential(v).to_le_bytes());
@@ -674,7 +683,11 @@ fn octahedral([x, y, one]: [f32; 3], max: f32) -> [i32; 3] {
     let x = x + if x >= 0.0 { t } else { -t };
     let y = y + if y >= 0.0 { t } else { -t };
     let s = max / (x * x + y * y + z * z).sqrt();
-    [round_signed(x * s), round_signed(y * s), round_signed(z * s)]
+    [
+        round_signed(x * s),
+        round_signed(y * s),
+        round_signed(z * s),
+    ]
 }
 
 /// Quaternion decoding: three components scaled by `1 / (√2 · (w | 3))`, the fourth (the

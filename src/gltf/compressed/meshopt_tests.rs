@@ -193,7 +193,10 @@ fn exponential_gives_the_floats_back() {
 
 #[test]
 fn color_gives_the_rgba_back() {
-    for (name, max, tol) in [("filter_color_4", 255.0, 2.5), ("filter_color_8", 65535.0, 40.0)] {
+    for (name, max, tol) in [
+        ("filter_color_4", 255.0, 2.5),
+        ("filter_color_8", 65535.0, 40.0),
+    ] {
         let c = case(name);
         let got = run(&c, &c.stream).unwrap();
         let vals: Vec<f64> = if c.stride == 4 {

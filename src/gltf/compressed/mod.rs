@@ -3,13 +3,15 @@
 //!
 //! ```text
 //! meshopt.rs   EXT_meshopt_compression / KHR_meshopt_compression buffer views
+//! draco.rs     KHR_draco_mesh_compression primitives
 //! webp.rs      EXT_texture_webp images
 //! ```
 
+pub mod draco;
 pub mod meshopt;
-pub mod webp;
 #[cfg(test)]
 mod meshopt_tests;
+pub mod webp;
 
 use serde::Deserialize;
 
@@ -34,9 +36,13 @@ struct MeshoptView {
     filter: Option<String>,
 }
 
-fn meshopt_ext(extensions: Option<&serde_json::Value>) -> Option<(&'static str, &serde_json::Value)> {
+fn meshopt_ext(
+    extensions: Option<&serde_json::Value>,
+) -> Option<(&'static str, &serde_json::Value)> {
     let e = extensions?;
-    MESHOPT.into_iter().find_map(|name| e.get(name).map(|v| (name, v)))
+    MESHOPT
+        .into_iter()
+        .find_map(|name| e.get(name).map(|v| (name, v)))
 }
 
 /// True for a buffer that the meshopt extension marks as a fallback: its data is never read.
@@ -45,10 +51,18 @@ pub(super) fn is_fallback(buffer: &raw::Buffer) -> bool {
         .is_some_and(|(_, v)| v.get("fallback").and_then(serde_json::Value::as_bool) == Some(true))
 }
 
-/// Decodes every meshopt-compressed buffer view: its decoded bytes become a new buffer (past
-/// the file's own), and the view is pointed at them, so that accessors read them as any other
-/// view's.
+/// Decodes everything compressed in the file's buffers: meshopt buffer views first (a Draco
+/// stream could sit in one), then Draco primitives. Decoded bytes go to new buffers past the
+/// file's own, and views and accessors are pointed at them, so that everything downstream
+/// reads them as any other data.
 pub(super) fn decode_views(root: &mut raw::Root, buffers: &mut Vec<Vec<u8>>) -> Result<()> {
+    decode_meshopt(root, buffers)?;
+    draco::decode_primitives(root, buffers)
+}
+
+/// Decodes every meshopt-compressed buffer view: its decoded bytes become a new buffer, and
+/// the view is pointed at them.
+fn decode_meshopt(root: &mut raw::Root, buffers: &mut Vec<Vec<u8>>) -> Result<()> {
     let file_buffers = root.buffers.len();
     for index in 0..root.buffer_views.len() {
         let view = &root.buffer_views[index];
@@ -62,13 +76,18 @@ pub(super) fn decode_views(root: &mut raw::Root, buffers: &mut Vec<Vec<u8>>) -> 
             }
             continue;
         };
-        let m = MeshoptView::deserialize(ext)
-            .map_err(|e| err(format!("extensions.{name}: {e}")))?;
+        let m =
+            MeshoptView::deserialize(ext).map_err(|e| err(format!("extensions.{name}: {e}")))?;
         let err = |message: String| err(format!("extensions.{name}: {message}"));
         let source = buffers
             .get(m.buffer)
             .filter(|_| m.buffer < file_buffers)
-            .ok_or_else(|| err(format!("buffer {} does not exist (the file has {file_buffers})", m.buffer)))?;
+            .ok_or_else(|| {
+                err(format!(
+                    "buffer {} does not exist (the file has {file_buffers})",
+                    m.buffer
+                ))
+            })?;
         if is_fallback(&root.buffers[m.buffer]) {
             return Err(err(format!(
                 "buffer {} is a fallback buffer; the compressed stream must be in a buffer with data",
@@ -102,7 +121,10 @@ pub(super) fn decode_views(root: &mut raw::Root, buffers: &mut Vec<Vec<u8>>) -> 
             )));
         }
         let mode = meshopt::Mode::parse(&m.mode).ok_or_else(|| {
-            err(format!("mode `{}` is not ATTRIBUTES, TRIANGLES or INDICES", m.mode))
+            err(format!(
+                "mode `{}` is not ATTRIBUTES, TRIANGLES or INDICES",
+                m.mode
+            ))
         })?;
         let filter = m.filter.as_deref().unwrap_or("NONE");
         let filter = meshopt::Filter::parse(filter).ok_or_else(|| {
@@ -132,6 +154,29 @@ pub(super) fn decode_views(root: &mut raw::Root, buffers: &mut Vec<Vec<u8>>) -> 
 pub(super) fn texture_source(
     extensions: Option<&serde_json::Map<String, serde_json::Value>>,
 ) -> Option<usize> {
-    let v = extensions?.get("EXT_texture_webp")?.get("source")?.as_u64()?;
+    let v = extensions?
+        .get("EXT_texture_webp")?
+        .get("source")?
+        .as_u64()?;
     usize::try_from(v).ok()
+}
+
+#[cfg(test)]
+mod readme_tests {
+    /// The README's list of required extensions is the one the refusal message prints.
+    #[test]
+    fn the_readme_lists_the_supported_required_extensions() {
+        let readme = include_str!("../../../README.md");
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with("| extensions | required: "))
+            .expect("the README's extensions row");
+        let cell = row.split(" | ").nth(1).unwrap();
+        let listed: Vec<&str> = cell
+            .trim_start_matches("required: ")
+            .split(", ")
+            .map(|s| s.trim_matches('`'))
+            .collect();
+        assert_eq!(listed, super::super::file::SUPPORTED_REQUIRED);
+    }
 }
