@@ -105,6 +105,12 @@ impl Document {
                     binary_units(MAX_BYTES)
                 )));
             }
+            if super::compressed::is_fallback(b) {
+                // Only compressed views point into a fallback buffer, and they are decoded
+                // from their own streams below: its data is never read.
+                buffers.push(Vec::new());
+                continue;
+            }
             let data = match &b.uri {
                 Some(uri) => read_uri(&dir, uri)?,
                 None if i == 0 => match bin {
@@ -124,6 +130,8 @@ impl Document {
             data.truncate(b.byte_length as usize);
             buffers.push(data);
         }
+        let mut root = root;
+        super::compressed::decode_views(&mut root, &mut buffers)?;
         Ok(Document {
             path: path.to_path_buf(),
             root,
@@ -229,8 +237,13 @@ fn parse_json(json: &[u8], in_glb: bool) -> Result<raw::Root> {
 }
 
 /// Required extensions that flipbook reads (the shading ones are read by the shading stage).
+/// The refusal message and the README's list are this list.
 pub const SUPPORTED_REQUIRED: &[&str] = &[
     "KHR_mesh_quantization",
+    "EXT_meshopt_compression",
+    "KHR_meshopt_compression",
+    "KHR_draco_mesh_compression",
+    "EXT_texture_webp",
     "KHR_materials_unlit",
     "KHR_texture_transform",
     "KHR_lights_punctual",
