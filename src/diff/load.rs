@@ -1,7 +1,7 @@
 //! The errors of the diff layer (reading PNG files is `output`'s, see [`crate::read_png`]).
 
 use std::io;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 
 /// Why a comparison could not be made (exit status 2). Every message names the path.

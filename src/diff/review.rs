@@ -163,7 +163,7 @@ impl Pending {
             source,
         })?;
         // Only a real PNG becomes a golden.
-        super::load::decode_png(&self.new, &bytes)?;
+        crate::output::decode_png(&self.new, &bytes)?;
         let werr = |path: &Path| {
             let path = path.to_path_buf();
             move |source| DiffError::Write { path, source }
