@@ -8,6 +8,7 @@ mod audit;
 mod ci;
 mod compressed;
 mod diff;
+mod docs;
 mod encode;
 mod farm;
 mod farm_examples;
