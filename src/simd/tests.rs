@@ -59,10 +59,12 @@ fn inputs() -> (Vec<L>, Vec<L>) {
     (a, b)
 }
 
-/// The bits of every operation of `V` on `a` and `b`, `V::SETS` sets at a time.
+/// The bits of every operation of `V` on `a` and `b`, computed `V::SETS` sets at a time and
+/// listed set by set (every operation of set 0, then of set 1, …), so that backends with
+/// one and two sets a register list the same values in the same order.
 fn ops<V: F32s>(t: V::Token, a: &[L], b: &[L]) -> Vec<u32> {
-    let mut out = Vec::new();
-    for (a, b) in a.chunks(V::SETS).zip(b.chunks(V::SETS)) {
+    let mut per_set = vec![Vec::new(); a.len()];
+    for (chunk, (a, b)) in a.chunks(V::SETS).zip(b.chunks(V::SETS)).enumerate() {
         let x = V::gather(t, |k| &a[k]);
         let y = V::gather(t, |k| &b[k]);
         let one = V::splat(t, 1.0);
@@ -87,10 +89,10 @@ fn ops<V: F32s>(t: V::Token, a: &[L], b: &[L]) -> Vec<u32> {
             pow_by_squaring([x], one, 32)[0],
         ];
         for r in results {
-            r.scatter(|_, lanes| out.extend(lanes.map(f32::to_bits)));
+            r.scatter(|k, lanes| per_set[chunk * V::SETS + k].extend(lanes.map(f32::to_bits)));
         }
     }
-    out
+    per_set.concat()
 }
 
 /// Runs [`ops`] with an instruction set's eight-lane and shading types, and its run store.
@@ -220,11 +222,11 @@ fn normalize_gives_unit_vectors_and_zero_for_degenerate_ones() {
     let v = [
         P8([3.0, 0.0, 1e-30, 0.0, 1e20, f32::NAN, 1.0, -2.0]),
         P8([4.0, 0.0, 0.0, 0.0, 1e20, 0.0, 1.0, 0.0]),
-        P8([0.0, 0.0, 0.0, f32::INFINITY, 0.0, 0.0, 1.0, 0.0]),
+        P8([0.0, 0.0, 0.0, -0.0, 0.0, 0.0, 1.0, 0.0]),
     ];
     let n = normalize(v);
     assert_eq!([n[0].0[0], n[1].0[0], n[2].0[0]], [0.6, 0.8, 0.0]);
-    // Zero length, a length that squares to zero, to +∞ and NaN: all zero.
+    // Zero length (+0 and −0), a length that squares to zero, to +∞ and NaN: all zero.
     for i in [1, 2, 3, 4, 5] {
         assert_eq!([n[0].0[i], n[1].0[i], n[2].0[i]], [0.0; 3], "lane {i}");
     }
