@@ -25,7 +25,7 @@ use super::draw::{DrawList, Viewport};
 use super::setup::{Corners, Setup, TermsCache, RUN, SLOTS};
 use super::shade::{blinn_phong, shade_lanes, shade_lanes2, shade_lanes4, Batch, Shading};
 use super::tile::{covered, BACKGROUND, TILE};
-use crate::simd::{Isa, StoreRun, L};
+use crate::simd::{Isa, StoreRun, WithIsa, L};
 use crate::texture::ENCODE8;
 
 /// `round(255 · c)` for `c` in [0, 1] (NaN as 0): `⌊x⌋` of `x = clamp(c, 0, 1)·255 + ½`,
@@ -116,16 +116,12 @@ pub(super) fn resolve_tile<const S: usize, I: Isa>(
                 pending[waiting] = (n, target);
                 waiting += 1;
                 if waiting == group {
-                    if group == SLOTS {
-                        let used = pending.map(|(n, _)| n);
-                        let sets = std::array::from_fn(|k| corners.shaded(k));
-                        let cols = shade_lanes4(isa, sets, used, sh);
-                        for (col, (n, target)) in cols.iter().zip(pending) {
-                            put_run(isa, col, n, &mut acc[target..]);
-                        }
-                    } else {
-                        shade_waiting(isa, &corners, &pending[..group], sh, acc);
-                    }
+                    isa.call(Waiting {
+                        corners: &corners,
+                        pending: &pending[..group],
+                        sh,
+                        acc,
+                    });
                     waiting = 0;
                 }
                 px += n as i32;
@@ -161,7 +157,12 @@ pub(super) fn resolve_tile<const S: usize, I: Isa>(
                         let (x, y) = (px as f32 + cx / n, py as f32 + cy / n);
                         s.queue(id, x, y, draw, &mut terms, batch, target, w);
                         if batch.is_full(group) {
-                            batch.flush(isa, sh, acc, draw);
+                            isa.call(Flush {
+                                batch,
+                                sh,
+                                acc,
+                                draw,
+                            });
                         }
                     }
                 }
@@ -169,8 +170,18 @@ pub(super) fn resolve_tile<const S: usize, I: Isa>(
             px += 1;
         }
     }
-    shade_waiting(isa, &corners, &pending[..waiting], sh, acc);
-    batch.flush(isa, sh, acc, draw);
+    isa.call(Waiting {
+        corners: &corners,
+        pending: &pending[..waiting],
+        sh,
+        acc,
+    });
+    isa.call(Flush {
+        batch,
+        sh,
+        acc,
+        draw,
+    });
     if !blend_bin.is_empty() {
         blend_tile::<S>(draw, setups, tile, depth, blend_bin, vp, sh, acc);
     }
@@ -184,8 +195,45 @@ const _: () = assert!(
     <crate::simd::Avx2 as Isa>::GROUP <= SLOTS && <crate::simd::Avx512 as Isa>::GROUP <= SLOTS
 );
 
-/// Shades the runs waiting in `pending` (run k in slot k of `corners`: its length and first
-/// pixel) in pairs, and a last one alone, and puts their colours into `acc`.
+/// The runs waiting in `pending` (run k in slot k of `corners`: its length and first pixel),
+/// to shade and put into `acc`: a job the tile loop hands to [`Isa::call`], so that the
+/// shading kernel is compiled once per instruction set rather than once per tile-loop
+/// instance (sample count).
+struct Waiting<'a> {
+    corners: &'a Corners,
+    pending: &'a [(usize, usize)],
+    sh: &'a Shading,
+    acc: &'a mut [[f32; 3]],
+}
+
+impl WithIsa for Waiting<'_> {
+    type Out = ();
+    #[inline(always)]
+    fn run<I: Isa>(self, isa: I) {
+        shade_waiting(isa, self.corners, self.pending, self.sh, self.acc);
+    }
+}
+
+/// A batch of shading points to shade and add into `acc` ([`Batch::flush`]): a job for
+/// [`Isa::call`], as [`Waiting`].
+struct Flush<'a> {
+    batch: &'a mut Batch,
+    sh: &'a Shading,
+    acc: &'a mut [[f32; 3]],
+    draw: &'a DrawList,
+}
+
+impl WithIsa for Flush<'_> {
+    type Out = ();
+    #[inline(always)]
+    fn run<I: Isa>(self, isa: I) {
+        self.batch.flush(isa, self.sh, self.acc, self.draw);
+    }
+}
+
+/// Shades the runs waiting in `pending` and puts their colours into `acc`: four side by
+/// side where the instruction set groups four ([`shade_lanes4`], AVX-512) and four wait,
+/// else in pairs, and a last one alone.
 #[inline(always)]
 fn shade_waiting<I: Isa>(
     isa: I,
@@ -194,6 +242,15 @@ fn shade_waiting<I: Isa>(
     sh: &Shading,
     acc: &mut [[f32; 3]],
 ) {
+    if I::GROUP == SLOTS && pending.len() == SLOTS {
+        let used = std::array::from_fn(|k| pending[k].0);
+        let sets = std::array::from_fn(|k| corners.shaded(k));
+        let cols = shade_lanes4(isa, sets, used, sh);
+        for (col, &(n, target)) in cols.iter().zip(pending) {
+            put_run(isa, col, n, &mut acc[target..]);
+        }
+        return;
+    }
     let mut k = 0;
     while k < pending.len() {
         let ((n, target), shaded) = (pending[k], corners.shaded(k));

@@ -157,6 +157,12 @@ pub(crate) trait Isa: Copy + Send + Sync + 'static {
     }
     /// Sets of [`LANES`] the tile loop shades side by side: two shading registers.
     const GROUP: usize = 2 * <Self::Wide as F32s>::SETS;
+    /// `job.run(self)` as a function of its own, never inlined. The tile loop hands it the
+    /// work that does not depend on the sample count (shading a batch, shading waiting
+    /// runs), so that one compiled copy of the shading kernel serves every sample count's
+    /// instance of the loop instead of one copy inlined into each: a call per batch of
+    /// 8 to 32 shading points, and a fraction of the code to compile.
+    fn call<K: WithIsa>(self, job: K) -> K::Out;
 }
 
 /// A job that runs with an instruction set, generic over it: [`dispatch`] compiles

@@ -4,7 +4,7 @@
 
 use std::ops::{Add, Div, Mul, Sub};
 
-use super::{F32s, Isa, StoreRun, L, LANES};
+use super::{F32s, Isa, StoreRun, WithIsa, L, LANES};
 
 /// The portable instruction set: any CPU.
 #[derive(Debug, Clone, Copy, Default)]
@@ -20,6 +20,10 @@ impl Isa for Portable {
     #[inline(always)]
     fn wide(self) -> Portable {
         self
+    }
+    #[inline(never)]
+    fn call<K: WithIsa>(self, job: K) -> K::Out {
+        job.run(self)
     }
 }
 

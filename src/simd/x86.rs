@@ -57,6 +57,10 @@ impl Isa for Avx2 {
     fn avx2(self) -> Option<Avx2> {
         Some(self)
     }
+    #[inline(always)]
+    fn call<K: WithIsa>(self, job: K) -> K::Out {
+        run_avx2(job, self)
+    }
 }
 
 impl Isa for Avx512 {
@@ -78,12 +82,18 @@ impl Isa for Avx512 {
     fn quads(self) -> Option<Avx512> {
         Some(self)
     }
+    #[inline(always)]
+    fn call<K: WithIsa>(self, job: K) -> K::Out {
+        run_avx512(job, self)
+    }
 }
 
 /// `job` compiled with AVX2: the token says the CPU has it.
 #[inline]
 pub(super) fn run_avx2<K: WithIsa>(job: K, t: Avx2) -> K::Out {
+    // Never inlined: [`Isa::call`] relies on it to keep a job a function of its own.
     #[target_feature(enable = "avx2")]
+    #[inline(never)]
     fn run<K: WithIsa>(job: K, t: Avx2) -> K::Out {
         job.run(t)
     }
@@ -96,6 +106,7 @@ pub(super) fn run_avx2<K: WithIsa>(job: K, t: Avx2) -> K::Out {
 #[inline]
 pub(super) fn run_avx512<K: WithIsa>(job: K, t: Avx512) -> K::Out {
     #[target_feature(enable = "avx2,avx512f,avx512bw,avx512dq,avx512vl")]
+    #[inline(never)]
     fn run<K: WithIsa>(job: K, t: Avx512) -> K::Out {
         job.run(t)
     }
