@@ -2,6 +2,7 @@
 //! the whole file runs in a few seconds.
 
 use std::fs;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::util::{assert_status, flipbook, repo, run, stderr, tmp, write};
@@ -372,6 +373,9 @@ fn portable_and_dispatched_tile_loops_give_the_same_bytes() {
             cube.display()
         );
     }
+    // The backends this CPU has: the portable one always, AVX2, and AVX-512 (which the
+    // default dispatch picks where present). A missing one is said by name.
+    let backends = simd_backends("portable_and_dispatched_tile_loops_give_the_same_bytes");
     for (n, scene) in scenes.iter().enumerate() {
         for aa in ["1", "2", "3", "4", "8"] {
             let args = [
@@ -384,6 +388,11 @@ fn portable_and_dispatched_tile_loops_give_the_same_bytes() {
                 "-q",
             ];
             for (dir, simd) in [("d", None), ("a", Some("avx2")), ("p", Some("portable"))] {
+                let dir = match simd {
+                    Some("avx2") if !backends.1 => continue,
+                    None if !backends.2 => continue,
+                    _ => dir,
+                };
                 let mut cmd = flipbook(t.path());
                 cmd.arg("render")
                     .arg(scene)
@@ -397,9 +406,11 @@ fn portable_and_dispatched_tile_loops_give_the_same_bytes() {
             }
             for k in 0..2 {
                 let f = format!("{n}-{aa}/frame_{k:04}.png");
-                let d = fs::read(t.path().join(format!("d{f}"))).unwrap();
-                for other in ["a", "p"] {
-                    let o = fs::read(t.path().join(format!("{other}{f}"))).unwrap();
+                let d = fs::read(t.path().join(format!("p{f}"))).unwrap();
+                for other in ["a", "d"] {
+                    let Ok(o) = fs::read(t.path().join(format!("{other}{f}"))) else {
+                        continue;
+                    };
                     assert!(
                         d == o,
                         "{} at {aa} samples, frame {k}: bytes differ ({other})",
@@ -407,7 +418,7 @@ fn portable_and_dispatched_tile_loops_give_the_same_bytes() {
                     );
                 }
                 // Not a blank frame: shading, edges and background make many colours.
-                let img = png(&t.path().join(format!("d{f}")));
+                let img = png(&t.path().join(format!("p{f}")));
                 let colours: std::collections::HashSet<&[u8]> = img.2.chunks(3).collect();
                 assert!(
                     colours.len() > 20,
@@ -418,4 +429,44 @@ fn portable_and_dispatched_tile_loops_give_the_same_bytes() {
             }
         }
     }
+}
+
+/// Which SIMD backends this CPU has, `(portable, avx2, avx512)`, as flipbook's dispatch
+/// finds them; each one missing is printed by name, and under `CI=true` a summary line says
+/// what is tested and what is skipped.
+fn simd_backends(test: &str) -> (bool, bool, bool) {
+    #[cfg(target_arch = "x86_64")]
+    let (avx2, avx512) = (
+        std::arch::is_x86_feature_detected!("avx2"),
+        std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512bw")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+            && std::arch::is_x86_feature_detected!("avx512vl"),
+    );
+    #[cfg(not(target_arch = "x86_64"))]
+    let (avx2, avx512) = (false, false);
+    let mut err = std::io::stderr().lock();
+    let (mut ran, mut skipped) = (vec!["portable"], Vec::new());
+    for (name, has) in [("avx2", avx2), ("avx512", avx512)] {
+        if has {
+            ran.push(name);
+        } else {
+            skipped.push(name);
+            let _ = writeln!(err, "{test}: SKIPPED backend {name}: this CPU lacks it");
+        }
+    }
+    if std::env::var_os("CI").is_some_and(|v| v == "true") {
+        let skipped = if skipped.is_empty() {
+            "none".to_string()
+        } else {
+            skipped.join(" ")
+        };
+        let _ = writeln!(
+            err,
+            "{test}: backends tested: {}; skipped: {skipped}",
+            ran.join(" ")
+        );
+    }
+    (true, avx2, avx512)
 }
