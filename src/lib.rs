@@ -169,8 +169,9 @@ pub use diff::{
     artifact_path, assert_golden, brightness_delta, brightness_delta_on, channel_gap, color_delta,
     color_delta_on, compare_images, faded_grey, pair_line, run_diff, summary_line,
     update_requested, write_golden_report, Blend, DiffError, DiffJob, DiffMode, DiffSummary,
-    GoldenCheck, GoldenOutcome, GoldenStatus, PairOutcome, PairResult, PixelDiff, SizeMismatch, Tolerance, ToleranceError, Unwritable,
-    AA_YELLOW, DIFF_RED, EDGE_CONTRAST, MAX_YIQ_DELTA, UPDATE_ENV,
+    GoldenCheck, GoldenOutcome, GoldenStatus, PairOutcome, PairResult, PixelDiff, SizeMismatch,
+    Tolerance, ToleranceError, Unwritable, AA_YELLOW, DIFF_RED, EDGE_CONTRAST, MAX_YIQ_DELTA,
+    UPDATE_ENV,
 };
 
 // FLIP (NVIDIA's perceptual metric, LDR).

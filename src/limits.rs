@@ -86,7 +86,10 @@ pub enum SizeError {
         height: u32,
     },
     /// More than [`MAX_PIXELS`] pixels.
-    #[error("image size {width}×{height}: more than {MAX_PIXELS} pixels ({}) a frame", binary_units(MAX_PIXELS))]
+    #[error(
+        "image size {width}×{height}: more than {MAX_PIXELS} pixels ({}) a frame",
+        binary_units(MAX_PIXELS)
+    )]
     Pixels {
         /// Requested width.
         width: u32,

@@ -19,10 +19,10 @@ use std::path::{Path, PathBuf};
 use super::compare::{PixelDiff, SizeMismatch, Tolerance};
 use super::flip::FlipStats;
 use super::load::DiffError;
-use crate::output::{read_png, PngError};
 use super::pairs::encode;
 use super::report;
 use super::settings::{compare_resolved, Compared, GoldenSettings, Resolved};
+use crate::output::{read_png, PngError};
 use crate::{write_atomic, Image, PngLevel};
 
 /// The environment variable that turns on updating goldens: `FLIPBOOK_UPDATE=1`.

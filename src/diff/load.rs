@@ -3,7 +3,6 @@
 use std::io;
 use std::path::PathBuf;
 
-
 /// Why a comparison could not be made (exit status 2). Every message names the path.
 #[derive(Debug, thiserror::Error)]
 pub enum DiffError {
@@ -119,4 +118,3 @@ pub enum Unwritable {
     #[error("the directory `{}` does not exist; create it first", .0.display())]
     ParentMissing(PathBuf),
 }
-

@@ -11,9 +11,9 @@ use std::path::{Path, PathBuf};
 
 use super::compare::{compare_images, Tolerance};
 use super::load::DiffError;
-use crate::output::{read_png, LoadedPng};
 use super::report;
 use super::result::{DiffSummary, PairOutcome, PairResult};
+use crate::output::{read_png, LoadedPng};
 use crate::{write_atomic, Image, PngLevel};
 
 /// What to compare and where the results go.

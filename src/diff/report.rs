@@ -249,8 +249,7 @@ pub(crate) fn escape(s: &str) -> String {
 
 /// Writes `bytes` as standard base64 (RFC 4648 §4, with padding), streaming.
 pub(crate) fn base64(w: &mut dyn Write, bytes: &[u8]) -> io::Result<()> {
-    let mut enc =
-        base64::write::EncoderWriter::new(w, &base64::engine::general_purpose::STANDARD);
+    let mut enc = base64::write::EncoderWriter::new(w, &base64::engine::general_purpose::STANDARD);
     enc.write_all(bytes)?;
     enc.finish().map(|_| ())
 }

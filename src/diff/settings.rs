@@ -25,8 +25,8 @@ use serde::Deserialize;
 use super::compare::{compare_images, PixelDiff, SizeMismatch, Tolerance};
 use super::flip::{flip_ldr, FlipLimits, FlipStats, DEFAULT_PPD};
 use super::load::DiffError;
-use crate::output::read_png;
 use super::pixel::Blend;
+use crate::output::read_png;
 use crate::{Image, SourceError};
 
 /// The file name looked for.

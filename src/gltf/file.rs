@@ -10,9 +10,9 @@ use std::path::{Component, Path, PathBuf};
 use base64::Engine as _;
 
 use super::error::{GltfError, GltfErrorKind, Result};
-use crate::limits::binary_units;
 use super::raw;
 use super::validate::check_indices;
+use crate::limits::binary_units;
 
 pub use crate::limits::MAX_BYTES;
 

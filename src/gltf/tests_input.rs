@@ -168,7 +168,10 @@ fn the_readme_lists_the_supported_required_extensions() {
     assert_eq!(listed, want.join(", "), "README: {row}");
     let e = refused(&json!({"asset": {"version": "2.0"}, "extensionsRequired": ["EXT_x"]}));
     assert!(
-        e.contains(&format!("(supported: {})", super::file::SUPPORTED_REQUIRED.join(", "))),
+        e.contains(&format!(
+            "(supported: {})",
+            super::file::SUPPORTED_REQUIRED.join(", ")
+        )),
         "{e}"
     );
 }

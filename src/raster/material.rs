@@ -45,8 +45,8 @@
 
 use glam::{Vec2, Vec3, Vec4};
 
-use crate::texture::{Sampler, Texture, UvLanes, UvTransform};
 use crate::simd::{Isa, Portable};
+use crate::texture::{Sampler, Texture, UvLanes, UvTransform};
 
 /// How a surface's alpha is used (glTF `alphaMode`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -637,7 +637,14 @@ impl Corners {
             }
             inv_q.scatter(|_, l| weights.1 = l);
             let a = t.lanes(&weights.0, &weights.1, s.uv_sets, m.vertex_color);
-            m.base_and_emit_lanes(isa, &a, &draw.textures, count, &mut out.albedo, &mut out.emit);
+            m.base_and_emit_lanes(
+                isa,
+                &a,
+                &draw.textures,
+                count,
+                &mut out.albedo,
+                &mut out.emit,
+            );
         } else if !slot.flat {
             slot.flat = true;
             for c in 0..3 {

@@ -426,8 +426,11 @@ mod tests {
         // A flat mid-grey JPEG encoded by the `image` crate decodes back to (nearly) it.
         let img = image::RgbImage::from_pixel(16, 8, image::Rgb([128, 64, 32]));
         let mut bytes = Vec::new();
-        img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Jpeg)
-            .unwrap();
+        img.write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Jpeg,
+        )
+        .unwrap();
         let t = Texture::decode(&bytes, ColorSpace::Linear).unwrap();
         assert_eq!(t.size(), (16, 8));
         let v = t.fetch(0, 5, 5);

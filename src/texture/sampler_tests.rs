@@ -342,8 +342,8 @@ fn floor_index_is_floor_in_its_range() {
 
 mod lanes {
     use super::*;
-    use crate::texture::UvLanes;
     use crate::simd::{each_backend, Isa, Portable, WithIsa};
+    use crate::texture::UvLanes;
     use proptest::prelude::*;
 
     /// Coordinates: ordinary, far outside the unit square, huge, and not finite.
@@ -517,7 +517,8 @@ mod lanes {
         type Out = [[f32; 8]; 3];
         fn run<I: Isa>(self, isa: I) -> Self::Out {
             let mut out = [[-7.0f32; 8]; 3];
-            self.t.sample_lanes(isa, self.s, self.l, self.count, &mut out);
+            self.t
+                .sample_lanes(isa, self.s, self.l, self.count, &mut out);
             out
         }
     }

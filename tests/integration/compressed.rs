@@ -92,7 +92,10 @@ fn every_compressed_variant_renders_like_its_source() {
                 .unwrap()
                 .stats()
                 .mean;
-            assert!(mean < 0.01, "{variant} frame {k}: FLIP mean {mean} against {source}");
+            assert!(
+                mean < 0.01,
+                "{variant} frame {k}: FLIP mean {mean} against {source}"
+            );
         }
     }
 }
@@ -116,7 +119,10 @@ fn skins_and_morphs_of_compressed_variants_still_move() {
             .unwrap()
             .stats()
             .mean;
-        assert!(mean > 0.02, "{variant}: frames {a} and {b} are alike (FLIP {mean})");
+        assert!(
+            mean > 0.02,
+            "{variant}: frames {a} and {b} are alike (FLIP {mean})"
+        );
     }
 }
 
@@ -130,8 +136,14 @@ fn poses_text(dir: &Path, file: &Path) -> String {
 fn draco_variants_keep_their_nodes_so_their_poses_are_the_sources() {
     let dir = tmp();
     for (variant, source) in [
-        ("BoxAnimated-draco.glb", "BoxAnimated/glTF-Binary/BoxAnimated.glb"),
-        ("RiggedSimple-draco.glb", "RiggedSimple/glTF-Binary/RiggedSimple.glb"),
+        (
+            "BoxAnimated-draco.glb",
+            "BoxAnimated/glTF-Binary/BoxAnimated.glb",
+        ),
+        (
+            "RiggedSimple-draco.glb",
+            "RiggedSimple/glTF-Binary/RiggedSimple.glb",
+        ),
     ] {
         let (Some(v), Some(s)) = (sample(&format!("Compressed/{variant}")), sample(source)) else {
             continue;
@@ -143,7 +155,11 @@ fn draco_variants_keep_their_nodes_so_their_poses_are_the_sources() {
 }
 
 /// A copy of GLB `src` in `dir` with `patch` applied to its JSON and BIN chunk.
-fn patched(dir: &Path, src: &Path, patch: impl FnOnce(&serde_json::Value, &mut Vec<u8>)) -> PathBuf {
+fn patched(
+    dir: &Path,
+    src: &Path,
+    patch: impl FnOnce(&serde_json::Value, &mut Vec<u8>),
+) -> PathBuf {
     let b = std::fs::read(src).unwrap();
     let jl = u32::from_le_bytes(b[12..16].try_into().unwrap()) as usize;
     let json: serde_json::Value = serde_json::from_slice(&b[20..20 + jl]).unwrap();
@@ -161,7 +177,12 @@ fn patched(dir: &Path, src: &Path, patch: impl FnOnce(&serde_json::Value, &mut V
 #[track_caller]
 fn refused(dir: &Path, file: &Path, what: &[&str]) {
     let out = dir.join("out");
-    let o = run(flipbook(dir).arg("render").arg(file).arg("-o").arg(&out).arg("-q"));
+    let o = run(flipbook(dir)
+        .arg("render")
+        .arg(file)
+        .arg("-o")
+        .arg(&out)
+        .arg("-q"));
     assert_status(&o, 2);
     let e = stderr(&o);
     let name = file.file_name().unwrap().to_string_lossy();

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use super::{flip_ldr, FlipStats, MAX_PPD};
 use crate::diff::compare::SizeMismatch;
 use crate::diff::load::DiffError;
-use crate::output::read_png;
 use crate::diff::pairs::{list_pngs, DiffMode};
+use crate::output::read_png;
 use crate::{write_atomic, PngLevel};
 
 /// Limits a pair's FLIP statistics must keep; with none, any error passes (the numbers are

@@ -230,7 +230,9 @@ pub(super) fn patch_series(
             if !(2..=MAX_PATCH_SAMPLES).contains(&x) {
                 return Err(cx
                     .at(v.span(), format!("samples = {x} is out of range"))
-                    .with_help(format!("use 2 to {MAX_PATCH_SAMPLES} samples per iso-curve")));
+                    .with_help(format!(
+                        "use 2 to {MAX_PATCH_SAMPLES} samples per iso-curve"
+                    )));
             }
             x as usize
         }

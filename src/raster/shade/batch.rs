@@ -149,7 +149,14 @@ impl Batch {
                 let lanes = &mut self.lanes[set];
                 if same == (1u32 << n) - 1 {
                     let (albedo, emit) = (&mut lanes.albedo, &mut lanes.emit);
-                    m.base_and_emit_lanes(isa, &self.attributes[set], &draw.textures, n, albedo, emit);
+                    m.base_and_emit_lanes(
+                        isa,
+                        &self.attributes[set],
+                        &draw.textures,
+                        n,
+                        albedo,
+                        emit,
+                    );
                     continue;
                 }
                 let mut from: [usize; LANES] = [0; LANES];
