@@ -247,7 +247,7 @@ pub(crate) const BACKENDS: [&str; 3] = ["portable", "avx2", "avx512"];
 /// `job` run with every backend the CPU has, by name, the portable one first. A backend
 /// the CPU lacks is reported on the test's stderr (written past libtest's capture, so it
 /// shows in `cargo test`'s output) and, under `CI=true`, a summary line lists what ran and
-/// what was skipped.
+/// what was skipped, once per test however many cases it runs.
 #[cfg(test)]
 pub(crate) fn each_backend<K: WithIsa + Clone>(test: &str, job: K) -> Vec<(&'static str, K::Out)> {
     use std::io::Write;
@@ -258,6 +258,13 @@ pub(crate) fn each_backend<K: WithIsa + Clone>(test: &str, job: K) -> Vec<(&'sta
             None => skipped.push(name),
         }
     }
+    // Said once per test, however many cases a property test runs.
+    static SAID: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+    let mut said = SAID.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    if said.iter().any(|t| t == test) {
+        return ran;
+    }
+    said.push(test.to_string());
     let mut err = std::io::stderr().lock();
     for name in &skipped {
         let _ = writeln!(err, "{test}: SKIPPED backend {name}: this CPU lacks it");

@@ -79,8 +79,6 @@ fn ops<V: F32s>(t: V::Token, a: &[L], b: &[L]) -> Vec<u32> {
             x.recip_or_zero(),
             V::select(x.gt(y), x, y),
             x.keep(x.ne(y)),
-            V::splat(t, if V::any(x.gt(y)) { 1.0 } else { 0.0 }),
-            V::splat(t, f32::from_bits(x.bits_eq(a[0][1]))),
             V::iota(t) * x,
             dot(&[x, y, one], &[y, x, x]),
             normalize([x, y, one])[0],
@@ -90,6 +88,18 @@ fn ops<V: F32s>(t: V::Token, a: &[L], b: &[L]) -> Vec<u32> {
         ];
         for r in results {
             r.scatter(|k, lanes| per_set[chunk * V::SETS + k].extend(lanes.map(f32::to_bits)));
+        }
+        // The mask reductions span the register: `any` is the OR of its sets' lane tests,
+        // and `bits_eq` has set k's lanes at bits 8k…8k+7; listed per set.
+        let mut gt_in_set = [false; 2];
+        V::select(x.gt(y), one, V::splat(t, 0.0))
+            .scatter(|k, lanes| gt_in_set[k] = lanes.contains(&1.0));
+        assert_eq!(V::any(x.gt(y)), gt_in_set.iter().any(|&g| g));
+        for c in [1.0, -0.0, f32::NAN] {
+            let eq = x.bits_eq(c);
+            for k in 0..V::SETS {
+                per_set[chunk * V::SETS + k].push((eq >> (LANES * k)) & 0xff);
+            }
         }
     }
     per_set.concat()
@@ -226,10 +236,13 @@ fn normalize_gives_unit_vectors_and_zero_for_degenerate_ones() {
     ];
     let n = normalize(v);
     assert_eq!([n[0].0[0], n[1].0[0], n[2].0[0]], [0.6, 0.8, 0.0]);
-    // Zero length (+0 and −0), a length that squares to zero, to +∞ and NaN: all zero.
-    for i in [1, 2, 3, 4, 5] {
+    // Zero length (+0 and −0), a length that squares to zero or to +∞: all zero.
+    for i in [1, 2, 3, 4] {
         assert_eq!([n[0].0[i], n[1].0[i], n[2].0[i]], [0.0; 3], "lane {i}");
     }
+    // A NaN component stays NaN (NaN · 0), the others become zero.
+    assert!(n[0].0[5].is_nan());
+    assert_eq!([n[1].0[5], n[2].0[5]], [0.0; 2]);
     let len = dot(&n, &n).0[6];
     assert!((len - 1.0).abs() < 1e-6);
     assert_eq!([n[0].0[7], n[1].0[7], n[2].0[7]], [-1.0, 0.0, 0.0]);
