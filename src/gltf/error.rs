@@ -161,7 +161,7 @@ pub enum GltfErrorKind {
 fn index_message(value: &str, array: &str, count: usize) -> String {
     let entries = match count {
         0 => "it has none".to_string(),
-        1 => "1 entry, 0".to_string(),
+        1 => "1 entry, index 0".to_string(),
         n => format!("{n} entries, 0 to {}", n - 1),
     };
     if value.parse::<u64>().is_ok() {

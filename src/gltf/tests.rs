@@ -498,10 +498,11 @@ fn resample_turns_linear_channels_into_catmull_rom_through_the_same_keys() {
 #[test]
 fn linear_translation_at_27_s_and_3600_s_follows_the_f64_formula() {
     for start in [27.0f64, 3600.0] {
-        // Keys a third of a second apart, none of them a frame time except the first (a
-        // whole second is k/24); values that jump, so a time error shows.
+        // Keys a third of a second apart and 13 ms past a frame time (a third of a second
+        // is 8/24 s), so that no frame lands within half an `f32` ulp of a key, where the
+        // key's own value is shown; values that jump, so a time error shows.
         let times: Vec<f32> = (0..7)
-            .map(|j| (start + f64::from(j) / 3.0) as f32)
+            .map(|j| (start + f64::from(j) / 3.0 + 0.013) as f32)
             .collect();
         let xs = [0.0f32, 400.0, -250.0, 1000.0, 3.0, -7.5, 120.0];
         let vals: Vec<f32> = xs.iter().flat_map(|&x| [x, -x, 0.5]).collect();

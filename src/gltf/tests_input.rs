@@ -58,9 +58,9 @@ fn bad_files_are_refused_with_what_is_wrong() {
     assert!(e.contains("not a finite"), "{e}");
     // Unsupported required extension, named.
     let e = refused(
-        &json!({"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_draco_mesh_compression"]}),
+        &json!({"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_texture_basisu"]}),
     );
-    assert!(e.contains("KHR_draco_mesh_compression"), "{e}");
+    assert!(e.contains("KHR_texture_basisu"), "{e}");
     // URIs outside the directory.
     for uri in [
         "../secret.bin",
@@ -149,14 +149,14 @@ fn json_errors_name_line_and_column_and_glb_errors_the_chunk_and_offset() {
 }
 
 /// The supported required extensions are listed once, in `SUPPORTED_REQUIRED`: the refusal
-/// message prints that list, and the README's table says the same.
+/// message prints that list, and the reference's glTF table (docs/reference.md) says the same.
 #[test]
-fn the_readme_lists_the_supported_required_extensions() {
-    let readme = include_str!("../../README.md");
-    let row = readme
+fn the_reference_lists_the_supported_required_extensions() {
+    let reference = include_str!("../../docs/reference.md");
+    let row = reference
         .lines()
         .find(|l| l.starts_with("| extensions | required: "))
-        .expect("the README's glTF table has an extensions row");
+        .expect("the reference's glTF table has an extensions row");
     let listed = row["| extensions | required: ".len()..]
         .split(" | ")
         .next()
@@ -165,7 +165,7 @@ fn the_readme_lists_the_supported_required_extensions() {
         .iter()
         .map(|e| format!("`{e}`"))
         .collect();
-    assert_eq!(listed, want.join(", "), "README: {row}");
+    assert_eq!(listed, want.join(", "), "docs/reference.md: {row}");
     let e = refused(&json!({"asset": {"version": "2.0"}, "extensionsRequired": ["EXT_x"]}));
     assert!(
         e.contains(&format!(

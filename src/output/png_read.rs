@@ -123,14 +123,16 @@ pub fn is_lfs_pointer(bytes: &[u8]) -> bool {
 
 /// Decodes PNG `bytes` (read from `path`, which names the file in errors).
 pub fn decode_png(path: &Path, bytes: &[u8]) -> Result<Image, PngError> {
-    decode_png_within(path, bytes, MAX_DIFF_PIXELS)
+    decode_png_within(path, bytes, MAX_DIFF_PIXELS, u32::MAX)
 }
 
-/// [`decode_png`] with at most `max_pixels` pixels (a texture's limit is lower).
+/// [`decode_png`] with at most `max_pixels` pixels and `max_side` a side (a texture's
+/// limits are lower), both read from the header before any pixel memory is allocated.
 pub(crate) fn decode_png_within(
     path: &Path,
     bytes: &[u8],
     max_pixels: u64,
+    max_side: u32,
 ) -> Result<Image, PngError> {
     if is_lfs_pointer(bytes) {
         return Err(PngError::LfsPointer {
@@ -167,7 +169,7 @@ pub(crate) fn decode_png_within(
     });
     let header = decoder.read_header_info().map_err(bad)?;
     let (width, height) = (header.width, header.height);
-    if u64::from(width) * u64::from(height) > max_pixels {
+    if u64::from(width) * u64::from(height) > max_pixels || width.max(height) > max_side {
         return Err(PngError::TooLarge {
             path: path.to_path_buf(),
             width,

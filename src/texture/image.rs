@@ -255,12 +255,15 @@ impl Texture {
 /// A PNG's texels, RGBA, through the crate's PNG decoder ([`crate::read_png`]'s).
 fn decode_png(bytes: &[u8]) -> Result<(u32, u32, Vec<[u8; 4]>), TextureError> {
     use crate::output::PngError;
-    let image = crate::output::decode_png_within(std::path::Path::new(""), bytes, MAX_TEXELS)
-        .map_err(|e| match e {
-            PngError::TooLarge { width, height, .. } => TextureError::TooLarge { width, height },
-            PngError::BadPng { reason, .. } => TextureError::Png(reason),
-            other => TextureError::Png(other.to_string()),
-        })?;
+    let image =
+        crate::output::decode_png_within(std::path::Path::new(""), bytes, MAX_TEXELS, MAX_SIDE)
+            .map_err(|e| match e {
+                PngError::TooLarge { width, height, .. } => {
+                    TextureError::TooLarge { width, height }
+                }
+                PngError::BadPng { reason, .. } => TextureError::Png(reason),
+                other => TextureError::Png(other.to_string()),
+            })?;
     let (width, height) = (image.width, image.height);
     check_texture_size(width, height)?;
     let texels = match image.format {

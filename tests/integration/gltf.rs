@@ -335,14 +335,10 @@ fn broken_copies_of_a_sample_are_refused_with_exit_2_and_nothing_written() {
         &["invalid glTF JSON"],
     );
     refuse(
-        "draco.gltf",
-        json.replacen(
-            "{",
-            "{\"extensionsRequired\": [\"KHR_draco_mesh_compression\"],",
-            1,
-        )
-        .as_bytes(),
-        &["KHR_draco_mesh_compression"],
+        "basisu.gltf",
+        json.replacen("{", "{\"extensionsRequired\": [\"KHR_texture_basisu\"],", 1)
+            .as_bytes(),
+        &["KHR_texture_basisu"],
     );
     // A GLB cut short: the chunk and the byte offset are named.
     let glb = std::fs::read(root.join("BoxAnimated/glTF-Binary/BoxAnimated.glb")).unwrap();

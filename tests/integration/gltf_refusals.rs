@@ -277,10 +277,10 @@ fn container_errors_name_the_container_and_say_each_thing_once() {
     let minimal = r#"{"asset": {"version": "2.0"}, "nodes": [{"name": "a"}]}"#;
     let cases: [(&str, &[u8], &[&str]); 7] = [
         (
-            "webp.gltf",
-            br#"{"asset": {"version": "2.0"}, "extensionsRequired": ["EXT_texture_webp"]}"#,
+            "basisu.gltf",
+            br#"{"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_texture_basisu"]}"#,
             &[
-                "required extension `EXT_texture_webp` is not supported",
+                "required extension `KHR_texture_basisu` is not supported",
                 "KHR_mesh_quantization",
             ],
         ),
@@ -315,7 +315,7 @@ fn container_errors_name_the_container_and_say_each_thing_once() {
         (
             "chunk.glb",
             &glb_with_json(b"{\"asset\": 7}"),
-            &["chunk.glb: 1:10: invalid glTF JSON in the GLB's JSON chunk: invalid type"],
+            &["chunk.glb: 1:11: invalid glTF JSON in the GLB's JSON chunk: invalid type"],
         ),
     ];
     for (name, bytes, want) in cases {

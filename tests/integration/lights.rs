@@ -397,7 +397,7 @@ fn bad_lights_are_refused_by_every_command() {
     for (name, want) in [
         (
             "index.gltf",
-            "nodes[2].extensions.KHR_lights_punctual.light: light 1 does not exist (the file has 1)",
+            "nodes[2].extensions.KHR_lights_punctual.light: 1 is past the end of `extensions.KHR_lights_punctual.lights` (1 entry, index 0)",
         ),
         (
             "kind.gltf",
