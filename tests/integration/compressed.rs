@@ -148,9 +148,43 @@ fn draco_variants_keep_their_nodes_so_their_poses_are_the_sources() {
         let (Some(v), Some(s)) = (sample(&format!("Compressed/{variant}")), sample(source)) else {
             continue;
         };
-        let got = poses_text(dir.path(), &v);
+        // Row by row: the same frames, objects and times. BoxAnimated's node values are the
+        // source's to the digit; gltf-transform writes RiggedSimple's matrices as TRS, so its
+        // values agree to rounding (1e-6, a quaternion up to its sign: q and −q are one
+        // rotation). The automatic camera frames the meshes' bounds, which Draco's quantized
+        // positions move by a fraction of a step: within 1e-4.
+        let (got, want) = (poses_text(dir.path(), &v), poses_text(dir.path(), &s));
         assert!(got.lines().count() > 10, "{variant}: {got}");
-        assert_eq!(got, poses_text(dir.path(), &s), "{variant}");
+        assert_eq!(got.lines().count(), want.lines().count(), "{variant}");
+        let nums =
+            |l: &str| -> Vec<f64> { l.split(',').skip(3).map(|x| x.parse().unwrap()).collect() };
+        assert_eq!(
+            got.lines().next(),
+            want.lines().next(),
+            "{variant}: the header"
+        );
+        for (g, w) in got.lines().zip(want.lines()).skip(1) {
+            let key = |l: &str| l.split(',').take(3).collect::<Vec<_>>().join(",");
+            assert_eq!(key(g), key(w), "{variant}");
+            if variant.starts_with("BoxAnimated") && !g.contains(",camera,") {
+                assert_eq!(g, w, "{variant}");
+            }
+            let tol = if g.contains(",camera,") { 1e-4 } else { 1e-6 };
+            let (a, b) = (nums(g), nums(w));
+            let close = |a: &[f64], b: &[f64], sign: f64| {
+                a.iter()
+                    .zip(b)
+                    .all(|(x, y)| (x - sign * y).abs() <= tol * y.abs().max(1.0))
+            };
+            assert!(
+                close(&a[..3], &b[..3], 1.0) && close(&a[7..], &b[7..], 1.0),
+                "{variant}: {g} against {w}"
+            );
+            assert!(
+                close(&a[3..7], &b[3..7], 1.0) || close(&a[3..7], &b[3..7], -1.0),
+                "{variant}: {g} against {w}"
+            );
+        }
     }
 }
 

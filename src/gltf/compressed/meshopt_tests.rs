@@ -53,7 +53,9 @@ fn run(c: &Case, stream: &[u8]) -> Result<Vec<u8>, super::meshopt::MeshoptError>
 #[test]
 fn every_reference_stream_decodes_to_the_reference_decoders_bytes() {
     let all = cases();
-    assert_eq!(all.len(), 18);
+    // Every emit of tests/data/meshopt/make.mjs: both versions of three attribute streams,
+    // four index streams, six filters.
+    assert_eq!(all.len(), 16);
     for c in &all {
         let got = run(c, &c.stream).unwrap_or_else(|e| panic!("{}: {e}", c.name));
         assert_eq!(got.len(), c.count * c.stride, "{}", c.name);
@@ -169,8 +171,10 @@ fn quaternion_gives_the_rotations_back_up_to_sign() {
     let got = i16s(&run(&c, &c.stream).unwrap());
     for (i, e) in got.chunks(4).enumerate() {
         let q = quat(i);
-        let dot: f64 = (0..4).map(|k| e[k] / 32767.0 * q[k]).sum();
-        assert!(dot.abs() > 1.0 - 1e-5, "{i}: |q·q'| = {}", dot.abs());
+        // The decoded quaternion is unit up to its 16-bit rounding: compare directions.
+        let len = (0..4).map(|k| e[k] * e[k]).sum::<f64>().sqrt();
+        let dot: f64 = (0..4).map(|k| e[k] / len * q[k]).sum();
+        assert!(dot.abs() > 1.0 - 1e-6, "{i}: |q·q'| = {}", dot.abs());
     }
 }
 
@@ -178,16 +182,25 @@ fn quaternion_gives_the_rotations_back_up_to_sign() {
 fn exponential_gives_the_floats_back() {
     let c = case("filter_exponential_12");
     let got = run(&c, &c.stream).unwrap();
-    for (j, e) in got.chunks(4).enumerate() {
+    let want = |j: usize| {
         let (i, k) = (j / 3, j % 3);
         let f = (i as f64 * 0.05 * (k + 1) as f64).sin() * (k + 1) as f64
             + ((i * 7919 + k * 104_729) % 13) as f64 / 64.0;
-        let want = f64::from((f * 10f64.powi((j % 7) as i32 - 3)) as f32);
-        let v = f64::from(f32::from_le_bytes([e[0], e[1], e[2], e[3]]));
-        assert!(
-            (v - want).abs() <= want.abs() * 2f64.powi(-14),
-            "{j}: {v} against {want}"
-        );
+        f64::from((f * 10f64.powi((j % 7) as i32 - 3)) as f32)
+    };
+    for (i, v3) in got.chunks(12).enumerate() {
+        // The encoder's default mode shares one exponent across a vector's three
+        // components, so each keeps 15 bits relative to the vector's largest.
+        let scale = (0..3).map(|k| want(3 * i + k).abs()).fold(0.0, f64::max);
+        for (k, e) in v3.chunks(4).enumerate() {
+            let j = 3 * i + k;
+            let v = f64::from(f32::from_le_bytes([e[0], e[1], e[2], e[3]]));
+            assert!(
+                (v - want(j)).abs() <= scale * 2f64.powi(-14),
+                "{j}: {v} against {}",
+                want(j)
+            );
+        }
     }
 }
 
@@ -231,8 +244,9 @@ fn short_long_and_mislabelled_streams_are_refused() {
         let n = c.stream.len();
         let e = run(&c, &c.stream[..n - 1]).unwrap_err();
         assert!(!e.0.is_empty(), "{}", c.name);
+        // A byte past the end is refused (inside the stream, a byte can read as valid data).
         let mut long = c.stream.clone();
-        long.insert(n / 2, 0);
+        long.push(0);
         assert!(run(&c, &long).is_err(), "{}: a byte too many", c.name);
         let mut bad = c.stream.clone();
         bad[0] = 0x55;

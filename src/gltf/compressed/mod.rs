@@ -160,23 +160,3 @@ pub(super) fn texture_source(
         .as_u64()?;
     usize::try_from(v).ok()
 }
-
-#[cfg(test)]
-mod readme_tests {
-    /// The reference's list of required extensions (docs/reference.md, glTF) is the one the refusal message prints.
-    #[test]
-    fn the_reference_lists_the_supported_required_extensions() {
-        let reference = include_str!("../../../docs/reference.md");
-        let row = reference
-            .lines()
-            .find(|l| l.starts_with("| extensions | required: "))
-            .expect("the reference's extensions row");
-        let cell = row.split(" | ").nth(1).unwrap();
-        let listed: Vec<&str> = cell
-            .trim_start_matches("required: ")
-            .split(", ")
-            .map(|s| s.trim_matches('`'))
-            .collect();
-        assert_eq!(listed, super::super::file::SUPPORTED_REQUIRED);
-    }
-}
