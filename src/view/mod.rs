@@ -73,8 +73,8 @@ pub enum ViewError {
         /// The total size of the images.
         bytes: u64,
     },
-    /// A file could not be read or written.
-    #[error("{}: {source}", .path.display())]
+    /// A file could not be read or written (the cause follows in the error chain).
+    #[error("{}: cannot read or write it", .path.display())]
     Io {
         /// The file.
         path: PathBuf,
@@ -149,6 +149,10 @@ pub fn write_view_page(job: &ViewJob) -> Result<usize, ViewError> {
         _ => None,
     };
     let title = format!("flipbook view: {}", job.frames.display());
+    // `-o pages/shot.html` makes `pages/`, as `render -o` makes its directory.
+    if let Some(parent) = job.output.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(io_err(parent))?;
+    }
     crate::write_atomic_with(&job.output, false, |w| {
         page(
             w,

@@ -14,6 +14,8 @@ fn subcommands(dir: &std::path::Path) -> Vec<String> {
         .lines()
         .skip(1)
         .take_while(|l| l.starts_with("  "))
+        // A name starts at column 2; deeper lines continue the previous one's help.
+        .filter(|l| !l.starts_with("   "))
         .filter_map(|l| l.split_whitespace().next())
         .filter(|name| *name != "help")
         .map(str::to_string)
