@@ -8,12 +8,14 @@
 use glam::{DVec4, Vec3};
 use proptest::prelude::*;
 
+use super::bin::{prepare, tile_rect, touches, Prepared};
 use super::draw::{DrawList, Triangle, Vertex, Viewport};
+use super::interpolate::{perspective_weights, weights};
 use super::material::Material;
 use super::pipeline::visibility;
 use super::samples::SamplePattern;
-use super::setup::{perspective_weights, weights, Setup, ONE};
-use super::tile::{draw_tile, prepare, tile_rect, touches, Prepared, BACKGROUND, TILE};
+use super::setup::{Setup, ONE};
+use super::tile::{draw_tile, BACKGROUND, TILE};
 use crate::simd::{each_backend, F32s, Isa, WithIsa};
 
 /// Whether sample `(sx, sy)` (1/4096 px) is inside `s`'s three edges, top-left rule

@@ -464,14 +464,14 @@ fn runs_of_textured_pixels_equal_the_per_pixel_surface_bit_for_bit() {
         v.color = Vec4::new(0.2 + 0.2 * k as f32, 0.9, 0.5 / (k + 1) as f32, 1.0);
     }
     let vp = viewport(64, 48, 1);
-    let p = super::tile::prepare(&mut d, &vp);
+    let p = super::bin::prepare(&mut d, &vp);
     assert_eq!(p.setups.len(), 2);
     for (id, s) in p.setups.iter().enumerate() {
-        let mut corners = super::setup::Corners::new();
+        let mut corners = super::interpolate::Corners::new();
         corners.load(id as u32, s, &d);
         for py in (4..40).step_by(5) {
             for px0 in (5..50).step_by(7) {
-                let run = super::setup::RUN;
+                let run = super::interpolate::RUN;
                 // Both slots, in turn (they share the loaded triangle).
                 let got = *corners.lanes(Portable, (px0 + py) as usize % 2, s, px0, py, run, &d);
                 for j in 0..run {
@@ -557,7 +557,7 @@ fn queued_edge_surfaces_shade_to_the_bits_of_the_per_point_surface() {
         v.color = Vec4::new(0.2 + 0.05 * k as f32, 0.9, 0.5 / (k + 1) as f32, 1.0);
     }
     let vp = viewport(64, 48, 4);
-    let p = super::tile::prepare(&mut d, &vp);
+    let p = super::bin::prepare(&mut d, &vp);
     assert_eq!(p.setups.len(), 6);
     let sh = shading(
         vec![PunctualLight::directional(
@@ -567,7 +567,7 @@ fn queued_edge_surfaces_shade_to_the_bits_of_the_per_point_surface() {
         true,
     );
     let (mut queued, mut whole) = (shade::Batch::new(), shade::Batch::new());
-    let mut terms = super::setup::TermsCache::new();
+    let mut terms = super::interpolate::TermsCache::new();
     let n = 300;
     let (mut got, mut want) = (vec![[0.0f32; 3]; n], vec![[0.0f32; 3]; n]);
     // A pseudo-random walk over triangles (runs of one, as at an edge, and mixed batches)

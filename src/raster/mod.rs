@@ -5,8 +5,10 @@
 //!   draw.rs      what a frame hands the rasterizer (vertices, triangles, viewport)
 //!   samples.rs   sample patterns
 //!   clip.rs      homogeneous clipping, back-face culling
-//!   setup.rs     projection, snapping, top-left rule, gradients, interpolation
-//!   tile.rs      binning and the half-space tile rasterizer (visibility buffer)
+//!   setup.rs     projection, snapping, top-left rule, gradients
+//!   interpolate.rs  perspective-correct weights, attributes, runs interpolated side by side
+//!   bin.rs       binning into 32×32 tiles; the edge functions (one constructor)
+//!   tile.rs      the half-space tile rasterizer (visibility buffer)
 //!   shade/       Blinn-Phong: the scalar oracle, the one lane kernel, the edge batch
 //!   resolve.rs   per-pixel shading of distinct triangles, averaging, rounding
 //!   dispatch.rs  runtime sample count → const-generic instance
@@ -23,11 +25,13 @@
 // Lane, sample and edge loops index several arrays in step; iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
+mod bin;
 mod clip;
 #[cfg(test)]
 mod coverage_tests;
 mod dispatch;
 mod draw;
+mod interpolate;
 mod light;
 mod material;
 #[cfg(test)]

@@ -58,15 +58,16 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
+use super::bin::{prepare, tile_rect, Prepared};
 use super::dispatch::dispatch_samples;
 use super::draw::{DrawList, Viewport};
-use super::resolve::{resolve_tile, store_pixel};
 #[cfg(test)]
-use super::setup::perspective_weights;
+use super::interpolate::perspective_weights;
+use super::resolve::{resolve_tile, store_pixel};
 use super::shade::{Batch, Shading};
 #[cfg(test)]
 use super::tile::for_each_tile;
-use super::tile::{draw_tile, prepare, tile_rect, Prepared, BACKGROUND, TILE};
+use super::tile::{draw_tile, BACKGROUND, TILE};
 use crate::output::{Image, PixelFormat};
 use crate::simd::{self, Isa, WithIsa};
 

@@ -22,7 +22,8 @@
 //! would), instead of blending per sample.
 
 use super::draw::{DrawList, Viewport};
-use super::setup::{Corners, Setup, TermsCache, RUN, SLOTS};
+use super::interpolate::{Corners, TermsCache, RUN, SLOTS};
+use super::setup::Setup;
 use super::shade::{blinn_phong, shade_lanes, shade_lanes2, shade_lanes4, Batch, Shading};
 use super::tile::{covered, BACKGROUND, TILE};
 use crate::simd::{Isa, StoreRun, WithIsa, L};
