@@ -18,9 +18,11 @@
 mod color;
 mod image;
 mod sampler;
+mod transform;
 
 pub(crate) use color::ENCODE8;
 pub use color::{encode_srgb8, linear_to_srgb, srgb_to_linear};
 pub use image::{check_texture_size, ColorSpace, Texture, TextureError};
 pub(crate) use sampler::UvLanes;
-pub use sampler::{Filter, Sampler, UvTransform, Wrap};
+pub use sampler::{Filter, Sampler, Wrap};
+pub use transform::UvTransform;

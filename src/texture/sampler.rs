@@ -22,6 +22,7 @@
 use glam::{Vec2, Vec4};
 
 use super::image::Texture;
+use super::transform::UvTransform;
 use crate::simd::Isa;
 
 /// `⌊x⌋`, exactly `f32::floor`, without a call: the baseline x86-64 instruction set has no
@@ -135,72 +136,6 @@ impl Default for Sampler {
             min: Filter::Linear,
             mip: Some(Filter::Linear),
         }
-    }
-}
-
-/// `KHR_texture_transform`: `uv' = offset + R(rotation) · (scale ⊙ uv)` with
-///
-/// ```text
-/// u' = ox + cos θ · sx·u + sin θ · sy·v
-/// v' = oy − sin θ · sx·u + cos θ · sy·v
-/// ```
-///
-/// the extension's `translation · rotation · scale` (its GLSL listing is column-major; this
-/// is the matrix that its examples and the implementations it lists use: θ turns the UVs
-/// counter-clockwise as seen with `v` pointing down, i.e. the image clockwise).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UvTransform {
-    /// Rows of the 2 × 2 linear part: `u' = m[0]·u + m[1]·v + offset.x`,
-    /// `v' = m[2]·u + m[3]·v + offset.y`.
-    m: [f32; 4],
-    offset: Vec2,
-}
-
-impl Default for UvTransform {
-    fn default() -> UvTransform {
-        UvTransform::IDENTITY
-    }
-}
-
-impl UvTransform {
-    /// `uv' = uv`.
-    pub const IDENTITY: UvTransform = UvTransform {
-        m: [1.0, 0.0, 0.0, 1.0],
-        offset: Vec2::ZERO,
-    };
-
-    /// The transform of the extension's `offset`, `rotation` (radians) and `scale`.
-    #[must_use]
-    pub fn new(offset: [f32; 2], rotation: f32, scale: [f32; 2]) -> UvTransform {
-        let (s, c) = rotation.sin_cos();
-        UvTransform {
-            m: [c * scale[0], s * scale[1], -s * scale[0], c * scale[1]],
-            offset: Vec2::from(offset),
-        }
-    }
-
-    /// Whether this is the identity (no work to do).
-    #[inline]
-    #[must_use]
-    pub fn is_identity(&self) -> bool {
-        *self == UvTransform::IDENTITY
-    }
-
-    /// The transformed coordinate.
-    #[inline]
-    #[must_use]
-    pub fn apply(&self, uv: Vec2) -> Vec2 {
-        self.apply_linear(uv) + self.offset
-    }
-
-    /// The linear part only: how a UV derivative transforms.
-    #[inline]
-    #[must_use]
-    pub fn apply_linear(&self, d: Vec2) -> Vec2 {
-        Vec2::new(
-            self.m[0] * d.x + self.m[1] * d.y,
-            self.m[2] * d.x + self.m[3] * d.y,
-        )
     }
 }
 
@@ -550,147 +485,6 @@ impl Footprint {
     }
 }
 
-/// The coefficients of [`log2`]'s series: `2 / ((2k + 1) ln 2)`, `k = 0 … 4`.
-pub(super) const LOG2_SERIES: [f32; 5] = [
-    2.0 / std::f32::consts::LN_2,
-    2.0 / 3.0 / std::f32::consts::LN_2,
-    2.0 / 5.0 / std::f32::consts::LN_2,
-    2.0 / 7.0 / std::f32::consts::LN_2,
-    2.0 / 9.0 / std::f32::consts::LN_2,
-];
-
-/// `log2 x` for `x ≥ 0` in `f32` arithmetic of its own (the same bits on every machine
-/// and in every lane loop, where a libm call would be neither), within 3 units in the last
-/// place:
-///
-/// ```text
-/// x = 2^e · m,  m ∈ [√½, √2]          (subnormal x scaled by 2^23 first)
-/// s = (m − 1) / (m + 1),  |s| ≤ 0.1716
-/// log2 m = 2/ln 2 · atanh s = 2/ln 2 · (s + s³/3 + s⁵/5 + s⁷/7 + s⁹/9 + …)
-/// log2 x = e + log2 m
-/// ```
-///
-/// The series' next term is below `2^−28` of the sum. Exact at powers of two (`m = 1`,
-/// `s = 0`); `log2 0 = −∞`, `log2 ∞ = ∞`, NaN (and a negative `x`) gives NaN.
-#[inline(always)]
-pub(crate) fn log2(x: f32) -> f32 {
-    const C: [f32; 5] = LOG2_SERIES;
-    let tiny = x < f32::MIN_POSITIVE;
-    let y = if tiny { x * 8_388_608.0 } else { x };
-    let b = y.to_bits();
-    let e = ((b >> 23) & 0xff) as i32 - 127 - if tiny { 23 } else { 0 };
-    // `m ∈ [1, 2)` from the fraction; above √2 (`0x3fb504f3`, √2 rounded up) halved.
-    let frac = (b & 0x007f_ffff) | 0x3f80_0000;
-    let big = frac > 0x3fb5_04f3;
-    let m = f32::from_bits(if big { frac - 0x0080_0000 } else { frac });
-    let e = (e + i32::from(big)) as f32;
-    let s = (m - 1.0) / (m + 1.0);
-    let z = s * s;
-    let r = e + s * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * C[4]))));
-    if x == 0.0 {
-        f32::NEG_INFINITY
-    } else if (0.0..f32::INFINITY).contains(&x) {
-        r
-    } else if x == f32::INFINITY {
-        x
-    } else {
-        f32::NAN
-    }
-}
-
-/// `ρ² = max(‖∂uv/∂x ⊙ (w, h)‖², ‖∂uv/∂y ⊙ (w, h)‖²)` (module docs).
-#[inline(always)]
-fn rho2(w: f32, h: f32, dudx: f32, dvdx: f32, dudy: f32, dvdy: f32) -> f32 {
-    let (ax, ay) = (dudx * w, dvdx * h);
-    let (bx, by) = (dudy * w, dvdy * h);
-    (ax * ax + ay * ay).max(bx * bx + by * by)
-}
-
-/// The filter (linear or not), the two levels `A`, `B` and their mix that sampler `s` uses
-/// at level of detail `lambda` in a texture of last level `q` (module docs; one level is
-/// returned twice, with mix 0), without a branch on `lambda` (the sampler's modes are the
-/// same for every lane).
-#[inline(always)]
-fn levels_lane(s: &Sampler, lambda: f32, q: usize) -> (bool, usize, usize, f32) {
-    // Not `lambda <= 0` and not NaN.
-    let minify = lambda > 0.0;
-    let linear = if minify { s.min } else { s.mag } == Filter::Linear;
-    let (a, b, f) = match s.mip {
-        None => (0, 0, 0.0),
-        Some(Filter::Nearest) => {
-            let d = mip_nearest(lambda, q);
-            (d, d, 0.0)
-        }
-        Some(Filter::Linear) => {
-            // Levels number at most 15 (sides up to 2^14): exact as `i32` and `f32`; below
-            // the top, 0 ≤ ⌊λ⌋ < q. (`as` saturates: NaN and ∞ give levels not selected.)
-            let d1 = floor(lambda);
-            let top = d1 >= q as i32 as f32;
-            let d = d1.max(0.0) as i32 as usize;
-            if top {
-                (q, q, 0.0)
-            } else {
-                (d, d + 1, lambda - d1)
-            }
-        }
-    };
-    if minify {
-        (linear, a, b, f)
-    } else {
-        (linear, 0, 0, 0.0)
-    }
-}
-
-/// [`levels_lane`] of every lane into `linear`, `level` (A, B) and `mix`, in a loop for
-/// the sampler's mip mode alone (which vectorises).
-#[inline(always)]
-fn levels_lanes<const N: usize>(
-    s: &Sampler,
-    lambda: &[f32; N],
-    q: usize,
-    linear: &mut [bool; N],
-    level: &mut [[u32; N]; 2],
-    mix: &mut [f32; N],
-) {
-    let mut one = |s: &Sampler| {
-        for j in 0..N {
-            let (l, a, b, f) = levels_lane(s, lambda[j], q);
-            (linear[j], level[0][j], level[1][j], mix[j]) = (l, a as u32, b as u32, f);
-        }
-    };
-    let (mag, min) = (s.mag, s.min);
-    // The same sampler, spelled out per mode so that each loop sees constants.
-    match (s.mip, mag, min) {
-        (Some(Filter::Linear), Filter::Linear, Filter::Linear) => one(&Sampler {
-            mip: Some(Filter::Linear),
-            mag: Filter::Linear,
-            min: Filter::Linear,
-            ..*s
-        }),
-        (Some(Filter::Linear), _, _) => one(&Sampler {
-            mip: Some(Filter::Linear),
-            ..*s
-        }),
-        (Some(Filter::Nearest), _, _) => one(&Sampler {
-            mip: Some(Filter::Nearest),
-            ..*s
-        }),
-        (None, _, _) => one(&Sampler { mip: None, ..*s }),
-    }
-}
-
-/// The mipmap-nearest level for `λ > 0` and last level `q` (module docs).
-#[inline(always)]
-fn mip_nearest(lambda: f32, q: usize) -> usize {
-    if lambda <= 0.5 {
-        0
-    } else {
-        // `⌈x⌉ = −⌊−x⌋` (exactly, `f32::ceil`), without the call `ceil` is on the baseline
-        // instruction set, which the compiler makes for every lane, as it is cheap on AVX2.
-        (-floor(-(lambda + 0.5)) - 1.0).min(q as i32 as f32) as i32 as usize
-    }
-}
-
 /// UVs and their screen-space derivatives at `N` shading points, structure of arrays.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct UvLanes<const N: usize> {
@@ -751,6 +545,13 @@ impl UvTransform {
 #[cfg(target_arch = "x86_64")]
 #[path = "sampler_avx2.rs"]
 mod avx2;
+#[path = "lod.rs"]
+mod lod;
+pub(crate) use lod::log2;
+#[cfg(test)]
+use lod::mip_nearest;
+use lod::LOG2_SERIES;
+use lod::{levels_lanes, rho2};
 
 #[cfg(test)]
 #[path = "sampler_tests.rs"]
