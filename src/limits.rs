@@ -61,7 +61,7 @@ pub const MAX_PATCH_SAMPLES: i64 = 4096;
 #[must_use]
 pub fn binary_units(n: u64) -> String {
     for (shift, unit) in [(30, "Gi"), (20, "Mi"), (10, "Ki")] {
-        if n >= 1 << shift && n % (1 << shift) == 0 {
+        if n >= 1 << shift && n.is_multiple_of(1 << shift) {
             return format!("{} {unit}", n >> shift);
         }
     }

@@ -83,7 +83,7 @@ impl Tolerance {
     /// moves a value by at most one level, so any channel moving by 2 or more is a real
     /// change (a shading term, a light, a colour). The antialiasing exemption then applies
     /// only to edge pixels: pixels with an 8-neighbour, in either image, more than
-    /// [`EDGE_CONTRAST`] away in YIQ distance. A uniform shading change on a smooth
+    /// `EDGE_CONTRAST` away in YIQ distance. A uniform shading change on a smooth
     /// surface is never "antialiasing".
     #[must_use]
     pub fn for_renders() -> Self {

@@ -18,7 +18,7 @@ pub struct WeightsTrack {
 }
 
 impl WeightsTrack {
-    /// The track of a checked sampler ([`super::animation::read_sampler`] with `targets`
+    /// The track of a checked sampler (`super::animation::read_sampler` with `targets`
     /// values per key: times strictly increasing, outputs finite and of the right count).
     #[must_use]
     pub fn new(s: &Sampler, targets: usize) -> WeightsTrack {

@@ -204,7 +204,7 @@ impl Mesh {
     ///
     /// The side is wrapped once by the image: `u = θ/2π` (`s/segments`, `θ` counter-clockwise
     /// seen from `+y` from the `+x` axis, the seam there with `S + 1` vertices a ring),
-    /// `v = ½ − y` (the image's top at the top). The caps as in [`Mesh::cap`].
+    /// `v = ½ − y` (the image's top at the top). The caps as in `Mesh::cap`.
     #[must_use]
     pub fn cylinder(segments: u32) -> Mesh {
         let n = segments.max(3);
@@ -236,7 +236,7 @@ impl Mesh {
     ///
     /// The side as the cylinder's: `u = θ/2π` (the base ring has `S + 1` vertices, the seam
     /// at `+x`), `v = ½ − y` (the apex at the image's top edge, each apex vertex at its
-    /// segment's middle, `u = (s + ½)/S`). The base as in [`Mesh::cap`].
+    /// segment's middle, `u = (s + ½)/S`). The base as in `Mesh::cap`.
     #[must_use]
     pub fn cone(segments: u32) -> Mesh {
         let n = segments.max(3);

@@ -194,7 +194,7 @@ impl Material {
     /// `(base, emit)`: `base = color_factor · texture · vertex colour` (RGBA) and
     /// `emit = emissive · texture` at a point with attributes `a` (whose colour is white
     /// unless the material has `vertex_color`); `textures` is the frame's texture table.
-    /// [`Material::base_and_emit_lanes`] with one lane.
+    /// `Material::base_and_emit_lanes` with one lane.
     #[must_use]
     pub fn base_and_emit(&self, a: &Attributes, textures: &[Texture]) -> (Vec4, Vec3) {
         let a = AttributeLanes::from(a);

@@ -260,7 +260,9 @@ pub(crate) fn each_backend<K: WithIsa + Clone>(test: &str, job: K) -> Vec<(&'sta
     }
     // Said once per test, however many cases a property test runs.
     static SAID: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
-    let mut said = SAID.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let mut said = SAID
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     if said.iter().any(|t| t == test) {
         return ran;
     }

@@ -118,6 +118,8 @@ impl F32s for P8 {
         std::array::from_fn(|i| u32::from(self.0[i] > o.0[i]).wrapping_neg())
     }
     #[inline(always)]
+    // `a != b` is true for NaN: the two compares are the point.
+    #[allow(clippy::double_comparisons)]
     fn ne(self, o: P8) -> [u32; LANES] {
         // Ordered: `a < b || a > b` (false for NaN), as x86's `NEQ_OQ`.
         std::array::from_fn(|i| {

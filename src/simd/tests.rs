@@ -189,9 +189,11 @@ fn portable_lanes_are_the_scalar_operations() {
                 if p > q { p } else { q },
                 "select(gt)",
             );
+            #[allow(clippy::double_comparisons)] // ordered: false for NaN, unlike `p != q`
+            let ordered_ne = p < q || p > q;
             same(
                 x.keep(x.ne(y)),
-                if p < q || p > q { p } else { 0.0 },
+                if ordered_ne { p } else { 0.0 },
                 "keep(ne)",
             );
         }
@@ -211,7 +213,7 @@ fn powers_by_squaring_are_repeated_products() {
         for n in 0..=40 {
             // Closed form where exact: powers of two.
             if x == 2.0 || x == 0.5 {
-                assert_eq!(pow(x, n as f32), x.powi(n as i32), "{x}^{n}");
+                assert_eq!(pow(x, n as f32), x.powi(n), "{x}^{n}");
             }
             let got = pow(x, n as f32);
             let rel = ((got - want) / want.max(f32::MIN_POSITIVE)).abs();

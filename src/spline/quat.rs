@@ -63,7 +63,7 @@ pub(super) fn dot4(a: DVec4, b: DVec4) -> f64 {
 ///
 /// (`short(q1 q0⁻¹) = [cos θ; sin θ k]` and `[cos αθ; sin αθ k] q0 = cos αθ q0 + sin αθ (k q0)`,
 /// where `k q0 = r / s` is the unit 4-vector orthogonal to `q0` in the plane of `q0, q1'`).
-/// It needs no quaternion product, and its trigonometry is [`super::trig`]'s: for the usual
+/// It needs no quaternion product, and its trigonometry is `super::trig`'s: for the usual
 /// short arc (`θ ≤ π/4`, `α ∈ [0, 1]`) both weights straight from `s²` and `c`, without a
 /// square root; otherwise `θ` and then `sin_cos(αθ)` (std's beyond `|αθ| ≤ π`, and std's
 /// `atan2` for input more than 1e-12 off the unit sphere). `θ` is well conditioned from `(s, c)` at every angle; near `q0 = ±q1`

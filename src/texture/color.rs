@@ -43,9 +43,9 @@ static ENCODE8_STEPS: LazyLock<[f32; 255]> =
     LazyLock::new(|| std::array::from_fn(|i| srgb_to_linear((i as f32 + 0.5) / 255.0)));
 
 /// `round(255 · linear_to_srgb(l))` for `l` clamped to [0, 1], without a `powf`: the number of
-/// steps `T_k` (see [`ENCODE8_STEPS`]) at or below `l`. Since the encode is increasing, this
+/// steps `T_k` (see `ENCODE8_STEPS`) at or below `l`. Since the encode is increasing, this
 /// is the rounded encoding computed in exact arithmetic (a value within one float ulp of a
-/// step may land on either side of it). Found in constant time by [`Encode8`].
+/// step may land on either side of it). Found in constant time by `Encode8`.
 #[must_use]
 #[inline]
 pub fn encode_srgb8(l: f32) -> u8 {

@@ -57,9 +57,9 @@ pub(crate) struct Level {
 /// (as a GPU stores an `SRGB8_ALPHA8` texture), which mip levels are computed from.
 ///
 /// Sampling reads linear 0–1 values. A texture whose mip chain has at most
-/// [`MAX_PREDECODED`] texels keeps them decoded as well, one `f32` RGBA texel a load (four
+/// `MAX_PREDECODED` texels keeps them decoded as well, one `f32` RGBA texel a load (four
 /// times the memory: at most 64 MiB); a larger one is decoded per fetch through its 8-bit
-/// table. Both give the same values, to the bit ([`Texture::texel_at`]).
+/// table. Both give the same values, to the bit (`Texture::texel_at`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Texture {
     pub(crate) levels: Vec<Level>,

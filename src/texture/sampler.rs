@@ -247,7 +247,7 @@ fn mirrored_reduced(i: i32, n: i32) -> i32 {
 impl Texture {
     /// `λ = log2 ρ` for the screen-space UV derivatives `∂uv/∂x`, `∂uv/∂y` (per pixel);
     /// see the module docs. `−∞` when both are zero. (Computed as `½ log2 ρ²`: one
-    /// logarithm, no square root, by [`log2`].)
+    /// logarithm, no square root, by `log2`.)
     #[inline]
     #[must_use]
     pub fn lod(&self, duv_dx: Vec2, duv_dy: Vec2) -> f32 {
@@ -264,7 +264,7 @@ impl Texture {
     }
 
     /// The filtered, linear RGBA value at `uv` for level-of-detail `lambda` (from
-    /// [`Texture::lod`]): [`Texture::filter_lanes`] with one lane.
+    /// `Texture::lod`): `Texture::filter_lanes` with one lane.
     #[must_use]
     pub fn sample(&self, s: &Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
         let mut out = [[0.0f32; 1]; 4];

@@ -66,7 +66,7 @@ pub enum ViewError {
     Frames(#[from] EncodeError),
     /// The channel plot could not be made.
     #[error(transparent)]
-    Plot(#[from] PlotError),
+    Plot(Box<PlotError>),
     /// `--embed` past [`MAX_EMBED_BYTES`].
     #[error("--embed would inline {} MiB of images, over the {} MiB limit: link the frames (leave out --embed) or view fewer frames", .bytes >> 20, MAX_EMBED_BYTES >> 20)]
     TooLarge {
@@ -82,6 +82,13 @@ pub enum ViewError {
         #[source]
         source: io::Error,
     },
+}
+
+impl From<PlotError> for ViewError {
+    fn from(e: PlotError) -> ViewError {
+        // Boxed: a plot error is large, and every `Result` of this module carries the enum.
+        ViewError::Plot(Box::new(e))
+    }
 }
 
 /// One frame of the page.
@@ -246,7 +253,7 @@ fn page(
             p.x0, p.dx
         )?;
         base64(w, &p.png)?;
-        write!(w, "\"><div id=\"cursor\"></div></div>\n")?;
+        writeln!(w, "\"><div id=\"cursor\"></div></div>")?;
     }
     write!(w, "<script>var FRAMES=[")?;
     for (k, e) in entries.iter().enumerate() {
