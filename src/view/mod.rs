@@ -249,7 +249,7 @@ fn page(
     if let Some(p) = plot {
         write!(
             w,
-            "<div id=\"plot\" data-x0=\"{}\" data-dx=\"{}\"><img alt=\"channel plot\" src=\"",
+            "<div id=\"plot\" data-x0=\"{}\" data-dx=\"{}\"><img alt=\"channel plot\" src=\"data:image/png;base64,",
             p.x0, p.dx
         )?;
         base64(w, &p.png)?;

@@ -59,6 +59,17 @@
 
   var plot = document.getElementById('plot'), cursor = document.getElementById('cursor');
   var x0 = plot ? +plot.getAttribute('data-x0') : 0, dx = plot ? +plot.getAttribute('data-dx') : 0;
+  var plotImg = plot ? plot.querySelector('img') : null, cursorAt = 0;
+  // The cursor in pixels of the plot image as displayed (the box around it may be wider).
+  function placeCursor() {
+    if (cursor && plotImg) {
+      cursor.style.left = (plotImg.offsetLeft + cursorAt * plotImg.clientWidth) + 'px';
+    }
+  }
+  if (plotImg) {
+    plotImg.addEventListener('load', placeCursor);
+    window.addEventListener('resize', placeCursor);
+  }
 
   var loaded = {};
   function mark(im) {
@@ -105,9 +116,9 @@
       f.time.toFixed(3) + ' s';
     document.body.setAttribute('data-frame', String(f.frame));
     if (cursor) {
-      var x = 100 * (x0 + dx * f.time);
-      cursor.style.left = x + '%';
-      document.body.setAttribute('data-cursor', x.toFixed(2));
+      cursorAt = x0 + dx * f.time;
+      placeCursor();
+      document.body.setAttribute('data-cursor', (100 * cursorAt).toFixed(2));
     }
   }
   function stop() { clearTimeout(timer); timer = null; play.textContent = 'play'; }
