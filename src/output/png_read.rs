@@ -82,22 +82,14 @@ pub struct LoadedPng {
 /// Reads and decodes the PNG at `path` to 8-bit RGB or RGBA (grey becomes RGB, grey+alpha
 /// RGBA, palettes and low bit depths are expanded, 16-bit samples keep their high byte).
 pub fn read_png(path: &Path) -> Result<LoadedPng, PngError> {
-    let bytes = std::fs::read(path).map_err(|source| match source.kind() {
-        io::ErrorKind::NotFound => PngError::Missing {
-            path: path.to_path_buf(),
-        },
-        _ => PngError::Read {
-            path: path.to_path_buf(),
-            source,
-        },
-    })?;
+    let bytes = std::fs::read(path).map_err(|e| open_error(path, e))?;
     let image = decode_png(path, &bytes)?;
     Ok(LoadedPng { image, bytes })
 }
 
-/// The width and height a PNG file's header gives, read without decoding its pixels.
-pub fn png_size(path: &Path) -> Result<(u32, u32), PngError> {
-    let file = std::fs::File::open(path).map_err(|source| match source.kind() {
+/// `Missing` when `path` does not exist, else `Read` with the I/O error.
+fn open_error(path: &Path, source: io::Error) -> PngError {
+    match source.kind() {
         io::ErrorKind::NotFound => PngError::Missing {
             path: path.to_path_buf(),
         },
@@ -105,7 +97,12 @@ pub fn png_size(path: &Path) -> Result<(u32, u32), PngError> {
             path: path.to_path_buf(),
             source,
         },
-    })?;
+    }
+}
+
+/// The width and height a PNG file's header gives, read without decoding its pixels.
+pub fn png_size(path: &Path) -> Result<(u32, u32), PngError> {
+    let file = std::fs::File::open(path).map_err(|e| open_error(path, e))?;
     let mut decoder = png::Decoder::new(io::BufReader::new(file));
     let info = decoder.read_header_info().map_err(|e| PngError::BadPng {
         path: path.to_path_buf(),

@@ -7,16 +7,10 @@ use std::path::{Path, PathBuf};
 
 use flipbook::{flip_ldr, read_png, DEFAULT_PPD};
 
-use crate::util::{assert_status, flipbook, root, run, stderr, stdout, tmp};
+use crate::util::{assert_status, flipbook, run, stderr, stdout, tmp};
 
 fn sample(rel: &str) -> Option<PathBuf> {
-    let p = root().join("../shared/gltf-samples").join(rel);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipped: {} is absent", p.display());
-        None
-    }
+    crate::util::gltf_sample(rel)
 }
 
 /// (compressed variant, its source, frames to compare).

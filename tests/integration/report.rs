@@ -4,7 +4,6 @@
 //! message, when `chromium` is not installed.
 
 use std::path::Path;
-use std::process::Command;
 
 use flipbook::{read_png, write_png_atomic, PixelFormat, PngLevel};
 
@@ -18,36 +17,9 @@ fn flat(path: &Path, c: [u8; 3]) {
     write_png_atomic(path, &px, 64, 36, PixelFormat::Rgb8, PngLevel::Fast).unwrap();
 }
 
-fn chromium() -> Option<&'static str> {
-    let ok = Command::new("chromium")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    ok.then_some("chromium")
-}
-
+/// Headless Chromium with this file's window.
 fn headless(dir: &Path, tag: &str, url: &str, extra: &[&str]) -> std::process::Output {
-    Command::new("chromium")
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--window-size=900,700",
-            "--virtual-time-budget=3000",
-        ])
-        .arg(format!(
-            "--user-data-dir={}",
-            dir.join(format!("profile-{tag}")).display()
-        ))
-        .args(extra)
-        .arg(url)
-        .output()
-        .expect("run chromium")
+    crate::util::headless(dir, tag, url, (900, 700), extra)
 }
 
 /// Pixels of the screenshot near `c`, and the mean x of those.
@@ -65,10 +37,10 @@ fn near(img: &flipbook::Image, c: [u8; 3]) -> (usize, f64) {
 
 #[test]
 fn the_report_slider_moves_and_its_images_load_in_chromium() {
-    let Some(_) = chromium() else {
+    if !crate::util::chromium_runs() {
         eprintln!("skipped: chromium is not installed (.ci/run installs it with apt-get)");
         return;
-    };
+    }
     let t = tmp();
     flat(&t.path().join("a.png"), EXPECTED);
     flat(&t.path().join("b.png"), ACTUAL);

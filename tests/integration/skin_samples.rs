@@ -7,16 +7,10 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::util::{assert_status, flipbook, root, run, tmp};
+use crate::util::{assert_status, flipbook, run, tmp};
 
 fn sample(rel: &str) -> Option<PathBuf> {
-    let p = root().join("../shared/gltf-samples").join(rel);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipped: {} is absent", p.display());
-        None
-    }
+    crate::util::gltf_sample(rel)
 }
 
 /// Renders every frame of `file` at 160×90 into `dir/name/`.

@@ -84,3 +84,50 @@ pub fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     std::fs::write(&p, text).unwrap();
     p
 }
+
+/// A Khronos sample under `../shared/gltf-samples`, or `None` where it is absent (said on
+/// stderr, so a skipped check shows in the test output).
+pub fn gltf_sample(rel: &str) -> Option<PathBuf> {
+    let p = root().join("../shared/gltf-samples").join(rel);
+    if p.exists() {
+        Some(p)
+    } else {
+        eprintln!("skipped: {} is absent", p.display());
+        None
+    }
+}
+
+/// Whether Debian's chromium runs here (`.ci/run` installs it).
+pub fn chromium_runs() -> bool {
+    Command::new("chromium")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// Headless Chromium on `url` with a `width`×`height` window, a fresh profile in `dir`
+/// (`profile-TAG`), the flags a machine without network needs, and `extra` flags.
+pub fn headless(dir: &Path, tag: &str, url: &str, window: (u32, u32), extra: &[&str]) -> Output {
+    Command::new("chromium")
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--allow-file-access-from-files",
+            "--virtual-time-budget=3000",
+        ])
+        .arg(format!("--window-size={},{}", window.0, window.1))
+        .arg(format!(
+            "--user-data-dir={}",
+            dir.join(format!("profile-{tag}")).display()
+        ))
+        .args(extra)
+        .arg(url)
+        .output()
+        .expect("run chromium")
+}

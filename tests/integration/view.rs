@@ -4,7 +4,6 @@
 //! frame's time. The browser tests skip, with a message, when `chromium` is not installed.
 
 use std::path::Path;
-use std::process::Command;
 
 use flipbook::{read_png, write_png_atomic, PixelFormat, PngLevel};
 
@@ -124,35 +123,9 @@ fn bad_input_is_refused_before_anything_is_written() {
     assert!(!t.path().join("p.html").exists());
 }
 
-fn chromium_runs() -> bool {
-    Command::new("chromium")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
+/// Headless Chromium with this file's window.
 fn headless(dir: &Path, tag: &str, url: &str, extra: &[&str]) -> std::process::Output {
-    Command::new("chromium")
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--allow-file-access-from-files",
-            "--window-size=900,900",
-            "--virtual-time-budget=3000",
-        ])
-        .arg(format!(
-            "--user-data-dir={}",
-            dir.join(format!("profile-{tag}")).display()
-        ))
-        .args(extra)
-        .arg(url)
-        .output()
-        .expect("run chromium")
+    crate::util::headless(dir, tag, url, (900, 900), extra)
 }
 
 /// Pixels of the screenshot within 6 levels of `c`, and their mean x.
@@ -188,7 +161,7 @@ fn screenshot(dir: &Path, page: &Path, frag: &str) -> flipbook::Image {
 
 #[test]
 fn in_chromium_scrubbing_shows_the_frame_and_the_cursor_follows_its_time() {
-    if !chromium_runs() {
+    if !crate::util::chromium_runs() {
         eprintln!("skipped: chromium is not installed (.ci/run installs it with apt-get)");
         return;
     }
@@ -266,7 +239,7 @@ fn in_chromium_scrubbing_shows_the_frame_and_the_cursor_follows_its_time() {
 
 #[test]
 fn in_chromium_the_golden_views_show_frame_and_golden() {
-    if !chromium_runs() {
+    if !crate::util::chromium_runs() {
         eprintln!("skipped: chromium is not installed (.ci/run installs it with apt-get)");
         return;
     }
