@@ -38,7 +38,7 @@ where
         l2 * splat(s.iw[2]),
     ];
     let inv = splat(1.0) / (q[0] + q[1] + q[2]);
-    (q.map(|q| q * inv), inv)
+    ([q[0] * inv, q[1] * inv, q[2] * inv], inv)
 }
 
 /// [`perspective`] at pixel position `(x, y)`.

@@ -341,7 +341,17 @@ pub(crate) fn dot<V: F32s>(a: &[V; 3], b: &[V; 3]) -> V {
 #[inline(always)]
 pub(crate) fn normalize<V: F32s>(v: [V; 3]) -> [V; 3] {
     let r = dot(&v, &v).sqrt().recip_or_zero();
-    v.map(|c| c * r)
+    each3(|c| v[c] * r)
+}
+
+/// `[f(0), f(1), f(2)]`, written out: what the kernels use instead of `array::map` and
+/// `array::from_fn` on lane values. Those run their closure through core's `try_map`, which
+/// LLVM may leave as calls; a lane operation called from such a function is compiled without
+/// the instruction set's target features, so each of its intrinsics becomes a call (measured:
+/// AVX-512 frames twice as slow as with this).
+#[inline(always)]
+pub(crate) fn each3<T>(mut f: impl FnMut(usize) -> T) -> [T; 3] {
+    [f(0), f(1), f(2)]
 }
 
 #[cfg(test)]

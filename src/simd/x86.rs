@@ -281,7 +281,11 @@ impl StoreRun for A8 {
         // SAFETY: the token; `c` is three arrays of eight `f32`s and `out` 24 contiguous
         // `f32`s: what the unaligned loads and stores read and write.
         unsafe {
-            let [r, g, b] = c.each_ref().map(|c| _mm256_loadu_ps(c.as_ptr()));
+            let (r, g, b) = (
+                _mm256_loadu_ps(c[0].as_ptr()),
+                _mm256_loadu_ps(c[1].as_ptr()),
+                _mm256_loadu_ps(c[2].as_ptr()),
+            );
             let idx =
                 |a: [i32; 8]| _mm256_setr_epi32(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
             let perm = |v: __m256, a: [i32; 8]| _mm256_permutevar8x32_ps(v, idx(a));
@@ -339,7 +343,10 @@ impl F32s for A16 {
     }
     #[inline(always)]
     fn iota(_: Avx512) -> A16 {
-        let j: [f32; 16] = std::array::from_fn(|i| (i % LANES) as f32);
+        const J: [f32; 16] = [
+            0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0,
+        ];
+        let j = J;
         // SAFETY: the token; `j` is sixteen `f32`s, what an unaligned 512-bit load reads.
         A16(unsafe { _mm512_loadu_ps(j.as_ptr()) })
     }
@@ -444,7 +451,7 @@ pub(crate) fn depth_quads(
                 _mm512_castsi128_si512(_mm_setr_epi32(v[0], v[1], v[2], v[3])),
             )
         };
-        let szv = _mm512_castsi512_ps(from4(std::array::from_fn(|k| sz[k].to_bits() as i32)));
+        let szv = _mm512_castsi512_ps(from4(sz.map(|z| z.to_bits() as i32)));
         let zrv = _mm_set1_ps(zr);
         let idv = _mm512_set1_epi32(id as i32);
         // The edge functions at the quad's sixteen samples, and their step by four pixels.
@@ -454,14 +461,17 @@ pub(crate) fn depth_quads(
                 [_mm512_setzero_si512(); 3],
                 false,
             ),
-            Some((e, sx)) => (
-                std::array::from_fn(|i| {
-                    let at = from4(std::array::from_fn(|k| e[i][k]));
-                    _mm512_add_epi32(at, _mm512_mullo_epi32(pixel, _mm512_set1_epi32(sx[i])))
-                }),
-                std::array::from_fn(|i| _mm512_set1_epi32(sx[i].wrapping_mul(4))),
-                true,
-            ),
+            Some((e, sx)) => {
+                // Written out, not `array::from_fn`: see `super::each3`.
+                let at = |i: usize| {
+                    _mm512_add_epi32(
+                        from4(e[i]),
+                        _mm512_mullo_epi32(pixel, _mm512_set1_epi32(sx[i])),
+                    )
+                };
+                let step = |i: usize| _mm512_set1_epi32(sx[i].wrapping_mul(4));
+                ([at(0), at(1), at(2)], [step(0), step(1), step(2)], true)
+            }
         };
         let (d4, _) = dst.as_chunks_mut::<4>();
         let (i4, _) = idst.as_chunks_mut::<4>();

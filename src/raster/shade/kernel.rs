@@ -10,7 +10,9 @@
 use glam::Vec3;
 
 use super::{Lanes, LightKind, PunctualLight, Shading};
-use crate::simd::{dot, normalize, pow, pow_by_squaring, whole_exponent, F32s, Isa, L, LANES};
+use crate::simd::{
+    dot, each3, normalize, pow, pow_by_squaring, whole_exponent, F32s, Isa, L, LANES,
+};
 
 /// Shades the first `used` lanes of `s` as [`blinn_phong`](super::blinn_phong) does
 /// (module docs of [`shade`](super)), all [`LANES`] side by side (lanes past `used` are
@@ -82,7 +84,7 @@ fn load3<'a, V: F32s>(
     r: usize,
     f: impl Fn(&'a Lanes) -> &'a [L; 3],
 ) -> [V; 3] {
-    [0, 1, 2].map(|c| V::gather(t, |k| &f(s[r * V::SETS + k])[c]))
+    each3(|c| V::gather(t, |k| &f(s[r * V::SETS + k])[c]))
 }
 
 /// The whole exponent that every used lane of register `r`'s sets is raised to by
@@ -133,7 +135,7 @@ fn kernel<V: F32s, const R: usize>(
     let zero = V::splat(t, 0.0);
     let one = V::splat(t, 1.0);
     let ambient = V::splat(t, sh.ambient);
-    // (Loops over the registers, not `array::from_fn`: LLVM left such closures as calls.)
+    // (Loops over the registers and `each3`, not `array::from_fn` or `map`: see `each3`.)
     let mut n = [[zero; 3]; R];
     let mut v = [[zero; 3]; R];
     let mut col = [[zero; 3]; R];
@@ -141,8 +143,9 @@ fn kernel<V: F32s, const R: usize>(
     for r in 0..R {
         n[r] = normalize(load3::<V>(t, s, r, |l| &l.nrm));
         let p = load3::<V>(t, s, r, |l| &l.p);
-        v[r] = normalize([0, 1, 2].map(|c| V::splat(t, sh.eye[c]) - p[c]));
-        col[r] = load3::<V>(t, s, r, |l| &l.albedo).map(|a| a * ambient);
+        v[r] = normalize(each3(|c| V::splat(t, sh.eye[c]) - p[c]));
+        let albedo = load3::<V>(t, s, r, |l| &l.albedo);
+        col[r] = each3(|c| albedo[c] * ambient);
         exponent[r] = one_exponent::<V>(t, s, used, r);
     }
     for light in &sh.lights {
@@ -151,8 +154,8 @@ fn kernel<V: F32s, const R: usize>(
         if light.kind == LightKind::Directional {
             // The same in every lane: broadcasts, not lane arrays on the stack.
             let (ld, ed) = (-light.direction, light.color);
-            l = [[0, 1, 2].map(|c| V::splat(t, ld[c])); R];
-            e = [[0, 1, 2].map(|c| V::splat(t, ed[c])); R];
+            l = [each3(|c| V::splat(t, ld[c])); R];
+            e = [each3(|c| V::splat(t, ed[c])); R];
         } else {
             for r in 0..R {
                 let mut le = [([[0.0; LANES]; 3], [[0.0; LANES]; 3]); 2];
@@ -160,15 +163,15 @@ fn kernel<V: F32s, const R: usize>(
                     let j = r * V::SETS + k;
                     le[k] = incident_lanes(light, s[j], used[j]);
                 }
-                l[r] = [0, 1, 2].map(|c| V::gather(t, |k| &le[k].0[c]));
-                e[r] = [0, 1, 2].map(|c| V::gather(t, |k| &le[k].1[c]));
+                l[r] = each3(|c| V::gather(t, |k| &le[k].0[c]));
+                e[r] = each3(|c| V::gather(t, |k| &le[k].1[c]));
             }
         }
         let mut ndl = [zero; R];
         let mut nh = [zero; R];
         for r in 0..R {
             ndl[r] = dot(&n[r], &l[r]);
-            let h = normalize([0, 1, 2].map(|c| l[r][c] + v[r][c]));
+            let h = normalize(each3(|c| l[r][c] + v[r][c]));
             // `max(x, 0)`: 0 where `x` is NaN.
             nh[r] = dot(&n[r], &h).max(zero);
         }
