@@ -73,8 +73,8 @@
 //! Source of the interpolation method: S. Gortler, *Foundations of 3D Computer Graphics*
 //! (MIT Press, 2012), chapter 9.
 
-// One exception, `simd`: the intrinsics of the lane types, allowed there (and in the texture
-// sampler's AVX2 kernel, which is to move there).
+// One exception, `simd`: the intrinsics of the lane types and of the texture filter's AVX2
+// kernel are allowed there, and only there.
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 

@@ -45,6 +45,8 @@ use std::sync::OnceLock;
 
 mod portable;
 #[cfg(target_arch = "x86_64")]
+mod texture_avx2;
+#[cfg(target_arch = "x86_64")]
 mod x86;
 
 pub(crate) use portable::Portable;

@@ -4,7 +4,7 @@
 use super::{floor, Filter, Sampler};
 
 /// The coefficients of [`log2`]'s series: `2 / ((2k + 1) ln 2)`, `k = 0 … 4`.
-pub(in crate::texture) const LOG2_SERIES: [f32; 5] = [
+pub(crate) const LOG2_SERIES: [f32; 5] = [
     2.0 / std::f32::consts::LN_2,
     2.0 / 3.0 / std::f32::consts::LN_2,
     2.0 / 5.0 / std::f32::consts::LN_2,

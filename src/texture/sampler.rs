@@ -60,7 +60,7 @@ pub(crate) fn floor_index(x: f32) -> (f32, i32) {
 
 /// [`floor_index`]'s `1.5·2^23` and its bits (as `i32`).
 #[inline(always)]
-const fn floor_index_bits() -> (f32, i32) {
+pub(crate) const fn floor_index_bits() -> (f32, i32) {
     const MAGIC: f32 = 12_582_912.0;
     (MAGIC, MAGIC.to_bits() as i32)
 }
@@ -258,7 +258,7 @@ impl Texture {
     /// Width and height of the base level, as floats (exact: sides are at most
     /// [`crate::limits::MAX_SIDE`]).
     #[inline(always)]
-    pub(super) fn size_f32(&self) -> (f32, f32) {
+    pub(crate) fn size_f32(&self) -> (f32, f32) {
         let l = &self.levels[0];
         (l.width as i32 as f32, l.height as i32 as f32)
     }
@@ -276,7 +276,7 @@ impl Texture {
     /// [`Texture::lod`], for the first `count` of `N` shading points side by side:
     /// `out[c][j]` is channel `c` of `sample(s, uv_j, lod(∂uv_j/∂x, ∂uv_j/∂y))`, to the bit.
     /// Lanes past `count` are left as they are. Eight lanes of a texture kept decoded are
-    /// filtered by the AVX2 kernel (`sampler_avx2.rs`) when `isa` has AVX2 (the tile
+    /// filtered by the AVX2 kernel (`simd/texture_avx2.rs`) when `isa` has AVX2 (the tile
     /// loop's AVX2 and AVX-512 instances), the rest by [`Texture::filter_lanes`].
     #[inline(always)]
     pub(crate) fn sample_lanes<I: Isa, const N: usize, const C: usize>(
@@ -288,7 +288,7 @@ impl Texture {
         out: &mut [[f32; N]; C],
     ) {
         #[cfg(target_arch = "x86_64")]
-        if let Some(_avx2) = isa.avx2().filter(|_| N == 8) {
+        if let Some(avx2) = isa.avx2().filter(|_| N == 8) {
             // Eight lanes, by the test just above (the conversions cannot fail): the inputs
             // and the outputs seen in place as arrays of eight.
             fn eight<const N: usize>(a: &[f32; N]) -> &[f32; 8] {
@@ -297,14 +297,8 @@ impl Texture {
             let d = [&uv.dudx, &uv.dvdx, &uv.dudy, &uv.dvdy].map(eight);
             let (o, _) = out.as_flattened_mut().as_chunks_mut::<8>();
             let o: &mut [[f32; 8]; C] = o.try_into().unwrap();
-            #[allow(unsafe_code)]
-            // SAFETY: a `target_feature` function needs only the CPU to have the feature,
-            // and an `Avx2` token exists only after `is_x86_feature_detected!("avx2")`.
-            let (lambda, done) = unsafe {
-                let lambda = self.lod8_avx2(d, count);
-                let done = self.filter8_avx2(s, eight(&uv.u), eight(&uv.v), &lambda, count, o);
-                (lambda, done)
-            };
+            let lambda = self.lod8(avx2, d, count);
+            let done = self.filter8(avx2, s, eight(&uv.u), eight(&uv.v), &lambda, count, o);
             if done {
                 return;
             }
@@ -543,14 +537,12 @@ impl UvTransform {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[path = "sampler_avx2.rs"]
-mod avx2;
 #[path = "lod.rs"]
 mod lod;
 pub(crate) use lod::log2;
 #[cfg(test)]
 use lod::mip_nearest;
-use lod::LOG2_SERIES;
+pub(crate) use lod::LOG2_SERIES;
 use lod::{levels_lanes, rho2};
 
 #[cfg(test)]

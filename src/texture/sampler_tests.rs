@@ -484,6 +484,7 @@ mod lanes {
     /// (lanes past `count` and channels left as they were given).
     #[cfg(target_arch = "x86_64")]
     fn same<const C: usize>(
+        avx2: crate::simd::Avx2,
         t: &Texture,
         s: &Sampler,
         l: &UvLanes<8>,
@@ -491,9 +492,7 @@ mod lanes {
         count: usize,
     ) -> Result<(), TestCaseError> {
         let (mut a, mut b) = ([[-7.0f32; 8]; C], [[-7.0f32; 8]; C]);
-        #[allow(unsafe_code)]
-        // SAFETY: the CPU has AVX2 (tested by the caller).
-        let done = unsafe { t.filter8_avx2(s, &l.u, &l.v, lambda, count, &mut a) };
+        let done = t.filter8(avx2, s, &l.u, &l.v, lambda, count, &mut a);
         prop_assert!(done);
         t.filter_lanes(s, &l.u, &l.v, lambda, count, &mut b);
         prop_assert_eq!(
@@ -651,24 +650,22 @@ mod lanes {
             d in prop::collection::vec((derivative(), derivative(), derivative(), derivative()), 8),
             count in 0usize..=8,
         ) {
-            if !std::arch::is_x86_feature_detected!("avx2") {
+            let Some(avx2) = crate::simd::Avx2::detect() else {
                 return Ok(());
-            }
+            };
             let mut l = UvLanes::<8>::ZERO;
             for j in 0..8 {
                 (l.u[j], l.v[j]) = uv[j];
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d[j];
             }
             let lambda = t.lod_lanes(&l, count);
-            same::<4>(&t, &s, &l, &lambda, count)?;
-            same::<3>(&t, &s, &l, &lambda, count)?;
+            same::<4>(avx2, &t, &s, &l, &lambda, count)?;
+            same::<3>(avx2, &t, &s, &l, &lambda, count)?;
             // A texture decoded per fetch is left to the portable sampler.
             let mut a3 = [[-7.0f32; 8]; 3];
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU has AVX2 (tested above).
-            let done = unsafe {
-                t.without_predecoded().filter8_avx2(&s, &l.u, &l.v, &lambda, count, &mut a3)
-            };
+            let done = t
+                .without_predecoded()
+                .filter8(avx2, &s, &l.u, &l.v, &lambda, count, &mut a3);
             prop_assert!(!done);
         }
     }
@@ -693,17 +690,17 @@ mod lanes {
             d in (derivative(), derivative(), derivative(), derivative()),
             count in 0usize..=8,
         ) {
-            if !std::arch::is_x86_feature_detected!("avx2") {
+            let Some(avx2) = crate::simd::Avx2::detect() else {
                 return Ok(());
-            }
+            };
             let mut l = UvLanes::<8>::ZERO;
             for j in 0..8 {
                 (l.u[j], l.v[j]) = (u0 + du * j as f32, v0 + dv * j as f32);
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = d;
             }
             let lambda = t.lod_lanes(&l, count);
-            same::<4>(&t, &s, &l, &lambda, count)?;
-            same::<3>(&t, &s, &l, &lambda, count)?;
+            same::<4>(avx2, &t, &s, &l, &lambda, count)?;
+            same::<3>(avx2, &t, &s, &l, &lambda, count)?;
         }
     }
 
@@ -720,9 +717,9 @@ mod lanes {
             d in prop::collection::vec(prop_oneof![2 => derivative(), 1 => any::<f32>()], 32),
             count in 0usize..=8,
         ) {
-            if !std::arch::is_x86_feature_detected!("avx2") {
+            let Some(avx2) = crate::simd::Avx2::detect() else {
                 return Ok(());
-            }
+            };
             let t = Texture::from_levels(
                 vec![Level { width: side.0, height: side.1, texels: Vec::new() }],
                 ColorSpace::Linear,
@@ -731,9 +728,7 @@ mod lanes {
             for j in 0..8 {
                 (l.dudx[j], l.dvdx[j], l.dudy[j], l.dvdy[j]) = (d[4 * j], d[4 * j + 1], d[4 * j + 2], d[4 * j + 3]);
             }
-            #[allow(unsafe_code)]
-            // SAFETY: the CPU has AVX2 (tested above).
-            let got = unsafe { t.lod8_avx2([&l.dudx, &l.dvdx, &l.dudy, &l.dvdy], count) };
+            let got = t.lod8(avx2, [&l.dudx, &l.dvdx, &l.dudy, &l.dvdy], count);
             let want = t.lod_lanes(&l, count);
             for j in 0..8 {
                 // NaN lanes agree as NaN (their payloads may differ; every NaN λ reads

@@ -14,10 +14,13 @@
 //! exactly (texels are finite and not −0: `t + (t − t)·0 = t`). Lanes whose two levels are
 //! one keep the first level's value, as the portable sampler does.
 
+// Lane loops index several arrays by one lane number, as in the portable sampler.
+#![allow(clippy::needless_range_loop)]
+
 use std::arch::x86_64::*;
 
-use super::{floor_index_bits, Filter, Sampler, Wrap};
-use crate::texture::image::Texture;
+use super::Avx2;
+use crate::texture::{floor_index_bits, Filter, Sampler, Texture, Wrap, LOG2_SERIES};
 
 /// Eight `f32` lanes.
 type F = __m256;
@@ -25,14 +28,40 @@ type F = __m256;
 type I = __m256i;
 
 impl Texture {
+    /// [`Texture::filter_lanes`] of eight lanes with AVX2 (the same bits), or `false`,
+    /// having written nothing, where the texture does not keep its texels decoded.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn filter8<const C: usize>(
+        &self,
+        _: Avx2,
+        s: &Sampler,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
+        count: usize,
+        out: &mut [[f32; 8]; C],
+    ) -> bool {
+        // SAFETY: a `target_feature` function needs only the CPU to have the feature, and
+        // an `Avx2` token exists only where it does (module docs of `simd`).
+        unsafe { self.filter8_avx2(s, u, v, lambda, count, out) }
+    }
+
+    /// The level of detail of eight lanes' derivatives with AVX2 (the bits of the portable
+    /// `lod_lanes`).
+    #[inline]
+    pub(crate) fn lod8(&self, _: Avx2, d: [&[f32; 8]; 4], count: usize) -> [f32; 8] {
+        // SAFETY: as in `filter8`.
+        unsafe { self.lod8_avx2(d, count) }
+    }
+
     /// [`Texture::filter_lanes`] of eight lanes (the same bits), or `false`, having written
     /// nothing, when the texture does not keep its texels decoded (or a texel index were
     /// out of range, which the wrapping rules out: the portable sampler's bounds checks
     /// then say where).
     #[target_feature(enable = "avx2")]
     #[inline]
-    #[allow(unsafe_code)]
-    pub(super) fn filter8_avx2<const C: usize>(
+    fn filter8_avx2<const C: usize>(
         &self,
         s: &Sampler,
         u: &[f32; 8],
@@ -189,12 +218,11 @@ impl Texture {
     }
 
     /// [`Texture::lod_lanes`] of eight lanes, from their derivatives `[∂u/∂x, ∂v/∂x, ∂u/∂y,
-    /// ∂v/∂y]`: `rho2` and [`log2`](super::log2) with the same IEEE operations in the same
+    /// ∂v/∂y]`: `rho2` and [`log2`](crate::texture::log2) with the same IEEE operations in the same
     /// order (so the same bits), lanes past `count` 0.
     #[target_feature(enable = "avx2")]
     #[inline]
-    #[allow(unsafe_code)]
-    pub(super) fn lod8_avx2(&self, d: [&[f32; 8]; 4], count: usize) -> [f32; 8] {
+    fn lod8_avx2(&self, d: [&[f32; 8]; 4], count: usize) -> [f32; 8] {
         // SAFETY: the arrays loaded and stored are eight `f32`, what unaligned 256-bit
         // loads and stores read and write.
         let ld = |a: &[f32; 8]| unsafe { _mm256_loadu_ps(a.as_ptr()) };
@@ -230,11 +258,11 @@ fn active(count: usize) -> I {
     _mm256_cmpgt_epi32(_mm256_set1_epi32(count as i32), lane)
 }
 
-/// [`log2`](super::log2) of every lane, operation by operation.
+/// [`log2`](crate::texture::log2) of every lane, operation by operation.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn log2(x: F) -> F {
-    let c = super::LOG2_SERIES;
+    let c = LOG2_SERIES;
     let set = _mm256_set1_ps;
     let seti = _mm256_set1_epi32;
     let tiny = _mm256_cmp_ps::<_CMP_LT_OQ>(x, set(f32::MIN_POSITIVE));
@@ -286,7 +314,6 @@ fn log2(x: F) -> F {
 /// Every lane of `t` must be an index of `texels` (and the CPU have AVX2).
 #[target_feature(enable = "avx2")]
 #[inline]
-#[allow(unsafe_code)]
 unsafe fn channels(texels: &[glam::Vec4], t: I) -> [F; 4] {
     let mut k = [0i32; 8];
     // SAFETY: `k` is eight `i32`s, what an unaligned 256-bit store writes.
@@ -303,7 +330,6 @@ unsafe fn channels(texels: &[glam::Vec4], t: I) -> [F; 4] {
 /// Every `k[j] + offset` must be an index of `texels` (and the CPU have AVX2).
 #[target_feature(enable = "avx2")]
 #[inline]
-#[allow(unsafe_code)]
 unsafe fn channels_at(texels: &[glam::Vec4], k: &[i32; 8], offset: i32) -> [F; 4] {
     let base = texels.as_ptr().cast::<f32>();
     let mut y = [_mm256_setzero_ps(); 4];
