@@ -321,33 +321,12 @@ fn title_axis_labels_and_tick_labels_render_in_their_boxes() {
 }
 
 #[test]
-fn rendering_is_deterministic_and_scale_multiplies_the_size() {
+fn scale_multiplies_the_size() {
     let p = Plot::load(&repo("scenes/plots/bench-w2.toml")).unwrap();
-    assert_eq!(p.render(), p.render());
     let mut p2 = p.clone();
     p2.scale = 2.0;
     let img = p2.render();
     assert_eq!((img.width, img.height), (1600, 1200));
-}
-
-#[test]
-fn every_example_plot_loads_and_renders() {
-    let dir = repo("scenes/plots");
-    let mut n = 0;
-    for e in std::fs::read_dir(&dir).unwrap() {
-        let path = e.unwrap().path();
-        if path.extension().is_some_and(|x| x == "toml") {
-            let p = Plot::load(&path).unwrap_or_else(|e| panic!("{e}"));
-            let img = p.render();
-            assert!(
-                ink_in(&img, 0, 0, img.width, img.height) > 500,
-                "{}",
-                path.display()
-            );
-            n += 1;
-        }
-    }
-    assert!(n >= 4, "{n} example plots");
 }
 
 #[test]

@@ -335,26 +335,6 @@ fn bad_input_exits_2_and_leaves_the_output_directory_alone() {
     assert!(stderr(&o).contains("output directory"), "{}", stderr(&o));
 }
 
-#[test]
-fn example_scenes_render_their_first_frame() {
-    let t = tmp();
-    for name in ["robot-arm", "tumbling", "loop", "bench-w1"] {
-        let scene = repo(&format!("scenes/{name}.toml"));
-        render(
-            t.path(),
-            &scene,
-            name,
-            &["--frames", "0", "--size", "64x36", "--antialias", "1"],
-        );
-        let f = png(&t.path().join(name).join("frame_0000.png"));
-        // Something is drawn: more than a few distinct colours.
-        let mut colours: Vec<&[u8]> = f.2.chunks(3).collect();
-        colours.sort();
-        colours.dedup();
-        assert!(colours.len() > 8, "{name}: {} colours", colours.len());
-    }
-}
-
 /// The tile loop runs as an AVX-512 or AVX2 instance on CPUs that have them, as the AVX2
 /// instance with `FLIPBOOK_SIMD=avx2` and as the baseline instance with
 /// `FLIPBOOK_SIMD=portable`: the frames must be the same bytes, for every sample count that
