@@ -196,16 +196,9 @@ impl<T: SplineValue> Channel<T> {
         if n == 0 {
             return Ok(Channel {
                 keys,
-                interpolation,
                 ends,
-                segments: Vec::new(),
-                starts: Vec::new(),
-                prepared: Vec::new(),
-                fits: Vec::new(),
-                fitted: Vec::new(),
-                fit_len: 0,
                 bounds: Some(((t[0], first), (t[0], first))),
-                period: None,
+                ..Channel::empty(interpolation)
             });
         }
 

@@ -54,15 +54,7 @@ const VARIANTS: &[(&str, &str, &str)] = &[
 
 /// Renders `frames` of `file` at 160×90 into `dir/name/`.
 fn render(dir: &Path, file: &Path, name: &str, frames: &str) -> PathBuf {
-    let out = dir.join(name);
-    let o = run(flipbook(dir)
-        .arg("render")
-        .arg(file)
-        .arg("-o")
-        .arg(&out)
-        .args(["--size", "160x90", "-q", "--frames", frames]));
-    assert_status(&o, 0);
-    out
+    crate::util::render_small(dir, file, name, &["--frames", frames])
 }
 
 fn frame(dir: &Path, k: &str) -> flipbook::Image {

@@ -54,15 +54,11 @@ fn the_report_slider_moves_and_its_images_load_in_chromium() {
     let url = |frag: &str| format!("file://{}#{frag}", t.path().join("r.html").display());
 
     // The DOM after the script ran: all three images decoded.
-    let o = headless(t.path(), "dom", &url("view=slider&pos=50"), &["--dump-dom"]);
-    let dom = String::from_utf8_lossy(&o.stdout);
-    if !o.status.success() || dom.is_empty() {
-        eprintln!(
-            "skipped: chromium cannot run here: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+    let Some(dom) =
+        crate::util::headless_dom(t.path(), "dom", &url("view=slider&pos=50"), (900, 700))
+    else {
         return;
-    }
+    };
     assert!(dom.contains("data-images-loaded=\"3/3\""), "{dom}");
 
     let mut shares = Vec::new();

@@ -15,15 +15,7 @@ fn sample(rel: &str) -> Option<PathBuf> {
 
 /// Renders every frame of `file` at 160×90 into `dir/name/`.
 fn render(dir: &Path, file: &Path, name: &str) -> PathBuf {
-    let out = dir.join(name);
-    let o = run(flipbook(dir)
-        .arg("render")
-        .arg(file)
-        .arg("-o")
-        .arg(&out)
-        .args(["--size", "160x90", "-q"]));
-    assert_status(&o, 0);
-    out
+    crate::util::render_small(dir, file, name, &[])
 }
 
 fn frame(dir: &Path, k: u64) -> Vec<u8> {

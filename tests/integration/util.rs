@@ -131,3 +131,33 @@ pub fn headless(dir: &Path, tag: &str, url: &str, window: (u32, u32), extra: &[&
         .output()
         .expect("run chromium")
 }
+
+/// The page at `url` as headless Chromium leaves it after its scripts ran (`--dump-dom`), or
+/// `None`, said on stderr, where Chromium is installed but cannot run here.
+pub fn headless_dom(dir: &Path, tag: &str, url: &str, window: (u32, u32)) -> Option<String> {
+    let o = headless(dir, tag, url, window, &["--dump-dom"]);
+    let dom = String::from_utf8_lossy(&o.stdout).into_owned();
+    if !o.status.success() || dom.is_empty() {
+        eprintln!(
+            "skipped: chromium cannot run here: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        return None;
+    }
+    Some(dom)
+}
+
+/// Renders `file` at 160×90 into `dir/name/` (with `extra` arguments, `--frames …` say) and
+/// returns that directory; the render must succeed.
+pub fn render_small(dir: &Path, file: &Path, name: &str, extra: &[&str]) -> PathBuf {
+    let out = dir.join(name);
+    let o = run(flipbook(dir)
+        .arg("render")
+        .arg(file)
+        .arg("-o")
+        .arg(&out)
+        .args(["--size", "160x90", "-q"])
+        .args(extra));
+    assert_status(&o, 0);
+    out
+}

@@ -182,15 +182,9 @@ fn in_chromium_scrubbing_shows_the_frame_and_the_cursor_follows_its_time() {
 
     // The DOM after the scrub bar was dragged to frame 3.
     let url = |frag: &str| format!("file://{}#{frag}", page.display());
-    let o = headless(t.path(), "dom", &url("scrub=3"), &["--dump-dom"]);
-    let dom = String::from_utf8_lossy(&o.stdout);
-    if !o.status.success() || dom.is_empty() {
-        eprintln!(
-            "skipped: chromium cannot run here: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+    let Some(dom) = crate::util::headless_dom(t.path(), "dom", &url("scrub=3"), (900, 900)) else {
         return;
-    }
+    };
     assert!(dom.contains("data-frame=\"3\""), "{dom}");
     assert!(
         dom.contains("frame 3 (4 of 24) · t = 0.375 s"),
